@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.20)
+project(funnelras VERSION 0.1.0 LANGUAGES CXX)
+
+option(FUNNELRAS_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FUNNELRAS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FUNNELRAS_BUILD_SERVER "Build the codec, the CLI and the HTTP server" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Warnings on and clean, for every target of ours.
+add_library(funnelras_warnings INTERFACE)
+target_compile_options(funnelras_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wunused
+                       -Woverloaded-virtual -Wconversion -Wsign-conversion
+                       -Wdouble-promotion -Wformat=2)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.71 REQUIRED)  # header-only: Boost.Odeint
+
+add_subdirectory(engine)
+if(FUNNELRAS_BUILD_SERVER)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  add_subdirectory(server)
+endif()
+
+if(FUNNELRAS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(FUNNELRAS_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,19 @@
+add_library(funnelras_engine
+  src/error.cpp
+  src/geometry.cpp
+  src/model.cpp
+  src/scenario.cpp
+  src/funnel.cpp
+  src/controller.cpp
+  src/simulate.cpp
+  src/hit.cpp
+  src/synthesize.cpp
+  src/verify.cpp
+)
+add_library(funnelras::engine ALIAS funnelras_engine)
+target_include_directories(funnelras_engine
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(funnelras_engine PUBLIC cxx_std_20)
+target_link_libraries(funnelras_engine PUBLIC Eigen3::Eigen PRIVATE Boost::boost funnelras_warnings)
+set_target_properties(funnelras_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,100 @@
+#pragma once
+// The scenario: an arena, a model, start states and the gains, as one immutable value.
+// Every parameter defaults to the paper's value (MATH.md; μ per Erratum 3, the sign
+// sharpness per Erratum 6).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "funnelras/error.h"
+#include "funnelras/geometry.h"
+#include "funnelras/model.h"
+
+namespace funnelras {
+
+struct FunnelParams {
+  double rho0 = 1.0;      // ρ_{i,0}; the paper fixes 1 so the funnel starts as the whole X
+  double rho_inf = 0.05;  // ρ_{i,∞}, bounded by eqn:perform
+  double decay = 0.7;     // l_i, 1/s
+};
+
+struct ControllerParams {
+  double gain = 1.0;  // k̂ of eqn:Control_ras
+};
+
+struct CircumventParams {
+  double smoothness = 0.001;  // k of eqn:bump1: small ⇒ nearly rectangular, steep edges
+  double margin_height = 0.0; // δB, how far above the obstacle the bump reaches
+  double margin_time = 0.1;   // δt, s, widening of the active window on both sides
+};
+
+struct AdaptationParams {
+  double mu = 0.1;              // μ of eqn:adap (the paper prints 10: Erratum 3)
+  double kappa = 0.3;           // κ, decay of α, 1/s
+  double theta0 = 0.1;          // θ_o
+  double sign_sharpness = 20.0; // s in sign ψ ≈ tanh(s ψ), per unit length (Erratum 6)
+};
+
+struct SmoothMaxParams {
+  double nu = 50.0;  // ν of smax(a, b) = (1/ν) ln(e^{νa} + e^{νb})
+};
+
+enum class Strategy { kPaper };
+
+struct AlgorithmParams {
+  Strategy strategy = Strategy::kPaper;
+  int max_iterations = 50;  // circumvents added per attempt before giving up
+  int restarts = 10;        // further attempts with fresh random draws
+  std::uint64_t seed = 1;
+  double horizon = 20.0;    // s
+};
+
+struct Params {
+  FunnelParams funnel;
+  ControllerParams controller;
+  CircumventParams circumvent;
+  AdaptationParams adaptation;
+  SmoothMaxParams smooth_max;
+  AlgorithmParams algorithm;
+};
+
+/// Target set T with the point η ∈ int(T \ U) the reach funnel closes on.
+struct Target {
+  Box box;
+  std::optional<Vector> eta;  // default: the centre of T
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  ModelSpec model;
+  Box state_space;                 // X, in the constrained components
+  Target target;                   // T ⊂ X
+  std::vector<Obstacle> obstacles; // U = ∪ U^j
+  std::vector<Vector> starts;      // full model states
+  Params params;
+
+  /// η: the given one, or the centre of T.
+  Vector eta() const;
+};
+
+/// Everything wrong with a scenario that makes synthesis meaningless: sizes, non-finite
+/// numbers, T ⊄ X, η ∉ int(T \ U), ρ∞ outside eqn:perform's bound, gains out of range, μ that
+/// no circumvent can work with (Erratum 3). Start states are checked per run (see StartProblem)
+/// so one bad start does not hide the others. Empty when the scenario is usable.
+std::vector<FieldError> Validate(const Scenario& scenario);
+
+/// Why a start cannot be used (outside X, inside an obstacle, wrong size), or nothing.
+/// `index` is the start's position, used in the pointer "/starts/index".
+std::optional<FieldError> StartProblem(const Scenario& scenario, std::size_t index);
+
+/// The upper end of eqn:perform's bound on ρ∞ for component i:
+/// min(ρ0, |T_i − η_i| / max(c̲_i, c̄_i)).
+double RhoInfBound(const Scenario& scenario, int i);
+
+const char* ToString(Strategy strategy);
+
+}  // namespace funnelras

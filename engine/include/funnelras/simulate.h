@@ -1,0 +1,81 @@
+#pragma once
+// Closed-loop simulation of ẋ = f(x) + g(x) û(x, t) with the adaptive law, x and α integrated
+// together by an adaptive, error-controlled Dormand-Prince 5(4) stepper with dense output
+// (Boost.Odeint).
+//
+// The constrained components are integrated in the transformed error εᵢ (eqn:eps_ras): the map
+// back, xᵢ = γ_s,i/2 + (γ_d,i/2) tanh(εᵢ/2), puts every state the stepper can produce strictly
+// inside the funnel, so the barrier is never crossed numerically. α is integrated as it is; a
+// trial step that would make ψ + α <= 0 (where eqn:adap is singular) is rejected by the step
+// control. What can still go wrong (the funnel closes, the error overflows, the stepper cannot
+// meet its tolerance) ends the run with that reason.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "funnelras/funnel.h"
+#include "funnelras/model.h"
+#include "funnelras/stop.h"
+
+namespace funnelras {
+
+struct SimulationOptions {
+  double rel_tol = 1e-6;
+  double abs_tol = 1e-7;
+  double max_step = 0.05;       // s, anywhere
+  double sample_step = 0.02;    // s, longest gap between recorded samples
+  int max_steps = 400000;       // accepted steps before giving up
+  bool stop_when_certified = true;
+};
+
+/// Samples of a closed-loop run. x, ẋ give a cubic Hermite dense output between samples.
+struct Trajectory {
+  std::vector<double> t;
+  std::vector<Vector> x;      // full state, n
+  std::vector<Vector> xdot;   // n
+  std::vector<Vector> u;      // m
+  std::vector<Vector> alpha;  // per AlphaSlot of the funnel
+  std::vector<Vector> lower;  // γ_L, constrained components
+  std::vector<Vector> upper;  // γ_U
+
+  std::size_t size() const { return t.size(); }
+  bool empty() const { return t.empty(); }
+  double t_end() const { return t.empty() ? 0.0 : t.back(); }
+  /// Cubic Hermite interpolation of x at time `time` in [t.front(), t.back()].
+  Vector StateAt(double time) const;
+};
+
+enum class SimulationStatus {
+  kHorizon,    // integrated to the horizon
+  kCertified,  // stopped early: the funnel lies in T for good (see Certify)
+  kFailed,     // numerical failure; `reason` says which
+  kStopped,    // the stop condition fired
+};
+const char* ToString(SimulationStatus status);
+
+struct SimulationResult {
+  SimulationStatus status = SimulationStatus::kHorizon;
+  std::string reason;
+  Trajectory trajectory;
+  int steps = 0;           // accepted steps
+  long rhs_evaluations = 0;
+};
+
+/// What must hold for the state to stay in T forever after `t`: no circumvent active after t,
+/// each α below its bound for good, and the box [ρ_L − A_L, ρ_U + A_U] inside T and clear of
+/// every obstacle (A = max(α, θ(ψ∞)/(κ ψ∞)), the largest α can still become). Because ρ_L
+/// only rises, ρ_U only falls and α only decays from then on, and the theorem keeps x in γ,
+/// the trajectory stays in that box. Used by the simulator to stop and by the verifier.
+bool Certify(const AdaptiveFunnel& funnel, double t, const double* alpha, const Box& target,
+             const std::vector<Obstacle>& obstacles);
+
+/// Runs the closed loop from x0 over [0, horizon].
+/// `target` and `obstacles` are only used for the early stop (Certify).
+/// @throws std::invalid_argument if sizes disagree.
+SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel& funnel,
+                          double gain, const Vector& x0, double horizon, const Box& target,
+                          const std::vector<Obstacle>& obstacles,
+                          const SimulationOptions& options = {}, const StopCondition& stop = {});
+
+}  // namespace funnelras

@@ -1,0 +1,32 @@
+#pragma once
+// Cooperative stopping (OMPL's PlannerTerminationCondition): long work polls ShouldStop() and
+// returns what it has, marked as stopped.
+
+#include <atomic>
+#include <chrono>
+#include <optional>
+
+namespace funnelras {
+
+class StopCondition {
+ public:
+  using Clock = std::chrono::steady_clock;
+  StopCondition() = default;
+  /// Stops once `deadline` has passed or `*cancel` turns true (either may be absent).
+  StopCondition(std::optional<Clock::time_point> deadline, const std::atomic<bool>* cancel)
+      : deadline_(deadline), cancel_(cancel) {}
+  static StopCondition After(std::chrono::milliseconds budget) {
+    return StopCondition(Clock::now() + budget, nullptr);
+  }
+
+  bool ShouldStop() const {
+    if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) return true;
+    return deadline_.has_value() && Clock::now() >= *deadline_;
+  }
+
+ private:
+  std::optional<Clock::time_point> deadline_;
+  const std::atomic<bool>* cancel_ = nullptr;
+};
+
+}  // namespace funnelras

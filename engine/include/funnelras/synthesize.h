@@ -1,0 +1,88 @@
+#pragma once
+// Algorithm 1 of the paper: add circumvents one obstacle at a time until the closed loop
+// reaches T, avoids U and stays in X (Erratum 6: the paper checks only avoidance).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "funnelras/funnel.h"
+#include "funnelras/scenario.h"
+#include "funnelras/simulate.h"
+#include "funnelras/stop.h"
+
+namespace funnelras {
+
+struct SynthesisOptions {
+  SimulationOptions simulation;
+  /// Keep each iteration's trajectory in the log (for an iteration inspector).
+  bool keep_iteration_trajectories = false;
+};
+
+enum class RunStatus { kSuccess, kFailed, kRejected };
+const char* ToString(RunStatus status);
+
+/// The first obstacle a trajectory enters, with [t̲, t̄] (eqn:firstobs, Erratum 4).
+struct Hit {
+  int obstacle = -1;
+  std::string obstacle_id;
+  double t_enter = 0.0;
+  double t_exit = 0.0;
+};
+
+struct Choice {
+  int dim = 0;
+  Side side = Side::kLower;
+  std::string why;
+};
+
+struct IterationRecord {
+  int attempt = 0;    // 0 for the first try, then one per restart
+  int iteration = 0;  // circumvents in place when this trajectory was simulated
+  std::optional<Hit> hit;
+  std::optional<Choice> choice;
+  std::string outcome;  // what this iteration concluded, in words
+  std::optional<Trajectory> trajectory;  // only with keep_iteration_trajectories
+};
+
+/// Figures of merit of one closed-loop run (the result format's "metrics").
+struct Metrics {
+  std::optional<double> reach_time;  // first time from which x stays in T to the end
+  std::optional<double> min_clearance;  // smallest signed distance to any obstacle (none: no obstacles)
+  double max_abs_input = 0.0;        // largest |u_k|
+  double control_effort = 0.0;       // ∫ ‖u‖² dt
+  double min_funnel_margin = 0.0;    // smallest distance from x to a funnel bound
+};
+
+struct RunResult {
+  Vector start;
+  RunStatus status = RunStatus::kFailed;
+  std::string reason;   // empty on success
+  std::string pointer;  // the field a rejection concerns, e.g. "/starts/1"
+  int iterations = 0;   // circumvents of the returned controller
+  int attempts = 0;     // 1 + restarts used
+  std::vector<Circumvent> circumvents;  // the whole controller, with the scenario
+  Trajectory trajectory;
+  SimulationStatus end = SimulationStatus::kHorizon;
+  Metrics metrics;
+  std::vector<IterationRecord> log;
+  bool stopped = false;  // cut short by the stop condition
+};
+
+struct SynthesisResult {
+  std::vector<RunResult> runs;
+  std::vector<std::string> warnings;
+  double total_ms = 0.0;
+  bool stopped = false;
+};
+
+/// Runs Algorithm 1 for every start.
+/// @throws ScenarioError when Validate(scenario) finds a problem (misuse); an infeasible arena
+/// is an outcome (status failed with a reason), never an exception.
+SynthesisResult Synthesize(const Scenario& scenario, const SynthesisOptions& options = {},
+                           const StopCondition& stop = {});
+
+/// The adaptive funnel a run's circumvents define (what Simulate and Verify share).
+AdaptiveFunnel BuildFunnel(const Scenario& scenario, std::vector<Circumvent> circumvents);
+
+}  // namespace funnelras

@@ -1,0 +1,250 @@
+#include "funnelras/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace funnelras {
+namespace {
+
+std::string Str(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+class Checker {
+ public:
+  void Add(std::string pointer, std::string message) {
+    errors_.push_back({std::move(pointer), std::move(message)});
+  }
+  /// value must be finite and satisfy `ok`; otherwise reports `rule`.
+  void Number(const std::string& pointer, double value, bool ok, const std::string& rule) {
+    if (!std::isfinite(value)) {
+      Add(pointer, "must be a finite number");
+    } else if (!ok) {
+      Add(pointer, rule + " (got " + Str(value) + ")");
+    }
+  }
+  bool Finite(const std::string& pointer, const Vector& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (!std::isfinite(v[i])) {
+        Add(JsonPointerAppend(pointer, static_cast<std::size_t>(i)), "must be a finite number");
+        return false;
+      }
+    }
+    return true;
+  }
+  bool Size(const std::string& pointer, const Vector& v, int expected, const std::string& what) {
+    if (v.size() == expected) return true;
+    Add(pointer, "expected " + std::to_string(expected) + " numbers (" + what + "), got " +
+                     std::to_string(v.size()));
+    return false;
+  }
+  std::vector<FieldError> Take() { return std::move(errors_); }
+  bool empty() const { return errors_.empty(); }
+
+ private:
+  std::vector<FieldError> errors_;
+};
+
+bool CheckBox(Checker& check, const std::string& pointer, const Box& box, int n,
+              const std::string& what) {
+  const bool sized = check.Size(pointer + "/lower", box.lower, n, what) &
+                     check.Size(pointer + "/upper", box.upper, n, what);
+  if (!sized) return false;
+  if (!check.Finite(pointer + "/lower", box.lower) || !check.Finite(pointer + "/upper", box.upper)) {
+    return false;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!(box.lower[i] < box.upper[i])) {
+      check.Add(JsonPointerAppend(pointer + "/upper", static_cast<std::size_t>(i)),
+                "must be above lower (" + Str(box.lower[i]) + "): the box has no interior");
+      return false;
+    }
+  }
+  return true;
+}
+
+/// The widest gap between an obstacle and the state-space faces, over components and sides.
+double RoomBeside(const Shape& shape, const Box& space, double margin_height) {
+  double room = 0.0;
+  for (int i = 0; i < space.dimension(); ++i) {
+    const auto [lo, hi] = shape.Projection(i);
+    room = std::max({room, space.upper[i] - hi - margin_height, lo - space.lower[i] - margin_height});
+  }
+  return room;
+}
+
+}  // namespace
+
+Vector Scenario::eta() const { return target.eta ? *target.eta : target.box.center(); }
+
+const char* ToString(Strategy strategy) {
+  switch (strategy) {
+    case Strategy::kPaper:
+      return "paper";
+  }
+  return "unknown";
+}
+
+double RhoInfBound(const Scenario& scenario, int i) {
+  const Vector eta = scenario.eta();
+  const Box& x = scenario.state_space;
+  const Box& t = scenario.target.box;
+  const double to_face = std::min(eta[i] - t.lower[i], t.upper[i] - eta[i]);
+  const double c = std::max(eta[i] - x.lower[i], x.upper[i] - eta[i]);
+  return std::min(scenario.params.funnel.rho0, to_face / c);
+}
+
+std::vector<FieldError> Validate(const Scenario& scenario) {
+  Checker check;
+  int n = 0;
+  try {
+    n = MakeModel(scenario.model)->constrained_size();
+  } catch (const std::invalid_argument& e) {
+    check.Add(scenario.model.kind == "single_integrator" ? "/model/dimension" : "/model/kind",
+              e.what());
+    return check.Take();
+  }
+
+  const bool space_ok = CheckBox(check, "/state_space", scenario.state_space, n,
+                                 "one per constrained component");
+  const bool target_ok =
+      CheckBox(check, "/target", scenario.target.box, n, "one per constrained component");
+  if (space_ok && target_ok && !scenario.state_space.ContainsBox(scenario.target.box)) {
+    check.Add("/target", "the target must lie inside the state space");
+  }
+
+  std::set<std::string> ids;
+  bool obstacles_ok = true;
+  for (std::size_t j = 0; j < scenario.obstacles.size(); ++j) {
+    const Obstacle& obstacle = scenario.obstacles[j];
+    const std::string pointer = JsonPointerAppend("/obstacles", j);
+    if (!obstacle.shape || obstacle.shape->dimension() != n) {
+      check.Add(pointer, "the obstacle must have " + std::to_string(n) +
+                             " dimensions, one per constrained component");
+      obstacles_ok = false;
+      continue;
+    }
+    if (!ids.insert(obstacle.id).second) {
+      check.Add(pointer + "/id", "duplicate obstacle id \"" + obstacle.id + "\"");
+    }
+  }
+
+  if (space_ok && target_ok && obstacles_ok) {
+    const Vector eta = scenario.eta();
+    const std::string where = scenario.target.eta ? "/target/eta" : "/target";
+    if (scenario.target.eta && !check.Size(where, eta, n, "one per constrained component")) {
+      // reported
+    } else if (check.Finite(where, eta)) {
+      if (!scenario.target.box.ContainsStrictly(eta)) {
+        check.Add(where, "η must lie in the interior of the target");
+      }
+      for (const auto& obstacle : scenario.obstacles) {
+        if (obstacle.shape->Contains(eta)) {
+          check.Add(where, std::string(scenario.target.eta ? "η" : "the target's centre (the "
+                                                                   "default η)") +
+                               " lies in obstacle \"" + obstacle.id +
+                               "\": η must lie in int(T \\ U); move the obstacle or give "
+                               "target.eta");
+        }
+      }
+    }
+  }
+
+  const Params& p = scenario.params;
+  check.Number("/params/funnel/rho0", p.funnel.rho0, p.funnel.rho0 > 0.0 && p.funnel.rho0 <= 1.0,
+               "must be in (0, 1]: with ρ0 = 1 the funnel starts as the whole state space");
+  check.Number("/params/funnel/decay", p.funnel.decay, p.funnel.decay > 0.0,
+               "must be positive: with l = 0 the funnel never closes onto the target");
+  if (!std::isfinite(p.funnel.rho_inf)) {
+    check.Add("/params/funnel/rho_inf", "must be a finite number");
+  } else if (space_ok && target_ok && check.empty()) {
+    for (int i = 0; i < n; ++i) {
+      const double bound = RhoInfBound(scenario, i);
+      if (!(p.funnel.rho_inf > 0.0 && p.funnel.rho_inf < bound)) {
+        check.Add("/params/funnel/rho_inf",
+                  "must be in (0, " + Str(bound) + ") for component " + std::to_string(i) +
+                      " (eqn:perform: min(ρ0, |T_i − η_i| / max(c̲_i, c̄_i))), got " +
+                      Str(p.funnel.rho_inf));
+        break;
+      }
+    }
+  }
+  check.Number("/params/controller/gain", p.controller.gain, p.controller.gain > 0.0,
+               "must be positive");
+  check.Number("/params/circumvent/smoothness", p.circumvent.smoothness,
+               p.circumvent.smoothness > 0.0, "must be positive");
+  check.Number("/params/circumvent/margin_height", p.circumvent.margin_height,
+               p.circumvent.margin_height >= 0.0, "must not be negative");
+  check.Number("/params/circumvent/margin_time", p.circumvent.margin_time,
+               p.circumvent.margin_time > 0.0, "must be positive (δt ∈ R+)");
+  check.Number("/params/adaptation/kappa", p.adaptation.kappa, p.adaptation.kappa > 0.0,
+               "must be positive");
+  check.Number("/params/adaptation/theta0", p.adaptation.theta0, p.adaptation.theta0 > 0.0,
+               "must be positive");
+  check.Number("/params/adaptation/sign_sharpness", p.adaptation.sign_sharpness,
+               p.adaptation.sign_sharpness > 0.0, "must be positive");
+  check.Number("/params/smooth_max/nu", p.smooth_max.nu, p.smooth_max.nu > 0.0,
+               "must be positive");
+  check.Number("/params/algorithm/horizon", p.algorithm.horizon, p.algorithm.horizon > 0.0,
+               "must be positive");
+  if (p.algorithm.max_iterations < 0) {
+    check.Add("/params/algorithm/max_iterations", "must not be negative");
+  }
+  if (p.algorithm.restarts < 0) check.Add("/params/algorithm/restarts", "must not be negative");
+
+  check.Number("/params/adaptation/mu", p.adaptation.mu, p.adaptation.mu > 0.0,
+               "must be positive");
+  if (std::isfinite(p.adaptation.mu) && p.adaptation.mu > 0.0 && space_ok && obstacles_ok &&
+      std::isfinite(p.circumvent.margin_height)) {
+    // Erratum 3: the opened funnel must fit between the obstacle and the state-space face.
+    for (const auto& obstacle : scenario.obstacles) {
+      const double room =
+          RoomBeside(*obstacle.shape, scenario.state_space, p.circumvent.margin_height);
+      if (p.adaptation.mu >= room) {
+        check.Add("/params/adaptation/mu",
+                  "μ = " + Str(p.adaptation.mu) + " cannot work here: the widest gap beside "
+                  "obstacle \"" + obstacle.id + "\" is " + Str(room) +
+                  ", and the adaptive funnel must open by μ beyond the obstacle inside the "
+                  "state space (MATH.md Erratum 3); use μ < " + Str(room));
+        break;
+      }
+    }
+  }
+  return check.Take();
+}
+
+std::optional<FieldError> StartProblem(const Scenario& scenario, std::size_t index) {
+  const std::string pointer = JsonPointerAppend("/starts", index);
+  const Vector& start = scenario.starts.at(index);
+  const auto model = MakeModel(scenario.model);
+  if (start.size() != model->state_size()) {
+    return FieldError{pointer, "expected " + std::to_string(model->state_size()) +
+                                   " numbers (the model's full state), got " +
+                                   std::to_string(start.size())};
+  }
+  for (Eigen::Index i = 0; i < start.size(); ++i) {
+    if (!std::isfinite(start[i])) {
+      return FieldError{JsonPointerAppend(pointer, static_cast<std::size_t>(i)),
+                        "must be a finite number"};
+    }
+  }
+  Vector position(model->constrained_size());
+  for (int k = 0; k < model->constrained_size(); ++k) {
+    position[k] = start[model->constrained()[static_cast<std::size_t>(k)]];
+  }
+  if (!scenario.state_space.ContainsStrictly(position)) {
+    return FieldError{pointer, "the start must lie in the interior of the state space"};
+  }
+  for (const auto& obstacle : scenario.obstacles) {
+    if (obstacle.shape->Contains(position)) {
+      return FieldError{pointer, "the start lies inside obstacle \"" + obstacle.id + "\""};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace funnelras

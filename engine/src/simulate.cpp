@@ -1,0 +1,400 @@
+#include "funnelras/simulate.h"
+
+#include <algorithm>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "funnelras/controller.h"
+
+namespace funnelras {
+
+const char* ToString(SimulationStatus status) {
+  switch (status) {
+    case SimulationStatus::kHorizon:
+      return "horizon";
+    case SimulationStatus::kCertified:
+      return "certified";
+    case SimulationStatus::kFailed:
+      return "failed";
+    case SimulationStatus::kStopped:
+      return "stopped";
+  }
+  return "unknown";
+}
+
+Vector Trajectory::StateAt(double time) const {
+  if (t.empty()) throw std::logic_error("Trajectory::StateAt: empty trajectory");
+  if (time <= t.front()) return x.front();
+  if (time >= t.back()) return x.back();
+  const auto it = std::upper_bound(t.begin(), t.end(), time);
+  const auto k = static_cast<std::size_t>(it - t.begin()) - 1;
+  const double h = t[k + 1] - t[k];
+  if (h <= 0.0) return x[k];
+  // Cubic Hermite on (x, ẋ) at both ends.
+  const double s = (time - t[k]) / h;
+  const double s2 = s * s;
+  const double s3 = s2 * s;
+  const double h00 = 2 * s3 - 3 * s2 + 1;
+  const double h10 = s3 - 2 * s2 + s;
+  const double h01 = -2 * s3 + 3 * s2;
+  const double h11 = s3 - s2;
+  return h00 * x[k] + h10 * h * xdot[k] + h01 * x[k + 1] + h11 * h * xdot[k + 1];
+}
+
+bool Certify(const AdaptiveFunnel& funnel, double t, const double* alpha, const Box& target,
+             const std::vector<Obstacle>& obstacles) {
+  if (t < funnel.last_active_end()) return false;
+  const ReachFunnel& reach = funnel.reach();
+  const int n = funnel.dimension();
+  const AdaptationParams& adaptation = funnel.adaptation();
+  Vector widen_lower = Vector::Zero(n);
+  Vector widen_upper = Vector::Zero(n);
+  for (int k = 0; k < funnel.alpha_size(); ++k) {
+    const AlphaSlot& slot = funnel.alpha_slots()[static_cast<std::size_t>(k)];
+    const int i = slot.dim;
+    // After every window β sits at its base, so ψ falls monotonically to this limit.
+    const double psi_limit =
+        slot.bound == Side::kUpper
+            ? reach.LimitUpper(i) - reach.state_space().lower[i] - adaptation.mu
+            : reach.state_space().upper[i] - reach.LimitLower(i) - adaptation.mu;
+    if (!(psi_limit > 0.0)) return false;
+    // α̇ <= θ(ψ∞)/ψ∞ − κα, so α never exceeds max(α(t), θ(ψ∞)/(κ ψ∞)).
+    const double equilibrium = funnel.Theta(psi_limit) / (adaptation.kappa * psi_limit);
+    const double bound = std::max({alpha[k], equilibrium, 0.0});
+    (slot.bound == Side::kUpper ? widen_upper : widen_lower)[i] = bound;
+  }
+  Box box{Vector(n), Vector(n)};
+  for (int i = 0; i < n; ++i) {
+    double rl, ru, rl_dot, ru_dot;
+    reach.Bounds(i, t, &rl, &ru, &rl_dot, &ru_dot);
+    box.lower[i] = rl - widen_lower[i];
+    box.upper[i] = ru + widen_upper[i];
+  }
+  if (!target.ContainsStrictly(box.lower) || !target.ContainsStrictly(box.upper)) return false;
+  for (const auto& obstacle : obstacles) {
+    const Box b = obstacle.shape->BoundingBox();
+    const bool apart = ((b.upper.array() < box.lower.array()) ||
+                        (b.lower.array() > box.upper.array())).any();
+    if (!apart) return false;
+  }
+  return true;
+}
+
+namespace internal {
+
+/// The closed loop in integration coordinates y = [ε (constrained), x (free), α].
+class ClosedLoop {
+ public:
+  ClosedLoop(const ControlAffineModel& model, const AdaptiveFunnel& funnel, double gain)
+      : model_(model),
+        funnel_(funnel),
+        controller_(model, gain),
+        n_(model.state_size()),
+        nc_(model.constrained_size()),
+        na_(funnel.alpha_size()) {
+    std::vector<bool> is_constrained(static_cast<std::size_t>(n_), false);
+    for (int i : model.constrained()) is_constrained[static_cast<std::size_t>(i)] = true;
+    for (int i = 0; i < n_; ++i) {
+      if (!is_constrained[static_cast<std::size_t>(i)]) free_.push_back(i);
+    }
+    x_.resize(n_);
+    v_.resize(n_);
+    f_.resize(n_);
+    u_.resize(model.input_size());
+    xdot_.resize(n_);
+    e_hat_.resize(nc_);
+    eps_.resize(nc_);
+    psi_.resize(static_cast<std::size_t>(na_));
+    psi_dot_.resize(static_cast<std::size_t>(na_));
+    alpha_.resize(static_cast<std::size_t>(na_));
+    alpha_dot_.resize(static_cast<std::size_t>(na_));
+  }
+
+  std::size_t size() const {
+    return static_cast<std::size_t>(nc_) + free_.size() + static_cast<std::size_t>(na_);
+  }
+
+  /// Integration coordinates of a physical start x0 with α = 0, or a reason it has none.
+  std::string Initial(const Vector& x0, std::vector<double>* y) {
+    y->assign(size(), 0.0);
+    std::vector<double> zeros(static_cast<std::size_t>(na_), 0.0);
+    for (int k = 0; k < na_; ++k) {
+      funnel_.Psi(k, 0.0, &psi_[static_cast<std::size_t>(k)], &psi_dot_[static_cast<std::size_t>(k)]);
+      const double psi = psi_[static_cast<std::size_t>(k)];
+      if (!(psi > 0.0)) {
+        std::ostringstream why;
+        why << "the adaptive law is singular at t = 0: ψ(0) = " << psi
+            << " <= 0 on component " << funnel_.alpha_slots()[static_cast<std::size_t>(k)].dim
+            << " (μ too large for the room left, or a circumvent already active at t = 0)";
+        return why.str();
+      }
+    }
+    funnel_.Evaluate(0.0, zeros.data(), zeros.data(), &point_);
+    for (int k = 0; k < nc_; ++k) {
+      const auto ik = static_cast<Eigen::Index>(k);
+      const double lo = point_.lower[ik];
+      const double hi = point_.upper[ik];
+      const double xi = x0[model_.constrained()[static_cast<std::size_t>(k)]];
+      const double e = (2.0 * xi - (hi + lo)) / (hi - lo);
+      if (!(hi > lo) || !(std::abs(e) < 1.0)) {
+        std::ostringstream why;
+        why << "the start is not strictly inside the funnel at t = 0: component " << k << " is "
+            << xi << ", the funnel is (" << lo << ", " << hi << ")";
+        return why.str();
+      }
+      (*y)[static_cast<std::size_t>(k)] = std::log((1.0 + e) / (1.0 - e));
+    }
+    for (std::size_t j = 0; j < free_.size(); ++j) {
+      (*y)[static_cast<std::size_t>(nc_) + j] = x0[free_[j]];
+    }
+    return {};
+  }
+
+  /// Evaluates the closed loop at (y, t): fills x_, u_, xdot_, alpha_, point_. Returns an
+  /// empty string, or why the state is outside the domain of the law.
+  const char* Evaluate(const double* y, double t) {
+    funnel_.Prepare(t, &snapshot_);
+    for (int k = 0; k < na_; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      funnel_.Psi(snapshot_, k, &psi_[uk], &psi_dot_[uk]);
+      alpha_[uk] = y[OffsetA() + uk];
+      const double w = psi_[uk] + alpha_[uk];
+      if (!(w > 0.0)) return "ψ + α reached 0: the adaptive law is singular";
+      alpha_dot_[uk] = funnel_.Theta(psi_[uk]) / w - funnel_.adaptation().kappa * alpha_[uk];
+    }
+    funnel_.Evaluate(snapshot_, alpha_.data(), alpha_dot_.data(), &point_);
+    for (int k = 0; k < nc_; ++k) {
+      const auto ik = static_cast<Eigen::Index>(k);
+      const double lo = point_.lower[ik];
+      const double hi = point_.upper[ik];
+      if (!(hi - lo > 0.0)) return "the funnel closed (γ_U <= γ_L)";
+      const double eps = y[k];
+      if (!(std::abs(eps) < 700.0)) return "the state was pinned against the funnel boundary";
+      const double e = std::tanh(0.5 * eps);
+      e_hat_[ik] = e;
+      eps_[ik] = eps;
+      x_[model_.constrained()[static_cast<std::size_t>(k)]] = 0.5 * (hi + lo) + 0.5 * (hi - lo) * e;
+    }
+    for (std::size_t j = 0; j < free_.size(); ++j) x_[free_[j]] = y[static_cast<std::size_t>(nc_) + j];
+    controller_.VirtualInput(point_, e_hat_, eps_, v_);
+    model_.Drift(x_, f_);
+    // g û = −g gᵀ (g gᵀ)⁻¹ v = −v exactly (Assumption 1), so ẋ = f − v needs no g here.
+    xdot_ = f_ - v_;
+    return nullptr;
+  }
+
+  /// dy/dt at (y, t). Outside the law's domain (ψ + α <= 0, a closed funnel) it returns a
+  /// huge finite rate: Dormand-Prince evaluates the rate at the step's end point for its error
+  /// estimate, so such a step is always rejected and never accepted as NaN.
+  void Rhs(const double* y, double* dy, double t) {
+    ++evaluations_;
+    if (const char* problem = Evaluate(y, t); problem != nullptr) {
+      last_problem_ = problem;
+      std::fill(dy, dy + size(), 1e30);
+      return;
+    }
+    for (int k = 0; k < nc_; ++k) {
+      const auto ik = static_cast<Eigen::Index>(k);
+      const double lo = point_.lower[ik];
+      const double hi = point_.upper[ik];
+      const double gd = hi - lo;
+      const double c = std::cosh(0.5 * eps_[ik]);
+      const double xi = 4.0 * c * c / gd;  // ξ̂ from ε̂: 1 − ê² = 1 / cosh²(ε̂/2)
+      const double gs_dot = point_.upper_dot[ik] + point_.lower_dot[ik];
+      const double gd_dot = point_.upper_dot[ik] - point_.lower_dot[ik];
+      // ε̇ = ξ̂ (ẋᵢ − γ̇_s/2 − γ̇_d ê/2)
+      dy[k] = xi * (xdot_[model_.constrained()[static_cast<std::size_t>(k)]] - 0.5 * gs_dot -
+                    0.5 * gd_dot * e_hat_[ik]);
+    }
+    for (std::size_t j = 0; j < free_.size(); ++j) dy[static_cast<std::size_t>(nc_) + j] = xdot_[free_[j]];
+    for (int k = 0; k < na_; ++k) {
+      dy[OffsetA() + static_cast<std::size_t>(k)] = alpha_dot_[static_cast<std::size_t>(k)];
+    }
+  }
+
+  /// Appends the physical sample at (y, t). Returns why it could not, or nullptr.
+  const char* Record(const double* y, double t, Trajectory* out) {
+    if (const char* problem = Evaluate(y, t); problem != nullptr) return problem;
+    model_.ApplyInverse(x_, v_, u_);
+    if (!x_.allFinite() || !u_.allFinite()) return "the state or input became non-finite";
+    out->t.push_back(t);
+    out->x.push_back(x_);
+    out->xdot.push_back(xdot_);
+    out->u.push_back(u_);
+    out->alpha.push_back(Eigen::Map<const Vector>(alpha_.data(), na_));
+    out->lower.push_back(point_.lower);
+    out->upper.push_back(point_.upper);
+    return nullptr;
+  }
+
+  long evaluations() const { return evaluations_; }
+  const std::string& last_problem() const { return last_problem_; }
+  const std::vector<double>& alpha() const { return alpha_; }
+
+ private:
+  std::size_t OffsetA() const { return static_cast<std::size_t>(nc_) + free_.size(); }
+
+  const ControlAffineModel& model_;
+  const AdaptiveFunnel& funnel_;
+  FunnelController controller_;
+  int n_, nc_, na_;
+  std::vector<int> free_;
+  FunnelSnapshot snapshot_;
+  FunnelPoint point_;
+  Vector x_, v_, f_, u_, xdot_, e_hat_, eps_;
+  std::vector<double> psi_, psi_dot_, alpha_, alpha_dot_;
+  long evaluations_ = 0;
+  std::string last_problem_;
+};
+
+/// Where the step size is capped: near each window's edges, where a circumvent with small k
+/// rises or falls within ≈ 4.5 k r.
+struct StepPlan {
+  std::vector<double> breakpoints;  // ascending, ending with the horizon
+  struct Edge {
+    double begin, end, cap;
+  };
+  std::vector<Edge> edges;
+
+  StepPlan(const AdaptiveFunnel& funnel, double horizon) {
+    for (const auto& c : funnel.circumvents()) {
+      const double kr = c.smoothness * c.radius;
+      const double width = std::min(40.0 * kr, 0.5 * c.radius);
+      const double cap = std::max(2.0 * kr, 1e-7);
+      edges.push_back({c.active_begin(), c.active_begin() + width, cap});
+      edges.push_back({c.active_end() - width, c.active_end(), cap});
+      for (double p : {c.active_begin(), c.active_begin() + width, c.active_end() - width,
+                       c.active_end()}) {
+        if (p > 0.0 && p < horizon) breakpoints.push_back(p);
+      }
+    }
+    breakpoints.push_back(horizon);
+    std::sort(breakpoints.begin(), breakpoints.end());
+    breakpoints.erase(std::unique(breakpoints.begin(), breakpoints.end()), breakpoints.end());
+  }
+
+  double NextBreakpoint(double t) const {
+    const auto it = std::upper_bound(breakpoints.begin(), breakpoints.end(), t + 1e-12);
+    return it == breakpoints.end() ? breakpoints.back() : *it;
+  }
+
+  double CapAt(double t, double max_step) const {
+    double cap = max_step;
+    for (const auto& e : edges) {
+      if (t >= e.begin - 1e-12 && t < e.end) cap = std::min(cap, e.cap);
+    }
+    return cap;
+  }
+};
+
+}  // namespace internal
+
+SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel& funnel,
+                          double gain, const Vector& x0, double horizon, const Box& target,
+                          const std::vector<Obstacle>& obstacles,
+                          const SimulationOptions& options, const StopCondition& stop) {
+  namespace odeint = boost::numeric::odeint;
+  using State = std::vector<double>;
+  if (x0.size() != model.state_size()) {
+    throw std::invalid_argument("Simulate: start has size " + std::to_string(x0.size()) +
+                                ", the model's state has size " +
+                                std::to_string(model.state_size()));
+  }
+  if (funnel.dimension() != model.constrained_size()) {
+    throw std::invalid_argument("Simulate: funnel and model disagree on the constrained size");
+  }
+
+  SimulationResult result;
+  internal::ClosedLoop loop(model, funnel, gain);
+  State y;
+  const auto fail = [&](std::string reason) {
+    result.status = SimulationStatus::kFailed;
+    result.reason = std::move(reason);
+    result.rhs_evaluations = loop.evaluations();
+    return result;
+  };
+  if (std::string problem = loop.Initial(x0, &y); !problem.empty()) return fail(problem);
+  Trajectory& tr = result.trajectory;
+  for (auto* column : {&tr.x, &tr.xdot, &tr.u, &tr.alpha, &tr.lower, &tr.upper}) column->reserve(1024);
+  tr.t.reserve(1024);
+  if (const char* problem = loop.Record(y.data(), 0.0, &result.trajectory)) {
+    return fail(std::string(problem) + " at t = 0");
+  }
+
+  const internal::StepPlan plan(funnel, horizon);
+  auto stepper = odeint::make_dense_output(options.abs_tol, options.rel_tol, options.max_step,
+                                           odeint::runge_kutta_dopri5<State>());
+  auto system = [&loop](const State& state, State& rate, double t) {
+    loop.Rhs(state.data(), rate.data(), t);
+  };
+  stepper.initialize(y, 0.0, std::min(1e-4, plan.CapAt(0.0, options.max_step)));
+  State between(y.size());
+  const auto describe = [&](const std::string& what, double t) {
+    std::ostringstream why;
+    why << what << " at t = " << t << " s";
+    return why.str();
+  };
+
+  while (true) {
+    const double t = stepper.current_time();
+    if (t >= horizon - 1e-12) break;
+    if ((result.steps & 31) == 0 && stop.ShouldStop()) {
+      result.status = SimulationStatus::kStopped;
+      result.reason = describe("stopped by the caller's deadline", t);
+      break;
+    }
+    if (result.steps >= options.max_steps) {
+      return fail(describe("the integrator needed more than " +
+                               std::to_string(options.max_steps) + " steps",
+                           t));
+    }
+    const double limit = std::min(plan.CapAt(t, options.max_step), plan.NextBreakpoint(t) - t);
+    if (stepper.current_time_step() > limit) {
+      stepper.initialize(stepper.current_state(), t, limit);
+    }
+    std::pair<double, double> span;
+    try {
+      span = stepper.do_step(system);
+    } catch (const std::runtime_error&) {
+      const std::string what = loop.last_problem().empty()
+                                   ? std::string("the integrator could not meet its tolerance")
+                                   : loop.last_problem();
+      return fail(describe(what + " (step size adjustment failed)", t));
+    }
+    if (span.second - span.first < 1e-13 * std::max(1.0, span.second)) {
+      return fail(describe("the step size underflowed", span.first));
+    }
+    // Samples inside long steps keep the dense output usable for later hit tests.
+    const double t1 = std::min(span.second, horizon);
+    const int pieces = static_cast<int>(std::ceil((t1 - span.first) / options.sample_step - 1e-9));
+    for (int p = 1; p < pieces; ++p) {
+      const double tp = span.first + (t1 - span.first) * p / pieces;
+      stepper.calc_state(tp, between);
+      if (const char* problem = loop.Record(between.data(), tp, &result.trajectory)) {
+        return fail(describe(problem, tp));
+      }
+    }
+    const State* end_state = &stepper.current_state();
+    if (span.second > horizon) {
+      stepper.calc_state(horizon, between);
+      end_state = &between;
+    }
+    if (const char* problem = loop.Record(end_state->data(), t1, &result.trajectory)) {
+      return fail(describe(problem, t1));
+    }
+    ++result.steps;
+    if (options.stop_when_certified &&
+        Certify(funnel, t1, loop.alpha().data(), target, obstacles)) {
+      result.status = SimulationStatus::kCertified;
+      break;
+    }
+    if (span.second >= horizon) break;
+  }
+  result.rhs_evaluations = loop.evaluations();
+  return result;
+}
+
+}  // namespace funnelras

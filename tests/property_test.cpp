@@ -1,0 +1,112 @@
+// Seeded random arenas: every success passes the independent verifier, no outcome is a crash,
+// no number is NaN, and the same seed gives the same answer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "funnelras/synthesize.h"
+#include "funnelras/verify.h"
+#include "test_util.h"
+
+namespace funnelras {
+namespace {
+
+using testing::Vec;
+
+Scenario RandomArena(std::mt19937_64& rng, int index) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scenario s;
+  s.name = "random-" + std::to_string(index);
+  s.state_space = {Vec({0.0, 0.0}), Vec({5.0, 5.0})};
+  const double tx = 0.5 + 3.8 * u(rng), ty = 0.5 + 3.8 * u(rng);
+  s.target.box = {Vec({tx, ty}), Vec({tx + 0.5, ty + 0.5})};
+  const int count = 1 + static_cast<int>(u(rng) * 4);
+  for (int j = 0; j < count; ++j) {
+    const std::string id = "o" + std::to_string(j);
+    if (u(rng) < 0.5) {
+      const double x = 0.3 + 4.0 * u(rng), y = 0.3 + 4.0 * u(rng);
+      const double w = 0.2 + 0.8 * u(rng), h = 0.2 + 0.8 * u(rng);
+      s.obstacles.push_back(testing::BoxObstacle(id, Vec({x, y}), Vec({std::min(x + w, 5.0),
+                                                                       std::min(y + h, 5.0)})));
+    } else {
+      s.obstacles.push_back(
+          testing::BallObstacle(id, Vec({0.5 + 4.0 * u(rng), 0.5 + 4.0 * u(rng)}),
+                                0.15 + 0.4 * u(rng)));
+    }
+  }
+  s.starts = {Vec({0.2 + 4.6 * u(rng), 0.2 + 4.6 * u(rng), 0.0})};
+  s.params.algorithm.seed = static_cast<std::uint64_t>(index);
+  s.params.algorithm.max_iterations = 20;
+  s.params.algorithm.restarts = 2;
+  return s;
+}
+
+bool Finite(const Metrics& m) {
+  return std::isfinite(m.max_abs_input) && std::isfinite(m.control_effort) &&
+         std::isfinite(m.min_funnel_margin) &&
+         (!m.min_clearance || std::isfinite(*m.min_clearance)) &&
+         (!m.reach_time || std::isfinite(*m.reach_time));
+}
+
+TEST(PropertyTest, EverySuccessPassesTheVerifier) {
+  std::mt19937_64 rng(20261213);
+  int valid = 0, successes = 0, failures = 0, rejected = 0, invalid = 0;
+  for (int index = 0; index < 300; ++index) {
+    const Scenario s = RandomArena(rng, index);
+    if (!Validate(s).empty()) {
+      ++invalid;
+      EXPECT_THROW(Synthesize(s), ScenarioError);
+      continue;
+    }
+    ++valid;
+    SynthesisResult r;
+    ASSERT_NO_THROW(r = Synthesize(s)) << s.name;
+    const RunResult& run = r.runs[0];
+    switch (run.status) {
+      case RunStatus::kSuccess: {
+        ++successes;
+        const Verification v = Verify(s, run);
+        EXPECT_TRUE(v.ok()) << s.name << ": " << v.violations.front();
+        break;
+      }
+      case RunStatus::kFailed:
+        ++failures;
+        EXPECT_FALSE(run.reason.empty()) << s.name;
+        break;
+      case RunStatus::kRejected:
+        ++rejected;
+        EXPECT_EQ(run.pointer, "/starts/0");
+        break;
+    }
+    EXPECT_TRUE(Finite(run.metrics)) << s.name;
+    for (const auto& u : run.trajectory.u) ASSERT_TRUE(u.allFinite()) << s.name;
+  }
+  // The sample is wide enough to exercise every outcome the property is about.
+  EXPECT_GT(valid, 150);
+  EXPECT_GT(successes, 75);
+  RecordProperty("successes", successes);
+  RecordProperty("failures", failures);
+  std::printf("random arenas: %d valid (%d invalid), %d success, %d failed, %d rejected\n", valid,
+              invalid, successes, failures, rejected);
+}
+
+TEST(PropertyTest, SameSeedSameAnswer) {
+  std::mt19937_64 rng(99);
+  for (int index = 0; index < 20; ++index) {
+    const Scenario s = RandomArena(rng, index);
+    if (!Validate(s).empty()) continue;
+    const RunResult a = Synthesize(s).runs[0];
+    const RunResult b = Synthesize(s).runs[0];
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.iterations, b.iterations);
+    EXPECT_EQ(a.reason, b.reason);
+    ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+    if (!a.trajectory.empty()) {
+      EXPECT_EQ(a.trajectory.x.back(), b.trajectory.x.back());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace funnelras

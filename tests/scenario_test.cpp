@@ -1,0 +1,115 @@
+// Validation names the field of every problem.
+#include "funnelras/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_util.h"
+
+namespace funnelras {
+namespace {
+
+using testing::Vec;
+
+std::vector<std::string> Pointers(const Scenario& s) {
+  std::vector<std::string> pointers;
+  for (const auto& e : Validate(s)) pointers.push_back(e.pointer);
+  return pointers;
+}
+
+bool Has(const std::vector<std::string>& pointers, const std::string& p) {
+  return std::find(pointers.begin(), pointers.end(), p) != pointers.end();
+}
+
+TEST(ScenarioTest, ExamplesAreValid) {
+  for (const Scenario& s : {testing::PaperFig(), testing::Task1(), testing::Task2(),
+                            testing::Task3()}) {
+    EXPECT_TRUE(Validate(s).empty()) << s.name << ": " << Validate(s).front().message;
+  }
+}
+
+TEST(ScenarioTest, TargetOutsideTheStateSpace) {
+  Scenario s = testing::Task1();
+  s.target.box = {Vec({4.5, 3.5}), Vec({5.5, 4.0})};
+  EXPECT_TRUE(Has(Pointers(s), "/target"));
+}
+
+TEST(ScenarioTest, EmptyTarget) {
+  Scenario s = testing::Task1();
+  s.target.box.upper[1] = s.target.box.lower[1];
+  EXPECT_TRUE(Has(Pointers(s), "/target/upper/1"));
+}
+
+TEST(ScenarioTest, EtaMustBeInTheInteriorOfTargetMinusObstacles) {
+  Scenario s = testing::Task1();
+  s.target.eta = Vec({4.5, 3.75});  // on the face
+  EXPECT_TRUE(Has(Pointers(s), "/target/eta"));
+  s.target.eta.reset();
+  s.obstacles.push_back(testing::BallObstacle("in-target", Vec({4.25, 3.75}), 0.1));
+  const auto errors = Validate(s);
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(errors.front().pointer, "/target");
+  EXPECT_NE(errors.front().message.find("in-target"), std::string::npos);
+  s.target.eta = Vec({4.1, 3.6});  // a valid η off the obstacle fixes it
+  s.params.funnel.rho_inf = 0.02;  // (with ρ∞ inside its bound for this η)
+  EXPECT_TRUE(Validate(s).empty()) << Validate(s).front().pointer;
+}
+
+TEST(ScenarioTest, RhoInfinityBoundOfEqnPerform) {
+  Scenario s = testing::Task1();
+  // Target half-width 0.25, largest c = 4.25 ⇒ bound 0.25 / 4.25.
+  EXPECT_NEAR(RhoInfBound(s, 0), 0.25 / 4.25, 1e-12);
+  s.params.funnel.rho_inf = 0.06;
+  EXPECT_TRUE(Has(Pointers(s), "/params/funnel/rho_inf"));
+  s.params.funnel.rho_inf = 0.058;
+  EXPECT_TRUE(Pointers(s).empty());
+  s.params.funnel.rho_inf = 0.0;
+  EXPECT_TRUE(Has(Pointers(s), "/params/funnel/rho_inf"));
+}
+
+TEST(ScenarioTest, NonFiniteNumbersAndBadGains) {
+  Scenario s = testing::Task1();
+  s.params.controller.gain = std::nan("");
+  s.params.smooth_max.nu = -1.0;
+  s.params.algorithm.horizon = INFINITY;
+  s.params.circumvent.margin_time = 0.0;
+  const auto p = Pointers(s);
+  EXPECT_TRUE(Has(p, "/params/controller/gain"));
+  EXPECT_TRUE(Has(p, "/params/smooth_max/nu"));
+  EXPECT_TRUE(Has(p, "/params/algorithm/horizon"));
+  EXPECT_TRUE(Has(p, "/params/circumvent/margin_time"));
+}
+
+TEST(ScenarioTest, MismatchedDimensions) {
+  Scenario s = testing::Task1();
+  s.obstacles.push_back(testing::BoxObstacle("cube", Vec({1, 1, 1}), Vec({2, 2, 2})));
+  EXPECT_TRUE(Has(Pointers(s), "/obstacles/1"));
+  s = testing::Task1();
+  s.state_space.lower = Vec({0.0, 0.0, 0.0});
+  EXPECT_TRUE(Has(Pointers(s), "/state_space/lower"));
+  s = testing::Task1();
+  s.model.kind = "single_integrator";
+  s.model.dimension = 3;
+  EXPECT_TRUE(Has(Pointers(s), "/state_space/lower"));
+}
+
+TEST(ScenarioTest, DuplicateObstacleIds) {
+  Scenario s = testing::PaperFig();
+  s.obstacles[2].id = "wall-1";
+  EXPECT_TRUE(Has(Pointers(s), "/obstacles/2/id"));
+}
+
+TEST(ScenarioTest, StartProblems) {
+  Scenario s = testing::Task1();
+  s.starts = {Vec({2.5, 3.0, 0.0}), Vec({-1.0, 2.0, 0.0}), Vec({1.0, 2.0}), Vec({1.0, 2.0, NAN}),
+              Vec({1.0, 2.0, 0.0})};
+  EXPECT_NE(StartProblem(s, 0)->message.find("inside obstacle"), std::string::npos);
+  EXPECT_EQ(StartProblem(s, 1)->pointer, "/starts/1");
+  EXPECT_NE(StartProblem(s, 2)->message.find("expected 3"), std::string::npos);
+  EXPECT_EQ(StartProblem(s, 3)->pointer, "/starts/3/2");
+  EXPECT_FALSE(StartProblem(s, 4).has_value());
+}
+
+}  // namespace
+}  // namespace funnelras

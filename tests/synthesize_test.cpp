@@ -1,0 +1,149 @@
+// The paper's cases end to end: the spec holds with clearance, checked by the verifier.
+#include "funnelras/synthesize.h"
+
+#include <gtest/gtest.h>
+
+#include "funnelras/verify.h"
+#include "test_util.h"
+
+namespace funnelras {
+namespace {
+
+using testing::Vec;
+
+void ExpectAllSucceed(const Scenario& s) {
+  const SynthesisResult r = Synthesize(s);
+  ASSERT_EQ(r.runs.size(), s.starts.size());
+  for (std::size_t k = 0; k < r.runs.size(); ++k) {
+    const RunResult& run = r.runs[k];
+    EXPECT_EQ(run.status, RunStatus::kSuccess) << s.name << " run " << k << ": " << run.reason;
+    const Verification v = Verify(s, run);
+    EXPECT_TRUE(v.ok()) << s.name << " run " << k << ": "
+                        << (v.violations.empty() ? "" : v.violations.front());
+    ASSERT_TRUE(run.metrics.min_clearance.has_value());
+    EXPECT_GT(*run.metrics.min_clearance, 1e-3) << s.name << " run " << k;
+    ASSERT_TRUE(run.metrics.reach_time.has_value());
+    EXPECT_LT(*run.metrics.reach_time, s.params.algorithm.horizon);
+    EXPECT_GT(run.metrics.min_funnel_margin, 0.0);
+    EXPECT_EQ(run.iterations, static_cast<int>(run.circumvents.size()));
+  }
+}
+
+TEST(SynthesizeTest, PaperFigure) { ExpectAllSucceed(testing::PaperFig()); }
+TEST(SynthesizeTest, Task1) { ExpectAllSucceed(testing::Task1()); }
+TEST(SynthesizeTest, Task2WallForcesTheSide) {
+  const Scenario s = testing::Task2();
+  ExpectAllSucceed(s);
+  const SynthesisResult r = Synthesize(s);
+  ASSERT_FALSE(r.runs[0].circumvents.empty());
+  // The wall hangs from the top face: the circumvent must be on the upper bound of y.
+  EXPECT_EQ(r.runs[0].circumvents[0].dim, 1);
+  EXPECT_EQ(r.runs[0].circumvents[0].side, Side::kUpper);
+  EXPECT_NE(r.runs[0].log[0].choice->why.find("upper face"), std::string::npos);
+}
+
+// The paper strategy on Task 3, reported as it is: this seed succeeds.
+TEST(SynthesizeTest, Task3WithSeedOne) {
+  const Scenario s = testing::Task3();
+  const SynthesisResult r = Synthesize(s);
+  EXPECT_EQ(r.runs[0].status, RunStatus::kSuccess) << r.runs[0].reason;
+  EXPECT_TRUE(Verify(s, r.runs[0]).ok());
+}
+
+TEST(SynthesizeTest, NoObstacleNeedsNoCircumvent) {
+  const Scenario s = testing::EmptyArena(Vec({4.0, 3.5}), Vec({4.5, 4.0}), Vec({1.0, 1.0, 0.5}));
+  const SynthesisResult r = Synthesize(s);
+  EXPECT_EQ(r.runs[0].status, RunStatus::kSuccess);
+  EXPECT_EQ(r.runs[0].iterations, 0);
+  EXPECT_FALSE(r.runs[0].metrics.min_clearance.has_value());
+}
+
+TEST(SynthesizeTest, DeterministicBySeed) {
+  Scenario s = testing::Task1();
+  const SynthesisResult a = Synthesize(s);
+  const SynthesisResult b = Synthesize(s);
+  ASSERT_EQ(a.runs[0].circumvents.size(), b.runs[0].circumvents.size());
+  for (std::size_t k = 0; k < a.runs[0].circumvents.size(); ++k) {
+    EXPECT_EQ(a.runs[0].circumvents[k].side, b.runs[0].circumvents[k].side);
+    EXPECT_EQ(a.runs[0].circumvents[k].t_enter, b.runs[0].circumvents[k].t_enter);
+  }
+  EXPECT_EQ(a.runs[0].trajectory.x.back(), b.runs[0].trajectory.x.back());
+  // Different seeds draw different sides somewhere in 0..11 (the draws are real).
+  std::set<std::string> logs;
+  for (std::uint64_t seed = 0; seed < 12; ++seed) {
+    s.params.algorithm.seed = seed;
+    s.params.algorithm.restarts = 0;
+    std::string sides;
+    for (const auto& c : Synthesize(s).runs[0].circumvents) sides += ToString(c.side);
+    logs.insert(sides);
+  }
+  EXPECT_GT(logs.size(), 1u);
+}
+
+TEST(SynthesizeTest, BadStartIsRejectedWithItsPointerAndOthersStillRun) {
+  Scenario s = testing::Task1();
+  s.starts = {Vec({2.5, 3.0, 0.0}), Vec({1.0, 2.0, 0.0}), Vec({6.0, 1.0, 0.0})};
+  const SynthesisResult r = Synthesize(s);
+  EXPECT_EQ(r.runs[0].status, RunStatus::kRejected);
+  EXPECT_EQ(r.runs[0].pointer, "/starts/0");
+  EXPECT_NE(r.runs[0].reason.find("block"), std::string::npos);
+  EXPECT_EQ(r.runs[1].status, RunStatus::kSuccess);
+  EXPECT_EQ(r.runs[2].status, RunStatus::kRejected);
+  EXPECT_EQ(r.runs[2].pointer, "/starts/2");
+}
+
+TEST(SynthesizeTest, IterationCapIsReportedAsFailureWithReason) {
+  Scenario s = testing::Task1();
+  s.params.algorithm.max_iterations = 0;
+  s.params.algorithm.restarts = 1;
+  const SynthesisResult r = Synthesize(s);
+  const RunResult& run = r.runs[0];
+  EXPECT_EQ(run.status, RunStatus::kFailed);
+  EXPECT_EQ(run.attempts, 2);
+  EXPECT_NE(run.reason.find("iteration cap"), std::string::npos) << run.reason;
+  EXPECT_NE(run.reason.find("block"), std::string::npos) << run.reason;
+  EXPECT_FALSE(Verify(s, run).ok());  // the failed trajectory really enters the block
+  ASSERT_TRUE(run.log.front().hit.has_value());
+  EXPECT_EQ(run.log.front().hit->obstacle_id, "block");
+}
+
+TEST(SynthesizeTest, DeadlineStopsAndMarksThePartialResult) {
+  const Scenario s = testing::PaperFig();
+  std::atomic<bool> cancel{true};
+  const SynthesisResult r = Synthesize(s, {}, StopCondition(std::nullopt, &cancel));
+  EXPECT_TRUE(r.stopped);
+  for (const auto& run : r.runs) {
+    EXPECT_TRUE(run.stopped);
+    EXPECT_EQ(run.status, RunStatus::kFailed);
+  }
+  EXPECT_FALSE(r.warnings.empty());
+}
+
+TEST(SynthesizeTest, InvalidScenarioThrowsWithPointers) {
+  Scenario s = testing::Task1();
+  s.target.box.upper[0] = 5.5;
+  try {
+    Synthesize(s);
+    FAIL() << "expected ScenarioError";
+  } catch (const ScenarioError& e) {
+    ASSERT_FALSE(e.errors().empty());
+    EXPECT_EQ(e.errors().front().pointer, "/target");
+  }
+}
+
+TEST(SynthesizeTest, LogExplainsEveryChoice) {
+  const SynthesisResult r = Synthesize(testing::PaperFig());
+  for (const auto& run : r.runs) {
+    ASSERT_FALSE(run.log.empty());
+    EXPECT_EQ(run.log.back().outcome, "reach, avoid and stay hold");
+    for (const auto& record : run.log) {
+      if (record.choice) {
+        EXPECT_TRUE(record.hit.has_value());
+        EXPECT_FALSE(record.choice->why.empty());
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace funnelras

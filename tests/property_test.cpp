@@ -17,13 +17,13 @@ using testing::Vec;
 Scenario RandomArena(std::mt19937_64& rng, int index) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Scenario s;
-  s.name = "random-" + std::to_string(index);
+  s.name = std::string("random-").append(std::to_string(index));
   s.state_space = {Vec({0.0, 0.0}), Vec({5.0, 5.0})};
   const double tx = 0.5 + 3.8 * u(rng), ty = 0.5 + 3.8 * u(rng);
   s.target.box = {Vec({tx, ty}), Vec({tx + 0.5, ty + 0.5})};
   const int count = 1 + static_cast<int>(u(rng) * 4);
   for (int j = 0; j < count; ++j) {
-    const std::string id = "o" + std::to_string(j);
+    const std::string id = std::string("o").append(std::to_string(j));
     if (u(rng) < 0.5) {
       const double x = 0.3 + 4.0 * u(rng), y = 0.3 + 4.0 * u(rng);
       const double w = 0.2 + 0.8 * u(rng), h = 0.2 + 0.8 * u(rng);

@@ -1,0 +1,61 @@
+#pragma once
+// JSON <-> engine values for the scenario format v1 ("funnel-ras/1") and the result format v1
+// ("funnel-ras-result/1"). Every problem is reported with the RFC 6901 pointer of its field.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+#include "funnelras/error.h"
+#include "funnelras/scenario.h"
+#include "funnelras/synthesize.h"
+#include "funnelras/verify.h"
+
+namespace funnelras::codec {
+
+inline constexpr const char* kScenarioFormat = "funnel-ras/1";
+inline constexpr const char* kResultFormat = "funnel-ras-result/1";
+
+/// Parses JSON text. Duplicate keys in an object and nesting deeper than 64 levels are
+/// refused (with the pointer of the key or of the container that goes too deep).
+/// @throws ScenarioError with pointer "" and the byte position for a syntax error.
+nlohmann::json ParseJson(std::string_view text);
+
+/// Decodes a scenario: types, sizes, unknown fields (errors, never ignored), missing
+/// required fields, then the engine's Validate(). Collects every problem it can before
+/// throwing (at most 200, then one note at pointer ""). @throws ScenarioError.
+/// Required: model, state_space, target, starts (at least one). Optional: format (equal to
+/// kScenarioFormat when present), name, description, target.eta, obstacles (ids default to
+/// "obstacle-<index>" and must be unique), params and every field in it (defaults of
+/// scenario.h), the model's catalogue parameters (defaults of ModelCatalog(), all of them
+/// written into ModelSpec::parameters). Counts accept 3.0 as 3 but not 2.5.
+Scenario ScenarioFromJson(const nlohmann::json& json);
+
+/// Encodes a scenario with every parameter written out (defaults included).
+nlohmann::json ScenarioToJson(const Scenario& scenario);
+
+struct ResultJsonOptions {
+  /// Longest trajectory written per run; longer ones are thinned over (max_samples − 1) / 2
+  /// equal time buckets, keeping each bucket's first sample and its largest max|u_k| so input
+  /// peaks survive, plus the last sample. The same samples are kept for t, x, u and the funnel.
+  /// Values below 3 count as 3.
+  std::size_t max_samples = 2000;
+  bool include_iteration_trajectories = false;
+};
+
+/// Encodes a synthesis result. No NaN or infinity is ever written: a missing number is null
+/// only where the format allows it (reach_time, min_clearance without obstacles, reason).
+/// @throws std::logic_error for a non-finite number elsewhere or sample counts that disagree
+/// (bugs upstream, never papered over).
+nlohmann::json ResultToJson(const Scenario& scenario, const SynthesisResult& result,
+                            const ResultJsonOptions& options = {});
+
+/// The model catalogue: {"models": [{kind, description, state_size, constrained, parameters:
+/// [{name, default, description}], state_names, input_names}]}. A kind whose size the user
+/// picks has state_size and constrained null and a "dimension": {minimum, maximum, description}.
+nlohmann::json ModelsToJson();
+
+/// The [{"pointer", "message"}] list that goes under "errors" in problem+json bodies.
+nlohmann::json ErrorsToJson(const std::vector<FieldError>& errors);
+
+}  // namespace funnelras::codec

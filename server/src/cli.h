@@ -1,0 +1,53 @@
+#pragma once
+// The command-line front door: `funnelras synthesize | serve | snapshot`. Everything here is a
+// thin layer over the codec and the engine; the parsing is separate from the running so the
+// tests can drive both without a process.
+
+#include <cstddef>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "funnelras/synthesize.h"
+
+namespace funnelras::cli {
+
+#ifdef FUNNELRAS_VERSION
+inline constexpr const char* kVersion = FUNNELRAS_VERSION;
+#else
+inline constexpr const char* kVersion = "0.1.0";  // keep equal to project(VERSION) in CMake
+#endif
+
+/// Exit codes shared by every subcommand.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRunFailed = 1;  // synthesis ran, some run failed or was rejected
+inline constexpr int kExitUsage = 2;      // bad arguments, unreadable or invalid scenario
+inline constexpr int kExitNotBuilt = 3;   // the subcommand is not part of this build
+
+struct SynthesizeArgs {
+  std::string scenario_path;               // "-" reads standard input
+  std::optional<std::string> output_path;  // standard output when absent
+  std::size_t max_samples = 2000;
+  bool quiet = false;
+};
+
+/// Parses the arguments after `synthesize`. Returns nothing and sets `*error` on misuse.
+std::optional<SynthesizeArgs> ParseSynthesizeArgs(const std::vector<std::string>& args,
+                                                  std::string* error);
+
+/// Reads, decodes, synthesizes and writes the result; messages go to `err`, the result to
+/// `out` unless an output path is given. Returns one of the exit codes above.
+int RunSynthesize(const SynthesizeArgs& args, std::ostream& out, std::ostream& err);
+
+/// One line per run for the terminal, e.g.
+/// "run 0: success in 2 iterations, reach 6.4 s, clearance 0.021, max |u| 812".
+std::string RunSummary(std::size_t index, const RunResult& run);
+
+/// Entry points for main(): argv[0] is the subcommand's name.
+int RunSynthesizeCommand(int argc, char** argv);
+int RunSnapshotCommand(int argc, char** argv);
+
+void PrintUsage(std::ostream& out);
+
+}  // namespace funnelras::cli

@@ -1,0 +1,231 @@
+// The examples end to end: each file decodes to the scenario the engine's tests build in code,
+// synthesizes, and encodes; and the `funnelras` executable does the same from the shell.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "funnelras/codec.h"
+#include "funnelras/verify.h"
+#include "test_util.h"
+
+namespace funnelras::codec {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in) << "cannot open " << path;
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+fs::path Example(const std::string& name) {
+  return fs::path(FUNNELRAS_EXAMPLES_DIR) / (name + ".json");
+}
+
+json LoadExample(const std::string& name) { return ParseJson(ReadFile(Example(name))); }
+
+// The scenarios the engine's tests build in code, by example name.
+std::map<std::string, Scenario> InCode() {
+  return {{"paper-fig", testing::PaperFig()},
+          {"task1", testing::Task1()},
+          {"task1-paper-mu", testing::Task1PaperMu()},
+          {"task2", testing::Task2()},
+          {"task3", testing::Task3()}};
+}
+
+TEST(Examples, EveryFileIsKnown) {
+  const auto known = InCode();
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(FUNNELRAS_EXAMPLES_DIR)) {
+    if (entry.path().extension() != ".json") continue;
+    ++files;
+    EXPECT_TRUE(known.count(entry.path().stem().string()))
+        << entry.path() << " has no test: add it to InCode()";
+  }
+  EXPECT_EQ(files, static_cast<int>(known.size()));
+}
+
+TEST(Examples, FilesMatchTheScenariosBuiltInCode) {
+  for (const auto& [name, scenario] : InCode()) {
+    json file = LoadExample(name);
+    json code = ScenarioToJson(scenario);
+    // The files explain themselves; the code has no prose.
+    file.erase("description");
+    code.erase("description");
+    EXPECT_EQ(file, code) << name << "\n" << json::diff(code, file).dump(2);
+  }
+}
+
+TEST(Examples, PaperMuIsRefusedAtMu) {
+  try {
+    ScenarioFromJson(LoadExample("task1-paper-mu"));
+    FAIL() << "task1-paper-mu was accepted";
+  } catch (const ScenarioError& e) {
+    bool at_mu = false;
+    for (const auto& error : e.errors()) at_mu |= error.pointer == "/params/adaptation/mu";
+    EXPECT_TRUE(at_mu) << e.what();
+  }
+}
+
+// Synthesizes an example, checks the encoded result, and returns it.
+SynthesisResult SynthesizeExample(const std::string& name, Scenario* scenario) {
+  *scenario = ScenarioFromJson(LoadExample(name));
+  SynthesisResult result = Synthesize(*scenario);
+  EXPECT_EQ(result.runs.size(), scenario->starts.size()) << name;
+  const json encoded = ResultToJson(*scenario, result);
+  const std::string text = encoded.dump();
+  EXPECT_EQ(text.find("NaN"), std::string::npos) << name;
+  EXPECT_EQ(text.find("Infinity"), std::string::npos) << name;
+  // What the codec wrote parses back as the result format.
+  const json reparsed = json::parse(text);
+  EXPECT_EQ(reparsed["format"], kResultFormat);
+  EXPECT_EQ(reparsed["runs"].size(), result.runs.size());
+  for (const auto& run : reparsed["runs"]) {
+    EXPECT_EQ(run["trajectory"]["t"].size(), run["trajectory"]["x"].size());
+    EXPECT_EQ(run["funnel"]["t"], run["trajectory"]["t"]);
+  }
+  return result;
+}
+
+void ExpectAllSucceed(const std::string& name) {
+  Scenario scenario;
+  const SynthesisResult result = SynthesizeExample(name, &scenario);
+  for (std::size_t k = 0; k < result.runs.size(); ++k) {
+    const RunResult& run = result.runs[k];
+    EXPECT_EQ(run.status, RunStatus::kSuccess)
+        << name << " run " << k << ": " << ToString(run.status) << ": " << run.reason;
+    if (run.status != RunStatus::kSuccess) continue;
+    // A success must also hold for the independent verifier.
+    const Verification check = Verify(scenario, run);
+    EXPECT_TRUE(check.ok()) << name << " run " << k << ": "
+                            << (check.violations.empty() ? "" : check.violations.front());
+    EXPECT_TRUE(run.metrics.reach_time.has_value()) << name << " run " << k;
+  }
+}
+
+TEST(Examples, PaperFigSucceeds) { ExpectAllSucceed("paper-fig"); }
+TEST(Examples, Task1Succeeds) { ExpectAllSucceed("task1"); }
+TEST(Examples, Task2Succeeds) { ExpectAllSucceed("task2"); }
+
+TEST(Examples, Task3EncodesWhateverTheOutcome) {
+  Scenario scenario;
+  const SynthesisResult result = SynthesizeExample("task3", &scenario);
+  for (const auto& run : result.runs) {
+    EXPECT_TRUE(run.status == RunStatus::kSuccess || run.status == RunStatus::kFailed)
+        << ToString(run.status) << ": " << run.reason;
+    if (run.status == RunStatus::kFailed) {
+      EXPECT_FALSE(run.reason.empty());
+    }
+  }
+}
+
+// ---- the executable ----
+
+struct Outcome {
+  int status = -1;
+  std::string err;
+};
+
+std::string Quote(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// Runs `funnelras ARGS` through the shell, standard error captured.
+Outcome RunCli(const std::string& args, const std::string& tag) {
+  const std::string err_path = ::testing::TempDir() + "funnelras-" + tag + ".err";
+  const std::string command =
+      Quote(FUNNELRAS_CLI) + " " + args + " 2> " + Quote(err_path) + " < /dev/null";
+  const int raw = std::system(command.c_str());
+  Outcome outcome;
+  outcome.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  outcome.err = ReadFile(err_path);
+  std::remove(err_path.c_str());
+  return outcome;
+}
+
+TEST(Cli, SynthesizesTask1ToAFile) {
+  const std::string out_path = ::testing::TempDir() + "funnelras-task1-result.json";
+  std::remove(out_path.c_str());
+  const Outcome outcome =
+      RunCli("synthesize " + Quote(Example("task1").string()) + " -o " + Quote(out_path), "task1");
+  EXPECT_EQ(outcome.status, 0) << outcome.err;
+  EXPECT_NE(outcome.err.find("run 0: success"), std::string::npos) << outcome.err;
+  const json result = json::parse(ReadFile(out_path));
+  EXPECT_EQ(result["format"], "funnel-ras-result/1");
+  EXPECT_EQ(result["name"], "task1");
+  ASSERT_EQ(result["runs"].size(), 1u);
+  EXPECT_EQ(result["runs"][0]["status"], "success");
+  std::remove(out_path.c_str());
+}
+
+TEST(Cli, WritesToStandardOutputQuietly) {
+  const std::string out_path = ::testing::TempDir() + "funnelras-task2-stdout.json";
+  const Outcome outcome = RunCli("synthesize --quiet --max-samples 200 " +
+                                     Quote(Example("task2").string()) + " > " + Quote(out_path),
+                                 "task2");
+  EXPECT_EQ(outcome.status, 0) << outcome.err;
+  EXPECT_EQ(outcome.err, "");
+  const json result = json::parse(ReadFile(out_path));
+  EXPECT_EQ(result["format"], "funnel-ras-result/1");
+  EXPECT_LE(result["runs"][0]["trajectory"]["t"].size(), 200u);
+  std::remove(out_path.c_str());
+}
+
+TEST(Cli, InvalidScenarioNamesTheField) {
+  const std::string path = Example("task1-paper-mu").string();
+  const Outcome outcome = RunCli("synthesize " + Quote(path), "paper-mu");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_NE(outcome.err.find(path + ": /params/adaptation/mu: "), std::string::npos) << outcome.err;
+}
+
+TEST(Cli, MissingFileIsAnError) {
+  const std::string path = ::testing::TempDir() + "no-such-scenario.json";
+  const Outcome outcome = RunCli("synthesize " + Quote(path), "missing");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_NE(outcome.err.find(path), std::string::npos) << outcome.err;
+}
+
+TEST(Cli, SyntaxErrorIsAnError) {
+  const std::string path = ::testing::TempDir() + "funnelras-broken.json";
+  std::ofstream(path) << "{\"model\": }";
+  const Outcome outcome = RunCli("synthesize " + Quote(path), "broken");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_NE(outcome.err.find("byte"), std::string::npos) << outcome.err;
+  std::remove(path.c_str());
+}
+
+TEST(Cli, UsageErrors) {
+  EXPECT_EQ(RunCli("", "none").status, 2);
+  EXPECT_EQ(RunCli("frobnicate", "unknown").status, 2);
+  EXPECT_EQ(RunCli("synthesize", "no-file").status, 2);
+  EXPECT_EQ(
+      RunCli("synthesize --max-samples x " + Quote(Example("task1").string()), "bad-n").status, 2);
+  EXPECT_EQ(RunCli("synthesize --colour " + Quote(Example("task1").string()), "bad-flag").status,
+            2);
+}
+
+TEST(Cli, HelpVersionAndSnapshot) {
+  EXPECT_EQ(RunCli("--help > /dev/null", "help").status, 0);
+  EXPECT_EQ(RunCli("--version > /dev/null", "version").status, 0);
+  const Outcome snapshot = RunCli("snapshot", "snapshot");
+  EXPECT_EQ(snapshot.status, 3);
+  EXPECT_NE(snapshot.err.find("not built"), std::string::npos) << snapshot.err;
+}
+
+}  // namespace
+}  // namespace funnelras::codec

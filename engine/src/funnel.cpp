@@ -87,6 +87,22 @@ void ReachFunnel::Bounds(int i, double t, double* lower, double* upper, double* 
   *upper_dot = c_upper * r_dot;
 }
 
+void ReachFunnel::AllBounds(double t, Vector* lower, Vector* upper, Vector* lower_dot,
+                            Vector* upper_dot) const {
+  // One exponential serves every component.
+  const double decay = std::exp(-params_.decay * t);
+  const double r = (params_.rho0 - params_.rho_inf) * decay + params_.rho_inf;
+  const double r_dot = -params_.decay * (params_.rho0 - params_.rho_inf) * decay;
+  for (Eigen::Index i = 0; i < eta_.size(); ++i) {
+    const double cl = eta_[i] - state_space_.lower[i];
+    const double cu = state_space_.upper[i] - eta_[i];
+    (*lower)[i] = -cl * r + eta_[i];
+    (*upper)[i] = cu * r + eta_[i];
+    (*lower_dot)[i] = -cl * r_dot;
+    (*upper_dot)[i] = cu * r_dot;
+  }
+}
+
 double ReachFunnel::LimitLower(int i) const {
   return -(eta_[i] - state_space_.lower[i]) * params_.rho_inf + eta_[i];
 }
@@ -178,10 +194,8 @@ void AdaptiveFunnel::Prepare(double t, FunnelSnapshot* snapshot) const {
   snapshot->rho_upper.resize(n);
   snapshot->rho_lower_dot.resize(n);
   snapshot->rho_upper_dot.resize(n);
-  for (int i = 0; i < n; ++i) {
-    reach_.Bounds(i, t, &snapshot->rho_lower[i], &snapshot->rho_upper[i],
-                  &snapshot->rho_lower_dot[i], &snapshot->rho_upper_dot[i]);
-  }
+  reach_.AllBounds(t, &snapshot->rho_lower, &snapshot->rho_upper, &snapshot->rho_lower_dot,
+                   &snapshot->rho_upper_dot);
   snapshot->beta.resize(circumvents_.size());
   snapshot->beta_dot.resize(circumvents_.size());
   for (std::size_t j = 0; j < circumvents_.size(); ++j) {
@@ -231,7 +245,8 @@ void AdaptiveFunnel::Psi(const FunnelSnapshot& snapshot, int k, double* psi,
 }
 
 double AdaptiveFunnel::Theta(double psi) const {
-  return adaptation_.theta0 * (1.0 - std::tanh(adaptation_.sign_sharpness * psi));
+  // θ_o (1 − tanh z) = θ_o · 2 / (1 + e^{2z}): exact, and keeps its digits when θ is tiny.
+  return adaptation_.theta0 * 2.0 / (1.0 + std::exp(2.0 * adaptation_.sign_sharpness * psi));
 }
 
 double AdaptiveFunnel::AlphaRate(double psi, double alpha) const {  // eqn:adap

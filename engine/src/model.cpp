@@ -30,7 +30,7 @@ class Omnidirectional : public ControlAffineModel {
   void DoDrift(const Eigen::Ref<const Eigen::VectorXd>& x,
                Eigen::Ref<Eigen::VectorXd> f) const override {
     f[0] = cx_ + shear_ * x[1];
-    f[1] = cy_ + swirl_ * std::sin(x[0]);
+    f[1] = swirl_ == 0.0 ? cy_ : cy_ + swirl_ * std::sin(x[0]);
     f[2] = 0.0;
   }
   void DoInputMatrix(const Eigen::Ref<const Eigen::VectorXd>& x,

@@ -107,6 +107,7 @@ class ClosedLoop {
     xdot_.resize(n_);
     e_hat_.resize(nc_);
     eps_.resize(nc_);
+    xi_.resize(nc_);
     psi_.resize(static_cast<std::size_t>(na_));
     psi_dot_.resize(static_cast<std::size_t>(na_));
     alpha_.resize(static_cast<std::size_t>(na_));
@@ -173,13 +174,17 @@ class ClosedLoop {
       if (!(hi - lo > 0.0)) return "the funnel closed (γ_U <= γ_L)";
       const double eps = y[k];
       if (!(std::abs(eps) < 700.0)) return "the state was pinned against the funnel boundary";
-      const double e = std::tanh(0.5 * eps);
+      // One exponential gives ê = tanh(ε/2) and cosh²(ε/2) = 1 / (1 − ê²).
+      const double half = std::exp(0.5 * eps);
+      const double inverse = 1.0 / half;
+      const double e = (half - inverse) / (half + inverse);
       e_hat_[ik] = e;
       eps_[ik] = eps;
+      xi_[ik] = (half + inverse) * (half + inverse) / (hi - lo);  // 4 cosh²(ε/2) / γ_d
       x_[model_.constrained()[static_cast<std::size_t>(k)]] = 0.5 * (hi + lo) + 0.5 * (hi - lo) * e;
     }
     for (std::size_t j = 0; j < free_.size(); ++j) x_[free_[j]] = y[static_cast<std::size_t>(nc_) + j];
-    controller_.VirtualInput(point_, e_hat_, eps_, v_);
+    controller_.VirtualInput(point_, e_hat_, eps_, xi_, v_);
     model_.Drift(x_, f_);
     // g û = −g gᵀ (g gᵀ)⁻¹ v = −v exactly (Assumption 1), so ẋ = f − v needs no g here.
     xdot_ = f_ - v_;
@@ -198,11 +203,7 @@ class ClosedLoop {
     }
     for (int k = 0; k < nc_; ++k) {
       const auto ik = static_cast<Eigen::Index>(k);
-      const double lo = point_.lower[ik];
-      const double hi = point_.upper[ik];
-      const double gd = hi - lo;
-      const double c = std::cosh(0.5 * eps_[ik]);
-      const double xi = 4.0 * c * c / gd;  // ξ̂ from ε̂: 1 − ê² = 1 / cosh²(ε̂/2)
+      const double xi = xi_[ik];
       const double gs_dot = point_.upper_dot[ik] + point_.lower_dot[ik];
       const double gd_dot = point_.upper_dot[ik] - point_.lower_dot[ik];
       // ε̇ = ξ̂ (ẋᵢ − γ̇_s/2 − γ̇_d ê/2)
@@ -244,7 +245,7 @@ class ClosedLoop {
   std::vector<int> free_;
   FunnelSnapshot snapshot_;
   FunnelPoint point_;
-  Vector x_, v_, f_, u_, xdot_, e_hat_, eps_;
+  Vector x_, v_, f_, u_, xdot_, e_hat_, eps_, xi_;
   std::vector<double> psi_, psi_dot_, alpha_, alpha_dot_;
   long evaluations_ = 0;
   std::string last_problem_;

@@ -23,10 +23,12 @@ class FunnelController {
   /// @pre gain > 0; the model outlives the controller.
   FunnelController(const ControlAffineModel& model, double gain);
 
-  /// The virtual input v (sized n) from the funnel and the normalized errors ê, ε̂ of the
-  /// constrained components. Taking ε̂ as given keeps its digits when êᵢ is close to ±1.
+  /// The virtual input v (sized n) from the funnel and ê, ε̂, ξ̂ of the constrained
+  /// components. Taking ε̂ and ξ̂ as given keeps their digits when êᵢ is close to ±1 (the
+  /// simulator derives both from ε̂, never from 1 − ê²).
   void VirtualInput(const FunnelPoint& funnel, const Eigen::Ref<const Eigen::VectorXd>& e_hat,
                     const Eigen::Ref<const Eigen::VectorXd>& eps_hat,
+                    const Eigen::Ref<const Eigen::VectorXd>& xi_hat,
                     Eigen::Ref<Eigen::VectorXd> v) const;
 
   /// u at state x. Returns false (u untouched) when x is not strictly inside the funnel.

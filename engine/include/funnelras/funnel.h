@@ -37,6 +37,9 @@ class ReachFunnel {
   /// {ρ_L, ρ_U, ρ̇_L, ρ̇_U} of component i at t.
   void Bounds(int i, double t, double* lower, double* upper, double* lower_dot,
               double* upper_dot) const;
+  /// The same for every component at once (sized to dimension()).
+  void AllBounds(double t, Vector* lower, Vector* upper, Vector* lower_dot,
+                 Vector* upper_dot) const;
   const Box& state_space() const { return state_space_; }
   const Vector& eta() const { return eta_; }
   /// ρ_{i,L}, ρ_{i,U} as t → ∞.

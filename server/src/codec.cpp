@@ -564,20 +564,6 @@ json EncodeShape(const Obstacle& obstacle) {
   return out;
 }
 
-const char* SideName(Side side) { return side == Side::kLower ? "lower" : "upper"; }
-
-const char* StatusName(RunStatus status) {
-  switch (status) {
-    case RunStatus::kSuccess:
-      return "success";
-    case RunStatus::kFailed:
-      return "failed";
-    case RunStatus::kRejected:
-      return "rejected";
-  }
-  return "failed";
-}
-
 double MaxAbs(const Vector& vector) {
   return vector.size() == 0 ? 0.0 : vector.cwiseAbs().maxCoeff();
 }
@@ -656,7 +642,7 @@ json EncodeCircumvent(const Circumvent& c) {
   return {{"obstacle", c.obstacle_id},
           {"obstacle_index", c.obstacle},
           {"dim", c.dim},
-          {"side", SideName(c.side)},
+          {"side", ToString(c.side)},
           {"t_enter", Finite(c.t_enter, "circumvent t_enter")},
           {"t_exit", Finite(c.t_exit, "circumvent t_exit")},
           {"center", Finite(c.center, "circumvent center")},
@@ -677,7 +663,7 @@ json EncodeLogEntry(const IterationRecord& record, const ResultJsonOptions& opti
   }
   if (record.choice) {
     out["choice"] = {{"dim", record.choice->dim},
-                     {"side", SideName(record.choice->side)},
+                     {"side", ToString(record.choice->side)},
                      {"why", record.choice->why}};
   } else {
     out["choice"] = nullptr;
@@ -696,7 +682,7 @@ json EncodeLogEntry(const IterationRecord& record, const ResultJsonOptions& opti
 json EncodeRun(const RunResult& run, const ResultJsonOptions& options) {
   json out;
   out["start"] = EncodeVector(run.start, "start");
-  out["status"] = StatusName(run.status);
+  out["status"] = ToString(run.status);
   out["reason"] = run.reason.empty() ? json(nullptr) : json(run.reason);
   if (!run.pointer.empty()) out["pointer"] = run.pointer;
   out["iterations"] = run.iterations;

@@ -21,11 +21,8 @@ find_package(Threads REQUIRED)
 # Debian ships cpp-httplib split: httplib.h declares, libcpp-httplib.so implements, and the
 # library was built with OpenSSL, zlib and Brotli on. Its pkg-config file carries the matching
 # -D flags; without them httplib::Request has a different layout than the library's (ODR).
-# A header-only httplib.h (upstream's) works without pkg-config.
-find_package(PkgConfig QUIET)
-if(PkgConfig_FOUND)
-  pkg_check_modules(CPP_HTTPLIB QUIET IMPORTED_TARGET cpp-httplib)
-endif()
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_path(HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
 add_library(funnelras_http
   src/http_server.cpp
@@ -37,9 +34,7 @@ target_include_directories(funnelras_http PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRE
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(funnelras_http SYSTEM PUBLIC ${HTTPLIB_INCLUDE_DIR})
 target_link_libraries(funnelras_http PUBLIC funnelras::codec Threads::Threads PRIVATE funnelras_warnings)
-if(CPP_HTTPLIB_FOUND)
-  target_link_libraries(funnelras_http PUBLIC PkgConfig::CPP_HTTPLIB)
-endif()
+target_link_libraries(funnelras_http PUBLIC PkgConfig::CPP_HTTPLIB)
 target_compile_definitions(funnelras_http PUBLIC
   FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PRIVATE FUNNELRAS_VERSION="${PROJECT_VERSION}")

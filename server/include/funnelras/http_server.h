@@ -1,0 +1,111 @@
+#pragma once
+// The HTTP front door (API v1): the engine for the browser and for scripts.
+//
+// Routes, problem+json errors (RFC 9457), the bounds on each request and the static
+// front-end live here; the engine and the codec do the work. Every handler runs on a bounded
+// pool of worker threads, so one slow synthesis never blocks the others, and every synthesis
+// runs under a wall-clock budget, so no request holds a worker for longer than that.
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <filesystem>
+#include <iosfwd>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace httplib {
+class Server;
+}
+
+namespace funnelras {
+
+/// What one request may ask for. A request over a bound gets a 4xx naming the bound and the
+/// flag that sets it, never a hang or a crash.
+struct ServerLimits {
+  std::size_t max_body_bytes = std::size_t{1} << 20;  // --max-body
+  std::size_t max_obstacles = 256;                    // --max-obstacles
+  std::size_t max_starts = 16;                        // --max-starts
+  double max_horizon = 120.0;                         // s, --max-horizon
+  int max_iterations = 200;                           // --max-iterations
+  int max_restarts = 50;                              // --max-restarts
+  /// Wall-clock budget of one synthesis; past it the engine stops cooperatively and the
+  /// partial result is returned marked stopped (--budget-ms).
+  std::chrono::milliseconds budget{10000};
+};
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";      // loopback unless asked otherwise
+  int port = 8080;                     // 0: any free port (see port())
+  std::filesystem::path web_dir;       // the static front-end; empty: none
+  std::filesystem::path examples_dir;  // scenarios served under /api/v1/examples
+  ServerLimits limits;
+  int threads = 0;              // worker threads; 0: hardware concurrency, at least 2
+  std::ostream* log = nullptr;  // one line per request; nullptr: no request log
+};
+
+/// One registered route, as the OpenAPI document names it ("/api/v1/examples/{name}").
+struct RouteInfo {
+  std::string method;  // "GET", "POST"
+  std::string path;
+};
+
+class HttpServer {
+ public:
+  /// @throws std::invalid_argument if a limit is not positive or threads is negative.
+  explicit HttpServer(ServerOptions options);
+  ~HttpServer();
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  /// Binds options.host:options.port (0: any free port). Returns the bound port.
+  /// @throws std::runtime_error if the address cannot be bound.
+  int Bind();
+  /// Binds options.host on a free port, whatever options.port says. Returns the port.
+  /// @throws std::runtime_error if no port can be bound.
+  int BindToAnyPort();
+  /// Serves until Stop(), on the calling thread. Binds first if not bound yet.
+  /// Returns false if serving failed; true after a Stop().
+  bool Listen();
+  /// Bind() and Listen() on a thread of the server's own; Stop() joins it. Returns the port.
+  int Start();
+  /// Stops accepting, ends running syntheses early (their requests still get an answer) and
+  /// waits until Listen() has returned. Safe from any thread, more than once, and before
+  /// Listen() has begun (Listen() then returns at once).
+  void Stop();
+
+  /// The bound port, or 0 before binding.
+  int port() const { return port_; }
+  /// Number of worker threads requests run on.
+  int threads() const { return threads_; }
+  const ServerOptions& options() const { return options_; }
+  /// Every route with its method, for the test that keeps the OpenAPI document true.
+  const std::vector<RouteInfo>& routes() const { return routes_; }
+  /// The OpenAPI 3.1 document served at /api/v1/openapi.json.
+  const nlohmann::json& openapi() const { return openapi_; }
+
+ private:
+  struct Impl;
+
+  void Install();
+
+  ServerOptions options_;
+  int threads_ = 2;
+  int port_ = 0;
+  std::vector<RouteInfo> routes_;
+  nlohmann::json openapi_;
+  std::unique_ptr<httplib::Server> server_;
+  std::unique_ptr<Impl> impl_;
+  std::atomic<bool> stopping_{false};
+  std::atomic<bool> listening_{false};
+  std::thread thread_;  // only with Start()
+};
+
+/// The OpenAPI 3.1 document of API v1: every route, its request and response schemas (the
+/// scenario and result formats as JSON Schema 2020-12) and the bounds `limits` sets.
+nlohmann::json BuildOpenApi(const ServerLimits& limits);
+
+}  // namespace funnelras

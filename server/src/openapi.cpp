@@ -1,0 +1,484 @@
+// The OpenAPI 3.1 contract of API v1. The static part is written as JSON text because that is
+// how readers (and the spec) know it; what the server's configuration or the engine decides
+// (the bounds, the model kinds and their parameters) is filled in from the live values, so
+// the document cannot drift from what the server enforces. server_test.cpp checks every
+// route against it and real responses against its schemas.
+
+#include <string>
+
+#include "funnelras/codec.h"
+#include "funnelras/http_server.h"
+#include "funnelras/model.h"
+
+#ifndef FUNNELRAS_VERSION
+#define FUNNELRAS_VERSION "0.0.0"
+#endif
+
+namespace funnelras {
+namespace {
+
+using Json = nlohmann::json;
+
+constexpr const char* kDocument = R"json({
+  "openapi": "3.1.0",
+  "jsonSchemaDialect": "https://json-schema.org/draft/2020-12/schema",
+  "info": {
+    "title": "FunnelRAS API",
+    "summary": "Funnel-based reach-avoid-stay controller synthesis over HTTP.",
+    "description": "Send a scenario (arena, model, starts, gains); get back, per start, the closed-form controller Algorithm 1 found (its circumvents), the closed-loop trajectory, the input and the funnel bounds. Every error is application/problem+json (RFC 9457) whose errors list names the JSON pointer of each bad field. Each request is bounded (body size, obstacles, starts, horizon, iterations, restarts, wall-clock budget); a bound hit is a 4xx naming the bound and the flag that sets it.",
+    "license": { "name": "see the project's README" }
+  },
+  "servers": [ { "url": "http://127.0.0.1:8080", "description": "funnelras serve (defaults)" } ],
+  "paths": {
+    "/": {
+      "get": {
+        "operationId": "frontEnd",
+        "summary": "The browser front-end (index.html of --web DIR)",
+        "description": "Static files of the web directory are served below / with their content types (text/html, text/javascript, text/css, application/json, image/png, image/svg+xml). Nothing outside the web directory is ever served.",
+        "responses": {
+          "200": { "description": "index.html",
+                   "content": { "text/html": { "schema": { "type": "string" } } } },
+          "404": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
+    "/api/v1/health": {
+      "get": {
+        "operationId": "health",
+        "summary": "Liveness, version, formats and the bounds this server enforces",
+        "responses": {
+          "200": { "description": "The server is up",
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/Health" } } } },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
+    "/api/v1/openapi.json": {
+      "get": {
+        "operationId": "openapi",
+        "summary": "This document",
+        "responses": {
+          "200": { "description": "The OpenAPI 3.1 document",
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/OpenApiDocument" } } } },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
+    "/api/v1/models": {
+      "get": {
+        "operationId": "models",
+        "summary": "The model kinds: state size, constrained components, parameters",
+        "responses": {
+          "200": { "description": "The model catalogue",
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/Models" } } } },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
+    "/api/v1/examples": {
+      "get": {
+        "operationId": "listExamples",
+        "summary": "The example scenarios (the paper's cases) in the examples directory",
+        "responses": {
+          "200": { "description": "Examples by name",
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/ExampleList" } } } },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
+    "/api/v1/examples/{name}": {
+      "get": {
+        "operationId": "getExample",
+        "summary": "One example scenario, as stored",
+        "parameters": [ {
+          "name": "name", "in": "path", "required": true,
+          "description": "The example's name (its file name without .json)",
+          "schema": { "type": "string", "pattern": "^[A-Za-z0-9_-]{1,128}$" }
+        } ],
+        "responses": {
+          "200": { "description": "The scenario",
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/Scenario" } } } },
+          "404": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
+    "/api/v1/synthesize": {
+      "post": {
+        "operationId": "synthesize",
+        "summary": "Run Algorithm 1 for every start of a scenario",
+        "description": "A start that cannot be used (outside X, inside an obstacle) does not fail the request: its run comes back with status rejected and the pointer of the start. A synthesis that exceeds the wall-clock budget returns 200 with the partial result, stopped true and a warning.",
+        "requestBody": {
+          "required": true,
+          "content": { "application/json": {
+            "schema": { "$ref": "#/components/schemas/Scenario" } } }
+        },
+        "responses": {
+          "200": { "description": "The result, one run per start",
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/Result" } } } },
+          "400": { "$ref": "#/components/responses/Problem" },
+          "413": { "$ref": "#/components/responses/Problem" },
+          "415": { "$ref": "#/components/responses/Problem" },
+          "422": { "$ref": "#/components/responses/Problem" },
+          "500": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
+    "/api/v1/snapshot": {
+      "post": {
+        "operationId": "snapshot",
+        "summary": "Render the 3-D funnel tube of a scenario to PNG (not in this build)",
+        "description": "Reserved for the off-screen renderer. This build has none: every request is answered 501 with a problem whose title is \"Renderer not built\". A build with the renderer will answer image/png.",
+        "requestBody": {
+          "required": false,
+          "content": { "application/json": {
+            "schema": { "anyOf": [
+              { "$ref": "#/components/schemas/Scenario" },
+              { "type": "object", "required": ["scenario"],
+                "properties": { "scenario": { "$ref": "#/components/schemas/Scenario" },
+                                "result": { "$ref": "#/components/schemas/Result" } } } ] } } }
+        },
+        "responses": {
+          "501": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    }
+  },
+  "components": {
+    "responses": {
+      "Problem": {
+        "description": "An error (RFC 9457). 400 malformed JSON; 404 no such route or example; 405 wrong method (with an Allow header); 413 body over --max-body; 415 not application/json; 422 invalid scenario or a bound exceeded; 500 internal error; 501 not in this build.",
+        "content": { "application/problem+json": {
+          "schema": { "$ref": "#/components/schemas/Problem" } } }
+      }
+    },
+    "schemas": {
+      "Problem": {
+        "type": "object",
+        "required": ["type", "title", "status", "detail", "errors"],
+        "properties": {
+          "type": { "type": "string", "description": "urn:funnelras:problem:<kind>, e.g. invalid-scenario, limit-exceeded, invalid-json, not-found, method-not-allowed, unsupported-media-type, body-too-large, internal-error, renderer-not-built" },
+          "title": { "type": "string" },
+          "status": { "type": "integer", "minimum": 400, "maximum": 599 },
+          "detail": { "type": "string" },
+          "errors": { "type": "array", "items": { "$ref": "#/components/schemas/FieldError" } }
+        }
+      },
+      "FieldError": {
+        "type": "object",
+        "required": ["pointer", "message"],
+        "properties": {
+          "pointer": { "type": "string", "description": "RFC 6901 JSON pointer into the request body (\"\" for the whole body)" },
+          "message": { "type": "string" }
+        }
+      },
+      "Health": {
+        "type": "object",
+        "required": ["status", "service", "version", "formats", "threads", "renderer", "limits"],
+        "properties": {
+          "status": { "const": "ok" },
+          "service": { "const": "funnelras" },
+          "version": { "type": "string" },
+          "formats": {
+            "type": "object", "required": ["scenario", "result"],
+            "properties": { "scenario": { "type": "string" }, "result": { "type": "string" } }
+          },
+          "threads": { "type": "integer", "minimum": 2 },
+          "renderer": { "type": "boolean" },
+          "limits": { "$ref": "#/components/schemas/Limits" }
+        }
+      },
+      "Limits": {
+        "type": "object",
+        "required": ["max_body_bytes", "max_obstacles", "max_starts", "max_horizon",
+                     "max_iterations", "max_restarts", "budget_ms"],
+        "properties": {
+          "max_body_bytes": { "type": "integer", "description": "--max-body" },
+          "max_obstacles": { "type": "integer", "description": "--max-obstacles" },
+          "max_starts": { "type": "integer", "description": "--max-starts" },
+          "max_horizon": { "type": "number", "description": "s, --max-horizon" },
+          "max_iterations": { "type": "integer", "description": "--max-iterations" },
+          "max_restarts": { "type": "integer", "description": "--max-restarts" },
+          "budget_ms": { "type": "integer", "description": "wall-clock budget of one synthesis, --budget-ms" }
+        }
+      },
+      "OpenApiDocument": {
+        "type": "object",
+        "required": ["openapi", "info", "paths", "components"],
+        "properties": {
+          "openapi": { "type": "string" },
+          "info": { "type": "object" },
+          "paths": { "type": "object" },
+          "components": { "type": "object" }
+        }
+      },
+      "Models": {
+        "type": "object",
+        "required": ["models"],
+        "properties": {
+          "models": { "type": "array", "items": { "$ref": "#/components/schemas/ModelInfo" } }
+        }
+      },
+      "ModelInfo": {
+        "type": "object",
+        "required": ["kind", "description", "state_size", "constrained", "parameters",
+                     "state_names", "input_names"],
+        "properties": {
+          "kind": { "type": "string" },
+          "description": { "type": "string" },
+          "state_size": { "type": ["integer", "null"], "description": "null when the scenario chooses it (dimension)" },
+          "constrained": { "type": ["array", "null"], "items": { "type": "integer" } },
+          "dimension": {
+            "type": "object", "required": ["minimum", "maximum"],
+            "properties": { "minimum": { "type": "integer" }, "maximum": { "type": "integer" },
+                            "description": { "type": "string" } }
+          },
+          "parameters": { "type": "array", "items": {
+            "type": "object", "required": ["name", "default", "description"],
+            "properties": { "name": { "type": "string" }, "default": { "type": "number" },
+                            "description": { "type": "string" } } } },
+          "state_names": { "type": "array", "items": { "type": "string" } },
+          "input_names": { "type": "array", "items": { "type": "string" } }
+        }
+      },
+      "ExampleList": {
+        "type": "array",
+        "items": {
+          "type": "object",
+          "required": ["name", "description", "file"],
+          "properties": {
+            "name": { "type": "string", "description": "for GET /api/v1/examples/{name}" },
+            "description": { "type": "string" },
+            "file": { "type": "string" }
+          }
+        }
+      },
+      "Numbers": { "type": "array", "items": { "type": "number" } },
+      "Box": {
+        "type": "object",
+        "additionalProperties": false,
+        "required": ["lower", "upper"],
+        "properties": {
+          "lower": { "$ref": "#/components/schemas/Numbers" },
+          "upper": { "$ref": "#/components/schemas/Numbers" }
+        }
+      },
+      "Target": {
+        "type": "object",
+        "additionalProperties": false,
+        "required": ["lower", "upper"],
+        "properties": {
+          "lower": { "$ref": "#/components/schemas/Numbers" },
+          "upper": { "$ref": "#/components/schemas/Numbers" },
+          "eta": { "$ref": "#/components/schemas/Numbers", "description": "the point the reach funnel closes on; default: the centre of the target" }
+        }
+      },
+      "Obstacle": {
+        "oneOf": [
+          { "type": "object", "additionalProperties": false, "required": ["shape", "lower", "upper"],
+            "properties": { "id": { "type": "string", "minLength": 1 }, "shape": { "const": "box" },
+                            "lower": { "$ref": "#/components/schemas/Numbers" },
+                            "upper": { "$ref": "#/components/schemas/Numbers" } } },
+          { "type": "object", "additionalProperties": false, "required": ["shape", "center", "radius"],
+            "properties": { "id": { "type": "string", "minLength": 1 }, "shape": { "const": "ball" },
+                            "center": { "$ref": "#/components/schemas/Numbers" },
+                            "radius": { "type": "number", "exclusiveMinimum": 0 } } },
+          { "type": "object", "additionalProperties": false, "required": ["shape", "vertices"],
+            "properties": { "id": { "type": "string", "minLength": 1 }, "shape": { "const": "polygon" },
+                            "vertices": { "type": "array", "minItems": 3,
+                                          "items": { "type": "array", "minItems": 2, "maxItems": 2,
+                                                     "items": { "type": "number" } } } } }
+        ]
+      },
+      "Params": {
+        "type": "object",
+        "additionalProperties": false,
+        "description": "Every field is optional, with the paper's value as default.",
+        "properties": {
+          "funnel": { "type": "object", "additionalProperties": false,
+            "properties": { "rho0": { "type": "number" }, "rho_inf": { "type": "number" },
+                            "decay": { "type": "number" } } },
+          "controller": { "type": "object", "additionalProperties": false,
+            "properties": { "gain": { "type": "number" } } },
+          "circumvent": { "type": "object", "additionalProperties": false,
+            "properties": { "smoothness": { "type": "number" }, "margin_height": { "type": "number" },
+                            "margin_time": { "type": "number" } } },
+          "adaptation": { "type": "object", "additionalProperties": false,
+            "properties": { "mu": { "type": "number" }, "kappa": { "type": "number" },
+                            "theta0": { "type": "number" }, "sign_sharpness": { "type": "number" } } },
+          "smooth_max": { "type": "object", "additionalProperties": false,
+            "properties": { "nu": { "type": "number" } } },
+          "algorithm": { "type": "object", "additionalProperties": false,
+            "properties": {
+              "strategy": { "enum": ["paper"] },
+              "max_iterations": { "type": "integer", "minimum": 1 },
+              "restarts": { "type": "integer", "minimum": 0 },
+              "seed": { "type": "integer", "minimum": 0 },
+              "horizon": { "type": "number", "exclusiveMinimum": 0 } } }
+        }
+      },
+      "Scenario": {
+        "type": "object",
+        "additionalProperties": false,
+        "description": "Scenario format v1. Unknown fields are errors. state_space, target and obstacles live in the model's constrained components; a start is a full model state.",
+        "required": ["model", "state_space", "target", "starts"],
+        "properties": {
+          "format": { "const": "funnel-ras/1" },
+          "name": { "type": "string" },
+          "description": { "type": "string" },
+          "model": { "$ref": "#/components/schemas/Model" },
+          "state_space": { "$ref": "#/components/schemas/Box" },
+          "target": { "$ref": "#/components/schemas/Target" },
+          "obstacles": { "type": "array", "items": { "$ref": "#/components/schemas/Obstacle" } },
+          "starts": { "type": "array", "minItems": 1, "items": { "$ref": "#/components/schemas/Numbers" } },
+          "params": { "$ref": "#/components/schemas/Params" }
+        }
+      },
+      "Result": {
+        "type": "object",
+        "description": "Result format v1. The circumvents with the scenario are the whole controller and reproduce the trajectory.",
+        "required": ["format", "runs", "warnings", "timing", "stopped"],
+        "properties": {
+          "format": { "const": "funnel-ras-result/1" },
+          "name": { "type": "string" },
+          "runs": { "type": "array", "items": { "$ref": "#/components/schemas/Run" } },
+          "warnings": { "type": "array", "items": { "type": "string" } },
+          "timing": { "type": "object", "required": ["total_ms"],
+                      "properties": { "total_ms": { "type": "number" } } },
+          "stopped": { "type": "boolean", "description": "cut short by the wall-clock budget (--budget-ms); runs marked stopped are partial" }
+        }
+      },
+      "Run": {
+        "type": "object",
+        "required": ["start", "status", "reason", "iterations", "attempts", "stopped",
+                     "circumvents", "trajectory", "funnel", "metrics", "log"],
+        "properties": {
+          "start": { "$ref": "#/components/schemas/Numbers" },
+          "status": { "enum": ["success", "failed", "rejected"] },
+          "reason": { "type": ["string", "null"] },
+          "pointer": { "type": "string", "description": "the field a rejection concerns, e.g. /starts/1" },
+          "iterations": { "type": "integer", "minimum": 0 },
+          "attempts": { "type": "integer", "minimum": 0 },
+          "end": { "enum": ["horizon", "certified", "failed", "stopped"] },
+          "stopped": { "type": "boolean" },
+          "circumvents": { "type": "array", "items": { "$ref": "#/components/schemas/Circumvent" } },
+          "trajectory": {
+            "type": "object", "required": ["t", "x", "u"],
+            "properties": { "t": { "$ref": "#/components/schemas/Numbers" },
+                            "x": { "type": "array", "items": { "$ref": "#/components/schemas/Numbers" } },
+                            "u": { "type": "array", "items": { "$ref": "#/components/schemas/Numbers" } } }
+          },
+          "funnel": {
+            "type": "object", "required": ["t", "lower", "upper"],
+            "properties": { "t": { "$ref": "#/components/schemas/Numbers" },
+                            "lower": { "type": "array", "items": { "$ref": "#/components/schemas/Numbers" } },
+                            "upper": { "type": "array", "items": { "$ref": "#/components/schemas/Numbers" } } }
+          },
+          "metrics": {
+            "type": "object",
+            "required": ["reach_time", "min_clearance", "max_abs_input", "control_effort",
+                         "min_funnel_margin"],
+            "properties": { "reach_time": { "type": ["number", "null"] },
+                            "min_clearance": { "type": "number" },
+                            "max_abs_input": { "type": "number" },
+                            "control_effort": { "type": "number" },
+                            "min_funnel_margin": { "type": "number" } }
+          },
+          "log": { "type": "array", "items": { "$ref": "#/components/schemas/IterationRecord" } }
+        }
+      },
+      "Circumvent": {
+        "type": "object",
+        "required": ["obstacle", "dim", "side", "t_enter", "t_exit", "center", "radius", "height"],
+        "properties": {
+          "obstacle": { "type": "string" },
+          "obstacle_index": { "type": "integer" },
+          "dim": { "type": "integer", "minimum": 0 },
+          "side": { "enum": ["lower", "upper"] },
+          "t_enter": { "type": "number" }, "t_exit": { "type": "number" },
+          "center": { "type": "number" }, "radius": { "type": "number" },
+          "height": { "type": "number" }, "base": { "type": "number" },
+          "smoothness": { "type": "number" }
+        }
+      },
+      "IterationRecord": {
+        "type": "object",
+        "required": ["attempt", "iteration", "hit", "choice", "outcome"],
+        "properties": {
+          "attempt": { "type": "integer" },
+          "iteration": { "type": "integer" },
+          "hit": { "anyOf": [ { "type": "null" }, {
+            "type": "object", "required": ["obstacle", "t_enter", "t_exit"],
+            "properties": { "obstacle": { "type": "string" }, "t_enter": { "type": "number" },
+                            "t_exit": { "type": "number" } } } ] },
+          "choice": { "anyOf": [ { "type": "null" }, {
+            "type": "object", "required": ["dim", "side", "why"],
+            "properties": { "dim": { "type": "integer" }, "side": { "enum": ["lower", "upper"] },
+                            "why": { "type": "string" } } } ] },
+          "outcome": { "type": "string" }
+        }
+      }
+    }
+  }
+})json";
+
+// One schema per model kind, from the engine's catalogue: kind, its dimension when it takes
+// one, and its parameters; nothing else (the codec rejects unknown fields).
+Json ModelSchema() {
+  Json kinds = Json::array();
+  for (const auto& info : ModelCatalog()) {
+    Json properties = {{"kind", {{"const", info.kind}}}};
+    Json required = {"kind"};
+    if (info.has_dimension) {
+      properties["dimension"] = {{"type", "integer"}, {"minimum", 1}, {"maximum", 64}};
+      required.push_back("dimension");
+    }
+    for (const auto& parameter : info.parameters) {
+      properties[parameter.name] = {{"type", "number"},
+                                    {"default", parameter.default_value},
+                                    {"description", parameter.description}};
+    }
+    kinds.push_back({{"type", "object"},
+                     {"title", info.kind},
+                     {"description", info.description},
+                     {"additionalProperties", false},
+                     {"required", std::move(required)},
+                     {"properties", std::move(properties)}});
+  }
+  return {{"oneOf", std::move(kinds)}};
+}
+
+}  // namespace
+
+nlohmann::json BuildOpenApi(const ServerLimits& limits) {
+  Json doc = Json::parse(kDocument);
+  doc["info"]["version"] = FUNNELRAS_VERSION;
+  Json& schemas = doc["components"]["schemas"];
+  schemas["Model"] = ModelSchema();
+  schemas["Scenario"]["properties"]["format"]["const"] = codec::kScenarioFormat;
+  schemas["Result"]["properties"]["format"]["const"] = codec::kResultFormat;
+
+  // The bounds this server enforces, as the schema's own limits.
+  Json& scenario = schemas["Scenario"]["properties"];
+  scenario["obstacles"]["maxItems"] = limits.max_obstacles;
+  scenario["starts"]["maxItems"] = limits.max_starts;
+  Json& algorithm = schemas["Params"]["properties"]["algorithm"]["properties"];
+  algorithm["horizon"]["maximum"] = limits.max_horizon;
+  algorithm["max_iterations"]["maximum"] = limits.max_iterations;
+  algorithm["restarts"]["maximum"] = limits.max_restarts;
+  doc["paths"]["/api/v1/synthesize"]["post"]["requestBody"]["description"] =
+      "At most " + std::to_string(limits.max_body_bytes) + " bytes (--max-body); synthesis " +
+      "stops after " + std::to_string(limits.budget.count()) + " ms (--budget-ms).";
+  return doc;
+}
+
+}  // namespace funnelras

@@ -1,0 +1,1025 @@
+// The HTTP server in-process on an ephemeral loopback port, driven by a real client: every
+// route, the OpenAPI document against the route table and against real responses, every
+// kind of bad request, the bounds, static files, concurrency and shutdown.
+
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <future>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "funnelras/codec.h"
+#include "funnelras/http_server.h"
+#include "funnelras/synthesize.h"
+
+// After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would
+// rewrite a parameter name inside Eigen's headers.
+#include <httplib.h>
+
+namespace funnelras {
+
+// From server/src/serve_command.h, which is private to the server's targets.
+int RunServeCommand(int argc, char** argv);
+
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kSentinel = "SENTINEL-OUTSIDE-WEB-DIR";
+constexpr std::size_t kTestMaxBody = 64 * 1024;
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteText(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+Json PaperFig() {
+  return Json::parse(ReadText(fs::path(FUNNELRAS_EXAMPLES_DIR) / "paper-fig.json"));
+}
+
+// A web directory with one file of each served type, inside a root that also holds a file
+// nothing may serve (the traversal target).
+class WebTree {
+ public:
+  WebTree() {
+    std::string pattern = (fs::temp_directory_path() / "funnelras-server-test-XXXXXX").string();
+    const char* made = mkdtemp(pattern.data());
+    if (made == nullptr) throw std::runtime_error("mkdtemp failed");
+    root_ = made;
+    WriteText(root_ / "CMakeLists.txt", kSentinel);
+    WriteText(root_ / "web" / "index.html", "<!doctype html><title>funnelras</title>");
+    WriteText(root_ / "web" / "app.js", "export const answer = 42;\n");
+    WriteText(root_ / "web" / "style.css", "body { margin: 0; }\n");
+    WriteText(root_ / "web" / "data.json", "{\"ok\": true}\n");
+    WriteText(root_ / "web" / "logo.png", std::string("\x89PNG\r\n\x1a\n", 8));
+    WriteText(root_ / "web" / "icon.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\"/>");
+    WriteText(root_ / "web" / "sub" / "index.html", "<!doctype html><title>sub</title>");
+  }
+  ~WebTree() {
+    std::error_code ec;
+    fs::remove_all(root_, ec);
+  }
+  WebTree(const WebTree&) = delete;
+  WebTree& operator=(const WebTree&) = delete;
+
+  fs::path web() const { return root_ / "web"; }
+
+ private:
+  fs::path root_;
+};
+
+// bind_to_any_port, then Listen() on a thread of the test's; stopped and joined on scope exit.
+class RunningServer {
+ public:
+  explicit RunningServer(ServerOptions options)
+      : server_(std::make_unique<HttpServer>(std::move(options))) {
+    port_ = server_->BindToAnyPort();
+    // The socket listens once bound, so a client may connect before the accept loop runs.
+    thread_ = std::thread([this] { listened_ = server_->Listen(); });
+  }
+  ~RunningServer() { StopAndJoin(); }
+  RunningServer(const RunningServer&) = delete;
+  RunningServer& operator=(const RunningServer&) = delete;
+
+  bool StopAndJoin() {
+    server_->Stop();
+    if (thread_.joinable()) thread_.join();
+    return listened_;
+  }
+
+  httplib::Client Client() const {
+    httplib::Client client("127.0.0.1", port_);
+    client.set_connection_timeout(5);
+    client.set_read_timeout(60);
+    client.set_write_timeout(10);
+    return client;
+  }
+  int port() const { return port_; }
+  HttpServer& server() { return *server_; }
+
+ private:
+  std::unique_ptr<HttpServer> server_;
+  int port_ = 0;
+  bool listened_ = false;
+  std::thread thread_;
+};
+
+// Sends `bytes` as they are (no client-side normalization) and reads until the server closes.
+std::string RawExchange(int port, const std::string& bytes) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return "";
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string response;
+  if (connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0) {
+    std::size_t sent = 0;
+    while (sent < bytes.size()) {
+      const ssize_t n = send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) break;
+      sent += static_cast<std::size_t>(n);
+    }
+    char buffer[4096];
+    const auto deadline = Clock::now() + std::chrono::seconds(10);
+    while (Clock::now() < deadline) {
+      pollfd ready{fd, POLLIN, 0};
+      if (poll(&ready, 1, 200) <= 0) continue;
+      const ssize_t n = recv(fd, buffer, sizeof buffer, 0);
+      if (n <= 0) break;
+      response.append(buffer, static_cast<std::size_t>(n));
+      // One whole response is enough; a kept-alive connection would only close on timeout.
+      static const std::regex kLength(R"(\r\nContent-Length: *(\d+)\r\n)", std::regex::icase);
+      const auto head_end = response.find("\r\n\r\n");
+      std::smatch length;
+      const std::string head = response.substr(0, head_end);
+      if (head_end != std::string::npos && std::regex_search(head, length, kLength) &&
+          response.size() >= head_end + 4 + std::stoul(length[1].str())) {
+        break;
+      }
+    }
+  }
+  close(fd);
+  return response;
+}
+
+int RawStatus(const std::string& response) {
+  // "HTTP/1.1 404 Not Found"
+  if (response.size() < 12 || response.rfind("HTTP/1.", 0) != 0) return -1;
+  return std::atoi(response.c_str() + 9);
+}
+
+// ---- A small JSON Schema checker: the keywords the OpenAPI document uses. ----
+
+bool IsType(const Json& value, const std::string& type) {
+  if (type == "object") return value.is_object();
+  if (type == "array") return value.is_array();
+  if (type == "string") return value.is_string();
+  if (type == "boolean") return value.is_boolean();
+  if (type == "null") return value.is_null();
+  if (type == "number") return value.is_number();
+  if (type == "integer") {
+    return value.is_number_integer() ||
+           (value.is_number_float() &&
+            value.get<double>() == static_cast<double>(value.get<std::int64_t>()));
+  }
+  return false;
+}
+
+void CheckSchema(const Json& schema, const Json& value, const Json& root, const std::string& at,
+                 std::vector<std::string>* problems) {
+  if (schema.is_boolean()) {
+    if (!schema.get<bool>()) problems->push_back(at + ": not allowed");
+    return;
+  }
+  if (schema.contains("$ref")) {
+    const std::string ref = schema["$ref"].get<std::string>();
+    ASSERT_EQ(ref.rfind("#/", 0), 0u) << ref;
+    CheckSchema(root.at(Json::json_pointer(ref.substr(1))), value, root, at, problems);
+  }
+  if (schema.contains("type")) {
+    const Json& type = schema["type"];
+    bool ok = false;
+    if (type.is_string()) {
+      ok = IsType(value, type.get<std::string>());
+    } else {
+      for (const auto& one : type) ok = ok || IsType(value, one.get<std::string>());
+    }
+    if (!ok) {
+      problems->push_back(at + ": expected type " + type.dump() + ", got " + value.type_name());
+      return;
+    }
+  }
+  if (schema.contains("const") && value != schema["const"]) {
+    problems->push_back(at + ": expected " + schema["const"].dump() + ", got " + value.dump());
+  }
+  if (schema.contains("enum") &&
+      std::find(schema["enum"].begin(), schema["enum"].end(), value) == schema["enum"].end()) {
+    problems->push_back(at + ": " + value.dump() + " not in " + schema["enum"].dump());
+  }
+  if (value.is_number()) {
+    const double x = value.get<double>();
+    if (schema.contains("minimum") && x < schema["minimum"].get<double>()) {
+      problems->push_back(at + ": below minimum");
+    }
+    if (schema.contains("maximum") && x > schema["maximum"].get<double>()) {
+      problems->push_back(at + ": above maximum");
+    }
+    if (schema.contains("exclusiveMinimum") && !(x > schema["exclusiveMinimum"].get<double>())) {
+      problems->push_back(at + ": not above exclusiveMinimum");
+    }
+  }
+  if (value.is_string()) {
+    const auto& text = value.get_ref<const std::string&>();
+    if (schema.contains("minLength") && text.size() < schema["minLength"].get<std::size_t>()) {
+      problems->push_back(at + ": shorter than minLength");
+    }
+    if (schema.contains("pattern") &&
+        !std::regex_search(text, std::regex(schema["pattern"].get<std::string>()))) {
+      problems->push_back(at + ": does not match " + schema["pattern"].dump());
+    }
+  }
+  if (value.is_object()) {
+    for (const auto& key : schema.value("required", Json::array())) {
+      if (!value.contains(key.get<std::string>())) {
+        problems->push_back(at + ": missing required " + key.dump());
+      }
+    }
+    const Json properties = schema.value("properties", Json::object());
+    for (const auto& [key, member] : value.items()) {
+      const std::string where = at + "/" + key;
+      if (properties.contains(key)) {
+        CheckSchema(properties[key], member, root, where, problems);
+      } else if (schema.contains("additionalProperties")) {
+        CheckSchema(schema["additionalProperties"], member, root, where, problems);
+      }
+    }
+  }
+  if (value.is_array()) {
+    if (schema.contains("minItems") && value.size() < schema["minItems"].get<std::size_t>()) {
+      problems->push_back(at + ": fewer than minItems");
+    }
+    if (schema.contains("maxItems") && value.size() > schema["maxItems"].get<std::size_t>()) {
+      problems->push_back(at + ": more than maxItems");
+    }
+    if (schema.contains("items")) {
+      for (std::size_t k = 0; k < value.size(); ++k) {
+        CheckSchema(schema["items"], value[k], root, at + "/" + std::to_string(k), problems);
+      }
+    }
+  }
+  for (const char* combinator : {"oneOf", "anyOf"}) {
+    if (!schema.contains(combinator)) continue;
+    int passing = 0;
+    for (const auto& option : schema[combinator]) {
+      std::vector<std::string> option_problems;
+      CheckSchema(option, value, root, at, &option_problems);
+      if (option_problems.empty()) ++passing;
+    }
+    const bool ok = std::string(combinator) == "oneOf" ? passing == 1 : passing >= 1;
+    if (!ok) {
+      problems->push_back(at + ": " + std::to_string(passing) + " options of " + combinator +
+                          " match");
+    }
+  }
+}
+
+std::vector<std::string> SchemaProblems(const Json& schema, const Json& value, const Json& doc) {
+  std::vector<std::string> problems;
+  CheckSchema(schema, value, doc, "", &problems);
+  return problems;
+}
+
+std::string Join(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const auto& line : lines) out += line + "\n";
+  return out;
+}
+
+// Every "$ref" in the document points at something that exists.
+void CollectRefs(const Json& node, std::vector<std::string>* refs) {
+  if (node.is_object()) {
+    for (const auto& [key, member] : node.items()) {
+      if (key == "$ref" && member.is_string()) refs->push_back(member.get<std::string>());
+      CollectRefs(member, refs);
+    }
+  } else if (node.is_array()) {
+    for (const auto& member : node) CollectRefs(member, refs);
+  }
+}
+
+std::string MediaType(const std::string& content_type) {
+  return content_type.substr(0, content_type.find(';'));
+}
+
+// ---- Fixture ----
+
+class ServerTest : public ::testing::Test {
+ protected:
+  static ServerOptions TestOptions(const WebTree& tree) {
+    ServerOptions options;
+    options.web_dir = tree.web();
+    options.examples_dir = FUNNELRAS_EXAMPLES_DIR;
+    options.limits.max_body_bytes = kTestMaxBody;  // small, so a test body can exceed it
+    options.threads = 4;
+    return options;
+  }
+
+  ServerTest() : running_(TestOptions(tree_)) {}
+
+  httplib::Result PostJson(const std::string& path, const std::string& body,
+                           const std::string& content_type = "application/json") {
+    auto client = running_.Client();
+    return client.Post(path.c_str(), body, content_type.c_str());
+  }
+  httplib::Result Synthesize(const Json& scenario) {
+    return PostJson("/api/v1/synthesize", scenario.dump());
+  }
+  httplib::Result Get(const std::string& path) {
+    auto client = running_.Client();
+    return client.Get(path.c_str());
+  }
+  const Json& openapi() { return running_.server().openapi(); }
+
+  // A problem+json response with `status`; returns its body.
+  Json ExpectProblem(const httplib::Result& result, int status) {
+    EXPECT_TRUE(result) << httplib::to_string(result.error());
+    if (!result) return Json();
+    EXPECT_EQ(result->status, status) << result->body;
+    EXPECT_EQ(result->get_header_value("Content-Type"), "application/problem+json");
+    Json body = Json::parse(result->body, nullptr, false);
+    EXPECT_FALSE(body.is_discarded()) << result->body;
+    const auto problems =
+        SchemaProblems(openapi()["components"]["schemas"]["Problem"], body, openapi());
+    EXPECT_TRUE(problems.empty()) << Join(problems) << result->body;
+    EXPECT_EQ(body.value("status", 0), status);
+    EXPECT_EQ(body.value("type", std::string()).rfind("urn:funnelras:problem:", 0), 0u);
+    return body;
+  }
+
+  WebTree tree_;
+  RunningServer running_;
+};
+
+bool HasPointer(const Json& problem, const std::string& pointer) {
+  for (const auto& error : problem.value("errors", Json::array())) {
+    if (error.value("pointer", std::string("\x01")) == pointer) return true;
+  }
+  return false;
+}
+
+bool MessageMentions(const Json& problem, const std::string& pointer, const std::string& text) {
+  for (const auto& error : problem.value("errors", Json::array())) {
+    if (error.value("pointer", std::string()) == pointer &&
+        error.value("message", std::string()).find(text) != std::string::npos) {
+      return true;
+    }
+  }
+  return false;
+}
+
+Json WithoutTiming(Json result) {
+  result.erase("timing");
+  return result;
+}
+
+// ---- The contract ----
+
+TEST_F(ServerTest, RouteTableAndOpenApiPathsAgree) {
+  const Json& paths = openapi()["paths"];
+  const auto& routes = running_.server().routes();
+  ASSERT_FALSE(routes.empty());
+  for (const auto& route : routes) {
+    std::string method = route.method;
+    std::transform(method.begin(), method.end(), method.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    EXPECT_TRUE(paths.contains(route.path) && paths[route.path].contains(method))
+        << route.method << " " << route.path << " is served but not in openapi.json";
+  }
+  const std::vector<std::string> kMethods = {"get",     "put",  "post",  "delete",
+                                             "options", "head", "patch", "trace"};
+  for (const auto& [path, item] : paths.items()) {
+    for (const auto& [method, operation] : item.items()) {
+      if (std::find(kMethods.begin(), kMethods.end(), method) == kMethods.end()) continue;
+      std::string upper = method;
+      std::transform(upper.begin(), upper.end(), upper.begin(),
+                     [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+      const bool served = std::any_of(routes.begin(), routes.end(), [&](const RouteInfo& r) {
+        return r.method == upper && r.path == path;
+      });
+      EXPECT_TRUE(served) << upper << " " << path << " is in openapi.json but not served";
+      EXPECT_TRUE(operation.contains("responses")) << upper << " " << path;
+    }
+  }
+}
+
+TEST_F(ServerTest, OpenApiDocumentIsWellFormed) {
+  const auto result = Get("/api/v1/openapi.json");
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200);
+  const Json doc = Json::parse(result->body);
+  EXPECT_EQ(doc, openapi());
+  EXPECT_EQ(doc["openapi"].get<std::string>().rfind("3.1", 0), 0u);
+  std::vector<std::string> refs;
+  CollectRefs(doc, &refs);
+  EXPECT_GT(refs.size(), 10u);
+  for (const auto& ref : refs) {
+    ASSERT_EQ(ref.rfind("#/", 0), 0u) << ref;
+    EXPECT_TRUE(doc.contains(Json::json_pointer(ref.substr(1)))) << "dangling " << ref;
+  }
+  // The bounds in the schema are the ones this server enforces.
+  const Json& scenario = doc["components"]["schemas"]["Scenario"]["properties"];
+  EXPECT_EQ(scenario["obstacles"]["maxItems"], 256);
+  EXPECT_EQ(scenario["starts"]["maxItems"], 16);
+}
+
+// A real response of every route validates against the schema the document gives for its
+// status and content type.
+TEST_F(ServerTest, EveryRouteAnswersAsDocumented) {
+  const Json& doc = openapi();
+  for (const auto& route : running_.server().routes()) {
+    std::string path = std::regex_replace(route.path, std::regex(R"(\{name\})"), "paper-fig");
+    SCOPED_TRACE(route.method + " " + path);
+    httplib::Result result = route.method == "GET" ? Get(path) : PostJson(path, PaperFig().dump());
+    ASSERT_TRUE(result) << httplib::to_string(result.error());
+    EXPECT_EQ(result->status, route.path == "/api/v1/snapshot" ? 501 : 200) << result->body;
+    std::string method = route.method == "GET" ? "get" : "post";
+    const Json::json_pointer operation(
+        "/paths/" + std::regex_replace(route.path, std::regex("/"), "~1") + "/" + method);
+    if (!doc.contains(operation)) {
+      ADD_FAILURE() << "not in openapi.json";
+      continue;
+    }
+    const Json& responses = doc.at(operation).at("responses");
+    const std::string status = std::to_string(result->status);
+    ASSERT_TRUE(responses.contains(status)) << "status " << status << " is not documented";
+    Json response = responses[status];
+    if (response.contains("$ref")) {
+      response = doc.at(Json::json_pointer(response["$ref"].get<std::string>().substr(1)));
+    }
+    const std::string media = MediaType(result->get_header_value("Content-Type"));
+    ASSERT_TRUE(response["content"].contains(media)) << "content type " << media;
+    const Json& schema = response["content"][media]["schema"];
+    if (media.find("json") == std::string::npos) continue;
+    const Json body = Json::parse(result->body);
+    const auto problems = SchemaProblems(schema, body, doc);
+    EXPECT_TRUE(problems.empty()) << Join(problems);
+  }
+}
+
+TEST_F(ServerTest, EveryExampleMatchesTheScenarioSchema) {
+  const auto list = Get("/api/v1/examples");
+  ASSERT_TRUE(list);
+  ASSERT_EQ(list->status, 200);
+  const Json examples = Json::parse(list->body);
+  ASSERT_TRUE(examples.is_array());
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(FUNNELRAS_EXAMPLES_DIR)) {
+    if (entry.path().extension() == ".json") ++files;
+  }
+  EXPECT_EQ(examples.size(), files);
+  bool saw_paper_fig = false;
+  for (const auto& example : examples) {
+    const std::string name = example["name"].get<std::string>();
+    SCOPED_TRACE(name);
+    saw_paper_fig = saw_paper_fig || name == "paper-fig";
+    EXPECT_EQ(example["file"], name + ".json");
+    const auto one = Get("/api/v1/examples/" + name);
+    ASSERT_TRUE(one);
+    ASSERT_EQ(one->status, 200);
+    EXPECT_EQ(MediaType(one->get_header_value("Content-Type")), "application/json");
+    const Json scenario = Json::parse(one->body);
+    EXPECT_EQ(scenario, Json::parse(ReadText(fs::path(FUNNELRAS_EXAMPLES_DIR) / (name + ".json"))));
+    EXPECT_EQ(example["description"], scenario.value("description", std::string()));
+    const auto problems =
+        SchemaProblems(openapi()["components"]["schemas"]["Scenario"], scenario, openapi());
+    EXPECT_TRUE(problems.empty()) << Join(problems);
+  }
+  EXPECT_TRUE(saw_paper_fig);
+}
+
+// The checker the tests above rely on does reject what breaks a schema.
+TEST_F(ServerTest, SchemaCheckerRejectsWhatBreaksTheSchema) {
+  const Json& schemas = openapi()["components"]["schemas"];
+  const Json problem = {{"type", "urn:funnelras:problem:x"},
+                        {"title", "t"},
+                        {"status", 422},
+                        {"detail", "d"},
+                        {"errors", Json::array()}};
+  EXPECT_TRUE(SchemaProblems(schemas["Problem"], problem, openapi()).empty());
+  Json broken = problem;
+  broken.erase("errors");
+  EXPECT_FALSE(SchemaProblems(schemas["Problem"], broken, openapi()).empty());
+  broken = problem;
+  broken["status"] = "422";
+  EXPECT_FALSE(SchemaProblems(schemas["Problem"], broken, openapi()).empty());
+
+  const Json scenario = PaperFig();
+  EXPECT_TRUE(SchemaProblems(schemas["Scenario"], scenario, openapi()).empty());
+  for (const auto& edit : std::vector<std::function<void(Json&)>>{
+           [](Json& s) { s["colour"] = "red"; },
+           [](Json& s) { s["model"]["kind"] = "unicycle"; },
+           [](Json& s) { s["obstacles"][0]["shape"] = "cone"; },
+           [](Json& s) { s["params"]["algorithm"]["horizon"] = 500.0; },
+           [](Json& s) { s["starts"] = Json::array(); },
+       }) {
+    Json bad = scenario;
+    edit(bad);
+    EXPECT_FALSE(SchemaProblems(schemas["Scenario"], bad, openapi()).empty()) << bad.dump();
+  }
+
+  const auto result = Synthesize(scenario);
+  ASSERT_TRUE(result);
+  Json body = Json::parse(result->body);
+  EXPECT_TRUE(SchemaProblems(schemas["Result"], body, openapi()).empty());
+  body["runs"][0]["status"] = "maybe";
+  EXPECT_FALSE(SchemaProblems(schemas["Result"], body, openapi()).empty());
+}
+
+// ---- Routes ----
+
+TEST_F(ServerTest, HealthReportsTheLimits) {
+  const auto result = Get("/api/v1/health");
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200);
+  const Json health = Json::parse(result->body);
+  EXPECT_EQ(health["status"], "ok");
+  EXPECT_EQ(health["limits"]["max_body_bytes"], kTestMaxBody);
+  EXPECT_EQ(health["limits"]["max_obstacles"], 256);
+  EXPECT_EQ(health["limits"]["budget_ms"], 10000);
+  EXPECT_EQ(health["threads"], 4);
+  EXPECT_EQ(health["formats"]["scenario"], codec::kScenarioFormat);
+  EXPECT_FALSE(result->has_header("Access-Control-Allow-Origin"));
+}
+
+TEST_F(ServerTest, ModelsAreTheCodecCatalogue) {
+  const auto result = Get("/api/v1/models");
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200);
+  EXPECT_EQ(Json::parse(result->body), codec::ModelsToJson());
+}
+
+TEST_F(ServerTest, SynthesizeMatchesTheEngineInProcess) {
+  const Json scenario = PaperFig();
+  const auto result = Synthesize(scenario);
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200) << result->body;
+  EXPECT_EQ(MediaType(result->get_header_value("Content-Type")), "application/json");
+  const Json body = Json::parse(result->body);
+  EXPECT_EQ(body["format"], codec::kResultFormat);
+  EXPECT_EQ(body["stopped"], false);
+  ASSERT_EQ(body["runs"].size(), scenario["starts"].size());
+
+  const Scenario decoded = codec::ScenarioFromJson(scenario);
+  const Json direct = codec::ResultToJson(decoded, funnelras::Synthesize(decoded));
+  EXPECT_EQ(WithoutTiming(body), WithoutTiming(direct));
+}
+
+TEST_F(ServerTest, JsonWithCharsetIsJson) {
+  const auto result =
+      PostJson("/api/v1/synthesize", PaperFig().dump(), "application/json; charset=utf-8");
+  ASSERT_TRUE(result);
+  EXPECT_EQ(result->status, 200) << result->body;
+}
+
+// The engine checks starts per run, so one bad start does not hide the others: a start in
+// an obstacle is a rejected run with its pointer, not a failed request.
+TEST_F(ServerTest, StartInsideAnObstacleIsARejectedRun) {
+  Json scenario = PaperFig();
+  scenario["starts"] = Json::array({Json::array({1.6, 1.0, 0.0}), Json::array({0.5, 0.5, 0.0})});
+  const auto result = Synthesize(scenario);
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200) << result->body;
+  const Json body = Json::parse(result->body);
+  ASSERT_EQ(body["runs"].size(), 2u);
+  EXPECT_EQ(body["runs"][0]["status"], "rejected");
+  EXPECT_EQ(body["runs"][0]["pointer"], "/starts/0");
+  EXPECT_TRUE(body["runs"][0]["reason"].is_string());
+  EXPECT_NE(body["runs"][1]["status"], "rejected");
+}
+
+TEST_F(ServerTest, UnknownExampleIs404) {
+  for (const std::string name :
+       {"no-such-example", "paper-fig.json", "..%2f..%2fCMakeLists", "%2e%2e", "paper-fig%00"}) {
+    SCOPED_TRACE(name);
+    const Json problem = ExpectProblem(Get("/api/v1/examples/" + name), 404);
+    EXPECT_EQ(problem["type"], "urn:funnelras:problem:not-found");
+  }
+}
+
+TEST_F(ServerTest, SnapshotIsASeamAnswering501) {
+  const Json problem = ExpectProblem(PostJson("/api/v1/snapshot", PaperFig().dump()), 501);
+  EXPECT_EQ(problem["title"], "Renderer not built");
+  EXPECT_NE(problem["detail"].get<std::string>().find("renderer not built"), std::string::npos);
+}
+
+// ---- Bad requests ----
+
+struct BadRequest {
+  std::string name;
+  std::string body;
+  int status;
+  std::optional<std::string> pointer;  // an error must carry it (nullopt: not checked)
+  std::string mentions = "";           // and its message must contain this
+  std::string content_type = "application/json";
+};
+
+std::string Edit(const std::function<void(Json&)>& edit) {
+  Json scenario = PaperFig();
+  edit(scenario);
+  return scenario.dump();
+}
+
+std::vector<BadRequest> BadRequests() {
+  const std::string paper = PaperFig().dump();
+  std::string nan_literal = paper;
+  nan_literal.replace(nan_literal.find("\"rho0\":1.0"), 10, "\"rho0\":NaN");
+  std::string deep(100, '[');
+  deep += std::string(100, ']');
+  Json many_obstacles = Json::array();
+  for (int k = 0; k < 300; ++k) {
+    // Appended rather than "o" + to_string(k): GCC 12 warns falsely on that (-Wrestrict).
+    std::string id = "o";
+    id += std::to_string(k);
+    many_obstacles.push_back(
+        {{"id", id}, {"shape", "ball"}, {"center", {4.9, 4.9}}, {"radius", 0.01}});
+  }
+  Json many_starts = Json::array();
+  for (int k = 0; k < 17; ++k) many_starts.push_back({0.5, 0.5, 0.0});
+  Json long_lower = Json::array();
+  for (int k = 0; k < 5000; ++k) long_lower.push_back(0);
+
+  return {
+      {"not JSON", "hello", 400, ""},
+      {"empty body", "", 400, ""},
+      {"truncated JSON", paper.substr(0, paper.size() / 2), 400, ""},
+      {"NaN literal", nan_literal, 400, ""},
+      {"duplicate key", R"({"name": "a", "name": "b"})", 400, "/name"},
+      {"nesting too deep", deep, 400, std::nullopt},
+      {"top level array", "[]", 422, ""},
+      {"top level string", "\"scenario\"", 422, ""},
+      {"unknown top-level field", Edit([](Json& s) { s["colour"] = "red"; }), 422, "/colour"},
+      {"unknown nested field", Edit([](Json& s) { s["params"]["funnel"]["rho"] = 1; }), 422,
+       "/params/funnel/rho"},
+      {"wrong type", Edit([](Json& s) { s["state_space"]["lower"] = "zero"; }), 422,
+       "/state_space/lower"},
+      {"NaN string", Edit([](Json& s) { s["params"]["funnel"]["rho0"] = "NaN"; }), 422,
+       "/params/funnel/rho0"},
+      {"Infinity string", Edit([](Json& s) { s["params"]["algorithm"]["horizon"] = "Infinity"; }),
+       422, "/params/algorithm/horizon"},
+      {"missing model", Edit([](Json& s) { s.erase("model"); }), 422, "/model"},
+      {"unknown model kind", Edit([](Json& s) { s["model"]["kind"] = "unicycle"; }), 422,
+       "/model/kind"},
+      {"start of the wrong size", Edit([](Json& s) {
+         s["starts"][0] = {0.5, 0.5};
+       }),
+       422, "/starts/0"},
+      {"no starts", Edit([](Json& s) { s["starts"] = Json::array(); }), 422, "/starts"},
+      {"empty target object", Edit([](Json& s) { s["target"] = Json::object(); }), 422,
+       "/target/lower"},
+      {"empty target box", Edit([](Json& s) {
+         s["target"] = {{"lower", {4.0, 0.5}}, {"upper", {4.0, 0.5}}};
+       }),
+       422, "/target/upper/0"},
+      {"target outside X", Edit([](Json& s) {
+         s["target"] = {{"lower", {6.0, 0.5}}, {"upper", {6.5, 1.0}}};
+       }),
+       422, "/target"},
+      {"negative radius", Edit([](Json& s) { s["obstacles"][2]["radius"] = -1; }), 422,
+       "/obstacles/2/radius"},
+      {"unknown shape", Edit([](Json& s) { s["obstacles"][0]["shape"] = "cone"; }), 422,
+       "/obstacles/0/shape"},
+      {"obstacles not an array", Edit([](Json& s) {
+         s["obstacles"] = {{"a", 1}};
+       }),
+       422, "/obstacles"},
+      {"fractional iterations",
+       Edit([](Json& s) { s["params"]["algorithm"]["max_iterations"] = 2.5; }), 422,
+       "/params/algorithm/max_iterations"},
+      {"negative seed", Edit([](Json& s) { s["params"]["algorithm"]["seed"] = -1; }), 422,
+       "/params/algorithm/seed"},
+      {"negative gain", Edit([](Json& s) { s["params"]["controller"]["gain"] = -2; }), 422,
+       "/params/controller/gain"},
+      {"huge array", Edit([&](Json& s) { s["state_space"]["lower"] = long_lower; }), 422,
+       "/state_space/lower"},
+      {"too many obstacles", Edit([&](Json& s) { s["obstacles"] = many_obstacles; }), 422,
+       "/obstacles", "--max-obstacles"},
+      {"too many starts", Edit([&](Json& s) { s["starts"] = many_starts; }), 422, "/starts",
+       "--max-starts"},
+      {"horizon over the limit", Edit([](Json& s) { s["params"]["algorithm"]["horizon"] = 500.0; }),
+       422, "/params/algorithm/horizon", "--max-horizon"},
+      {"iterations over the limit",
+       Edit([](Json& s) { s["params"]["algorithm"]["max_iterations"] = 1000; }), 422,
+       "/params/algorithm/max_iterations", "--max-iterations"},
+      {"restarts over the limit", Edit([](Json& s) { s["params"]["algorithm"]["restarts"] = 100; }),
+       422, "/params/algorithm/restarts", "--max-restarts"},
+      {"body over the limit", std::string(kTestMaxBody + 1024, ' ') + paper, 413, "", "--max-body"},
+      {"text/plain", paper, 415, std::nullopt, "", "text/plain"},
+      {"form encoded", paper, 415, std::nullopt, "", "application/x-www-form-urlencoded"},
+      {"JSON-ish type", paper, 415, std::nullopt, "", "application/jsonx"},
+  };
+}
+
+TEST_F(ServerTest, BadRequestsGetProblemsWithPointers) {
+  const auto cases = BadRequests();
+  ASSERT_GE(cases.size(), 25u);
+  for (const auto& bad : cases) {
+    SCOPED_TRACE(bad.name);
+    const Json problem =
+        ExpectProblem(PostJson("/api/v1/synthesize", bad.body, bad.content_type), bad.status);
+    if (bad.pointer) {
+      EXPECT_TRUE(HasPointer(problem, *bad.pointer))
+          << "no error at \"" << *bad.pointer << "\": " << problem.dump();
+      if (!bad.mentions.empty()) {
+        EXPECT_TRUE(MessageMentions(problem, *bad.pointer, bad.mentions)) << problem.dump();
+      }
+    }
+  }
+  // The server is still fine after all of them.
+  const auto good = Synthesize(PaperFig());
+  ASSERT_TRUE(good);
+  EXPECT_EQ(good->status, 200);
+}
+
+TEST_F(ServerTest, MissingContentTypeIs415) {
+  const std::string body = PaperFig().dump();
+  const std::string response = RawExchange(running_.port(),
+                                           "POST /api/v1/synthesize HTTP/1.1\r\nHost: x\r\n"
+                                           "Connection: close\r\nContent-Length: " +
+                                               std::to_string(body.size()) + "\r\n\r\n" + body);
+  EXPECT_EQ(RawStatus(response), 415) << response;
+  EXPECT_NE(response.find("application/problem+json"), std::string::npos);
+}
+
+TEST_F(ServerTest, WrongMethodIs405WithAllow) {
+  auto client = running_.Client();
+  {
+    const auto result = client.Get("/api/v1/synthesize");
+    ExpectProblem(result, 405);
+    EXPECT_EQ(result->get_header_value("Allow"), "POST");
+  }
+  {
+    const auto result = client.Delete("/api/v1/health");
+    ExpectProblem(result, 405);
+    EXPECT_EQ(result->get_header_value("Allow"), "GET, HEAD");
+  }
+  {
+    const auto result = client.Put("/api/v1/synthesize", PaperFig().dump(), "application/json");
+    ExpectProblem(result, 405);
+    EXPECT_EQ(result->get_header_value("Allow"), "POST");
+  }
+  {
+    const auto result = client.Post("/api/v1/examples/paper-fig", "{}", "application/json");
+    ExpectProblem(result, 405);
+    EXPECT_EQ(result->get_header_value("Allow"), "GET, HEAD");
+  }
+  ExpectProblem(client.Options("/api/v1/models"), 405);
+}
+
+TEST_F(ServerTest, UnknownRouteIs404Problem) {
+  for (const std::string path :
+       {"/api/v1/nope", "/api/v2/health", "/api/v1/health/extra", "/missing.html"}) {
+    SCOPED_TRACE(path);
+    const Json problem = ExpectProblem(Get(path), 404);
+    EXPECT_NE(problem["detail"].get<std::string>().find(path), std::string::npos);
+  }
+  ExpectProblem(PostJson("/api/v1/nope", "{}"), 404);
+}
+
+TEST_F(ServerTest, MalformedHttpIs400Problem) {
+  const std::string response = RawExchange(running_.port(), "GARBAGE\r\n\r\n");
+  EXPECT_EQ(RawStatus(response), 400) << response;
+  EXPECT_NE(response.find("application/problem+json"), std::string::npos);
+}
+
+// ---- Static front-end ----
+
+TEST_F(ServerTest, StaticFilesHaveTheirContentTypes) {
+  const std::vector<std::pair<std::string, std::string>> kFiles = {
+      {"/", "text/html"},
+      {"/index.html", "text/html"},
+      {"/app.js", "text/javascript"},
+      {"/style.css", "text/css"},
+      {"/data.json", "application/json"},
+      {"/logo.png", "image/png"},
+      {"/icon.svg", "image/svg+xml"},
+      {"/sub/", "text/html"},
+  };
+  for (const auto& [path, type] : kFiles) {
+    SCOPED_TRACE(path);
+    const auto result = Get(path);
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->status, 200);
+    EXPECT_EQ(MediaType(result->get_header_value("Content-Type")), type);
+    EXPECT_FALSE(result->has_header("Access-Control-Allow-Origin"));
+  }
+  EXPECT_EQ(Get("/")->body, ReadText(tree_.web() / "index.html"));
+  EXPECT_EQ(Get("/app.js")->body, ReadText(tree_.web() / "app.js"));
+}
+
+TEST_F(ServerTest, StaticFilesCannotEscapeTheWebDirectory) {
+  const std::vector<std::string> kPaths = {
+      "/../CMakeLists.txt",        "/%2e%2e/CMakeLists.txt",   "/%2E%2E/CMakeLists.txt",
+      "/sub/../../CMakeLists.txt", "/%2e%2e%2fCMakeLists.txt", "/sub/%2e%2e/%2e%2e/CMakeLists.txt",
+      "/..%5cCMakeLists.txt",      "//../CMakeLists.txt",
+  };
+  for (const auto& path : kPaths) {
+    SCOPED_TRACE(path);
+    // As the client sends it...
+    const auto result = Get(path);
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->status, 404);
+    EXPECT_EQ(result->body.find(kSentinel), std::string::npos);
+    // ...and byte for byte, with nothing normalized on the way.
+    const std::string raw = RawExchange(
+        running_.port(), "GET " + path + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    EXPECT_NE(RawStatus(raw), 200) << raw;
+    EXPECT_EQ(raw.find(kSentinel), std::string::npos) << raw;
+  }
+}
+
+// ---- Bounds on work ----
+
+TEST(ServerBudgetTest, DeadlineExceededReturnsThePartialResultMarkedStopped) {
+  ServerOptions options;
+  options.examples_dir = FUNNELRAS_EXAMPLES_DIR;
+  options.limits.budget = std::chrono::milliseconds(1);
+  RunningServer running(options);
+  Json scenario = PaperFig();
+  // Sixteen starts: more work than a millisecond holds, whatever the machine.
+  Json starts = Json::array();
+  for (std::size_t k = 0; k < 16; ++k) starts.push_back(scenario["starts"][k % 3]);
+  scenario["starts"] = starts;
+  const auto begin = Clock::now();
+  auto client = running.Client();
+  const auto result = client.Post("/api/v1/synthesize", scenario.dump(), "application/json");
+  const double seconds = std::chrono::duration<double>(Clock::now() - begin).count();
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200) << result->body;
+  const Json body = Json::parse(result->body);
+  EXPECT_EQ(body["stopped"], true);
+  bool warned = false;
+  for (const auto& warning : body["warnings"]) {
+    warned = warned || warning.get<std::string>().find("--budget-ms") != std::string::npos;
+  }
+  EXPECT_TRUE(warned) << body["warnings"].dump();
+  EXPECT_LT(seconds, 5.0);
+}
+
+// ---- Concurrency ----
+
+TEST_F(ServerTest, ConcurrentRequestsGetIndependentAnswers) {
+  constexpr int kRequests = 8;
+  std::vector<Json> scenarios;
+  for (int k = 0; k < kRequests; ++k) {
+    Json scenario = PaperFig();
+    scenario["params"]["controller"]["gain"] = 0.5 + 0.25 * k;
+    scenario["params"]["algorithm"]["seed"] = k + 1;
+    scenarios.push_back(scenario);
+  }
+  std::vector<Json> sequential;
+  for (const auto& scenario : scenarios) {
+    const auto result = Synthesize(scenario);
+    ASSERT_TRUE(result);
+    ASSERT_EQ(result->status, 200) << result->body;
+    sequential.push_back(WithoutTiming(Json::parse(result->body)));
+  }
+  std::vector<std::future<Json>> parallel;
+  for (const auto& scenario : scenarios) {
+    parallel.push_back(std::async(std::launch::async, [this, &scenario] {
+      const auto result = Synthesize(scenario);
+      if (!result || result->status != 200) return Json();
+      return WithoutTiming(Json::parse(result->body));
+    }));
+  }
+  for (int k = 0; k < kRequests; ++k) {
+    SCOPED_TRACE("gain " +
+                 scenarios[static_cast<std::size_t>(k)]["params"]["controller"]["gain"].dump());
+    EXPECT_EQ(parallel[static_cast<std::size_t>(k)].get(), sequential[static_cast<std::size_t>(k)]);
+  }
+  // Different gains give different answers: the comparison above could fail.
+  EXPECT_NE(sequential.front(), sequential.back());
+}
+
+// A request that never finishes sending holds one worker; the others keep answering.
+TEST_F(ServerTest, ASlowRequestDoesNotBlockOthers) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(running_.port()));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
+  const std::string head =
+      "POST /api/v1/synthesize HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+      "Content-Length: 1000\r\n\r\n{";
+  ASSERT_EQ(send(fd, head.data(), head.size(), MSG_NOSIGNAL), static_cast<ssize_t>(head.size()));
+  for (int k = 0; k < 3; ++k) {
+    const auto begin = Clock::now();
+    const auto result = Get("/api/v1/health");
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->status, 200);
+    EXPECT_LT(std::chrono::duration<double>(Clock::now() - begin).count(), 1.0);
+  }
+  close(fd);
+}
+
+// ---- Log and lifecycle ----
+
+TEST(ServerLogTest, OneLinePerRequestWithStatusAndDuration) {
+  std::ostringstream log;
+  ServerOptions options;
+  options.log = &log;
+  {
+    RunningServer running(options);
+    auto client = running.Client();
+    ASSERT_TRUE(client.Get("/api/v1/health"));
+    ASSERT_TRUE(client.Get("/api/v1/nope"));
+    ASSERT_TRUE(running.StopAndJoin());
+  }
+  const std::string text = log.str();
+  EXPECT_TRUE(std::regex_search(text, std::regex(R"((^|\n)GET /api/v1/health 200 \d+\.\d ms\n)")))
+      << text;
+  EXPECT_TRUE(std::regex_search(text, std::regex(R"((^|\n)GET /api/v1/nope 404 \d+\.\d ms\n)")))
+      << text;
+}
+
+TEST(ServerLifecycleTest, StopBeforeListenAndTwiceIsClean) {
+  {
+    HttpServer server(ServerOptions{});
+    server.BindToAnyPort();
+    server.Stop();
+    EXPECT_TRUE(server.Listen());  // returns at once: stopped before it began
+    server.Stop();
+  }
+  {
+    ServerOptions options;
+    options.port = 0;
+    HttpServer server(options);
+    const int port = server.Start();
+    EXPECT_GT(port, 0);
+    httplib::Client client("127.0.0.1", port);
+    const auto result = client.Get("/api/v1/health");
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->status, 200);
+    server.Stop();
+    server.Stop();
+  }
+}
+
+int Serve(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& arg : args) argv.push_back(arg.data());
+  return RunServeCommand(static_cast<int>(argv.size()), argv.data());
+}
+
+// Flags are checked before anything is bound; a bad one is exit code 2 and a message.
+TEST(ServeCommandTest, FlagsAreChecked) {
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(Serve({"serve", "--help"}), 0);
+  EXPECT_NE(testing::internal::GetCapturedStdout().find("--max-obstacles"), std::string::npos);
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Serve({"serve", "--bogus"}), 2);
+  EXPECT_EQ(Serve({"serve", "--threads", "1"}), 2);
+  EXPECT_EQ(Serve({"serve", "--port", "70000"}), 2);
+  EXPECT_EQ(Serve({"serve", "--port"}), 2);
+  EXPECT_EQ(Serve({"serve", "--max-body", "12X"}), 2);
+  EXPECT_EQ(Serve({"serve", "--max-horizon", "-1"}), 2);
+  EXPECT_EQ(Serve({"serve", "--budget-ms=0"}), 2);
+  const std::string errors = testing::internal::GetCapturedStderr();
+  EXPECT_NE(errors.find("unknown flag \"--bogus\""), std::string::npos) << errors;
+  EXPECT_NE(errors.find("--threads"), std::string::npos) << errors;
+}
+
+TEST(ServerLifecycleTest, WithoutAWebDirectoryTheRootSaysSo) {
+  RunningServer running(ServerOptions{});
+  auto client = running.Client();
+  const auto result = client.Get("/");
+  ASSERT_TRUE(result);
+  EXPECT_EQ(result->status, 404);
+  EXPECT_EQ(result->get_header_value("Content-Type"), "application/problem+json");
+  EXPECT_NE(result->body.find("--web"), std::string::npos) << result->body;
+  // The API does not depend on the front-end.
+  const auto health = client.Get("/api/v1/health");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+}
+
+TEST(ServerLifecycleTest, InvalidLimitsAreRejected) {
+  ServerOptions options;
+  options.limits.max_obstacles = 0;
+  EXPECT_THROW(HttpServer{options}, std::invalid_argument);
+  options = ServerOptions{};
+  options.threads = -1;
+  EXPECT_THROW(HttpServer{options}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace funnelras

@@ -1,6 +1,7 @@
 #include "funnelras/codec.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -618,16 +619,42 @@ std::vector<std::size_t> ThinnedIndices(const Trajectory& trajectory, std::size_
   return keep;
 }
 
+// Trajectory and funnel samples are for display: `digits` significant digits are plenty, and
+// the shortest round-trip form of a rounded double is short, which halves the size and the
+// time to write a result. The circumvents and metrics keep every digit.
+double Rounded(double value, int digits) {
+  static const auto kPowers = [] {
+    std::array<double, 64> powers{};
+    for (int i = 0; i < 64; ++i) powers[static_cast<std::size_t>(i)] = std::pow(10.0, i - 32);
+    return powers;
+  }();
+  if (value == 0.0 || !std::isfinite(value)) return value;
+  const int exponent = static_cast<int>(std::floor(std::log10(std::abs(value))));
+  const int index = digits - 1 - exponent + 32;
+  if (index < 0 || index >= 64) return value;
+  const double scale = kPowers[static_cast<std::size_t>(index)];
+  return std::round(value * scale) / scale;
+}
+
+constexpr int kSampleDigits = 7;
+constexpr int kTimeDigits = 9;
+
 json EncodeSamples(const std::vector<Vector>& samples, const std::vector<std::size_t>& keep,
                    const char* what) {
   json out = json::array();
-  for (std::size_t k : keep) out.push_back(EncodeVector(samples[k], what));
+  for (std::size_t k : keep) {
+    json row = json::array();
+    for (Eigen::Index i = 0; i < samples[k].size(); ++i) {
+      row.push_back(Rounded(Finite(samples[k][i], what), kSampleDigits));
+    }
+    out.push_back(std::move(row));
+  }
   return out;
 }
 
 json EncodeTimes(const std::vector<double>& t, const std::vector<std::size_t>& keep) {
   json out = json::array();
-  for (std::size_t k : keep) out.push_back(Finite(t[k], "time"));
+  for (std::size_t k : keep) out.push_back(Rounded(Finite(t[k], "time"), kTimeDigits));
   return out;
 }
 

@@ -85,8 +85,19 @@ const char* ToString(Strategy strategy) {
   switch (strategy) {
     case Strategy::kPaper:
       return "paper";
+    case Strategy::kProjection:
+      return "projection";
+    case Strategy::kSearch:
+      return "search";
   }
   return "unknown";
+}
+
+std::optional<Strategy> StrategyFromString(const std::string& name) {
+  for (Strategy s : {Strategy::kPaper, Strategy::kProjection, Strategy::kSearch}) {
+    if (name == ToString(s)) return s;
+  }
+  return std::nullopt;
 }
 
 double RhoInfBound(const Scenario& scenario, int i) {

@@ -1,8 +1,12 @@
 #include "funnelras/synthesize.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 #include "funnelras/verify.h"
 #include "hit.h"
@@ -22,9 +26,9 @@ const char* ToString(RunStatus status) {
 }
 
 AdaptiveFunnel BuildFunnel(const Scenario& scenario, std::vector<Circumvent> circumvents) {
-  return AdaptiveFunnel(
-      ReachFunnel(scenario.state_space, scenario.eta(), scenario.params.funnel),
-      std::move(circumvents), scenario.params.adaptation, scenario.params.smooth_max);
+  return AdaptiveFunnel(ReachFunnel(scenario.state_space, scenario.eta(), scenario.params.funnel),
+                        std::move(circumvents), scenario.params.adaptation,
+                        scenario.params.smooth_max);
 }
 
 namespace internal {
@@ -81,6 +85,31 @@ std::string ReachStayProblem(const Scenario& scenario, const std::vector<int>& c
          "decayed: see MATH.md Erratum 6; a longer horizon or sharper sign may help)";
 }
 
+/// One simulated controller and what its trajectory does.
+struct Evaluation {
+  std::vector<Circumvent> circumvents;
+  SimulationResult sim;
+  Eigen::MatrixXd positions;  // constrained components per sample
+  std::optional<Hit> hit;     // the first obstacle entered
+  std::string problem;        // without a hit: why reach or stay fails (empty: success)
+  double effort = 0.0;
+
+  bool simulated() const {
+    return sim.status == SimulationStatus::kHorizon || sim.status == SimulationStatus::kCertified;
+  }
+  bool success() const { return simulated() && !hit && problem.empty(); }
+};
+
+/// A (component, side, window) to circumvent the hit obstacle with, and why.
+struct Candidate {
+  int dim = 0;
+  Side side = Side::kLower;
+  double t_enter = 0.0;
+  double t_exit = 0.0;
+  double cost = 0.0;  // how far the trajectory must be pushed (projection rule)
+  std::string why;
+};
+
 class RunSynthesizer {
  public:
   RunSynthesizer(const Scenario& scenario, const ControlAffineModel& model,
@@ -92,104 +121,106 @@ class RunSynthesizer {
         rng_(scenario.params.algorithm.seed ^ (0x5851f42d4c957f2dULL * (index + 1))) {}
 
   RunResult Run(const Vector& start) {
-    RunResult run;
-    run.start = start;
-    const AlgorithmParams& algo = scenario_.params.algorithm;
-    std::string last_outcome;
-    for (int attempt = 0; attempt <= algo.restarts; ++attempt) {
-      run.attempts = attempt + 1;
-      std::vector<Circumvent> circumvents;
-      for (int iteration = 0;; ++iteration) {
-        IterationRecord record;
-        record.attempt = attempt;
-        record.iteration = iteration;
-        const AdaptiveFunnel funnel = BuildFunnel(scenario_, circumvents);
-        SimulationResult sim =
-            Simulate(model_, funnel, scenario_.params.controller.gain, start, algo.horizon,
-                     scenario_.target.box, scenario_.obstacles, options_.simulation, stop_);
-        if (options_.keep_iteration_trajectories) record.trajectory = sim.trajectory;
-        run.circumvents = circumvents;
-        run.iterations = static_cast<int>(circumvents.size());
-        run.trajectory = std::move(sim.trajectory);
-        run.end = sim.status;
-        if (sim.status == SimulationStatus::kStopped) {
-          record.outcome = sim.reason;
-          run.log.push_back(std::move(record));
-          run.stopped = true;
-          run.status = RunStatus::kFailed;
-          run.reason = "stopped before a controller was found (" + sim.reason + ")";
-          return Finish(std::move(run));
+    start_ = start;
+    switch (scenario_.params.algorithm.strategy) {
+      case Strategy::kPaper:
+        return Iterate(scenario_.params.algorithm.restarts, /*paper=*/true);
+      case Strategy::kProjection: {
+        // Deterministic: a restart would repeat the same choices. Where the projection
+        // windows trap the trajectory (two obstacles' circumvents can hold it in a corner
+        // between them), the paper's rule with its restarts takes over, so the strategy never
+        // does worse than the paper's.
+        RunResult projection = Iterate(0, /*paper=*/false);
+        if (projection.status == RunStatus::kSuccess || projection.stopped) return projection;
+        RunResult paper = Iterate(scenario_.params.algorithm.restarts, /*paper=*/true);
+        const int offset = projection.attempts;
+        for (auto& record : paper.log) record.attempt += offset;
+        paper.log.insert(paper.log.begin(), std::make_move_iterator(projection.log.begin()),
+                         std::make_move_iterator(projection.log.end()));
+        paper.attempts += offset;
+        if (paper.status != RunStatus::kSuccess) {
+          paper.reason = "the projection windows failed (" + projection.reason +
+                         "), and so did the paper's rule: " + paper.reason;
         }
-        if (sim.status == SimulationStatus::kFailed) {
-          record.outcome = "the closed loop failed: " + sim.reason;
-          last_outcome = record.outcome;
-          run.log.push_back(std::move(record));
-          break;
-        }
-        const std::optional<Hit> hit = FirstHit(run.trajectory);
-        if (!hit) {
-          const std::string problem =
-              ReachStayProblem(scenario_, model_.constrained(), run.trajectory, sim.status);
-          if (problem.empty()) {
-            record.outcome = "reach, avoid and stay hold";
-            run.log.push_back(std::move(record));
-            run.status = RunStatus::kSuccess;
-            return Finish(std::move(run));
-          }
-          record.outcome = "the trajectory " + problem;
-          last_outcome = record.outcome;
-          run.log.push_back(std::move(record));
-          break;
-        }
-        record.hit = hit;
-        if (iteration >= algo.max_iterations) {
-          record.outcome = "still enters obstacle \"" + hit->obstacle_id + "\" at t = " +
-                           Fmt(hit->t_enter) + " s after " + std::to_string(iteration) +
-                           " circumvents (the iteration cap)";
-          last_outcome = record.outcome;
-          run.log.push_back(std::move(record));
-          break;
-        }
-        const std::optional<Choice> choice = Choose(*hit, run.trajectory);
-        if (!choice) {
-          record.outcome = "obstacle \"" + hit->obstacle_id +
-                           "\" spans the whole state space in every component and cannot be "
-                           "circumvented";
-          last_outcome = record.outcome;
-          run.log.push_back(std::move(record));
-          break;
-        }
-        record.choice = choice;
-        const auto& obstacle = scenario_.obstacles[static_cast<std::size_t>(hit->obstacle)];
-        const auto [lo, hi] = obstacle.shape->Projection(choice->dim);
-        circumvents.push_back(MakeCircumvent(hit->obstacle, obstacle.id, choice->dim, choice->side,
-                                             hit->t_enter, hit->t_exit, lo, hi,
-                                             scenario_.state_space, scenario_.params.circumvent));
-        record.outcome = "added a circumvent on the " + std::string(ToString(choice->side)) +
-                         " bound of component " + std::to_string(choice->dim);
-        run.log.push_back(std::move(record));
+        return paper;
       }
+      case Strategy::kSearch:
+        return Search();
     }
-    run.status = RunStatus::kFailed;
-    run.reason = "no controller found in " + std::to_string(run.attempts) + " attempt(s) of up to " +
-                 std::to_string(algo.max_iterations) + " circumvents; the last one: " +
-                 last_outcome;
-    return Finish(std::move(run));
+    return {};
   }
 
  private:
+  // --- Shared ------------------------------------------------------------------------------
+
+  Evaluation Evaluate(std::vector<Circumvent> circumvents) {
+    Evaluation e;
+    e.circumvents = std::move(circumvents);
+    const AdaptiveFunnel funnel = BuildFunnel(scenario_, e.circumvents);
+    e.sim = Simulate(model_, funnel, scenario_.params.controller.gain, start_,
+                     scenario_.params.algorithm.horizon, scenario_.target.box, scenario_.obstacles,
+                     options_.simulation, stop_);
+    if (!e.simulated()) return e;
+    e.positions = Positions(e.sim.trajectory, model_.constrained());
+    e.hit = FirstHit(e.sim.trajectory, e.positions);
+    if (!e.hit) {
+      e.problem = ReachStayProblem(scenario_, model_.constrained(), e.sim.trajectory, e.sim.status);
+    }
+    const Trajectory& tr = e.sim.trajectory;
+    for (std::size_t k = 1; k < tr.size(); ++k) {
+      e.effort +=
+          0.5 * (tr.t[k] - tr.t[k - 1]) * (tr.u[k].squaredNorm() + tr.u[k - 1].squaredNorm());
+    }
+    return e;
+  }
+
+  /// Fills the log record of an evaluation; returns false when it ends the attempt.
+  static std::string Outcome(const Evaluation& e) {
+    if (e.sim.status == SimulationStatus::kFailed) return "the closed loop failed: " + e.sim.reason;
+    if (e.sim.status == SimulationStatus::kStopped) return e.sim.reason;
+    if (e.hit) {
+      return "enters obstacle \"" + e.hit->obstacle_id + "\" at t = " + Fmt(e.hit->t_enter) + " s";
+    }
+    if (!e.problem.empty()) return "the trajectory " + e.problem;
+    return "reach, avoid and stay hold";
+  }
+
+  IterationRecord Record(const Evaluation& e, int attempt, int iteration) const {
+    IterationRecord record;
+    record.attempt = attempt;
+    record.iteration = iteration;
+    record.hit = e.hit;
+    record.outcome = Outcome(e);
+    if (options_.keep_iteration_trajectories) record.trajectory = e.sim.trajectory;
+    return record;
+  }
+
+  /// Moves an evaluation into the run as its controller and trajectory.
+  static void Adopt(Evaluation&& e, RunResult* run) {
+    run->circumvents = std::move(e.circumvents);
+    run->iterations = static_cast<int>(run->circumvents.size());
+    run->trajectory = std::move(e.sim.trajectory);
+    run->end = e.sim.status;
+  }
+
   RunResult Finish(RunResult run) {
     if (!run.trajectory.empty()) run.metrics = ComputeMetrics(scenario_, run.trajectory);
     return run;
   }
 
+  RunResult Stopped(RunResult run, const std::string& why) {
+    run.stopped = true;
+    run.status = RunStatus::kFailed;
+    run.reason = "stopped before a controller was found (" + why + ")";
+    return Finish(std::move(run));
+  }
+
   /// ĵ = argmin_j t̲^j (eqn:firstobs with Erratum 4).
-  std::optional<Hit> FirstHit(const Trajectory& trajectory) {
-    positions_ = Positions(trajectory, model_.constrained());
+  std::optional<Hit> FirstHit(const Trajectory& trajectory, const Eigen::MatrixXd& positions) {
     std::optional<Hit> first;
     for (std::size_t j = 0; j < scenario_.obstacles.size(); ++j) {
       const auto& obstacle = scenario_.obstacles[j];
-      const auto hit = FindHit(trajectory, positions_, model_.constrained(), *obstacle.shape);
+      const auto hit = FindHit(trajectory, positions, model_.constrained(), *obstacle.shape);
       if (hit && (!first || hit->t_enter < first->t_enter)) {
         first = Hit{static_cast<int>(j), obstacle.id, hit->t_enter, hit->t_exit};
       }
@@ -197,23 +228,128 @@ class RunSynthesizer {
     return first;
   }
 
-  /// i^ĵ = argmin_i t_i^ĵ (eqn:firstdim), random among ties; the side forced for a wall that
-  /// touches a face of X, random otherwise. Components in which the obstacle spans all of X
-  /// cannot be circumvented and are skipped.
-  std::optional<Choice> Choose(const Hit& hit, const Trajectory& trajectory) {
+  double Tolerance() const {
+    const Box& space = scenario_.state_space;
+    return 1e-9 * std::max(1.0, (space.upper - space.lower).maxCoeff());
+  }
+
+  /// Whether a circumvent on this side of component i can keep the opened funnel inside X:
+  /// the room beyond the obstacle must exceed μ + δB (Erratum 3).
+  bool SideFits(const Shape& shape, int i, Side side) const {
+    const Box& space = scenario_.state_space;
+    const auto [lo, hi] = shape.Projection(i);
+    const double need = scenario_.params.adaptation.mu + scenario_.params.circumvent.margin_height;
+    return side == Side::kLower ? space.upper[i] - hi > need : lo - space.lower[i] > need;
+  }
+
+  std::vector<Circumvent> With(std::vector<Circumvent> circumvents, const Hit& hit,
+                               const Candidate& c, bool merge) const {
+    const auto& obstacle = scenario_.obstacles[static_cast<std::size_t>(hit.obstacle)];
+    const auto [lo, hi] = obstacle.shape->Projection(c.dim);
+    double t_enter = c.t_enter;
+    double t_exit = c.t_exit;
+    if (merge) {
+      // One obstacle, component and side: one wider window, not stacked bumps (stacking N
+      // equal bumps shifts the smooth max by ln(N)/ν and narrows the funnel).
+      for (auto it = circumvents.begin(); it != circumvents.end(); ++it) {
+        if (it->obstacle == hit.obstacle && it->dim == c.dim && it->side == c.side) {
+          t_enter = std::min(t_enter, it->t_enter);
+          t_exit = std::max(t_exit, it->t_exit);
+          circumvents.erase(it);
+          break;
+        }
+      }
+    }
+    circumvents.push_back(MakeCircumvent(hit.obstacle, obstacle.id, c.dim, c.side, t_enter, t_exit,
+                                         lo, hi, scenario_.state_space,
+                                         scenario_.params.circumvent));
+    return circumvents;
+  }
+
+  // --- Paper and projection: one circumvent per iteration -----------------------------------
+
+  RunResult Iterate(int restarts, bool paper) {
+    RunResult run;
+    run.start = start_;
+    const AlgorithmParams& algo = scenario_.params.algorithm;
+    std::string last_outcome;
+    for (int attempt = 0; attempt <= restarts; ++attempt) {
+      run.attempts = attempt + 1;
+      std::vector<Circumvent> circumvents;
+      for (int iteration = 0;; ++iteration) {
+        Evaluation e = Evaluate(circumvents);
+        IterationRecord record = Record(e, attempt, iteration);
+        const std::optional<Hit> hit = e.hit;
+        std::optional<Candidate> choice;
+        if (hit && iteration < algo.max_iterations) {
+          choice = paper ? PaperChoice(*hit, e.sim.trajectory, e.positions)
+                         : ProjectionChoice(*hit, e.sim.trajectory, e.positions, &e.circumvents);
+        }
+        const bool success = e.success();
+        const SimulationStatus status = e.sim.status;
+        Adopt(std::move(e), &run);
+        if (status == SimulationStatus::kStopped) {
+          run.log.push_back(std::move(record));
+          return Stopped(std::move(run), run.log.back().outcome);
+        }
+        if (success) {
+          run.log.push_back(std::move(record));
+          run.status = RunStatus::kSuccess;
+          return Finish(std::move(run));
+        }
+        if (!hit) {  // failed simulation, or avoids everything and misses reach or stay
+          last_outcome = record.outcome;
+          run.log.push_back(std::move(record));
+          break;
+        }
+        if (iteration >= algo.max_iterations) {
+          record.outcome = "still enters obstacle \"" + hit->obstacle_id +
+                           "\" at t = " + Fmt(hit->t_enter) + " s after " +
+                           std::to_string(iteration) + " circumvents (the iteration cap)";
+          last_outcome = record.outcome;
+          run.log.push_back(std::move(record));
+          break;
+        }
+        if (!choice) {
+          record.outcome = "obstacle \"" + hit->obstacle_id +
+                           "\" cannot be circumvented: no component has room for the funnel "
+                           "beside it";
+          last_outcome = record.outcome;
+          run.log.push_back(std::move(record));
+          break;
+        }
+        record.choice = Choice{choice->dim, choice->side, choice->why};
+        circumvents = With(run.circumvents, *hit, *choice, /*merge=*/!paper);
+        record.outcome = std::string(paper || circumvents.size() > run.circumvents.size()
+                                         ? "added a circumvent on the "
+                                         : "widened the circumvent on the ") +
+                         ToString(choice->side) + " bound of component " +
+                         std::to_string(choice->dim);
+        run.log.push_back(std::move(record));
+      }
+    }
+    run.status = RunStatus::kFailed;
+    run.reason = "no controller found in " + std::to_string(run.attempts) +
+                 " attempt(s) of up to " + std::to_string(algo.max_iterations) +
+                 " circumvents; the last one: " + last_outcome;
+    return Finish(std::move(run));
+  }
+
+  /// The paper's rule: i^ĵ = argmin_i t_i^ĵ (eqn:firstdim), random among ties; the side forced
+  /// for a wall that touches a face of X, random otherwise; the window is [t̲, t̄]. Components
+  /// in which the obstacle spans all of X cannot be circumvented and are skipped.
+  std::optional<Candidate> PaperChoice(const Hit& hit, const Trajectory& trajectory,
+                                       const Eigen::MatrixXd& positions) {
     const auto& shape = *scenario_.obstacles[static_cast<std::size_t>(hit.obstacle)].shape;
     const Box& space = scenario_.state_space;
-    const double tol = 1e-9 * std::max(1.0, (space.upper - space.lower).maxCoeff());
+    const double tol = Tolerance();
     std::vector<int> candidates;
     std::vector<double> entries;
     for (int i = 0; i < model_.constrained_size(); ++i) {
       const auto [lo, hi] = shape.Projection(i);
-      const bool touches_lower = lo <= space.lower[i] + tol;
-      const bool touches_upper = hi >= space.upper[i] - tol;
-      if (touches_lower && touches_upper) continue;
-      const auto entry = FirstProjectionEntry(trajectory, positions_, i,
-                                              model_.constrained()[static_cast<std::size_t>(i)],
-                                              lo, hi);
+      if (lo <= space.lower[i] + tol && hi >= space.upper[i] - tol) continue;
+      const auto entry = FirstProjectionEntry(
+          trajectory, positions, i, model_.constrained()[static_cast<std::size_t>(i)], lo, hi);
       candidates.push_back(i);
       entries.push_back(entry.value_or(hit.t_enter));
     }
@@ -224,14 +360,16 @@ class RunSynthesizer {
     for (std::size_t c = 0; c < candidates.size(); ++c) {
       if (entries[c] <= first + 1e-9) ties.push_back(candidates[c]);
     }
-    Choice choice;
+    Candidate choice;
+    choice.t_enter = hit.t_enter;
+    choice.t_exit = hit.t_exit;
     choice.dim = ties.size() == 1 ? ties[0] : ties[rng_.Below(ties.size())];
     const auto [lo, hi] = shape.Projection(choice.dim);
     std::ostringstream why;
-    why << "component " << choice.dim << " entered the obstacle's projection first (t = "
-        << Fmt(first) << " s" << (ties.size() > 1 ? ", drawn among " + std::to_string(ties.size()) +
-                                                        " tied components"
-                                                  : std::string())
+    why << "component " << choice.dim
+        << " entered the obstacle's projection first (t = " << Fmt(first) << " s"
+        << (ties.size() > 1 ? ", drawn among " + std::to_string(ties.size()) + " tied components"
+                            : std::string())
         << "); ";
     if (lo <= space.lower[choice.dim] + tol) {
       choice.side = Side::kLower;
@@ -247,12 +385,242 @@ class RunSynthesizer {
     return choice;
   }
 
+  /// Every (component, side) the projection rule allows for this hit, cheapest first.
+  std::vector<Candidate> ProjectionCandidates(
+      const Hit& hit, const Trajectory& trajectory, const Eigen::MatrixXd& positions,
+      const std::vector<Circumvent>& existing,
+      const std::set<std::tuple<int, int, int>>& infeasible = {}) const {
+    const auto& shape = *scenario_.obstacles[static_cast<std::size_t>(hit.obstacle)].shape;
+    const int nc = model_.constrained_size();
+    const auto count = static_cast<std::size_t>(positions.cols());
+    // Samples at which each component is inside the obstacle's projection.
+    std::vector<std::vector<bool>> inside(static_cast<std::size_t>(nc));
+    for (int i = 0; i < nc; ++i) {
+      const auto [lo, hi] = shape.Projection(i);
+      auto& row = inside[static_cast<std::size_t>(i)];
+      row.resize(count);
+      for (std::size_t k = 0; k < count; ++k) {
+        const double v = positions(i, static_cast<Eigen::Index>(k));
+        row[k] = v >= lo && v <= hi;
+      }
+    }
+    // The sample nearest the hit's entry: the window grows from there.
+    const auto entry = static_cast<std::size_t>(
+        std::lower_bound(trajectory.t.begin(), trajectory.t.end(), hit.t_enter) -
+        trajectory.t.begin());
+    const std::size_t anchor = std::min(entry, count - 1);
+    std::vector<Candidate> out;
+    for (int i = 0; i < nc; ++i) {
+      const auto others_inside = [&](std::size_t k) {
+        for (int j = 0; j < nc; ++j) {
+          if (j != i && !inside[static_cast<std::size_t>(j)][k]) return false;
+        }
+        return true;
+      };
+      // Grow [first, last] around the anchor while every other component stays inside.
+      std::size_t first = anchor, last = anchor;
+      while (first > 0 && others_inside(first - 1)) --first;
+      while (last + 1 < count && others_inside(last + 1)) ++last;
+      // A window that runs to the end would hold the funnel off the target for good.
+      if (last + 1 >= count) continue;
+      // Before component i itself reaches the obstacle's slab the trajectory is outside the
+      // obstacle whatever the others do: the window need not open earlier.
+      while (first < anchor && !inside[static_cast<std::size_t>(i)][first]) ++first;
+      const double t_enter = std::min(trajectory.t[first == 0 ? 0 : first - 1], hit.t_enter);
+      const double t_exit = std::max(trajectory.t[last + 1], hit.t_exit);
+      // A window open at t = 0 would put the start outside the funnel.
+      if (t_enter < scenario_.params.circumvent.margin_time) continue;
+      const auto [lo, hi] = shape.Projection(i);
+      for (Side side : {Side::kLower, Side::kUpper}) {
+        if (!SideFits(shape, i, side)) continue;
+        if (infeasible.count({hit.obstacle, i, static_cast<int>(side)}) != 0) continue;
+        Candidate c;
+        c.dim = i;
+        c.side = side;
+        c.t_enter = t_enter;
+        c.t_exit = t_exit;
+        // How far into the forbidden slab the trajectory goes while the window is open.
+        for (std::size_t k = first; k <= last; ++k) {
+          const double v = positions(i, static_cast<Eigen::Index>(k));
+          c.cost = std::max(c.cost, side == Side::kLower ? hi - v : v - lo);
+        }
+        std::ostringstream why;
+        why << "while every other component is inside the obstacle's projection (t = "
+            << Fmt(t_enter) << " to " << Fmt(t_exit) << " s), keep component " << i
+            << (side == Side::kLower ? " above " : " below ") << Fmt(side == Side::kLower ? hi : lo)
+            << " (push " << Fmt(std::max(c.cost, 0.0)) << ")";
+        for (const auto& prior : existing) {
+          if (prior.obstacle == hit.obstacle && prior.dim == i && prior.side == side) {
+            c.cost = -std::numeric_limits<double>::infinity();  // keep the side chosen first
+            why << "; the side chosen before for this obstacle";
+          }
+        }
+        c.why = why.str();
+        out.push_back(std::move(c));
+      }
+    }
+    std::stable_sort(out.begin(), out.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+    return out;
+  }
+
+  std::optional<Candidate> ProjectionChoice(const Hit& hit, const Trajectory& trajectory,
+                                            const Eigen::MatrixXd& positions,
+                                            std::vector<Circumvent>* existing) {
+    // The obstacle is entered while its own circumvent is active: that component and side
+    // have been shown not to work; drop the circumvent and never choose them again for it.
+    for (auto it = existing->begin(); it != existing->end(); ++it) {
+      if (it->obstacle == hit.obstacle && hit.t_enter >= it->active_begin() &&
+          hit.t_enter <= it->active_end()) {
+        infeasible_.insert({it->obstacle, it->dim, static_cast<int>(it->side)});
+        existing->erase(it);
+        break;
+      }
+    }
+    auto candidates = ProjectionCandidates(hit, trajectory, positions, *existing, infeasible_);
+    if (!candidates.empty()) return candidates.front();
+    // No window that ends: fall back to the time inside the obstacle, on the first component
+    // and side that fit, keeping a side chosen before.
+    const auto& shape = *scenario_.obstacles[static_cast<std::size_t>(hit.obstacle)].shape;
+    for (const auto& prior : *existing) {
+      if (prior.obstacle == hit.obstacle && SideFits(shape, prior.dim, prior.side)) {
+        return Candidate{prior.dim,
+                         prior.side,
+                         hit.t_enter,
+                         hit.t_exit,
+                         0.0,
+                         "no projection window ends before the target; the side chosen before "
+                         "for this obstacle, over the time inside it"};
+      }
+    }
+    for (int i = 0; i < model_.constrained_size(); ++i) {
+      for (Side side : {Side::kLower, Side::kUpper}) {
+        if (SideFits(shape, i, side) &&
+            infeasible_.count({hit.obstacle, i, static_cast<int>(side)}) == 0) {
+          return Candidate{i,
+                           side,
+                           hit.t_enter,
+                           hit.t_exit,
+                           0.0,
+                           "no projection window ends before the target; the first component and "
+                           "side with room, over the time inside the obstacle"};
+        }
+      }
+    }
+    return std::nullopt;
+  }
+
+  // --- Search: best-first over both rules' candidates ---------------------------------------
+
+  /// Lower is better: a success, then a later first hit, then fewer circumvents and less effort.
+  static std::tuple<int, double, std::size_t, double> Score(const Evaluation& e) {
+    if (e.success()) return {0, 0.0, e.circumvents.size(), e.effort};
+    if (!e.simulated()) return {3, 0.0, e.circumvents.size(), e.effort};
+    if (!e.hit) return {2, 0.0, e.circumvents.size(), e.effort};
+    return {1, -e.hit->t_enter, e.circumvents.size(), e.effort};
+  }
+
+  RunResult Search() {
+    RunResult run;
+    run.start = start_;
+    run.attempts = 1;
+    const AlgorithmParams& algo = scenario_.params.algorithm;
+    // The same simulation budget the paper's rule could spend with all its restarts.
+    const int budget = std::max(1, algo.max_iterations * (algo.restarts + 1));
+    std::vector<Evaluation> nodes;
+    std::vector<int> depth;
+    std::vector<bool> expanded;
+    std::set<std::string> seen;
+    const auto key = [](const std::vector<Circumvent>& cs) {
+      std::ostringstream k;
+      for (const auto& c : cs) {
+        k << c.obstacle << ':' << c.dim << ':' << static_cast<int>(c.side) << ':' << c.t_enter
+          << ':' << c.t_exit << ';';
+      }
+      return k.str();
+    };
+    const auto add = [&](Evaluation e, int d, const std::optional<Candidate>& choice) {
+      if (e.success()) {
+        // Only a result the independent verifier accepts counts.
+        RunResult candidate;
+        candidate.circumvents = e.circumvents;
+        candidate.trajectory = e.sim.trajectory;
+        const Verification v = Verify(scenario_, candidate);
+        if (!v.ok()) e.problem = "fails the verifier: " + v.violations.front();
+      }
+      IterationRecord record = Record(e, static_cast<int>(nodes.size()), d);
+      if (choice) record.choice = Choice{choice->dim, choice->side, choice->why};
+      run.log.push_back(std::move(record));
+      nodes.push_back(std::move(e));
+      depth.push_back(d);
+      expanded.push_back(false);
+    };
+    add(Evaluate({}), 0, std::nullopt);
+    seen.insert(key({}));
+    while (true) {
+      // The best node found so far; a verified success ends the search.
+      std::size_t best = 0;
+      for (std::size_t n = 1; n < nodes.size(); ++n) {
+        if (Score(nodes[n]) < Score(nodes[best])) best = n;
+      }
+      if (nodes[best].success()) {
+        Adopt(std::move(nodes[best]), &run);
+        run.status = RunStatus::kSuccess;
+        return Finish(std::move(run));
+      }
+      if (nodes.back().sim.status == SimulationStatus::kStopped) {
+        Adopt(std::move(nodes[best]), &run);
+        return Stopped(std::move(run), run.log.back().outcome);
+      }
+      // Expand the best unexpanded node that has a hit and room for another circumvent.
+      std::optional<std::size_t> open;
+      for (std::size_t n = 0; n < nodes.size(); ++n) {
+        if (expanded[n] || !nodes[n].hit || depth[n] >= algo.max_iterations) continue;
+        if (!open || Score(nodes[n]) < Score(nodes[*open])) open = n;
+      }
+      if (!open || static_cast<int>(nodes.size()) >= budget) {
+        const std::string why =
+            !open ? "every candidate was tried"
+                  : "the search budget of " + std::to_string(budget) + " simulations ran out";
+        const std::string outcome = Outcome(nodes[best]);
+        Adopt(std::move(nodes[best]), &run);
+        run.status = RunStatus::kFailed;
+        run.reason = "no controller found: " + why + "; the best candidate " + outcome;
+        return Finish(std::move(run));
+      }
+      expanded[*open] = true;
+      const Evaluation& parent = nodes[*open];
+      const Hit hit = *parent.hit;
+      std::vector<Candidate> candidates =
+          ProjectionCandidates(hit, parent.sim.trajectory, parent.positions, parent.circumvents);
+      const auto& shape = *scenario_.obstacles[static_cast<std::size_t>(hit.obstacle)].shape;
+      for (int i = 0; i < model_.constrained_size(); ++i) {
+        for (Side side : {Side::kLower, Side::kUpper}) {
+          if (!SideFits(shape, i, side)) continue;
+          candidates.push_back(Candidate{i, side, hit.t_enter, hit.t_exit, 0.0,
+                                         "the time inside the obstacle, component " +
+                                             std::to_string(i) + ", " + ToString(side) + " side"});
+        }
+      }
+      const std::vector<Circumvent> base = parent.circumvents;
+      const int d = depth[*open] + 1;
+      for (const Candidate& c : candidates) {
+        if (static_cast<int>(nodes.size()) >= budget) break;
+        std::vector<Circumvent> child = With(base, hit, c, /*merge=*/true);
+        if (!seen.insert(key(child)).second) continue;
+        add(Evaluate(std::move(child)), d, c);
+        if (nodes.back().success() || nodes.back().sim.status == SimulationStatus::kStopped) break;
+      }
+    }
+  }
+
   const Scenario& scenario_;
   const ControlAffineModel& model_;
   const SynthesisOptions& options_;
   const StopCondition& stop_;
   Rng rng_;
-  Eigen::MatrixXd positions_;
+  Vector start_;
+  std::set<std::tuple<int, int, int>> infeasible_;  // (obstacle, dim, side) shown not to work
 };
 
 }  // namespace
@@ -284,9 +652,8 @@ SynthesisResult Synthesize(const Scenario& scenario, const SynthesisOptions& opt
     result.runs.push_back(std::move(run));
   }
   if (result.stopped) result.warnings.push_back("stopped by the deadline: the result is partial");
-  result.total_ms = std::chrono::duration<double, std::milli>(
-                        std::chrono::steady_clock::now() - started)
-                        .count();
+  result.total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   return result;
 }
 

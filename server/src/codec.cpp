@@ -487,12 +487,11 @@ void DecodeParams(Decoder& d, const json& value, Params* params) {
   AlgorithmParams& out = params->algorithm;
   if (const json* member = d.Member(*algorithm, group_pointer, "strategy", false)) {
     if (auto strategy = d.String(*member, group_pointer + "/strategy")) {
-      if (*strategy == ToString(Strategy::kPaper)) {
-        out.strategy = Strategy::kPaper;
+      if (auto parsed = StrategyFromString(*strategy)) {
+        out.strategy = *parsed;
       } else {
         d.Error(group_pointer + "/strategy",
-                "unknown strategy \"" + *strategy +
-                    "\"; expected one of: " + ToString(Strategy::kPaper));
+                "unknown strategy \"" + *strategy + "\"; expected one of: paper, projection, search");
       }
     }
   }

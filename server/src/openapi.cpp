@@ -319,7 +319,7 @@ constexpr const char* kDocument = R"json({
             "properties": { "nu": { "type": "number" } } },
           "algorithm": { "type": "object", "additionalProperties": false,
             "properties": {
-              "strategy": { "enum": ["paper"] },
+              "strategy": { "enum": ["paper", "projection", "search"] },
               "max_iterations": { "type": "integer", "minimum": 1 },
               "restarts": { "type": "integer", "minimum": 0 },
               "seed": { "type": "integer", "minimum": 0 },

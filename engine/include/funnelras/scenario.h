@@ -42,7 +42,21 @@ struct SmoothMaxParams {
   double nu = 50.0;  // ν of smax(a, b) = (1/ν) ln(e^{νa} + e^{νb})
 };
 
-enum class Strategy { kPaper };
+/// How Algorithm 1 picks each circumvent.
+///  - kPaper: the paper's rule: first-entry component, side forced for walls and drawn at
+///    random otherwise, window = the time inside the obstacle; restarts redraw.
+///  - kProjection: deterministic; the window is the time every other constrained component is
+///    inside the obstacle's projection (enough for avoidance when the closed loop decouples the
+///    components), never one that runs to the end and holds the funnel off the target; the
+///    (component, side) that needs the least push; circumvents of one obstacle, component and
+///    side are merged, and an obstacle keeps the side chosen first while it stays feasible.
+///    If that deterministic attempt fails, the paper's rule with its restarts takes over.
+///  - kSearch: deterministic best-first search over the candidates of both rules, scored by
+///    the next trajectory's first-hit time, then by control effort; the first verified
+///    success is returned.
+enum class Strategy { kPaper, kProjection, kSearch };
+/// Parses "paper" | "projection" | "search".
+std::optional<Strategy> StrategyFromString(const std::string& name);
 
 struct AlgorithmParams {
   Strategy strategy = Strategy::kPaper;

@@ -1,0 +1,154 @@
+// The strategies that go beyond the paper's random rule: projection windows, best-first
+// search, merging, and honest reports of the paper rule where it fails.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "funnelras/synthesize.h"
+#include "funnelras/verify.h"
+#include "test_util.h"
+
+namespace funnelras {
+namespace {
+
+using testing::Vec;
+
+RunResult Solve(Scenario s, Strategy strategy) {
+  s.params.algorithm.strategy = strategy;
+  return Synthesize(s).runs[0];
+}
+
+void ExpectNoStackedCircumvents(const RunResult& run) {
+  std::set<std::tuple<int, int, int>> keys;
+  for (const auto& c : run.circumvents) {
+    EXPECT_TRUE(keys.insert({c.obstacle, c.dim, static_cast<int>(c.side)}).second)
+        << "two circumvents for obstacle " << c.obstacle_id << ", component " << c.dim << ", "
+        << ToString(c.side) << " side: they must be merged";
+  }
+}
+
+TEST(StrategyTest, ProjectionAndSearchClearTask3) {
+  const Scenario s = testing::Task3();
+  for (Strategy strategy : {Strategy::kProjection, Strategy::kSearch}) {
+    const RunResult run = Solve(s, strategy);
+    EXPECT_EQ(run.status, RunStatus::kSuccess) << ToString(strategy) << ": " << run.reason;
+    EXPECT_TRUE(Verify(s, run).ok()) << ToString(strategy);
+    EXPECT_LE(run.iterations, 2) << ToString(strategy);
+    ASSERT_TRUE(run.metrics.min_clearance.has_value());
+    EXPECT_GT(*run.metrics.min_clearance, 1e-3);
+    ExpectNoStackedCircumvents(run);
+  }
+}
+
+TEST(StrategyTest, ProjectionClearsTask1InOneIteration) {
+  const Scenario s = testing::Task1();
+  const RunResult run = Solve(s, Strategy::kProjection);
+  ASSERT_EQ(run.status, RunStatus::kSuccess) << run.reason;
+  EXPECT_EQ(run.iterations, 1);
+  // The window is the time y is inside the block's projection [2.5, 3.5], wider than the
+  // time inside the block itself.
+  const Circumvent& c = run.circumvents.front();
+  const RunResult first = Solve(
+      [&] {
+        Scenario bare = s;
+        bare.params.algorithm.max_iterations = 0;
+        bare.params.algorithm.restarts = 0;
+        return bare;
+      }(),
+      Strategy::kPaper);
+  ASSERT_TRUE(first.log.front().hit.has_value());
+  EXPECT_LE(c.t_enter, first.log.front().hit->t_enter);
+  EXPECT_GE(c.t_exit, first.log.front().hit->t_exit);
+}
+
+// Reported as it is: the paper's rule fails on some seeds without restarts, and says why.
+TEST(StrategyTest, PaperRuleOutcomeOnTask1And3IsReportedPerSeed) {
+  for (const Scenario& base : {testing::Task1(), testing::Task3()}) {
+    int failures = 0;
+    for (std::uint64_t seed = 0; seed < 12; ++seed) {
+      Scenario s = base;
+      s.params.algorithm.seed = seed;
+      s.params.algorithm.restarts = 0;
+      const RunResult run = Solve(s, Strategy::kPaper);
+      if (run.status != RunStatus::kSuccess) {
+        ++failures;
+        EXPECT_FALSE(run.reason.empty());
+      } else {
+        EXPECT_TRUE(Verify(s, run).ok());
+      }
+    }
+    EXPECT_GT(failures, 0) << base.name << ": the random rule is not infallible";
+    EXPECT_LT(failures, 12) << base.name;
+    // The projection rule has no draw: it solves it whatever the seed.
+    EXPECT_EQ(Solve(base, Strategy::kProjection).status, RunStatus::kSuccess) << base.name;
+  }
+}
+
+TEST(StrategyTest, DeterministicAndIndependentOfTheSeed) {
+  Scenario s = testing::PaperFig();
+  for (Strategy strategy : {Strategy::kProjection, Strategy::kSearch}) {
+    s.params.algorithm.strategy = strategy;
+    s.params.algorithm.seed = 1;
+    const SynthesisResult a = Synthesize(s);
+    s.params.algorithm.seed = 77;
+    const SynthesisResult b = Synthesize(s);
+    ASSERT_EQ(a.runs.size(), b.runs.size());
+    for (std::size_t k = 0; k < a.runs.size(); ++k) {
+      EXPECT_EQ(a.runs[k].status, b.runs[k].status);
+      ASSERT_EQ(a.runs[k].circumvents.size(), b.runs[k].circumvents.size());
+      for (std::size_t c = 0; c < a.runs[k].circumvents.size(); ++c) {
+        EXPECT_EQ(a.runs[k].circumvents[c].t_enter, b.runs[k].circumvents[c].t_enter);
+        EXPECT_EQ(a.runs[k].circumvents[c].side, b.runs[k].circumvents[c].side);
+      }
+    }
+  }
+}
+
+TEST(StrategyTest, RandomArenasVerifiedAndMerged) {
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::map<Strategy, int> successes;
+  int valid = 0;
+  for (int index = 0; index < 60; ++index) {
+    Scenario s = testing::EmptyArena(Vec({0, 0}), Vec({1, 1}), Vec({0.5, 0.5, 0.0}));
+    const double tx = 3.2 + 1.2 * u(rng), ty = 0.3 + 4.2 * u(rng);
+    s.target.box = {Vec({tx, ty}), Vec({tx + 0.5, ty + 0.5})};
+    s.starts = {Vec({0.3 + 0.8 * u(rng), 0.3 + 4.4 * u(rng), 0.0})};
+    for (int j = 0; j < 3; ++j) {
+      const double x = 1.4 + 1.6 * u(rng), y = 4.0 * u(rng);
+      s.obstacles.push_back(testing::BoxObstacle(std::string("b").append(std::to_string(j)),
+                                                 Vec({x, y}), Vec({x + 0.3, y + 0.3 + u(rng)})));
+    }
+    s.params.algorithm.max_iterations = 10;
+    s.params.algorithm.restarts = 1;
+    if (!Validate(s).empty() || StartProblem(s, 0)) continue;
+    ++valid;
+    for (Strategy strategy : {Strategy::kPaper, Strategy::kProjection, Strategy::kSearch}) {
+      const RunResult run = Solve(s, strategy);
+      if (run.status == RunStatus::kSuccess) {
+        ++successes[strategy];
+        EXPECT_TRUE(Verify(s, run).ok()) << ToString(strategy) << " arena " << index;
+      }
+      // Merged circumvents: search always; projection unless its fallback (the paper's rule) ran.
+      if (strategy == Strategy::kSearch ||
+          (strategy == Strategy::kProjection && run.attempts == 1)) {
+        ExpectNoStackedCircumvents(run);
+      }
+      if (std::getenv("FUNNELRAS_VERBOSE") && run.status != RunStatus::kSuccess) {
+        std::printf("arena %d %s: %s\n", index, ToString(strategy), run.reason.c_str());
+      }
+    }
+  }
+  EXPECT_GT(valid, 30);
+  EXPECT_GE(successes[Strategy::kSearch], successes[Strategy::kPaper]);
+  std::printf("random arenas: %d valid; successes paper %d, projection %d, search %d\n", valid,
+              successes[Strategy::kPaper], successes[Strategy::kProjection],
+              successes[Strategy::kSearch]);
+}
+
+}  // namespace
+}  // namespace funnelras

@@ -3,3 +3,8 @@ add_executable(engine_bench engine_bench.cpp ${PROJECT_SOURCE_DIR}/tests/test_ut
 target_include_directories(engine_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(engine_bench PRIVATE funnelras::engine benchmark::benchmark
                       funnelras_warnings)
+
+# Strategies compared on seeded arena families: `build/bench/strategy_report [ARENAS_PER_FAMILY]`.
+add_executable(strategy_report strategy_report.cpp ${PROJECT_SOURCE_DIR}/tests/test_util.cpp)
+target_include_directories(strategy_report PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(strategy_report PRIVATE funnelras::engine funnelras_warnings)

@@ -266,6 +266,34 @@ INSTANTIATE_TEST_SUITE_P(Codec, BadScenario, ::testing::ValuesIn(BadCases()),
                            return std::string(test.param.name);
                          });
 
+TEST(Codec, StrategiesAndRobotRadius) {
+  json document = BaseScenario();
+  document["params"]["robot"]["radius"] = 0.2;
+  document["params"]["algorithm"]["strategy"] = "search";
+  const Scenario s = ScenarioFromJson(document);
+  EXPECT_DOUBLE_EQ(s.params.robot.radius, 0.2);
+  EXPECT_EQ(s.params.algorithm.strategy, Strategy::kSearch);
+  const json encoded = ScenarioToJson(s);
+  EXPECT_DOUBLE_EQ(encoded["params"]["robot"]["radius"].get<double>(), 0.2);
+  EXPECT_EQ(encoded["params"]["algorithm"]["strategy"], "search");
+  // A point robot writes no robot group, so the paper's examples round-trip unchanged.
+  EXPECT_FALSE(ScenarioToJson(ScenarioFromJson(BaseScenario()))["params"].contains("robot"));
+
+  document["params"]["robot"]["radius"] = -1.0;
+  auto errors = DecodeErrors(document);
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(errors.front().pointer, "/params/robot/radius");
+  document["params"]["robot"] = {{"radius", 0.1}, {"size", 2}};
+  errors = DecodeErrors(document);
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(errors.front().pointer, "/params/robot/size");
+  document["params"].erase("robot");
+  document["params"]["algorithm"]["strategy"] = "greedy";
+  errors = DecodeErrors(document);
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(errors.front().pointer, "/params/algorithm/strategy");
+}
+
 TEST(Codec, BaseScenariosAreValid) {
   EXPECT_TRUE(DecodeErrors(BaseScenario()).empty()) << Listing(DecodeErrors(BaseScenario()));
   EXPECT_TRUE(DecodeErrors(Base3d()).empty()) << Listing(DecodeErrors(Base3d()));

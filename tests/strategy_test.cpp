@@ -152,3 +152,74 @@ TEST(StrategyTest, RandomArenasVerifiedAndMerged) {
 
 }  // namespace
 }  // namespace funnelras
+
+namespace funnelras {
+namespace {
+
+TEST(RobotRadiusTest, ClearanceIsAtLeastTheRadius) {
+  for (Strategy strategy : {Strategy::kPaper, Strategy::kProjection, Strategy::kSearch}) {
+    Scenario s = testing::Task1();
+    s.params.robot.radius = 0.15;
+    s.params.algorithm.strategy = strategy;
+    const RunResult run = Synthesize(s).runs[0];
+    ASSERT_EQ(run.status, RunStatus::kSuccess) << ToString(strategy) << ": " << run.reason;
+    const Verification v = Verify(s, run);
+    EXPECT_TRUE(v.ok()) << ToString(strategy) << ": "
+                        << (v.violations.empty() ? "" : v.violations.front());
+    ASSERT_TRUE(run.metrics.min_clearance.has_value());
+    EXPECT_GE(*run.metrics.min_clearance, 0.15) << ToString(strategy);
+    // And the disc stays inside the state space.
+    for (const auto& x : run.trajectory.x) {
+      EXPECT_GE(x.head(2).minCoeff(), 0.15);
+      EXPECT_LE(x.head(2).maxCoeff(), 5.0 - 0.15);
+    }
+  }
+}
+
+TEST(RobotRadiusTest, APointRobotsControllerIsRejectedForADisc) {
+  // A trajectory that passes an obstacle closer than the radius fails the disc's verifier.
+  Scenario s = testing::PaperFig();
+  const SynthesisResult points = Synthesize(s);
+  const RunResult& close = points.runs[2];  // T3 passes within 0.003 of an obstacle
+  ASSERT_TRUE(close.metrics.min_clearance.has_value());
+  ASSERT_LT(*close.metrics.min_clearance, 0.05);
+  s.params.robot.radius = 0.05;
+  const Verification v = Verify(s, close);
+  EXPECT_FALSE(v.avoids_obstacles);
+  ASSERT_FALSE(v.violations.empty());
+  EXPECT_NE(v.violations.front().find("radius"), std::string::npos);
+}
+
+TEST(RobotRadiusTest, InflationAndValidation) {
+  Scenario s = testing::PaperFig();
+  s.obstacles.push_back({"tri", std::make_shared<PolygonShape>(std::vector<Eigen::Vector2d>{
+                                    {0.5, 3.5}, {1.0, 3.5}, {0.75, 4.0}})});
+  s.params.robot.radius = 0.1;
+  const Scenario work = Inflated(s);
+  EXPECT_EQ(work.state_space.lower, Vec({0.1, 0.1}));
+  EXPECT_EQ(work.state_space.upper, Vec({4.9, 4.9}));
+  for (std::size_t j = 0; j < s.obstacles.size(); ++j) {
+    // A point 0.099 outside the original lies inside the grown shape; the grown shape is a
+    // superset of the Minkowski sum.
+    const Box b = s.obstacles[j].shape->BoundingBox();
+    const Vector beside = Vec({b.lower[0] - 0.099, 0.5 * (b.lower[1] + b.upper[1])});
+    if (s.obstacles[j].shape->SignedDistance(beside) < 0.1) {
+      EXPECT_TRUE(work.obstacles[j].shape->Contains(beside)) << s.obstacles[j].id;
+    }
+  }
+  s.params.robot.radius = 3.0;
+  ASSERT_FALSE(Validate(s).empty());
+  EXPECT_EQ(Validate(s).front().pointer, "/params/robot/radius");
+  s.params.robot.radius = -0.1;
+  EXPECT_EQ(Validate(s).front().pointer, "/params/robot/radius");
+  // A start closer than the radius to an obstacle is rejected.
+  s = testing::Task1();
+  s.params.robot.radius = 0.3;
+  s.starts[0] = Vec({1.8, 3.0, 0.0});  // 0.2 left of the block
+  const auto problem = StartProblem(s, 0);
+  ASSERT_TRUE(problem.has_value());
+  EXPECT_NE(problem->message.find("radius"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace funnelras

@@ -1,5 +1,6 @@
 #include "funnelras/scenario.h"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -109,7 +110,80 @@ double RhoInfBound(const Scenario& scenario, int i) {
   return std::min(scenario.params.funnel.rho0, to_face / c);
 }
 
+namespace {
+
+std::shared_ptr<const Shape> Grown(const Shape& shape, double r) {
+  switch (shape.kind()) {
+    case ShapeKind::kBox: {
+      const Box& b = static_cast<const BoxShape&>(shape).box();
+      return std::make_shared<BoxShape>(b.lower.array() - r, b.upper.array() + r);
+    }
+    case ShapeKind::kBall: {
+      const auto& ball = static_cast<const BallShape&>(shape);
+      return std::make_shared<BallShape>(ball.center(), ball.radius() + r);
+    }
+    case ShapeKind::kPolygon: {
+      // Move every edge out by r and intersect neighbouring edges' lines.
+      const auto& v = static_cast<const PolygonShape&>(shape).vertices();
+      const std::size_t n = v.size();
+      std::vector<Eigen::Vector2d> normals(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector2d e = v[(i + 1) % n] - v[i];
+        normals[i] = Eigen::Vector2d(e.y(), -e.x()).normalized();
+      }
+      std::vector<Eigen::Vector2d> grown(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector2d& a = normals[(i + n - 1) % n];
+        const Eigen::Vector2d& b = normals[i];
+        // Solve a·p = a·v_i + r and b·p = b·v_i + r.
+        Eigen::Matrix2d m;
+        m << a.x(), a.y(), b.x(), b.y();
+        const Eigen::Vector2d rhs(a.dot(v[i]) + r, b.dot(v[i]) + r);
+        grown[i] = m.inverse() * rhs;
+      }
+      return std::make_shared<PolygonShape>(std::move(grown));
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+Scenario Inflated(const Scenario& scenario) {
+  const double r = scenario.params.robot.radius;
+  if (!(r > 0.0)) return scenario;
+  Scenario work = scenario;
+  work.state_space.lower.array() += r;
+  work.state_space.upper.array() -= r;
+  for (auto& obstacle : work.obstacles) {
+    if (obstacle.shape) obstacle.shape = Grown(*obstacle.shape, r);
+  }
+  return work;
+}
+
 std::vector<FieldError> Validate(const Scenario& scenario) {
+  const double radius = scenario.params.robot.radius;
+  if (!std::isfinite(radius) || radius < 0.0) {
+    return {{"/params/robot/radius", "must be a finite number, zero or more"}};
+  }
+  if (radius > 0.0) {
+    const Box& x = scenario.state_space;
+    if (x.lower.size() == x.upper.size() && x.lower.size() > 0 &&
+        !((x.upper - x.lower).array() > 2.0 * radius).all()) {
+      return {{"/params/robot/radius", "a robot of radius " + Str(radius) +
+                                           " does not fit in the state space"}};
+    }
+    Scenario point = scenario;
+    point.params.robot.radius = 0.0;
+    auto errors = Validate(point);
+    if (!errors.empty()) return errors;
+    // The same checks in the arena the robot's centre sees.
+    Scenario work = Inflated(scenario);
+    work.params.robot.radius = 0.0;
+    errors = Validate(work);
+    for (auto& e : errors) e.message += " (with the obstacles grown by the robot's radius)";
+    return errors;
+  }
   Checker check;
   int n = 0;
   try {
@@ -228,7 +302,10 @@ std::vector<FieldError> Validate(const Scenario& scenario) {
   return check.Take();
 }
 
-std::optional<FieldError> StartProblem(const Scenario& scenario, std::size_t index) {
+std::optional<FieldError> StartProblem(const Scenario& original, std::size_t index) {
+  const Scenario scenario = Inflated(original);
+  const std::string grown =
+      original.params.robot.radius > 0.0 ? " (grown by the robot's radius)" : "";
   const std::string pointer = JsonPointerAppend("/starts", index);
   const Vector& start = scenario.starts.at(index);
   const auto model = MakeModel(scenario.model);
@@ -248,11 +325,13 @@ std::optional<FieldError> StartProblem(const Scenario& scenario, std::size_t ind
     position[k] = start[model->constrained()[static_cast<std::size_t>(k)]];
   }
   if (!scenario.state_space.ContainsStrictly(position)) {
-    return FieldError{pointer, "the start must lie in the interior of the state space"};
+    return FieldError{pointer, "the start must lie in the interior of the state space" +
+                                   std::string(grown.empty() ? "" : ", a robot's radius from "
+                                                                    "its faces")};
   }
   for (const auto& obstacle : scenario.obstacles) {
     if (obstacle.shape->Contains(position)) {
-      return FieldError{pointer, "the start lies inside obstacle \"" + obstacle.id + "\""};
+      return FieldError{pointer, "the start lies inside obstacle \"" + obstacle.id + "\"" + grown};
     }
   }
   return std::nullopt;

@@ -26,7 +26,11 @@ const char* ToString(RunStatus status) {
 }
 
 AdaptiveFunnel BuildFunnel(const Scenario& scenario, std::vector<Circumvent> circumvents) {
-  return AdaptiveFunnel(ReachFunnel(scenario.state_space, scenario.eta(), scenario.params.funnel),
+  // The robot's centre lives in the state space shrunk by its radius.
+  Box space = scenario.state_space;
+  space.lower.array() += scenario.params.robot.radius;
+  space.upper.array() -= scenario.params.robot.radius;
+  return AdaptiveFunnel(ReachFunnel(space, scenario.eta(), scenario.params.funnel),
                         std::move(circumvents), scenario.params.adaptation,
                         scenario.params.smooth_max);
 }
@@ -112,9 +116,13 @@ struct Candidate {
 
 class RunSynthesizer {
  public:
-  RunSynthesizer(const Scenario& scenario, const ControlAffineModel& model,
-                 const SynthesisOptions& options, const StopCondition& stop, std::size_t index)
+  /// `scenario` is the arena the robot's centre sees (Inflated, radius 0); `original` is the
+  /// user's, against which the metrics are measured.
+  RunSynthesizer(const Scenario& scenario, const Scenario& original,
+                 const ControlAffineModel& model, const SynthesisOptions& options,
+                 const StopCondition& stop, std::size_t index)
       : scenario_(scenario),
+        original_(original),
         model_(model),
         options_(options),
         stop_(stop),
@@ -204,7 +212,7 @@ class RunSynthesizer {
   }
 
   RunResult Finish(RunResult run) {
-    if (!run.trajectory.empty()) run.metrics = ComputeMetrics(scenario_, run.trajectory);
+    if (!run.trajectory.empty()) run.metrics = ComputeMetrics(original_, run.trajectory);
     return run;
   }
 
@@ -545,7 +553,7 @@ class RunSynthesizer {
         RunResult candidate;
         candidate.circumvents = e.circumvents;
         candidate.trajectory = e.sim.trajectory;
-        const Verification v = Verify(scenario_, candidate);
+        const Verification v = Verify(original_, candidate);
         if (!v.ok()) e.problem = "fails the verifier: " + v.violations.front();
       }
       IterationRecord record = Record(e, static_cast<int>(nodes.size()), d);
@@ -615,6 +623,7 @@ class RunSynthesizer {
   }
 
   const Scenario& scenario_;
+  const Scenario& original_;
   const ControlAffineModel& model_;
   const SynthesisOptions& options_;
   const StopCondition& stop_;
@@ -631,6 +640,8 @@ SynthesisResult Synthesize(const Scenario& scenario, const SynthesisOptions& opt
   if (auto errors = Validate(scenario); !errors.empty()) throw ScenarioError(std::move(errors));
   const auto started = std::chrono::steady_clock::now();
   const auto model = MakeModel(scenario.model);
+  Scenario work = Inflated(scenario);
+  work.params.robot.radius = 0.0;  // already applied
   SynthesisResult result;
   for (std::size_t s = 0; s < scenario.starts.size(); ++s) {
     RunResult run;
@@ -646,7 +657,8 @@ SynthesisResult Synthesize(const Scenario& scenario, const SynthesisOptions& opt
       run.stopped = true;
       run.reason = "not attempted: stopped by the caller's deadline";
     } else {
-      run = internal::RunSynthesizer(scenario, *model, options, stop, s).Run(scenario.starts[s]);
+      run = internal::RunSynthesizer(work, scenario, *model, options, stop, s)
+                .Run(scenario.starts[s]);
       result.stopped = result.stopped || run.stopped;
     }
     result.runs.push_back(std::move(run));

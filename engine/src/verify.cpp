@@ -77,6 +77,10 @@ Verification Verify(const Scenario& scenario, const RunResult& run) {
   const auto model = MakeModel(scenario.model);
   const auto& constrained = model->constrained();
   const AdaptiveFunnel funnel = BuildFunnel(scenario, run.circumvents);
+  const double radius = scenario.params.robot.radius;
+  Box space = scenario.state_space;  // where the robot's centre may go
+  space.lower.array() += radius;
+  space.upper.array() -= radius;
   const auto note = [&v](bool* flag, const std::string& what) {
     if (*flag) v.violations.push_back(what);
     *flag = false;
@@ -90,11 +94,14 @@ Verification Verify(const Scenario& scenario, const RunResult& run) {
           q == 0 ? tr.t[s] : tr.t[s] + (tr.t[s + 1] - tr.t[s]) * q / static_cast<double>(pieces);
       const Vector p = Position(q == 0 ? tr.x[s] : tr.StateAt(t), constrained);
       for (const auto& obstacle : scenario.obstacles) {
-        if (v.avoids_obstacles && obstacle.shape->SignedDistance(p) <= 0.0) {
-          note(&v.avoids_obstacles, "enters obstacle \"" + obstacle.id + "\"" + At(t));
+        if (v.avoids_obstacles && obstacle.shape->SignedDistance(p) <= radius) {
+          note(&v.avoids_obstacles,
+               (radius > 0.0 ? "comes within the robot's radius of obstacle \""
+                             : "enters obstacle \"") +
+                   obstacle.id + "\"" + At(t));
         }
       }
-      if (v.stays_in_state_space && !scenario.state_space.Contains(p)) {
+      if (v.stays_in_state_space && !space.Contains(p)) {
         note(&v.stays_in_state_space, "leaves the state space" + At(t));
       }
     }
@@ -126,7 +133,7 @@ Verification Verify(const Scenario& scenario, const RunResult& run) {
     note(&v.reaches_target, "does not end in the target" + At(tr.t_end()));
     v.stays_in_target = false;
   } else if (!Certify(funnel, tr.t_end(), tr.alpha.back().data(), scenario.target.box,
-                      scenario.obstacles)) {
+                      Inflated(scenario).obstacles)) {
     note(&v.stays_in_target,
          "ends in the target, but the funnel does not lie inside it for good" + At(tr.t_end()));
   }

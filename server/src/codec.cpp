@@ -434,7 +434,8 @@ Obstacle DecodeObstacle(Decoder& d, const json& value, std::size_t index, const 
 void DecodeParams(Decoder& d, const json& value, Params* params) {
   const std::string pointer = "/params";
   if (!d.Object(value, pointer,
-                {"funnel", "controller", "circumvent", "adaptation", "smooth_max", "algorithm"},
+                {"robot", "funnel", "controller", "circumvent", "adaptation", "smooth_max",
+                 "algorithm"},
                 "the parameters")) {
     return;
   }
@@ -447,6 +448,7 @@ void DecodeParams(Decoder& d, const json& value, Params* params) {
     std::vector<NumberField> fields;
   };
   const std::vector<Group> groups = {
+      {"robot", {{"radius", &params->robot.radius}}},
       {"funnel",
        {{"rho0", &params->funnel.rho0},
         {"rho_inf", &params->funnel.rho_inf},
@@ -971,6 +973,10 @@ nlohmann::json ScenarioToJson(const Scenario& scenario) {
         {"seed", p.algorithm.seed},
         {"horizon", Finite(p.algorithm.horizon, "horizon")}}},
   };
+  // Written only when set, so the paper's examples (point robots) round-trip unchanged.
+  if (p.robot.radius != 0.0) {
+    params["robot"] = {{"radius", Finite(p.robot.radius, "robot radius")}};
+  }
 
   return {{"format", kScenarioFormat},
           {"name", scenario.name},

@@ -304,6 +304,9 @@ constexpr const char* kDocument = R"json({
         "additionalProperties": false,
         "description": "Every field is optional, with the paper's value as default.",
         "properties": {
+          "robot": { "type": "object", "additionalProperties": false,
+            "properties": { "radius": { "type": "number", "minimum": 0,
+                                        "description": "the robot as a disc: obstacles grow and the state-space faces move in by this much; default 0 (a point)" } } },
           "funnel": { "type": "object", "additionalProperties": false,
             "properties": { "rho0": { "type": "number" }, "rho_inf": { "type": "number" },
                             "decay": { "type": "number" } } },
@@ -319,7 +322,8 @@ constexpr const char* kDocument = R"json({
             "properties": { "nu": { "type": "number" } } },
           "algorithm": { "type": "object", "additionalProperties": false,
             "properties": {
-              "strategy": { "enum": ["paper", "projection", "search"] },
+              "strategy": { "enum": ["paper", "projection", "search"],
+                            "description": "paper: the paper's random rule; projection: deterministic projection windows with merging (the paper's rule if that fails); search: best-first search over both" },
               "max_iterations": { "type": "integer", "minimum": 1 },
               "restarts": { "type": "integer", "minimum": 0 },
               "seed": { "type": "integer", "minimum": 0 },

@@ -66,7 +66,15 @@ struct AlgorithmParams {
   double horizon = 20.0;    // s
 };
 
+/// The robot as a disc (ball) instead of a point.
+struct RobotParams {
+  /// Obstacles grow and the state-space faces move in by this much, in synthesis and in the
+  /// verifier, which then asks for a clearance of at least the radius.
+  double radius = 0.0;
+};
+
 struct Params {
+  RobotParams robot;
   FunnelParams funnel;
   ControllerParams controller;
   CircumventParams circumvent;
@@ -110,5 +118,10 @@ std::optional<FieldError> StartProblem(const Scenario& scenario, std::size_t ind
 double RhoInfBound(const Scenario& scenario, int i);
 
 const char* ToString(Strategy strategy);
+
+/// The scenario the synthesizer works in for a robot of radius r: every obstacle grown by r
+/// (boxes and polygons by their faces, a superset of the Minkowski sum; balls exactly) and the
+/// state space shrunk by r. The scenario itself when r = 0.
+Scenario Inflated(const Scenario& scenario);
 
 }  // namespace funnelras

@@ -1,0 +1,353 @@
+// Real-browser tests of the front-end: Debian's chromium driven by playwright-core against the
+// real `funnelras serve` on an ephemeral port. Run: FUNNELRAS_BIN=build/server/funnelras node --test tests/browser/
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn } from 'node:child_process';
+import { createRequire } from 'node:module';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const root = path.resolve(here, '..', '..');
+// playwright-core is a devDependency of web/ (one `npm ci` installs the page and the tests).
+const { chromium } = createRequire(path.join(root, 'web', 'package.json'))('playwright-core');
+
+const BIN = process.env.FUNNELRAS_BIN || path.join(root, 'build', 'server', 'funnelras');
+const OUT = process.env.FUNNELRAS_BROWSER_OUT || path.join(path.dirname(path.dirname(path.resolve(BIN))), 'browser');
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+fs.mkdirSync(OUT, { recursive: true });
+
+let server, base, context, profile;
+const consoleErrors = [];
+
+function startServer() {
+  return new Promise((resolve, reject) => {
+    const p = spawn(BIN, ['serve', '--host', '127.0.0.1', '--port', '0', '--examples', path.join(root, 'examples'),
+      '--web', path.join(root, 'web')], { stdio: ['ignore', 'ignore', 'pipe'] });
+    let err = '';
+    const timer = setTimeout(() => reject(new Error('server did not report its port: ' + err)), 15000);
+    p.stderr.setEncoding('utf8');
+    p.stderr.on('data', (d) => {
+      err += d;
+      const m = err.match(/listening on (http:\/\/[0-9.]+:\d+)/);
+      if (m && !base) { clearTimeout(timer); base = m[1]; resolve(p); }
+    });
+    p.on('exit', (code) => { if (!base) { clearTimeout(timer); reject(new Error(`server exited ${code}: ${err}`)); } });
+  });
+}
+
+before(async () => {
+  server = await startServer();
+  profile = fs.mkdtempSync(path.join(os.tmpdir(), 'funnelras-chromium-'));
+  context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    acceptDownloads: true,
+    viewport: { width: 1280, height: 800 },
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync',
+      '--enable-unsafe-swiftshader'],
+  });
+});
+
+after(async () => {
+  if (context) await context.close();
+  if (server) server.kill('SIGTERM');
+  if (profile) fs.rmSync(profile, { recursive: true, force: true });
+});
+
+async function openPage(url = base + '/') {
+  const page = await context.newPage();
+  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(`${m.text()} (${page.url().slice(0, 60)})`); });
+  page.on('pageerror', (e) => consoleErrors.push(String(e)));
+  page.on('requestfailed', (r) => { if (!/^blob:|^data:/.test(r.url())) consoleErrors.push(`request failed: ${r.url()}`); });
+  page.on('request', (r) => { const u = r.url(); if (!u.startsWith(base) && !/^(blob|data):/.test(u)) consoleErrors.push(`external request: ${u}`); });
+  await page.goto(url);
+  await settled(page);
+  return page;
+}
+
+// Waits until the newest edit has been synthesized and drawn.
+async function settled(page) {
+  await page.waitForFunction(() => {
+    const p = window.__funnelras;
+    return p && !p.inFlight && p.drawnVersion === p.version && p.version > 0;
+  }, null, { timeout: 30000 });
+}
+const scenario = (page) => page.evaluate(() => window.__funnelras.getScenario());
+
+// Loads an example through the picker and waits until it is drawn.
+async function pickExample(page, name) {
+  const v = await page.evaluate(() => window.__funnelras.version);
+  await page.selectOption('#example-picker', name);
+  await page.waitForFunction((old) => window.__funnelras.version > old, v);
+  await settled(page);
+}
+const freshPaperFig = (page) => pickExample(page, 'paper-fig');
+
+async function centerOf(page, testid) {
+  const b = await page.getByTestId(testid).boundingBox();
+  return { x: b.x + b.width / 2, y: b.y + b.height / 2 };
+}
+
+async function drag(page, from, to, steps = 8) {
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move(to.x, to.y, { steps });
+  await page.mouse.up();
+}
+
+test('the page loads paper-fig synthesized, with no console errors', async () => {
+  const page = await openPage();
+  await page.evaluate(() => localStorage.clear());
+  await page.goto(base + '/');
+  await settled(page);
+  const sc = await scenario(page);
+  assert.equal(sc.name, 'paper-fig');
+  await page.waitForFunction(() => /last synthesis took [0-9.]+ ms, 3\/3 runs succeeded/.test(document.getElementById('status').textContent));
+  for (const k of [0, 1, 2]) assert.ok((await page.getByTestId(`traj-${k}`).getAttribute('points')).split(' ').length > 10);
+  assert.equal(await page.locator('#runs .st-success').count(), 3);
+  const shot = path.join(OUT, 'ui-paper-fig.png');
+  await page.screenshot({ path: shot });
+  fs.copyFileSync(shot, path.join(root, 'tests', 'data', 'ui-paper-fig.png'));
+  for (const tab of ['input', 'tube', 'iterations', 'funnels']) {
+    await page.click(`#tab-${tab}`);
+    await page.waitForTimeout(tab === 'tube' ? 800 : 200);
+    await page.screenshot({ path: path.join(OUT, `ui-tab-${tab}.png`) });
+  }
+  await page.setViewportSize({ width: 1920, height: 1080 });
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: path.join(OUT, 'ui-paper-fig-1920.png') });
+  await page.setViewportSize({ width: 1280, height: 800 });
+  // the scrubber and the keyboard move the markers
+  const m0 = await page.getByTestId('marker-0').getAttribute('cx');
+  await page.locator('#arena').focus();
+  for (let i = 0; i < 10; i++) await page.keyboard.press('ArrowRight');
+  assert.notEqual(await page.getByTestId('marker-0').getAttribute('cx'), m0);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('picking an example draws its trajectories', async () => {
+  const page = await openPage();
+  await pickExample(page, 'task2');
+  assert.equal((await scenario(page)).name, 'task2');
+  const pts = (await page.getByTestId('traj-0').getAttribute('points')).split(' ');
+  assert.ok(pts.length > 10);
+  await page.screenshot({ path: path.join(OUT, 'ui-task2.png') });
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('dragging an obstacle onto a path sends a request and redraws', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  const before = await page.getByTestId('traj-2').getAttribute('points');
+  const requests = await page.evaluate(() => window.__funnelras.requests);
+  // T3 runs along the top; drop the disc onto the middle of its path
+  const pts = before.split(' ').map((p) => p.split(',').map(Number));
+  const [mx, my] = pts[Math.floor(pts.length * 0.25)];
+  const box = await page.locator('#arena').boundingBox();
+  await drag(page, await centerOf(page, 'obstacle-2'), { x: box.x + mx, y: box.y + my });
+  await settled(page);
+  assert.ok(await page.evaluate(() => window.__funnelras.requests) > requests);
+  const after = await page.getByTestId('traj-2').getAttribute('points');
+  assert.notEqual(after, before);
+  const sc = await scenario(page);
+  assert.notDeepEqual(sc.obstacles[2].center, [3.9, 3.6]);
+  await page.screenshot({ path: path.join(OUT, 'ui-drag.png') });
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('toolbar adds a box, a disc and a start; Delete removes; a fast drag does not queue requests', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  const n0 = (await scenario(page)).obstacles.length;
+  const box = await page.locator('#arena').boundingBox();
+  await page.click('button[data-tool=box]');
+  await page.mouse.click(box.x + box.width * 0.3, box.y + box.height * 0.8);
+  await settled(page);
+  let sc = await scenario(page);
+  assert.equal(sc.obstacles.length, n0 + 1);
+  assert.equal(sc.obstacles[n0].shape, 'box');
+  await page.click('button[data-tool=disc]');
+  await page.mouse.click(box.x + box.width * 0.6, box.y + box.height * 0.5);
+  await settled(page);
+  sc = await scenario(page);
+  assert.equal(sc.obstacles[n0 + 1].shape, 'ball');
+  // the rim handle resizes the disc
+  const rim = await centerOf(page, 'handle-rim');
+  await drag(page, rim, { x: rim.x + 15, y: rim.y });
+  await settled(page);
+  assert.ok((await scenario(page)).obstacles[n0 + 1].radius > 0.3);
+  await page.keyboard.press('Delete');
+  await settled(page);
+  assert.equal((await scenario(page)).obstacles.length, n0 + 1);
+  await page.click('button[data-tool=start]');
+  await page.mouse.click(box.x + box.width * 0.45, box.y + box.height * 0.15);
+  await settled(page);
+  assert.equal((await scenario(page)).starts.length, 4);
+  // Shift keeps a drag on one axis
+  const s3 = await centerOf(page, 'start-3');
+  const before = (await scenario(page)).starts[3];
+  await page.keyboard.down('Shift');
+  await drag(page, s3, { x: s3.x + 40, y: s3.y + 12 });
+  await page.keyboard.up('Shift');
+  await settled(page);
+  const after = (await scenario(page)).starts[3];
+  assert.equal(after[1], before[1]);
+  assert.ok(after[0] > before[0]);
+  // 40 pointer moves in a row: at most one request in flight, the newest edit drawn last
+  const r0 = await page.evaluate(() => window.__funnelras.requests);
+  const c = await centerOf(page, 'obstacle-0');
+  await drag(page, c, { x: c.x + 60, y: c.y }, 40);
+  await settled(page);
+  const sent = (await page.evaluate(() => window.__funnelras.requests)) - r0;
+  assert.ok(sent >= 1 && sent <= 41, `sent ${sent}`);
+  assert.equal(await page.evaluate(() => window.__funnelras.maxInFlight), 1);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test("a bad value shows the server's error next to its field", async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await page.fill('#p-adaptation-mu', '10');
+  await page.press('#p-adaptation-mu', 'Enter');
+  await settled(page);
+  const slot = page.locator('[data-error-for="/params/adaptation/mu"]');
+  await page.waitForFunction(() => document.querySelector('[data-error-for="/params/adaptation/mu"]').textContent.length > 0);
+  const sc = await scenario(page);
+  const res = await fetch(base + '/api/v1/synthesize', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(sc) });
+  assert.equal(res.status, 422);
+  const problem = await res.json();
+  const err = problem.errors.find((e) => e.pointer === '/params/adaptation/mu');
+  assert.ok(err);
+  assert.equal(await slot.textContent(), err.message);
+  assert.ok(await page.locator('[data-param="adaptation.mu"]').evaluate((e) => e.classList.contains('has-error')));
+  await page.screenshot({ path: path.join(OUT, 'ui-error.png') });
+  // an obstacle's error highlights the obstacle in the arena (undo from the arena, not the field)
+  await page.locator('#arena').focus();
+  await page.keyboard.press('Control+z');
+  await settled(page);
+  assert.equal(await slot.textContent(), '');
+  await page.click('[data-testid="obstacle-2"]');
+  await page.fill('input[aria-label="radius"]', '-1');
+  await page.press('input[aria-label="radius"]', 'Enter');
+  await settled(page);
+  await page.waitForFunction(() => document.querySelector('[data-testid="obstacle-2"]').classList.contains('hl'));
+  assert.match(await page.locator('#arena-error').textContent(), /\/obstacles\/2\/radius/);
+  assert.match(await page.locator('#selection .field-error').textContent(), /\/obstacles\/2\/radius/);
+  await page.screenshot({ path: path.join(OUT, 'ui-error-obstacle.png') });
+  // leave a valid design behind (it is kept in localStorage for the next page)
+  await page.locator('#arena').focus();
+  await page.keyboard.press('Control+z');
+  await settled(page);
+  assert.equal(await page.locator('#arena-error').isHidden(), true);
+  await page.close();
+  // the 422 responses are expected; the page itself must not log errors
+  assert.deepEqual(consoleErrors.filter((e) => !/422/.test(e)), []);
+  consoleErrors.length = 0;
+});
+
+test('undo restores the previous arena, redo reapplies', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  const a = await scenario(page);
+  const trajA = await page.getByTestId('traj-0').getAttribute('points');
+  const c = await centerOf(page, 'obstacle-0');
+  await drag(page, c, { x: c.x + 40, y: c.y - 30 });
+  await settled(page);
+  const b = await scenario(page);
+  assert.notDeepEqual(b.obstacles[0], a.obstacles[0]);
+  await page.keyboard.press('Control+z');
+  await settled(page);
+  assert.deepEqual(await scenario(page), a);
+  assert.equal(await page.getByTestId('traj-0').getAttribute('points'), trajA);
+  await page.keyboard.press('Control+Shift+z');
+  await settled(page);
+  assert.deepEqual(await scenario(page), b);
+  await page.keyboard.press('Control+z');
+  await page.keyboard.press('Control+y');
+  await settled(page);
+  assert.deepEqual(await scenario(page), b);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('export and re-import give the same scenario', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  const c = await centerOf(page, 'start-1');
+  await drag(page, c, { x: c.x + 20, y: c.y + 25 });
+  await settled(page);
+  const exported = await scenario(page);
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.selectOption('#export-picker', 'scenario')]);
+  const file = path.join(OUT, 'exported-scenario.json');
+  await dl.saveAs(file);
+  assert.deepEqual(JSON.parse(fs.readFileSync(file, 'utf8')), exported);
+  // other exports work too
+  const [csv] = await Promise.all([page.waitForEvent('download'), page.selectOption('#export-picker', 'csv')]);
+  await csv.saveAs(path.join(OUT, 'exported-trajectories.csv'));
+  assert.match(fs.readFileSync(path.join(OUT, 'exported-trajectories.csv'), 'utf8').split('\n')[0], /^run,t,x1,x2,x3,u1,u2,u3$/);
+  await pickExample(page, 'task1');
+  assert.notDeepEqual(await scenario(page), exported);
+  await page.setInputFiles('#import-file', file);
+  await settled(page);
+  await page.waitForFunction(() => window.__funnelras.getScenario().name === 'paper-fig');
+  await settled(page);
+  assert.deepEqual(await scenario(page), exported);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('the URL reopens the same design', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  const c = await centerOf(page, 'obstacle-1');
+  await drag(page, c, { x: c.x - 30, y: c.y + 10 });
+  await settled(page);
+  const design = await scenario(page);
+  await page.click('#btn-share');
+  await page.waitForFunction(() => location.hash.startsWith('#s='));
+  const url = page.url();
+  // a later edit changes what localStorage holds; the link must still give the shared design
+  await pickExample(page, 'task3');
+  await page.close();
+  const again = await openPage(url);
+  assert.deepEqual(await scenario(again), design);
+  // the last design is kept in localStorage: a plain address reopens it
+  await pickExample(again, 'task3');
+  await again.close();
+  const last = await openPage(base + '/');
+  assert.equal((await scenario(last)).name, 'task3');
+  await last.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('edit-to-redraw time on paper-fig (measured, not asserted)', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  const times = [], parts = [];
+  for (let i = 0; i < 20; i++) {
+    const c = await centerOf(page, 'obstacle-2');
+    const d = i % 2 === 0 ? 6 : -6;
+    const t0 = await page.evaluate(() => performance.now());
+    await drag(page, c, { x: c.x + d, y: c.y }, 2);
+    await settled(page);
+    const ms = await page.evaluate((s) => performance.now() - s, t0);
+    times.push(ms);
+    parts.push(await page.evaluate(() => [window.__funnelras.lastRoundTripMs, window.__funnelras.lastRenderMs, window.__funnelras.lastLatencyMs]));
+  }
+  times.sort((a, b) => a - b);
+  const median = (times[9] + times[10]) / 2;
+  const med = (xs) => { const v = [...xs].sort((a, b) => a - b); return (v[9] + v[10]) / 2; };
+  console.log(`edit-to-redraw on paper-fig (in the page, last edit of a drag to its redraw): median ${med(parts.map((p) => p[2])).toFixed(1)} ms over ${times.length} drags; ` +
+    `request round trip median ${med(parts.map((p) => p[0])).toFixed(1)} ms, redraw median ${med(parts.map((p) => p[1])).toFixed(1)} ms`);
+  console.log(`edit-to-redraw on paper-fig (seen by the test: whole drag to settled): median ${median.toFixed(1)} ms (min ${times[0].toFixed(1)}, max ${times[times.length - 1].toFixed(1)})`);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});

@@ -1,0 +1,165 @@
+// Time plots with uPlot: one funnel band plot per constrained component (lower/upper as a band,
+// the trajectory inside, circumvent windows shaded) and one plot per input component.
+// All plots share one time axis: cursor and zoom are synchronised, the scrubber sets a cursor.
+import uPlot from 'uplot';
+import { COLORS } from './util.js';
+
+const NAMES = ['x₁', 'x₂', 'x₃', 'x₄', 'x₅', 'x₆', 'x₇', 'x₈'];
+
+function shadePlugin(windows) {
+  return {
+    hooks: {
+      drawClear: (u) => {
+        const ctx = u.ctx;
+        ctx.save();
+        for (const w of windows) {
+          const a = u.valToPos(w[0], 'x', true), b = u.valToPos(w[1], 'x', true);
+          ctx.fillStyle = w[2] === 'lower' ? 'rgba(230,126,34,0.16)' : 'rgba(155,89,182,0.16)';
+          ctx.fillRect(a, u.bbox.top, Math.max(1, b - a), u.bbox.height);
+        }
+        ctx.restore();
+      },
+    },
+  };
+}
+
+// Resample ys (rows) from ts onto grid tq (both increasing).
+function resample(ts, rows, k, tq) {
+  const out = new Array(tq.length);
+  let j = 0;
+  for (let q = 0; q < tq.length; q++) {
+    const t = tq[q];
+    while (j < ts.length - 2 && ts[j + 1] < t) j++;
+    if (t <= ts[0]) { out[q] = rows[0][k]; continue; }
+    if (t >= ts[ts.length - 1]) { out[q] = rows[ts.length - 1][k]; continue; }
+    const a = (t - ts[j]) / ((ts[j + 1] - ts[j]) || 1);
+    out[q] = rows[j][k] + a * (rows[j + 1][k] - rows[j][k]);
+  }
+  return out;
+}
+
+export class Plots {
+  constructor(funnelsEl, inputEl) {
+    this.fEl = funnelsEl; this.iEl = inputEl;
+    this.plots = [];
+    this.syncing = false;
+    this.ro = new ResizeObserver(() => this.resize());
+    this.ro.observe(funnelsEl); this.ro.observe(inputEl);
+  }
+
+  destroy() { for (const p of this.plots) p.u.destroy(); this.plots = []; this.fEl.innerHTML = ''; this.iEl.innerHTML = ''; }
+
+  sizeFor(container, n) {
+    const r = container.getBoundingClientRect();
+    const w = Math.max(200, (r.width - 16 - 8 * (n - 1)) / n);
+    const h = Math.max(110, r.height - 58);
+    return { width: Math.floor(w), height: Math.floor(h) };
+  }
+
+  resize() {
+    for (const p of this.plots) {
+      const box = p.container.getBoundingClientRect();
+      if (box.width === 0) continue;
+      const n = p.container.querySelectorAll('.plot').length;
+      p.u.setSize(this.sizeFor(p.container, n));
+    }
+  }
+
+  onScale(u) {
+    if (this.syncing) return;
+    this.syncing = true;
+    const { min, max } = u.scales.x;
+    for (const p of this.plots) if (p.u !== u) p.u.setScale('x', { min, max });
+    this.syncing = false;
+  }
+
+  make(container, title, opts, data, n) {
+    const div = document.createElement('div');
+    div.className = 'plot';
+    const h = document.createElement('h4');
+    h.textContent = title;
+    div.appendChild(h);
+    container.appendChild(div);
+    const size = this.sizeFor(container, n);
+    const self = this;
+    const u = new uPlot({
+      ...size,
+      cursor: { y: false, sync: { key: 'funnelras-time' }, drag: { x: true, y: false } },
+      scales: { x: { time: false } },
+      legend: { show: true },
+      hooks: { setScale: [(uu, key) => { if (key === 'x') self.onScale(uu); }] },
+      ...opts,
+    }, data, div);
+    this.plots.push({ u, container });
+    return u;
+  }
+
+  // result: the API result; k: index of the run shown; tmax: shared time range
+  update(result, k, tmax) {
+    this.destroy();
+    const run = result && result.runs[k];
+    if (!run || !run.funnel || !run.funnel.t || run.funnel.t.length < 2) {
+      const msg = run ? `run T${k + 1}: ${run.status}${run.reason ? ' — ' + run.reason : ''} (no trajectory)` : 'no result yet';
+      this.fEl.innerHTML = `<p class="hint"></p>`; this.fEl.firstChild.textContent = msg;
+      this.iEl.innerHTML = `<p class="hint"></p>`; this.iEl.firstChild.textContent = msg;
+      return;
+    }
+    const col = COLORS[k % COLORS.length];
+    const f = run.funnel, tj = run.trajectory;
+    const nc = f.lower[0].length;
+    const same = f.t.length === tj.t.length && f.t.every((v, i) => v === tj.t[i]);
+    for (let i = 0; i < nc; i++) {
+      const lower = f.lower.map((r) => r[i]);
+      const upper = f.upper.map((r) => r[i]);
+      const xs = same ? tj.x.map((r) => r[i]) : resample(tj.t, tj.x, i, f.t);
+      const windows = (run.circumvents || []).filter((c) => c.dim === i).map((c) => [c.center - c.radius, c.center + c.radius, c.side]);
+      this.make(this.fEl, `funnel on ${NAMES[i] || 'x' + (i + 1)} (shaded: circumvent windows)`, {
+        plugins: [shadePlugin(windows)],
+        series: [
+          { label: 't [s]', value: (u, v) => v == null ? '—' : v.toFixed(3) },
+          { label: 'lower', stroke: 'rgba(31,111,235,0.8)', width: 1, value: (u, v) => v == null ? '—' : v.toFixed(3) },
+          { label: 'upper', stroke: 'rgba(31,111,235,0.8)', width: 1, value: (u, v) => v == null ? '—' : v.toFixed(3) },
+          { label: NAMES[i] || `x${i + 1}`, stroke: col, width: 2, value: (u, v) => v == null ? '—' : v.toFixed(3) },
+        ],
+        bands: [{ series: [2, 1], fill: 'rgba(31,111,235,0.12)' }],
+        scales: { x: { time: false } },
+        axes: [{ label: 't [s]', labelSize: 18 }, { size: 50 }],
+      }, [f.t, lower, upper, xs], nc);
+    }
+    const m = tj.u[0] ? tj.u[0].length : 0;
+    for (let j = 0; j < m; j++) {
+      this.make(this.iEl, `input u${j + 1}`, {
+        series: [
+          { label: 't [s]', value: (u, v) => v == null ? '—' : v.toFixed(3) },
+          { label: `u${j + 1}`, stroke: col, width: 1.5, value: (u, v) => v == null ? '—' : v.toFixed(2) },
+        ],
+        scales: { x: { time: false } },
+        axes: [{ label: 't [s]', labelSize: 18 }, { size: 60 }],
+      }, [tj.t, tj.u.map((r) => r[j])], m);
+    }
+  }
+
+  setTime(t) {
+    for (const p of this.plots) {
+      const u = p.u;
+      if (!u.bbox || u.bbox.width === 0) continue;
+      const left = u.valToPos(t, 'x');
+      if (!(left >= 0 && left <= u.bbox.width / devicePixelRatio + 1)) continue;
+      u.setCursor({ left, top: 10 }, false);
+    }
+  }
+
+  // One PNG of every plot canvas in a container.
+  toCanvas(container) {
+    const canvases = [...container.querySelectorAll('canvas')];
+    if (!canvases.length) return null;
+    const w = canvases.reduce((a, c) => a + c.width, 0), h = Math.max(...canvases.map((c) => c.height));
+    const out = document.createElement('canvas');
+    out.width = w; out.height = h;
+    const ctx = out.getContext('2d');
+    ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, w, h);
+    let x = 0;
+    for (const c of canvases) { ctx.drawImage(c, x, 0); x += c.width; }
+    return out;
+  }
+}

@@ -1,0 +1,178 @@
+// The 3D tube view: (x1, x2, t) with t vertical (the paper's Fig. 1): the funnel of the chosen
+// run as a translucent tube, obstacles as prisms over the time range, every trajectory, markers.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { COLORS, sampleAt } from './util.js';
+
+export function webglAvailable() {
+  try {
+    const c = document.createElement('canvas');
+    return !!(c.getContext('webgl2') || c.getContext('webgl'));
+  } catch { return false; }
+}
+
+export class Tube {
+  constructor(container) {
+    this.container = container;
+    this.ok = webglAvailable();
+    if (!this.ok) {
+      container.innerHTML = '<p class="hint">The 3D view needs WebGL, which this browser does not offer.</p>';
+      return;
+    }
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
+    this.renderer.setClearColor(0xffffff, 1);
+    container.appendChild(this.renderer.domElement);
+    this.renderer.domElement.setAttribute('aria-label', '3D funnel tube');
+    this.scene = new THREE.Scene();
+    this.camera = new THREE.PerspectiveCamera(28, 1, 0.01, 1000);
+    this.camera.up.set(0, 0, 1);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.addEventListener('change', () => this.draw());
+    this.scene.add(new THREE.AmbientLight(0xffffff, 1.6));
+    const dl = new THREE.DirectionalLight(0xffffff, 1.4);
+    dl.position.set(1, -2, 3);
+    this.scene.add(dl);
+    this.group = new THREE.Group();
+    this.scene.add(this.group);
+    this.markers = [];
+    this.frame = { c: new THREE.Vector3(2.5, 2.5, 2.5), d: 10 };
+    new ResizeObserver(() => this.resize()).observe(container);
+  }
+
+  resize() {
+    if (!this.ok) return;
+    const r = this.container.getBoundingClientRect();
+    if (r.width < 10 || r.height < 10) return;
+    this.renderer.setSize(r.width, r.height);
+    this.camera.aspect = r.width / r.height;
+    this.camera.updateProjectionMatrix();
+    this.draw();
+  }
+
+  draw() { if (this.ok) this.renderer.render(this.scene, this.camera); }
+
+  clear() {
+    for (const o of [...this.group.children]) {
+      this.group.remove(o);
+      o.traverse((c) => { if (c.geometry) c.geometry.dispose(); if (c.material) c.material.dispose(); });
+    }
+    this.markers = [];
+  }
+
+  update(sc, result, k, tmax) {
+    if (!this.ok || !sc) return;
+    const first = !this.built;
+    this.built = true;
+    this.clear();
+    const lo = sc.state_space.lower, hi = sc.state_space.upper;
+    const span = Math.max(hi[0] - lo[0], hi[1] - lo[1]);
+    const T = tmax > 0 ? tmax : 1;
+    this.tScale = span / T;
+    const Z = (t) => t * this.tScale;
+    const H = span;
+    const g = this.group;
+    // floor: the state space and a time axis
+    const floor = new THREE.Mesh(new THREE.PlaneGeometry(hi[0] - lo[0], hi[1] - lo[1]),
+      new THREE.MeshBasicMaterial({ color: 0xf3f4f6, side: THREE.DoubleSide }));
+    floor.position.set((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, 0);
+    g.add(floor);
+    const edges = new THREE.LineSegments(new THREE.EdgesGeometry(new THREE.BoxGeometry(hi[0] - lo[0], hi[1] - lo[1], H)),
+      new THREE.LineBasicMaterial({ color: 0xbbbbbb }));
+    edges.position.set((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, H / 2);
+    g.add(edges);
+    const prism = (geom, x, y, color, opacity) => {
+      const m = new THREE.Mesh(geom, new THREE.MeshLambertMaterial({ color, transparent: true, opacity, depthWrite: opacity > 0.9 }));
+      m.position.set(x, y, H / 2);
+      g.add(m);
+      return m;
+    };
+    const t = sc.target;
+    prism(new THREE.BoxGeometry(t.upper[0] - t.lower[0], t.upper[1] - t.lower[1], H), (t.lower[0] + t.upper[0]) / 2,
+      (t.lower[1] + t.upper[1]) / 2, 0x22c55e, 0.25);
+    for (const o of sc.obstacles || []) {
+      if (o.shape === 'box') {
+        prism(new THREE.BoxGeometry(o.upper[0] - o.lower[0], o.upper[1] - o.lower[1], H), (o.lower[0] + o.upper[0]) / 2,
+          (o.lower[1] + o.upper[1]) / 2, 0x6b7280, 0.55);
+      } else if (o.shape === 'ball') {
+        const m = prism(new THREE.CylinderGeometry(o.radius, o.radius, H, 48), o.center[0], o.center[1], 0x6b7280, 0.55);
+        m.rotation.x = Math.PI / 2;
+      } else if (o.shape === 'polygon') {
+        const s = new THREE.Shape(o.vertices.map((v) => new THREE.Vector2(v[0], v[1])));
+        const m = new THREE.Mesh(new THREE.ExtrudeGeometry(s, { depth: H, bevelEnabled: false }),
+          new THREE.MeshLambertMaterial({ color: 0x6b7280, transparent: true, opacity: 0.55, depthWrite: false }));
+        g.add(m);
+      }
+    }
+    const runs = result ? result.runs : [];
+    // funnel tube of run k: four faces of the box [l0,u0] x [l1,u1] swept over t
+    const run = runs[k];
+    if (run && run.funnel && run.funnel.t.length > 1) {
+      const f = run.funnel;
+      const stride = Math.max(1, Math.floor(f.t.length / 400));
+      const idx = [];
+      for (let j = 0; j < f.t.length; j += stride) idx.push(j);
+      if (idx[idx.length - 1] !== f.t.length - 1) idx.push(f.t.length - 1);
+      const pos = [];
+      const ring = (j) => {
+        const l = f.lower[j], u = f.upper[j], z = Z(f.t[j]);
+        return [[l[0], l[1], z], [u[0], l[1], z], [u[0], u[1], z], [l[0], u[1], z]];
+      };
+      for (let q = 0; q + 1 < idx.length; q++) {
+        const a = ring(idx[q]), b = ring(idx[q + 1]);
+        for (let s = 0; s < 4; s++) {
+          const s2 = (s + 1) % 4;
+          pos.push(...a[s], ...a[s2], ...b[s2], ...a[s], ...b[s2], ...b[s]);
+        }
+      }
+      const geom = new THREE.BufferGeometry();
+      geom.setAttribute('position', new THREE.Float32BufferAttribute(pos, 3));
+      geom.computeVertexNormals();
+      g.add(new THREE.Mesh(geom, new THREE.MeshLambertMaterial({ color: 0x1f6feb, transparent: true, opacity: 0.18,
+        side: THREE.DoubleSide, depthWrite: false })));
+    }
+    runs.forEach((r, i) => {
+      const tj = r.trajectory;
+      if (!tj || tj.t.length < 2) return;
+      const stride = Math.max(1, Math.floor(tj.t.length / 1500));
+      const pts = [];
+      for (let j = 0; j < tj.t.length; j += stride) pts.push(new THREE.Vector3(tj.x[j][0], tj.x[j][1], Z(tj.t[j])));
+      const line = new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts),
+        new THREE.LineBasicMaterial({ color: COLORS[i % COLORS.length] }));
+      g.add(line);
+      const mk = new THREE.Mesh(new THREE.SphereGeometry(span * 0.012, 16, 12), new THREE.MeshBasicMaterial({ color: COLORS[i % COLORS.length] }));
+      mk.userData = { tj };
+      g.add(mk);
+      this.markers.push(mk);
+    });
+    this.frame = { c: new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, H / 2), d: span * 2.9 };
+    if (first) this.preset('iso');
+    this.setTime(this.time || 0);
+  }
+
+  setTime(t) {
+    this.time = t;
+    if (!this.ok) return;
+    for (const m of this.markers) {
+      const tj = m.userData.tj;
+      const p = sampleAt(tj.t, tj.x, t);
+      const tt = Math.min(t, tj.t[tj.t.length - 1]);
+      m.position.set(p[0], p[1], tt * (this.tScale || 1));
+    }
+    this.draw();
+  }
+
+  preset(name) {
+    if (!this.ok) return;
+    const { c, d } = this.frame;
+    const dir = name === 'top' ? new THREE.Vector3(0, -0.001, 1) : name === 'side' ? new THREE.Vector3(0, -1, 0.0001)
+      : new THREE.Vector3(1, -1.3, 0.9);
+    dir.normalize().multiplyScalar(d);
+    this.camera.position.copy(c).add(dir);
+    this.controls.target.copy(c);
+    this.controls.update();
+    this.draw();
+  }
+
+  toDataURL() { if (!this.ok) return null; this.draw(); return this.renderer.domElement.toDataURL('image/png'); }
+}

@@ -1,0 +1,42 @@
+export const COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#17becf', '#8c564b', '#e377c2', '#bcbd22', '#7f7f7f'];
+
+// Linear interpolation of rows xs (array of arrays) at time t; clamps to the ends.
+export function sampleAt(ts, xs, t) {
+  const n = ts.length;
+  if (!n) return null;
+  if (t <= ts[0]) return xs[0];
+  if (t >= ts[n - 1]) return xs[n - 1];
+  let lo = 0, hi = n - 1;
+  while (hi - lo > 1) { const m = (lo + hi) >> 1; if (ts[m] <= t) lo = m; else hi = m; }
+  const a = (t - ts[lo]) / (ts[hi] - ts[lo] || 1);
+  return xs[lo].map((v, i) => v + a * (xs[hi][i] - v));
+}
+
+export function download(name, data, type) {
+  const blob = data instanceof Blob ? data : new Blob([data], { type });
+  const url = URL.createObjectURL(blob);
+  const a = document.createElement('a');
+  a.href = url; a.download = name;
+  document.body.appendChild(a); a.click(); a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+export function fmt(v, d = 3) {
+  if (v === null || v === undefined) return '—';
+  if (typeof v !== 'number') return String(v);
+  if (Math.abs(v) >= 1000) return v.toFixed(0);
+  return String(Number(v.toPrecision(d)));
+}
+
+// UTF-8 safe base64url of a string and back.
+export function b64encode(s) {
+  const bytes = new TextEncoder().encode(s);
+  let bin = '';
+  for (const b of bytes) bin += String.fromCharCode(b);
+  return btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+}
+export function b64decode(s) {
+  const b = s.replace(/-/g, '+').replace(/_/g, '/');
+  const bin = atob(b + '==='.slice((b.length + 3) % 4));
+  return new TextDecoder().decode(Uint8Array.from(bin, (c) => c.charCodeAt(0)));
+}

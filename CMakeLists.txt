@@ -4,6 +4,8 @@ project(funnelras VERSION 0.1.0 LANGUAGES CXX)
 option(FUNNELRAS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FUNNELRAS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FUNNELRAS_BUILD_SERVER "Build the codec, the CLI and the HTTP server" ON)
+option(FUNNELRAS_BUILD_BROWSER_TESTS "Run the browser tests (node, npm ci in web/, Debian chromium)" ON)
+option(FUNNELRAS_BUILD_RENDER "Build the off-screen renderer (snapshot PNGs; OSMesa or EGL)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -22,6 +24,20 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.71 REQUIRED)  # header-only: Boost.Odeint
 
 add_subdirectory(engine)
+if(FUNNELRAS_BUILD_RENDER)
+  # GL contexts without a display: OSMesa and/or EGL (surfaceless); at least one is needed.
+  # glcorearb.h (libgl-dev) declares the GL 3.3 entry points, loaded at run time.
+  find_package(PNG REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(FUNNELRAS_OSMESA IMPORTED_TARGET osmesa)
+  pkg_check_modules(FUNNELRAS_EGL IMPORTED_TARGET egl)
+  find_path(FUNNELRAS_GLCOREARB_DIR GL/glcorearb.h REQUIRED)
+  if(NOT FUNNELRAS_OSMESA_FOUND AND NOT FUNNELRAS_EGL_FOUND)
+    message(FATAL_ERROR "FUNNELRAS_BUILD_RENDER needs OSMesa (libosmesa6-dev) or EGL "
+                        "(libegl-dev); install one or configure with -DFUNNELRAS_BUILD_RENDER=OFF")
+  endif()
+  add_subdirectory(engine/render)
+endif()
 if(FUNNELRAS_BUILD_SERVER)
   find_package(nlohmann_json 3.10 REQUIRED)
   add_subdirectory(server)

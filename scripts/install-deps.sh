@@ -9,6 +9,8 @@ packages=(
   nlohmann-json3-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev
+  libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev
+  libegl-mesa0 libgl1-mesa-dri
   curl python3
 )
 

@@ -16,6 +16,20 @@ add_executable(funnelras
 target_include_directories(funnelras PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(funnelras PRIVATE funnelras::codec funnelras_warnings)
 
+# Snapshots (CLI and HTTP): the result decoder and the request decoder over the renderer.
+if(TARGET funnelras_render)
+  add_library(funnelras_snapshot
+    src/snapshot.cpp
+  )
+  add_library(funnelras::snapshot ALIAS funnelras_snapshot)
+  target_include_directories(funnelras_snapshot PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
+  target_compile_features(funnelras_snapshot PUBLIC cxx_std_20)
+  target_link_libraries(funnelras_snapshot PUBLIC funnelras::codec funnelras::render
+                        PRIVATE funnelras_warnings)
+  target_compile_definitions(funnelras_snapshot PUBLIC FUNNELRAS_HAVE_RENDER)
+  target_link_libraries(funnelras PRIVATE funnelras::snapshot)
+endif()
+
 # HTTP server (cpp-httplib): routes, OpenAPI document, problem+json errors, static web/.
 find_package(Threads REQUIRED)
 # Debian ships cpp-httplib split: httplib.h declares, libcpp-httplib.so implements, and the
@@ -38,4 +52,7 @@ target_link_libraries(funnelras_http PUBLIC PkgConfig::CPP_HTTPLIB)
 target_compile_definitions(funnelras_http PUBLIC
   FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PRIVATE FUNNELRAS_VERSION="${PROJECT_VERSION}")
+if(TARGET funnelras_snapshot)
+  target_link_libraries(funnelras_http PUBLIC funnelras::snapshot)
+endif()
 target_link_libraries(funnelras PRIVATE funnelras::http)

@@ -22,8 +22,29 @@ if(FUNNELRAS_BUILD_SERVER)
     LIBS funnelras::codec)
   target_compile_definitions(codec_tests PRIVATE FUNNELRAS_CLI="$<TARGET_FILE:funnelras>")
   add_dependencies(codec_tests funnelras)
+  if(TARGET funnelras_snapshot)
+    # The CLI's snapshot subcommand is built: test it rather than its "not built" message.
+    target_compile_definitions(codec_tests PRIVATE FUNNELRAS_HAVE_RENDER)
+  endif()
 
   funnelras_add_test(server_tests
     SOURCES server_test.cpp
     LIBS funnelras::http)
+endif()
+
+# Browser tests: the page served by the real `funnelras serve` in Debian's headless chromium,
+# driven by playwright-core (a devDependency of web/; scripts/test.sh runs `npm ci` there).
+if(FUNNELRAS_BUILD_BROWSER_TESTS AND TARGET funnelras)
+  add_test(NAME browser_tests
+           COMMAND node --test ${CMAKE_CURRENT_SOURCE_DIR}/browser/
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(browser_tests PROPERTIES
+    ENVIRONMENT "FUNNELRAS_BIN=$<TARGET_FILE:funnelras>;FUNNELRAS_BROWSER_OUT=${CMAKE_BINARY_DIR}/browser"
+    TIMEOUT 900)
+endif()
+
+if(FUNNELRAS_BUILD_RENDER)
+  funnelras_add_test(render_tests
+    SOURCES render_test.cpp test_util.cpp
+    LIBS funnelras::render)
 endif()

@@ -219,6 +219,8 @@ TEST(Cli, UsageErrors) {
             2);
 }
 
+#ifndef FUNNELRAS_HAVE_RENDER
+
 TEST(Cli, HelpVersionAndSnapshot) {
   EXPECT_EQ(RunCli("--help > /dev/null", "help").status, 0);
   EXPECT_EQ(RunCli("--version > /dev/null", "version").status, 0);
@@ -226,6 +228,71 @@ TEST(Cli, HelpVersionAndSnapshot) {
   EXPECT_EQ(snapshot.status, 3);
   EXPECT_NE(snapshot.err.find("not built"), std::string::npos) << snapshot.err;
 }
+
+#else
+
+TEST(Cli, HelpVersionAndSnapshotUsage) {
+  EXPECT_EQ(RunCli("--help > /dev/null", "help").status, 0);
+  EXPECT_EQ(RunCli("--version > /dev/null", "version").status, 0);
+  const Outcome bare = RunCli("snapshot", "snapshot");
+  EXPECT_EQ(bare.status, 2);
+  EXPECT_NE(bare.err.find("missing the scenario file"), std::string::npos) << bare.err;
+  const std::string paper = Quote(Example("paper-fig").string());
+  const Outcome no_output = RunCli("snapshot " + paper, "snapshot-no-output");
+  EXPECT_EQ(no_output.status, 2);
+  EXPECT_NE(no_output.err.find("-o"), std::string::npos) << no_output.err;
+  const std::string out = Quote(::testing::TempDir() + "funnelras-cli-bad.png");
+  const Outcome wide = RunCli("snapshot " + paper + " -o " + out + " --width 5000", "wide");
+  EXPECT_EQ(wide.status, 2);
+  EXPECT_NE(wide.err.find("--width: width must be"), std::string::npos) << wide.err;
+  EXPECT_NE(wide.err.find("4096"), std::string::npos) << wide.err;
+  EXPECT_EQ(RunCli("snapshot " + paper + " -o " + out + " --gl glx", "gl").status, 2);
+  EXPECT_EQ(RunCli("snapshot " + paper + " -o " + out + " --view front", "view").status, 2);
+  const Outcome comps = RunCli("snapshot " + paper + " -o " + out + " --components 0,5", "comps");
+  EXPECT_EQ(comps.status, 2);
+  EXPECT_NE(comps.err.find("--components"), std::string::npos) << comps.err;
+}
+
+bool IsPng(const std::string& path) {
+  return ReadFile(path).rfind(std::string("\x89PNG\r\n\x1a\n", 8), 0) == 0;
+}
+
+TEST(Cli, SnapshotsAResultAndAFailedScenario) {
+  const std::string dir = ::testing::TempDir();
+  const std::string result = dir + "funnelras-cli-paper.json";
+  const std::string png = dir + "funnelras-cli-paper.png";
+  ASSERT_EQ(RunCli("synthesize -q " + Quote(Example("paper-fig").string()) + " -o " +
+                       Quote(result), "paper").status, 0);
+  const Outcome drawn = RunCli("snapshot " + Quote(Example("paper-fig").string()) + " --result " +
+                                   Quote(result) + " -o " + Quote(png) +
+                                   " --width 300 --height 200 --view top --run 2",
+                               "snapshot-result");
+  if (drawn.status == 4) GTEST_SKIP() << "no GL context here: " << drawn.err;
+  EXPECT_EQ(drawn.status, 0) << drawn.err;
+  EXPECT_NE(drawn.err.find("300x200"), std::string::npos) << drawn.err;
+  EXPECT_TRUE(IsPng(png));
+  // Synthesis that fails at the iteration cap still draws (the run is drawn as failed).
+  json scenario = json::parse(ReadFile(Example("task1").string()));
+  scenario["params"]["algorithm"]["max_iterations"] = 1;
+  scenario["params"]["algorithm"]["restarts"] = 0;
+  const std::string failing = dir + "funnelras-cli-failing.json";
+  std::ofstream(failing) << scenario.dump();
+  const Outcome failed = RunCli("snapshot " + Quote(failing) + " -o " + Quote(png), "failing");
+  EXPECT_EQ(failed.status, 0) << failed.err;
+  EXPECT_NE(failed.err.find("run 0: failed"), std::string::npos) << failed.err;
+  EXPECT_TRUE(IsPng(png));
+  // A result that does not fit the scenario names the field.
+  std::ofstream(result) << R"({"runs": [{"status": "success", "trajectory": {"t": [0], "x": [[1]]}}]})";
+  const Outcome bad = RunCli("snapshot " + Quote(Example("paper-fig").string()) + " --result " +
+                                 Quote(result) + " -o " + Quote(png), "bad-result");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("/runs/0/trajectory/x/0"), std::string::npos) << bad.err;
+  std::remove(result.c_str());
+  std::remove(png.c_str());
+  std::remove(failing.c_str());
+}
+
+#endif
 
 }  // namespace
 }  // namespace funnelras::codec

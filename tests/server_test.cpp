@@ -29,6 +29,9 @@
 #include "funnelras/codec.h"
 #include "funnelras/http_server.h"
 #include "funnelras/synthesize.h"
+#ifdef FUNNELRAS_HAVE_RENDER
+#include "funnelras/render.h"
+#endif
 
 // After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would
 // rewrite a parameter name inside Eigen's headers.
@@ -62,6 +65,24 @@ void WriteText(const fs::path& path, const std::string& text) {
 
 Json PaperFig() {
   return Json::parse(ReadText(fs::path(FUNNELRAS_EXAMPLES_DIR) / "paper-fig.json"));
+}
+
+// What POST /api/v1/snapshot answers here: 200 with the renderer and a GL context, 503 with
+// the renderer but no context, 501 in a build without the renderer.
+int SnapshotStatus() {
+#ifdef FUNNELRAS_HAVE_RENDER
+  static const int status = [] {
+    try {
+      render::Renderer renderer;
+      return 200;
+    } catch (const render::RenderError&) {
+      return 503;
+    }
+  }();
+  return status;
+#else
+  return 501;
+#endif
 }
 
 // A web directory with one file of each served type, inside a root that also holds a file
@@ -449,7 +470,8 @@ TEST_F(ServerTest, EveryRouteAnswersAsDocumented) {
     SCOPED_TRACE(route.method + " " + path);
     httplib::Result result = route.method == "GET" ? Get(path) : PostJson(path, PaperFig().dump());
     ASSERT_TRUE(result) << httplib::to_string(result.error());
-    EXPECT_EQ(result->status, route.path == "/api/v1/snapshot" ? 501 : 200) << result->body;
+    EXPECT_EQ(result->status, route.path == "/api/v1/snapshot" ? SnapshotStatus() : 200)
+        << result->body.substr(0, 400);
     std::string method = route.method == "GET" ? "get" : "post";
     const Json::json_pointer operation(
         "/paths/" + std::regex_replace(route.path, std::regex("/"), "~1") + "/" + method);
@@ -614,11 +636,138 @@ TEST_F(ServerTest, UnknownExampleIs404) {
   }
 }
 
+#ifndef FUNNELRAS_HAVE_RENDER
+
 TEST_F(ServerTest, SnapshotIsASeamAnswering501) {
   const Json problem = ExpectProblem(PostJson("/api/v1/snapshot", PaperFig().dump()), 501);
   EXPECT_EQ(problem["title"], "Renderer not built");
   EXPECT_NE(problem["detail"].get<std::string>().find("renderer not built"), std::string::npos);
 }
+
+#else
+
+class SnapshotRouteTest : public ServerTest {
+ protected:
+  void SetUp() override {
+    if (SnapshotStatus() != 200) GTEST_SKIP() << "no off-screen GL context on this machine";
+  }
+
+  // A 200 image/png response; returns the decoded image.
+  render::Image ExpectPng(const httplib::Result& result) {
+    EXPECT_TRUE(result) << httplib::to_string(result.error());
+    if (!result) return {};
+    EXPECT_EQ(result->status, 200) << result->body.substr(0, 400);
+    EXPECT_EQ(result->get_header_value("Content-Type"), "image/png");
+    const std::string& body = result->body;
+    EXPECT_EQ(body.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    try {
+      return render::DecodePng(std::vector<std::uint8_t>(body.begin(), body.end()));
+    } catch (const render::RenderError& e) {
+      ADD_FAILURE() << e.what();
+      return {};
+    }
+  }
+};
+
+TEST_F(SnapshotRouteTest, AScenarioIsSynthesizedAndDrawnAtTheAskedSize) {
+  Json scenario = PaperFig();
+  scenario["options"] = {{"width", 320}, {"height", 200}, {"view", "top"}};
+  const render::Image image = ExpectPng(PostJson("/api/v1/snapshot", scenario.dump()));
+  EXPECT_EQ(image.width, 320);
+  EXPECT_EQ(image.height, 200);
+  // Not a blank picture: something besides the white background is drawn.
+  std::size_t inked = 0;
+  for (std::size_t k = 0; k + 3 < image.rgba.size(); k += 4) {
+    if (image.rgba[k] < 200 || image.rgba[k + 1] < 200 || image.rgba[k + 2] < 200) ++inked;
+  }
+  EXPECT_GT(inked, image.rgba.size() / 4 / 20);
+}
+
+TEST_F(SnapshotRouteTest, AGivenResultIsDrawnAsItIs) {
+  const Json scenario_json = PaperFig();
+  const Scenario scenario = codec::ScenarioFromJson(scenario_json);
+  codec::ResultJsonOptions thin;
+  thin.max_samples = 41;  // keeps the body under the test server's 64 KiB
+  const Json result = codec::ResultToJson(scenario, funnelras::Synthesize(scenario), thin);
+  const Json body = {{"scenario", scenario_json},
+                     {"result", result},
+                     {"options", {{"width", 400}, {"height", 300}, {"run", 1}}}};
+  ASSERT_LT(body.dump().size(), kTestMaxBody);
+  const render::Image image = ExpectPng(PostJson("/api/v1/snapshot", body.dump()));
+  EXPECT_EQ(image.width, 400);
+  EXPECT_EQ(image.height, 300);
+  // Without options the default size.
+  const Json plain = {{"scenario", scenario_json}, {"result", result}};
+  const render::Image full = ExpectPng(PostJson("/api/v1/snapshot", plain.dump()));
+  EXPECT_EQ(full.width, 1024);
+  EXPECT_EQ(full.height, 768);
+}
+
+TEST_F(SnapshotRouteTest, BadOptionsAndResultsAre422NamingTheField) {
+  const Json scenario = PaperFig();
+  struct Case {
+    Json body;
+    std::string pointer;
+    std::string mentions;
+    std::string type;
+  };
+  auto wrapped = [&](const Json& options) {
+    return Json{{"scenario", scenario}, {"options", options}};
+  };
+  Json bare = scenario;
+  bare["options"] = {{"height", 4097}};
+  const std::vector<Case> cases = {
+      {wrapped({{"width", 5000}}), "/options/width", "4096", "invalid-options"},
+      {bare, "/options/height", "4096", "invalid-options"},
+      {wrapped({{"width", 0}}), "/options/width", "from 1", "invalid-options"},
+      {wrapped({{"width", 2.5}}), "/options/width", "whole number", "invalid-options"},
+      {wrapped({{"view", "front"}}), "/options/view", "iso", "invalid-options"},
+      {wrapped({{"zoom", 2}}), "/options/zoom", "unknown field", "invalid-options"},
+      {wrapped({{"components", {0, 0}}}), "/options/components/1", "differ", "invalid-options"},
+      {wrapped({{"components", {0, 2}}}), "/options/components/1", "does not exist",
+       "invalid-options"},
+      {wrapped({{"run", 3}}), "/options/run", "3 run", "invalid-options"},
+      {wrapped({{"elevation", 91}}), "/options/elevation", "-90 to 90", "invalid-options"},
+      {Json{{"scenario", scenario}, {"result", {{"runs", {{{"status", "won"}}}}}}},
+       "/result/runs/0/status", "success", "invalid-scenario"},
+      {Json{{"scenario", scenario}, {"picture", true}}, "/picture", "unknown field",
+       "invalid-scenario"},
+      {Json{{"scenario", Json{{"format", "funnel-ras/1"}}}}, "/scenario/model", "",
+       "invalid-scenario"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.body.dump().substr(0, 200));
+    const Json problem = ExpectProblem(PostJson("/api/v1/snapshot", c.body.dump()), 422);
+    EXPECT_TRUE(MessageMentions(problem, c.pointer, c.mentions)) << problem.dump();
+    EXPECT_EQ(problem["type"], "urn:funnelras:problem:" + c.type);
+  }
+}
+
+TEST_F(SnapshotRouteTest, WrongMediaTypeAndBadJsonAreProblems) {
+  ExpectProblem(PostJson("/api/v1/snapshot", PaperFig().dump(), "text/plain"), 415);
+  ExpectProblem(PostJson("/api/v1/snapshot", "{\"scenario\": "), 400);
+}
+
+TEST_F(SnapshotRouteTest, ConcurrentSnapshotsEachGetTheirOwnPicture) {
+  // One GL context serves every worker; each answer must still be its own size.
+  std::vector<std::future<std::pair<int, int>>> answers;
+  for (int k = 0; k < 4; ++k) {
+    answers.push_back(std::async(std::launch::async, [this, k] {
+      Json scenario = PaperFig();
+      scenario["options"] = {{"width", 200 + 10 * k}, {"height", 150 + 10 * k}};
+      const auto result = PostJson("/api/v1/snapshot", scenario.dump());
+      if (!result || result->status != 200) return std::pair{-1, -1};
+      const auto image =
+          render::DecodePng(std::vector<std::uint8_t>(result->body.begin(), result->body.end()));
+      return std::pair{image.width, image.height};
+    }));
+  }
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(answers[static_cast<std::size_t>(k)].get(), (std::pair{200 + 10 * k, 150 + 10 * k}));
+  }
+}
+
+#endif
 
 // ---- Bad requests ----
 

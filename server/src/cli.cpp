@@ -2,6 +2,8 @@
 
 #include <cerrno>
 #include <charconv>
+#include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +15,9 @@
 
 #include "funnelras/codec.h"
 #include "funnelras/error.h"
+#ifdef FUNNELRAS_HAVE_RENDER
+#include "snapshot.h"
+#endif
 
 namespace funnelras::cli {
 namespace {
@@ -201,10 +206,254 @@ int RunSynthesizeCommand(int argc, char** argv) {
   return RunSynthesize(*parsed, std::cout, std::cerr);
 }
 
+#ifdef FUNNELRAS_HAVE_RENDER
+
+namespace {
+
+std::optional<int> WholeArg(const std::string& text) {
+  int n = 0;
+  const auto [end, code] = std::from_chars(text.data(), text.data() + text.size(), n);
+  if (code != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return n;
+}
+
+std::optional<double> NumberArg(const std::string& text) {
+  // strtod reports overflow ("1e400") as ERANGE.
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(value)) {
+    return std::nullopt;
+  }
+  return value;
+}
+
+// The option a CheckOptions pointer concerns, for messages.
+std::string FlagFor(const std::string& pointer) {
+  const std::string name = pointer.substr(1, pointer.find('/', 1) - 1);
+  return "--" + name;
+}
+
+}  // namespace
+
+std::optional<SnapshotArgs> ParseSnapshotArgs(const std::vector<std::string>& args,
+                                              std::string* error) {
+  SnapshotArgs parsed;
+  bool have_path = false, have_output = false;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& arg = args[k];
+    auto value = [&](const char* option) -> const std::string* {
+      if (k + 1 >= args.size()) {
+        *error = std::string(option) + " needs a value";
+        return nullptr;
+      }
+      return &args[++k];
+    };
+    auto whole = [&](const char* option, int* out) {
+      const std::string* text = value(option);
+      if (text == nullptr) return false;
+      const auto n = WholeArg(*text);
+      if (!n) {
+        *error = std::string(option) + " needs a whole number, got \"" + *text + "\"";
+        return false;
+      }
+      *out = *n;
+      return true;
+    };
+    auto number = [&](const char* option, std::optional<double>* out) {
+      const std::string* text = value(option);
+      if (text == nullptr) return false;
+      const auto n = NumberArg(*text);
+      if (!n) {
+        *error = std::string(option) + " needs a number of degrees, got \"" + *text + "\"";
+        return false;
+      }
+      *out = *n;
+      return true;
+    };
+    if (arg == "-o" || arg == "--output") {
+      const std::string* path = value("-o");
+      if (path == nullptr) return std::nullopt;
+      parsed.output_path = *path;
+      have_output = true;
+    } else if (arg == "--result") {
+      const std::string* path = value("--result");
+      if (path == nullptr) return std::nullopt;
+      parsed.result_path = *path;
+    } else if (arg == "--width") {
+      if (!whole("--width", &parsed.options.width)) return std::nullopt;
+    } else if (arg == "--height") {
+      if (!whole("--height", &parsed.options.height)) return std::nullopt;
+    } else if (arg == "--view") {
+      const std::string* text = value("--view");
+      if (text == nullptr) return std::nullopt;
+      const auto view = render::ParseViewPreset(*text);
+      if (!view) {
+        *error = "--view needs iso, top or side, got \"" + *text + "\"";
+        return std::nullopt;
+      }
+      parsed.options.view = *view;
+    } else if (arg == "--azimuth") {
+      if (!number("--azimuth", &parsed.options.azimuth)) return std::nullopt;
+    } else if (arg == "--elevation") {
+      if (!number("--elevation", &parsed.options.elevation)) return std::nullopt;
+    } else if (arg == "--run") {
+      int run = 0;
+      if (!whole("--run", &run)) return std::nullopt;
+      parsed.options.run = run;
+    } else if (arg == "--components") {
+      const std::string* text = value("--components");
+      if (text == nullptr) return std::nullopt;
+      const auto comma = text->find(',');
+      const auto i = comma == std::string::npos ? std::nullopt : WholeArg(text->substr(0, comma));
+      const auto j = comma == std::string::npos ? std::nullopt : WholeArg(text->substr(comma + 1));
+      if (!i || !j) {
+        *error = "--components needs two indices as i,j (e.g. 0,1), got \"" + *text + "\"";
+        return std::nullopt;
+      }
+      parsed.options.components = {*i, *j};
+    } else if (arg == "--gl") {
+      const std::string* text = value("--gl");
+      if (text == nullptr) return std::nullopt;
+      const auto backend = render::ParseGlBackend(*text);
+      if (!backend) {
+        *error = "--gl needs auto, osmesa or egl, got \"" + *text + "\"";
+        return std::nullopt;
+      }
+      parsed.backend = *backend;
+    } else if (arg == "-q" || arg == "--quiet") {
+      parsed.quiet = true;
+    } else if (arg.size() > 1 && arg[0] == '-') {
+      *error = "unknown option " + arg;
+      return std::nullopt;
+    } else if (have_path) {
+      *error = "one scenario file only (got " + parsed.scenario_path + " and " + arg + ")";
+      return std::nullopt;
+    } else {
+      parsed.scenario_path = arg;
+      have_path = true;
+    }
+  }
+  if (!have_path) {
+    *error = "missing the scenario file";
+    return std::nullopt;
+  }
+  if (!have_output) {
+    *error = "missing -o OUT.png (- for standard output)";
+    return std::nullopt;
+  }
+  return parsed;
+}
+
+int RunSnapshot(const SnapshotArgs& args, std::ostream& out, std::ostream& err) {
+  const std::string& source = args.scenario_path == "-" ? "<stdin>" : args.scenario_path;
+  std::string error;
+  auto text = ReadAll(args.scenario_path, &error);
+  if (!text) {
+    err << "funnelras: " << error << "\n";
+    return kExitUsage;
+  }
+  Scenario scenario;
+  try {
+    scenario = codec::ScenarioFromJson(codec::ParseJson(*text));
+  } catch (const ScenarioError& e) {
+    PrintErrors(err, source, e.errors());
+    return kExitUsage;
+  }
+  SynthesisResult result;
+  if (args.result_path) {
+    auto result_text = ReadAll(*args.result_path, &error);
+    if (!result_text) {
+      err << "funnelras: " << error << "\n";
+      return kExitUsage;
+    }
+    try {
+      result = snapshot::ResultFromJson(codec::ParseJson(*result_text), scenario);
+    } catch (const ScenarioError& e) {
+      PrintErrors(err, *args.result_path, e.errors());
+      return kExitUsage;
+    }
+  }
+  // Options are checked before the synthesis, which may take a while; the run index against
+  // one run per start.
+  SynthesisResult shape;
+  shape.runs.resize(args.result_path ? result.runs.size() : scenario.starts.size());
+  const auto option_errors = render::CheckOptions(args.options, scenario, shape);
+  if (!option_errors.empty()) {
+    for (const auto& e : option_errors) {
+      err << "funnelras snapshot: " << FlagFor(e.pointer) << ": " << e.message << "\n";
+    }
+    return kExitUsage;
+  }
+  if (!args.result_path) {
+    result = Synthesize(scenario);
+    if (!args.quiet) {
+      for (std::size_t k = 0; k < result.runs.size(); ++k) {
+        err << RunSummary(k, result.runs[k]) << "\n";
+      }
+    }
+  }
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    render::Renderer renderer(args.backend);
+    const render::Image image = renderer.Render(scenario, result, args.options);
+    const auto png = render::EncodePng(image);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count();
+    if (args.output_path == "-") {
+      out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+      out.flush();
+    } else {
+      std::ofstream file(args.output_path, std::ios::binary | std::ios::trunc);
+      file.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+      file.close();
+      if (!file) {
+        err << "funnelras: cannot write " << args.output_path << ": "
+            << std::generic_category().message(errno) << "\n";
+        return kExitUsage;
+      }
+    }
+    if (!args.quiet) {
+      err << "snapshot: " << image.width << "x" << image.height << " "
+          << render::ToString(args.options.view) << " view, " << render::ToString(renderer.backend())
+          << " (" << renderer.gl_description() << "), " << Short(ms) << " ms"
+          << (args.output_path == "-" ? "" : ", written to " + args.output_path) << "\n";
+    }
+  } catch (const render::RenderError& e) {
+    err << "funnelras snapshot: " << e.what() << "\n";
+    return kExitRenderFailed;
+  }
+  return kExitOk;
+}
+
+int RunSnapshotCommand(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  for (const auto& arg : args) {
+    if (arg == "-h" || arg == "--help") {
+      PrintUsage(std::cout);
+      return kExitOk;
+    }
+  }
+  std::string error;
+  auto parsed = ParseSnapshotArgs(args, &error);
+  if (!parsed) {
+    std::cerr << "funnelras snapshot: " << error << "\n";
+    PrintUsage(std::cerr);
+    return kExitUsage;
+  }
+  return RunSnapshot(*parsed, std::cout, std::cerr);
+}
+
+#else
+
 int RunSnapshotCommand(int /*argc*/, char** /*argv*/) {
   std::cerr << "funnelras snapshot: not built: the renderer is not part of this build\n";
   return kExitNotBuilt;
 }
+
+#endif
 
 void PrintUsage(std::ostream& out) {
   out << "usage:\n"
@@ -215,7 +464,18 @@ void PrintUsage(std::ostream& out) {
          "      succeeded, 1 some run failed or was rejected, 2 unusable input.\n"
          "  funnelras serve [options]      the HTTP API and the browser studio\n"
          "                                 (funnelras serve --help)\n"
+#ifdef FUNNELRAS_HAVE_RENDER
+         "  funnelras snapshot SCENARIO.json [--result RESULT.json] -o OUT.png\n"
+         "                    [--width W] [--height H] [--view iso|top|side]\n"
+         "                    [--azimuth DEG] [--elevation DEG] [--run N] [--components i,j]\n"
+         "                    [--gl auto|osmesa|egl] [--quiet]\n"
+         "      render the funnel tube (x_i, x_j, t) to PNG without a display: the result as\n"
+         "      given, or a synthesis of SCENARIO.json. Sizes up to 4096; --components picks\n"
+         "      two constrained components (default 0,1); --gl auto tries OSMesa, then EGL.\n"
+         "      Exit status: 0 written, 2 unusable input, 4 no GL context or drawing failed.\n"
+#else
          "  funnelras snapshot ...         render the funnel tube to PNG (not in this build)\n"
+#endif
          "  funnelras --help | --version\n";
 }
 

@@ -21,6 +21,10 @@
 #include "funnelras/scenario.h"
 #include "funnelras/stop.h"
 #include "funnelras/synthesize.h"
+#ifdef FUNNELRAS_HAVE_RENDER
+#include "funnelras/render.h"
+#include "snapshot.h"
+#endif
 
 // After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would
 // rewrite a parameter name inside Eigen's headers.
@@ -204,7 +208,14 @@ struct HttpServer::Impl {
   void ListExamples(httplib::Response& res) const;
   void GetExample(const httplib::Request& req, httplib::Response& res) const;
   void Synthesize(const httplib::Request& req, httplib::Response& res) const;
-  void Snapshot(httplib::Response& res) const;
+  void Snapshot(const httplib::Request& req, httplib::Response& res) const;
+#ifdef FUNNELRAS_HAVE_RENDER
+  // The server's one renderer, created on first use; nullptr (and why) when no GL context.
+  render::Renderer* SharedRenderer(std::string* why) const;
+  mutable std::mutex renderer_mutex;
+  mutable std::unique_ptr<render::Renderer> shared_renderer;
+  mutable std::string renderer_error;
+#endif
   void Root(httplib::Response& res) const;
 
   httplib::Server::HandlerResponse OnError(const httplib::Request& req,
@@ -262,7 +273,11 @@ void HttpServer::Impl::Health(httplib::Response& res) const {
                     {"formats",
                      {{"scenario", codec::kScenarioFormat}, {"result", codec::kResultFormat}}},
                     {"threads", server.threads_},
+#ifdef FUNNELRAS_HAVE_RENDER
+                    {"renderer", true},
+#else
                     {"renderer", false},
+#endif
                     {"limits", LimitsToJson(server.options_.limits)},
                 });
 }
@@ -443,9 +458,112 @@ void HttpServer::Impl::Synthesize(const httplib::Request& req, httplib::Response
   SendJson(res, codec::ResultToJson(scenario, result));
 }
 
-void HttpServer::Impl::Snapshot(httplib::Response& res) const {
-  // The seam for the renderer: the route and its contract exist, the off-screen renderer
-  // does not yet.
+#ifdef FUNNELRAS_HAVE_RENDER
+
+render::Renderer* HttpServer::Impl::SharedRenderer(std::string* why) const {
+  // One GL context for the server, created on the first snapshot; the renderer serialises
+  // its calls (a context is current on one thread at a time). A failure is remembered: the
+  // libraries will not appear while the server runs.
+  std::lock_guard<std::mutex> lock(renderer_mutex);
+  if (!shared_renderer && renderer_error.empty()) {
+    try {
+      shared_renderer = std::make_unique<render::Renderer>(render::GlBackend::kAuto);
+    } catch (const render::RenderError& e) {
+      renderer_error = e.what();
+    }
+  }
+  *why = renderer_error;
+  return shared_renderer.get();
+}
+
+void HttpServer::Impl::Snapshot(const httplib::Request& req, httplib::Response& res) const {
+  if (!IsJsonMediaType(req.get_header_value("Content-Type"))) {
+    const std::string got = req.has_header("Content-Type")
+                                ? "\"" + req.get_header_value("Content-Type") + "\""
+                                : "no Content-Type";
+    SendProblem(res, {415,
+                      "unsupported-media-type",
+                      "",
+                      "POST /api/v1/snapshot takes application/json, got " + got,
+                      {}});
+    return;
+  }
+  Json doc;
+  try {
+    doc = codec::ParseJson(req.body);
+  } catch (const ScenarioError& e) {
+    SendProblem(res, {400, "invalid-json", "", e.what(), e.errors()});
+    return;
+  }
+  const bool wrapped = doc.is_object() && doc.contains("scenario");
+  const std::string scenario_at = wrapped ? "/scenario" : "";
+  auto prefixed = [&scenario_at](std::vector<FieldError> errors) {
+    for (auto& error : errors) error.pointer = scenario_at + error.pointer;
+    return errors;
+  };
+  if (auto errors = RawLimitErrors(wrapped ? doc["scenario"] : doc); !errors.empty()) {
+    SendProblem(res, {422, "limit-exceeded", "", errors.front().message,
+                      prefixed(std::move(errors))});
+    return;
+  }
+  snapshot::Request request;
+  try {
+    request = snapshot::DecodeRequest(doc);
+  } catch (const ScenarioError& e) {
+    // Options alone wrong (a size over 4096, say): the problem says so; otherwise the
+    // scenario or the result is.
+    const bool options_only =
+        std::all_of(e.errors().begin(), e.errors().end(),
+                    [](const FieldError& f) { return f.pointer.rfind("/options", 0) == 0; });
+    SendProblem(res, {422, options_only ? "invalid-options" : "invalid-scenario", "", e.what(),
+                      e.errors()});
+    return;
+  } catch (const std::invalid_argument& e) {
+    SendProblem(res, {422, "invalid-scenario", "", e.what(), {{"", e.what()}}});
+    return;
+  } catch (const Json::exception& e) {
+    SendProblem(res, {422, "invalid-scenario", "", e.what(), {{"", e.what()}}});
+    return;
+  }
+  if (!request.result) {
+    if (auto errors = LimitErrors(request.scenario); !errors.empty()) {
+      SendProblem(res, {422, "limit-exceeded", "", errors.front().message,
+                        prefixed(std::move(errors))});
+      return;
+    }
+    const StopCondition stop(Clock::now() + server.options_.limits.budget, &server.stopping_);
+    try {
+      request.result = funnelras::Synthesize(request.scenario, SynthesisOptions{}, stop);
+    } catch (const ScenarioError& e) {
+      SendProblem(res, {422, "invalid-scenario", "", e.what(), prefixed(e.errors())});
+      return;
+    }
+  }
+  std::string why;
+  render::Renderer* renderer = SharedRenderer(&why);
+  if (renderer == nullptr) {
+    SendProblem(res, {503, "renderer-unavailable", "Renderer unavailable",
+                      "this server cannot create an off-screen OpenGL context: " + why, {}});
+    return;
+  }
+  std::vector<std::uint8_t> png;
+  try {
+    png = render::EncodePng(renderer->Render(request.scenario, *request.result, request.options));
+  } catch (const ScenarioError& e) {
+    SendProblem(res, {422, "invalid-options", "", e.what(), e.errors()});
+    return;
+  } catch (const render::RenderError& e) {
+    SendProblem(res, {500, "render-failed", "", std::string("rendering failed: ") + e.what(), {}});
+    return;
+  }
+  res.status = 200;
+  res.set_content(std::string(png.begin(), png.end()), "image/png");
+}
+
+#else
+
+void HttpServer::Impl::Snapshot(const httplib::Request&, httplib::Response& res) const {
+  // This build has no off-screen renderer (FUNNELRAS_BUILD_RENDER=OFF).
   SendProblem(res, {501,
                     "renderer-not-built",
                     "Renderer not built",
@@ -453,6 +571,8 @@ void HttpServer::Impl::Snapshot(httplib::Response& res) const {
                     "/api/v1/snapshot cannot draw a PNG",
                     {}});
 }
+
+#endif
 
 void HttpServer::Impl::Root(httplib::Response& res) const {
   // Reached only when the static mount found no index.html.
@@ -595,8 +715,20 @@ void HttpServer::Install() {
   }
 
   Impl& impl = *impl_;
-  http.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
+  http.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
     t_request_start = Clock::now();
+    // Debian's libcpp-httplib compresses with Brotli at quality 11 whenever a client accepts
+    // "br": ~0.75 s for one paper-fig result (510 kB) and ~2.8 s for three.js, on every request
+    // a browser makes. Hide "br" so such clients get gzip (~30 ms for the same result). The
+    // Request object is the server's own non-const local, so writing its headers is defined.
+    auto& headers = const_cast<httplib::Request&>(req).headers;
+    const auto range = headers.equal_range("Accept-Encoding");
+    for (auto it = range.first; it != range.second; ++it) {
+      std::string& value = it->second;
+      for (auto pos = value.find("br"); pos != std::string::npos; pos = value.find("br", pos)) {
+        value.replace(pos, 2, "xx");
+      }
+    }
     return httplib::Server::HandlerResponse::Unhandled;
   });
   http.set_error_handler(httplib::Server::HandlerWithResponse(
@@ -635,7 +767,9 @@ void HttpServer::Install() {
       "POST", "/api/v1/synthesize",
       [&impl](const httplib::Request& req, httplib::Response& res) { impl.Synthesize(req, res); });
   impl.Add("POST", "/api/v1/snapshot",
-           [&impl](const httplib::Request&, httplib::Response& res) { impl.Snapshot(res); });
+           [&impl](const httplib::Request& req, httplib::Response& res) {
+             impl.Snapshot(req, res);
+           });
 }
 
 int HttpServer::Bind() {

@@ -135,19 +135,28 @@ constexpr const char* kDocument = R"json({
     "/api/v1/snapshot": {
       "post": {
         "operationId": "snapshot",
-        "summary": "Render the 3-D funnel tube of a scenario to PNG (not in this build)",
-        "description": "Reserved for the off-screen renderer. This build has none: every request is answered 501 with a problem whose title is \"Renderer not built\". A build with the renderer will answer image/png.",
+        "summary": "Render the 3-D funnel tube of a scenario to PNG",
+        "description": "Draws the funnel tube in (x_i, x_j, t) with the time axis vertical (the paper's 3-D figure): obstacles and the target as prisms along t, the funnel box [γL, γU] of each run as a translucent tube, each run's trajectory in its own colour (a failed run dashed, its end crossed in red), axes and a legend. The body is a scenario (synthesized first, under the same bounds and budget as /api/v1/synthesize), or {scenario, result} to draw a result as it is; either form takes an optional options object. Rendering is off-screen (OSMesa or EGL surfaceless) and serialised on one GL context. A build without the renderer answers 501 (renderer-not-built); a server that cannot create a GL context answers 503 (renderer-unavailable).",
         "requestBody": {
-          "required": false,
+          "required": true,
           "content": { "application/json": {
             "schema": { "anyOf": [
               { "$ref": "#/components/schemas/Scenario" },
-              { "type": "object", "required": ["scenario"],
+              { "type": "object", "required": ["scenario"], "additionalProperties": false,
                 "properties": { "scenario": { "$ref": "#/components/schemas/Scenario" },
-                                "result": { "$ref": "#/components/schemas/Result" } } } ] } } }
+                                "result": { "$ref": "#/components/schemas/Result" },
+                                "options": { "$ref": "#/components/schemas/SnapshotOptions" } } } ] } } }
         },
         "responses": {
+          "200": { "description": "The snapshot, width × height pixels, 8-bit RGBA",
+                   "content": { "image/png": { "schema": { "type": "string", "contentMediaType": "image/png" } } } },
+          "400": { "$ref": "#/components/responses/Problem" },
+          "413": { "$ref": "#/components/responses/Problem" },
+          "415": { "$ref": "#/components/responses/Problem" },
+          "422": { "$ref": "#/components/responses/Problem" },
+          "500": { "$ref": "#/components/responses/Problem" },
           "501": { "$ref": "#/components/responses/Problem" },
+          "503": { "$ref": "#/components/responses/Problem" },
           "default": { "$ref": "#/components/responses/Problem" }
         }
       }
@@ -156,17 +165,31 @@ constexpr const char* kDocument = R"json({
   "components": {
     "responses": {
       "Problem": {
-        "description": "An error (RFC 9457). 400 malformed JSON; 404 no such route or example; 405 wrong method (with an Allow header); 413 body over --max-body; 415 not application/json; 422 invalid scenario or a bound exceeded; 500 internal error; 501 not in this build.",
+        "description": "An error (RFC 9457). 400 malformed JSON; 404 no such route or example; 405 wrong method (with an Allow header); 413 body over --max-body; 415 not application/json; 422 invalid scenario or options, or a bound exceeded; 500 internal error; 501 not in this build; 503 no off-screen GL context on this server.",
         "content": { "application/problem+json": {
           "schema": { "$ref": "#/components/schemas/Problem" } } }
       }
     },
     "schemas": {
+      "SnapshotOptions": {
+        "type": "object",
+        "additionalProperties": false,
+        "description": "How to draw a snapshot; every field optional. A value out of range is a 422 whose error names /options/<field>.",
+        "properties": {
+          "width": { "type": "integer", "minimum": 1, "maximum": 4096, "default": 1024 },
+          "height": { "type": "integer", "minimum": 1, "maximum": 4096, "default": 768 },
+          "view": { "enum": ["iso", "top", "side"], "default": "iso", "description": "camera preset: iso (azimuth -60, elevation 25), top (-90, 90), side (-90, 0)" },
+          "azimuth": { "type": "number", "description": "degrees about the t axis from the x_i axis towards x_j; overrides the view's" },
+          "elevation": { "type": "number", "minimum": -90, "maximum": 90, "description": "degrees above the (x_i, x_j) plane; overrides the view's" },
+          "run": { "type": ["integer", "null"], "minimum": 0, "description": "the one run to draw (index into the result's runs); every run when absent or null" },
+          "components": { "type": "array", "items": { "type": "integer", "minimum": 0 }, "minItems": 2, "maxItems": 2, "default": [0, 1], "description": "the two constrained components drawn as the horizontal axes" }
+        }
+      },
       "Problem": {
         "type": "object",
         "required": ["type", "title", "status", "detail", "errors"],
         "properties": {
-          "type": { "type": "string", "description": "urn:funnelras:problem:<kind>, e.g. invalid-scenario, limit-exceeded, invalid-json, not-found, method-not-allowed, unsupported-media-type, body-too-large, internal-error, renderer-not-built" },
+          "type": { "type": "string", "description": "urn:funnelras:problem:<kind>, e.g. invalid-scenario, limit-exceeded, invalid-json, not-found, method-not-allowed, unsupported-media-type, body-too-large, internal-error, invalid-options, render-failed, renderer-not-built, renderer-unavailable" },
           "title": { "type": "string" },
           "status": { "type": "integer", "minimum": 400, "maximum": 599 },
           "detail": { "type": "string" },

@@ -1,0 +1,103 @@
+// Options, their names and their checks: no GL here.
+
+#include <cmath>
+#include <string>
+
+#include "funnelras/render.h"
+#include "scene.h"
+
+namespace funnelras::render {
+
+const char* ToString(GlBackend backend) {
+  switch (backend) {
+    case GlBackend::kAuto: return "auto";
+    case GlBackend::kOsMesa: return "osmesa";
+    case GlBackend::kEgl: return "egl";
+  }
+  return "auto";
+}
+
+std::optional<GlBackend> ParseGlBackend(std::string_view name) {
+  if (name == "auto") return GlBackend::kAuto;
+  if (name == "osmesa") return GlBackend::kOsMesa;
+  if (name == "egl") return GlBackend::kEgl;
+  return std::nullopt;
+}
+
+const char* ToString(ViewPreset view) {
+  switch (view) {
+    case ViewPreset::kIso: return "iso";
+    case ViewPreset::kTop: return "top";
+    case ViewPreset::kSide: return "side";
+  }
+  return "iso";
+}
+
+std::optional<ViewPreset> ParseViewPreset(std::string_view name) {
+  if (name == "iso") return ViewPreset::kIso;
+  if (name == "top") return ViewPreset::kTop;
+  if (name == "side") return ViewPreset::kSide;
+  return std::nullopt;
+}
+
+std::vector<FieldError> CheckOptions(const SnapshotOptions& options, const Scenario& scenario,
+                                     const SynthesisResult& result) {
+  std::vector<FieldError> errors;
+  const std::string size_rule = " must be a whole number of pixels from 1 to " +
+                                std::to_string(kMaxImageSize) + ", got ";
+  if (options.width < 1 || options.width > kMaxImageSize) {
+    errors.push_back({"/width", "width" + size_rule + std::to_string(options.width)});
+  }
+  if (options.height < 1 || options.height > kMaxImageSize) {
+    errors.push_back({"/height", "height" + size_rule + std::to_string(options.height)});
+  }
+  if (options.azimuth && !std::isfinite(*options.azimuth)) {
+    errors.push_back({"/azimuth", "azimuth must be a finite number of degrees"});
+  }
+  if (options.elevation &&
+      (!std::isfinite(*options.elevation) || std::fabs(*options.elevation) > 90.0)) {
+    errors.push_back({"/elevation", "elevation must be a number of degrees from -90 to 90"});
+  }
+  if (options.run && (*options.run < 0 || static_cast<std::size_t>(*options.run) >= result.runs.size())) {
+    errors.push_back({"/run", "run " + std::to_string(*options.run) + " does not exist: the result has " +
+                                  std::to_string(result.runs.size()) + " run(s), numbered from 0"});
+  }
+  const int dimension = scenario.state_space.dimension();
+  if (dimension < 2) {
+    errors.push_back({"/components", "the arena has " + std::to_string(dimension) +
+                                         " constrained component(s); a snapshot draws two"});
+  } else {
+    for (std::size_t k = 0; k < 2; ++k) {
+      const int c = options.components[k];
+      if (c < 0 || c >= dimension) {
+        errors.push_back({"/components/" + std::to_string(k),
+                          "component " + std::to_string(c) + " does not exist: the arena has " +
+                              std::to_string(dimension) + " constrained components, numbered from 0"});
+      }
+    }
+    if (options.components[0] == options.components[1]) {
+      errors.push_back({"/components/1", "the two components drawn must differ"});
+    }
+  }
+  return errors;
+}
+
+std::array<std::uint8_t, 4> Image::Pixel(int x, int y) const {
+  const std::size_t at = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                          static_cast<std::size_t>(x)) * 4;
+  return {rgba[at], rgba[at + 1], rgba[at + 2], rgba[at + 3]};
+}
+
+std::array<double, 2> ImagePosition(const Scenario& scenario, const SynthesisResult& result,
+                                    const SnapshotOptions& options, double xi, double xj,
+                                    double t) {
+  const auto errors = CheckOptions(options, scenario, result);
+  if (!errors.empty()) throw ScenarioError(errors);
+  internal::Frame frame;
+  internal::Camera camera;
+  internal::Layout(scenario, result, options, &frame, &camera);
+  const Eigen::Vector2d p = internal::ToPixel(camera, frame.World(xi, xj, t));
+  return {p.x(), p.y()};
+}
+
+}  // namespace funnelras::render

@@ -1,0 +1,48 @@
+#pragma once
+// What the CLI and the HTTP route share to take a snapshot: decoding the part of a result
+// document the renderer draws, the snapshot options object, and a POST /api/v1/snapshot body.
+// Every problem names its JSON pointer, as the codec does.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "funnelras/render.h"
+#include "funnelras/scenario.h"
+#include "funnelras/synthesize.h"
+
+namespace funnelras::snapshot {
+
+/// Decodes, from a result document (funnel-ras-result/1), what a snapshot draws: per run the
+/// status, the reason, trajectory.t and trajectory.x, funnel.lower and funnel.upper (on the
+/// trajectory's times). Other fields are not read. Checks sizes against the scenario's model
+/// (x rows of the state size, bounds of the constrained size) and that every number is finite.
+/// `pointer` prefixes every error's pointer ("/result" in a request body).
+/// @throws ScenarioError with every problem found (at most 50).
+SynthesisResult ResultFromJson(const nlohmann::json& json, const Scenario& scenario,
+                               const std::string& pointer = "");
+
+/// Decodes {"width", "height", "view", "azimuth", "elevation", "run", "components"}, every
+/// field optional (render::SnapshotOptions' defaults); unknown fields are errors. Range checks
+/// against a scenario are CheckOptions'. @throws ScenarioError, pointers under `pointer`.
+render::SnapshotOptions OptionsFromJson(const nlohmann::json& json, const std::string& pointer);
+
+struct Request {
+  Scenario scenario;
+  std::optional<SynthesisResult> result;  // absent: synthesize first
+  render::SnapshotOptions options;
+};
+
+/// Decodes a POST /api/v1/snapshot body: either a scenario (with an optional "options"
+/// member beside its fields) or {"scenario": …, "result": …, "options": …} with result and
+/// options optional. Options are checked against the scenario and, when given, the result
+/// (CheckOptions); a bound hit (width 5000) is an error at "/options/width".
+/// @throws ScenarioError with pointers into the body.
+Request DecodeRequest(const nlohmann::json& body);
+
+/// Checks `options` against the scenario and result, with pointers under `pointer`.
+/// @throws ScenarioError.
+void CheckOptionsOrThrow(const render::SnapshotOptions& options, const Scenario& scenario,
+                         const SynthesisResult& result, const std::string& pointer);
+
+}  // namespace funnelras::snapshot

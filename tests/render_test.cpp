@@ -1,0 +1,365 @@
+// The off-screen renderer: golden snapshots of the paper's figure compared within a
+// tolerance, colours at known places, a failed run drawn as failed, the options' bounds and
+// the PNG codec, on every GL backend that starts here. No display is used: the tests must pass
+// with DISPLAY unset.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "funnelras/render.h"
+#include "funnelras/synthesize.h"
+#include "test_util.h"
+
+namespace funnelras {
+namespace {
+
+namespace fs = std::filesystem;
+using render::GlBackend;
+using render::Image;
+using render::Renderer;
+using render::SnapshotOptions;
+using render::ViewPreset;
+
+// The obstacle colour of the scene (scene.cpp's kObstacle), which a cap seen from straight
+// above shows unshaded.
+constexpr int kObstacleRgb[3] = {128, 135, 153};
+
+// One renderer per backend for the whole run: a context is slow to make. Never destroyed:
+// Mesa's own atexit handlers run before a static's destructor would (see render.h).
+Renderer* RendererFor(GlBackend backend, std::string* why) {
+  struct Entry {
+    std::unique_ptr<Renderer> renderer;
+    std::string why;
+  };
+  static auto& cache = *new std::map<GlBackend, Entry>();
+  auto found = cache.find(backend);
+  if (found == cache.end()) {
+    Entry entry;
+    try {
+      entry.renderer = std::make_unique<Renderer>(backend);
+    } catch (const render::RenderError& e) {
+      entry.why = e.what();
+    }
+    found = cache.emplace(backend, std::move(entry)).first;
+  }
+  *why = found->second.why;
+  return found->second.renderer.get();
+}
+
+const Scenario& PaperFig() {
+  static const Scenario scenario = testing::PaperFig();
+  return scenario;
+}
+
+const SynthesisResult& PaperFigResult() {
+  static const SynthesisResult result = Synthesize(PaperFig());
+  return result;
+}
+
+std::vector<std::uint8_t> ReadBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+struct Difference {
+  double mean_abs = 0.0;        // per channel, 0 … 255
+  double fraction_over_32 = 0;  // pixels with some channel off by more than 32
+};
+
+Difference Compare(const Image& a, const Image& b) {
+  Difference d;
+  const std::size_t pixels = a.rgba.size() / 4;
+  double sum = 0.0;
+  std::size_t over = 0;
+  for (std::size_t p = 0; p < pixels; ++p) {
+    int worst = 0;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const int delta = std::abs(int{a.rgba[4 * p + c]} - int{b.rgba[4 * p + c]});
+      sum += delta;
+      worst = std::max(worst, delta);
+    }
+    if (worst > 32) ++over;
+  }
+  d.mean_abs = sum / (3.0 * static_cast<double>(pixels));
+  d.fraction_over_32 = static_cast<double>(over) / static_cast<double>(pixels);
+  return d;
+}
+
+int ChannelDistance(const std::array<std::uint8_t, 4>& pixel, const int rgb[3]) {
+  int worst = 0;
+  for (std::size_t c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int{pixel[c]} - rgb[c]));
+  return worst;
+}
+
+class RenderTest : public ::testing::TestWithParam<GlBackend> {
+ protected:
+  void SetUp() override {
+    std::string why;
+    renderer_ = RendererFor(GetParam(), &why);
+    if (renderer_ == nullptr) {
+      GTEST_SKIP() << render::ToString(GetParam()) << " cannot initialise here: " << why;
+    }
+    ASSERT_EQ(renderer_->backend(), GetParam());
+  }
+
+  Image Render(const Scenario& scenario, const SynthesisResult& result,
+               const SnapshotOptions& options) {
+    return renderer_->Render(scenario, result, options);
+  }
+
+  // Compares with tests/data/<name>; FUNNELRAS_UPDATE_GOLDEN=1 writes it instead.
+  void ExpectMatchesGolden(const Image& image, const std::string& name) {
+    const fs::path path = fs::path(FUNNELRAS_TEST_DATA_DIR) / name;
+    const char* update = std::getenv("FUNNELRAS_UPDATE_GOLDEN");
+    if (update != nullptr && std::string(update) == "1") {
+      render::WritePng(image, path.string());
+      GTEST_SKIP() << "wrote " << path;
+    }
+    ASSERT_TRUE(fs::exists(path)) << path << " is missing (FUNNELRAS_UPDATE_GOLDEN=1 makes it)";
+    const Image golden = render::DecodePng(ReadBytes(path));
+    ASSERT_EQ(golden.width, image.width);
+    ASSERT_EQ(golden.height, image.height);
+    const Difference d = Compare(image, golden);
+    // Rasterisers differ in antialiasing and rounding at edges, not in what is drawn.
+    EXPECT_LT(d.mean_abs, 2.0) << name;
+    EXPECT_LT(d.fraction_over_32, 0.01) << name;
+    if (HasFailure()) {
+      const fs::path actual = fs::temp_directory_path() / ("actual-" + name);
+      render::WritePng(image, actual.string());
+      ADD_FAILURE() << "the snapshot is in " << actual;
+    }
+  }
+
+  Renderer* renderer_ = nullptr;
+};
+
+TEST_P(RenderTest, PaperFigIsoMatchesTheGolden) {
+  SnapshotOptions options;
+  options.width = 640;
+  options.height = 480;
+  options.view = ViewPreset::kIso;
+  ExpectMatchesGolden(Render(PaperFig(), PaperFigResult(), options), "paper-fig-iso.png");
+}
+
+TEST_P(RenderTest, PaperFigTopMatchesTheGolden) {
+  SnapshotOptions options;
+  options.width = 640;
+  options.height = 480;
+  options.view = ViewPreset::kTop;
+  ExpectMatchesGolden(Render(PaperFig(), PaperFigResult(), options), "paper-fig-top.png");
+}
+
+TEST_P(RenderTest, TheGoldenTestCanFail) {
+  // A different picture is far outside the tolerance, so the comparison means something.
+  SnapshotOptions iso;
+  iso.width = 640;
+  iso.height = 480;
+  SnapshotOptions side = iso;
+  side.view = ViewPreset::kSide;
+  const Difference d = Compare(Render(PaperFig(), PaperFigResult(), iso),
+                               Render(PaperFig(), PaperFigResult(), side));
+  EXPECT_GT(d.fraction_over_32, 0.05);
+}
+
+TEST_P(RenderTest, FromTheTopObstaclesShowTheirColourAndTheCornersTheBackground) {
+  SnapshotOptions options;
+  options.view = ViewPreset::kTop;
+  const Image image = Render(PaperFig(), PaperFigResult(), options);
+  ASSERT_EQ(image.width, 1024);
+  ASSERT_EQ(image.height, 768);
+  // The tops of the prisms are nearest the eye: nothing translucent lies over them.
+  const double t_top = 1.0;  // any time: the view is straight down
+  for (const auto& obstacle : PaperFig().obstacles) {
+    SCOPED_TRACE(obstacle.id);
+    const Box box = obstacle.shape->BoundingBox();
+    const Vector c = box.center();
+    const auto at = render::ImagePosition(PaperFig(), PaperFigResult(), options, c[0], c[1], t_top);
+    const auto pixel = image.Pixel(static_cast<int>(at[0]), static_cast<int>(at[1]));
+    EXPECT_LE(ChannelDistance(pixel, kObstacleRgb), 6)
+        << "at (" << at[0] << ", " << at[1] << "): " << int{pixel[0]} << " " << int{pixel[1]}
+        << " " << int{pixel[2]};
+  }
+  // Far from everything: the bottom corners of the image.
+  const int white[3] = {255, 255, 255};
+  EXPECT_EQ(ChannelDistance(image.Pixel(2, image.height - 3), white), 0);
+  EXPECT_EQ(ChannelDistance(image.Pixel(image.width - 3, image.height - 3), white), 0);
+  for (std::size_t k = 3; k < image.rgba.size(); k += 4) ASSERT_EQ(image.rgba[k], 255);
+}
+
+TEST_P(RenderTest, TheTimeAxisIsVerticalInTheSideView) {
+  SnapshotOptions options;
+  options.view = ViewPreset::kSide;
+  const auto low = render::ImagePosition(PaperFig(), PaperFigResult(), options, 2.0, 2.0, 0.0);
+  const auto high = render::ImagePosition(PaperFig(), PaperFigResult(), options, 2.0, 2.0, 2.0);
+  EXPECT_NEAR(low[0], high[0], 1e-6);
+  EXPECT_GT(low[1], high[1] + 50.0);  // later is higher up
+}
+
+TEST_P(RenderTest, AFailedRunStillRendersWithItsEndCrossedInRed) {
+  Scenario scenario = testing::Task1();
+  scenario.params.algorithm.max_iterations = 0;
+  scenario.params.algorithm.restarts = 0;
+  const SynthesisResult result = Synthesize(scenario);
+  ASSERT_EQ(result.runs.size(), 1u);
+  ASSERT_EQ(result.runs[0].status, RunStatus::kFailed) << result.runs[0].reason;
+  ASSERT_FALSE(result.runs[0].trajectory.empty());
+
+  SnapshotOptions options;
+  options.view = ViewPreset::kTop;
+  const Image image = Render(scenario, result, options);
+  const auto& tr = result.runs[0].trajectory;
+  const auto end = render::ImagePosition(scenario, result, options, tr.x.back()[0], tr.x.back()[1],
+                                         tr.t.back());
+  // The red cross over the last state.
+  int red = 0;
+  for (int dy = -8; dy <= 8; ++dy) {
+    for (int dx = -8; dx <= 8; ++dx) {
+      const int x = static_cast<int>(end[0]) + dx, y = static_cast<int>(end[1]) + dy;
+      if (x < 0 || y < 0 || x >= image.width || y >= image.height) continue;
+      const auto p = image.Pixel(x, y);
+      if (p[0] > 180 && p[1] < 80 && p[2] < 80) ++red;
+    }
+  }
+  EXPECT_GT(red, 10);
+  // A successful run has no red cross at its end.
+  const auto& ok = PaperFigResult().runs[0];
+  ASSERT_EQ(ok.status, RunStatus::kSuccess);
+  const Image good = Render(PaperFig(), PaperFigResult(), options);
+  const auto ok_end = render::ImagePosition(PaperFig(), PaperFigResult(), options,
+                                            ok.trajectory.x.back()[0], ok.trajectory.x.back()[1],
+                                            ok.trajectory.t.back());
+  int good_red = 0;
+  for (int dy = -8; dy <= 8; ++dy) {
+    for (int dx = -8; dx <= 8; ++dx) {
+      const auto p = good.Pixel(static_cast<int>(ok_end[0]) + dx, static_cast<int>(ok_end[1]) + dy);
+      if (p[0] > 180 && p[1] < 80 && p[2] < 80) ++good_red;
+    }
+  }
+  EXPECT_EQ(good_red, 0);
+}
+
+TEST_P(RenderTest, OneRunAndOtherComponentsCanBeChosen) {
+  // A 3-D single integrator drawn in (x1, x3) and in (x1, x2).
+  Scenario scenario;
+  scenario.name = "cube";
+  scenario.model.kind = "single_integrator";
+  scenario.model.dimension = 3;
+  scenario.state_space = {testing::Vec({0, 0, 0}), testing::Vec({5, 5, 5})};
+  scenario.target.box = {testing::Vec({4, 4, 0.5}), testing::Vec({4.5, 4.5, 1.0})};
+  scenario.obstacles = {testing::BallObstacle("ball", testing::Vec({2.5, 2.5, 2.5}), 0.6)};
+  scenario.starts = {testing::Vec({0.5, 0.5, 4.5}), testing::Vec({0.5, 4.5, 4.5})};
+  const SynthesisResult result = Synthesize(scenario);
+  SnapshotOptions options;
+  options.width = 320;
+  options.height = 240;
+  options.components = {0, 2};
+  options.run = 1;
+  const Image xz = Render(scenario, result, options);
+  options.components = {0, 1};
+  const Image xy = Render(scenario, result, options);
+  EXPECT_GT(Compare(xz, xy).mean_abs, 0.5);
+}
+
+TEST_P(RenderTest, SizesFromOnePixelToTheBound) {
+  SnapshotOptions options;
+  options.width = 1;
+  options.height = 1;
+  EXPECT_EQ(Render(PaperFig(), PaperFigResult(), options).rgba.size(), 4u);
+  options.width = render::kMaxImageSize;
+  options.height = 64;
+  const Image wide = Render(PaperFig(), PaperFigResult(), options);
+  EXPECT_EQ(wide.width, render::kMaxImageSize);
+  EXPECT_EQ(wide.rgba.size(), 4u * render::kMaxImageSize * 64);
+}
+
+TEST_P(RenderTest, TheContextMovesBetweenThreads) {
+  SnapshotOptions options;
+  options.width = 160;
+  options.height = 120;
+  const Image here = Render(PaperFig(), PaperFigResult(), options);
+  Image there;
+  std::thread worker([&] { there = Render(PaperFig(), PaperFigResult(), options); });
+  worker.join();
+  EXPECT_EQ(here.rgba, there.rgba);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, RenderTest,
+                         ::testing::Values(GlBackend::kOsMesa, GlBackend::kEgl),
+                         [](const ::testing::TestParamInfo<GlBackend>& param_info) {
+                           return std::string(render::ToString(param_info.param));
+                         });
+
+// ---- Without GL ----
+
+TEST(RenderOptionsTest, BoundsNameTheirField) {
+  SnapshotOptions options;
+  options.width = 5000;
+  options.height = 0;
+  options.components = {0, 0};
+  options.run = 7;
+  options.elevation = 95.0;
+  const auto errors = render::CheckOptions(options, PaperFig(), PaperFigResult());
+  auto has = [&](const std::string& pointer, const std::string& text) {
+    return std::any_of(errors.begin(), errors.end(), [&](const FieldError& e) {
+      return e.pointer == pointer && e.message.find(text) != std::string::npos;
+    });
+  };
+  EXPECT_TRUE(has("/width", "4096"));
+  EXPECT_TRUE(has("/height", "from 1"));
+  EXPECT_TRUE(has("/components/1", "differ"));
+  EXPECT_TRUE(has("/run", "3 run"));
+  EXPECT_TRUE(has("/elevation", "-90"));
+  EXPECT_TRUE(render::CheckOptions(SnapshotOptions{}, PaperFig(), PaperFigResult()).empty());
+}
+
+TEST(RenderOptionsTest, NamesParse) {
+  EXPECT_EQ(render::ParseGlBackend("osmesa"), GlBackend::kOsMesa);
+  EXPECT_EQ(render::ParseGlBackend("egl"), GlBackend::kEgl);
+  EXPECT_EQ(render::ParseGlBackend("auto"), GlBackend::kAuto);
+  EXPECT_FALSE(render::ParseGlBackend("glx"));
+  EXPECT_EQ(render::ParseViewPreset("side"), ViewPreset::kSide);
+  EXPECT_FALSE(render::ParseViewPreset("front"));
+}
+
+TEST(RenderPngTest, EncodeThenDecodeIsTheSameImage) {
+  Image image;
+  image.width = 3;
+  image.height = 2;
+  image.rgba = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255,
+                1, 2, 3, 255, 10, 20, 30, 128, 200, 100, 50, 255};
+  const auto png = render::EncodePng(image);
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png[1], 'P');
+  const Image back = render::DecodePng(png);
+  EXPECT_EQ(back.width, 3);
+  EXPECT_EQ(back.height, 2);
+  EXPECT_EQ(back.rgba, image.rgba);
+  EXPECT_THROW(render::DecodePng({1, 2, 3}), render::RenderError);
+}
+
+TEST(RenderBackendTest, AutoPicksAWorkingBackendOrSaysWhyNone) {
+  try {
+    Renderer renderer(GlBackend::kAuto);
+    EXPECT_NE(renderer.backend(), GlBackend::kAuto);
+    EXPECT_FALSE(renderer.gl_description().empty());
+  } catch (const render::RenderError& e) {
+    // Both backends were tried and each said why.
+    const std::string what = e.what();
+    EXPECT_NE(what.find("OSMesa"), std::string::npos) << what;
+    EXPECT_NE(what.find("EGL"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace funnelras

@@ -209,6 +209,9 @@ struct HttpServer::Impl {
   void GetExample(const httplib::Request& req, httplib::Response& res) const;
   void Synthesize(const httplib::Request& req, httplib::Response& res) const;
   void Snapshot(const httplib::Request& req, httplib::Response& res) const;
+  /// The JSON body of a POST to `route`, or nothing after answering 415 or 400.
+  std::optional<Json> ReadJsonBody(const httplib::Request& req, httplib::Response& res,
+                                   const char* route) const;
 #ifdef FUNNELRAS_HAVE_RENDER
   // The server's one renderer, created on first use; nullptr (and why) when no GL context.
   render::Renderer* SharedRenderer(std::string* why) const;
@@ -394,7 +397,9 @@ std::vector<FieldError> HttpServer::Impl::LimitErrors(const Scenario& scenario) 
   return errors;
 }
 
-void HttpServer::Impl::Synthesize(const httplib::Request& req, httplib::Response& res) const {
+std::optional<Json> HttpServer::Impl::ReadJsonBody(const httplib::Request& req,
+                                                   httplib::Response& res,
+                                                   const char* route) const {
   if (!IsJsonMediaType(req.get_header_value("Content-Type"))) {
     const std::string got = req.has_header("Content-Type")
                                 ? "\"" + req.get_header_value("Content-Type") + "\""
@@ -402,17 +407,22 @@ void HttpServer::Impl::Synthesize(const httplib::Request& req, httplib::Response
     SendProblem(res, {415,
                       "unsupported-media-type",
                       "",
-                      "POST /api/v1/synthesize takes application/json, got " + got,
+                      std::string("POST ") + route + " takes application/json, got " + got,
                       {}});
-    return;
+    return std::nullopt;
   }
-  Json doc;
   try {
-    doc = codec::ParseJson(req.body);
+    return codec::ParseJson(req.body);
   } catch (const ScenarioError& e) {
     SendProblem(res, {400, "invalid-json", "", e.what(), e.errors()});
-    return;
+    return std::nullopt;
   }
+}
+
+void HttpServer::Impl::Synthesize(const httplib::Request& req, httplib::Response& res) const {
+  const std::optional<Json> body = ReadJsonBody(req, res, "/api/v1/synthesize");
+  if (!body) return;
+  const Json& doc = *body;
   if (auto errors = RawLimitErrors(doc); !errors.empty()) {
     SendProblem(res, {422, "limit-exceeded", "", errors.front().message, std::move(errors)});
     return;
@@ -477,24 +487,9 @@ render::Renderer* HttpServer::Impl::SharedRenderer(std::string* why) const {
 }
 
 void HttpServer::Impl::Snapshot(const httplib::Request& req, httplib::Response& res) const {
-  if (!IsJsonMediaType(req.get_header_value("Content-Type"))) {
-    const std::string got = req.has_header("Content-Type")
-                                ? "\"" + req.get_header_value("Content-Type") + "\""
-                                : "no Content-Type";
-    SendProblem(res, {415,
-                      "unsupported-media-type",
-                      "",
-                      "POST /api/v1/snapshot takes application/json, got " + got,
-                      {}});
-    return;
-  }
-  Json doc;
-  try {
-    doc = codec::ParseJson(req.body);
-  } catch (const ScenarioError& e) {
-    SendProblem(res, {400, "invalid-json", "", e.what(), e.errors()});
-    return;
-  }
+  const std::optional<Json> body = ReadJsonBody(req, res, "/api/v1/snapshot");
+  if (!body) return;
+  const Json& doc = *body;
   const bool wrapped = doc.is_object() && doc.contains("scenario");
   const std::string scenario_at = wrapped ? "/scenario" : "";
   auto prefixed = [&scenario_at](std::vector<FieldError> errors) {

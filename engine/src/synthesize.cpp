@@ -182,7 +182,7 @@ class RunSynthesizer {
     return e;
   }
 
-  /// Fills the log record of an evaluation; returns false when it ends the attempt.
+  /// What an evaluation concluded, in words, for the iteration log.
   static std::string Outcome(const Evaluation& e) {
     if (e.sim.status == SimulationStatus::kFailed) return "the closed loop failed: " + e.sim.reason;
     if (e.sim.status == SimulationStatus::kStopped) return e.sim.reason;

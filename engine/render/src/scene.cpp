@@ -348,11 +348,8 @@ class Builder {
     return dashes;
   }
 
-  // A filled screen-space marker at a world point, with a dark rim: circle, diamond, square,
-  // triangle by run.
-  void Marker(std::vector<Vertex>* out, const Vector3d& world, std::size_t shape, double radius,
-              Color fill, Color rim, double depth_bias) {
-    const Vector3d s = Screen(world);
+  // The unit outline of a run's marker: circle, diamond, square, triangle.
+  static std::vector<Vector2d> MarkerOutline(std::size_t shape) {
     std::vector<Vector2d> outline;
     switch (shape % 4) {
       case 0:
@@ -365,6 +362,15 @@ class Builder {
       case 2: outline = {{-0.9, -0.9}, {0.9, -0.9}, {0.9, 0.9}, {-0.9, 0.9}}; break;
       default: outline = {{0, -1.2}, {1.1, 0.8}, {-1.1, 0.8}}; break;
     }
+    return outline;
+  }
+
+  // A filled screen-space marker at a world point, with a dark rim: circle, diamond, square,
+  // triangle by run.
+  void Marker(std::vector<Vertex>* out, const Vector3d& world, std::size_t shape, double radius,
+              Color fill, Color rim, double depth_bias) {
+    const Vector3d s = Screen(world);
+    const std::vector<Vector2d> outline = MarkerOutline(shape);
     auto fan = [&](double r, Color c, double z) {
       for (std::size_t k = 0; k < outline.size(); ++k) {
         const Vector2d& a = outline[k];
@@ -770,18 +776,7 @@ class Builder {
   void OverlayMarker(double x, double y, std::size_t shape, double radius, Color fill) {
     // The same shapes as Marker, flat in the overlay.
     std::vector<Vertex> scratch;
-    std::vector<Vector2d> outline;
-    switch (shape % 4) {
-      case 0:
-        for (int k = 0; k < 20; ++k) {
-          const double a = 2.0 * std::numbers::pi * k / 20.0;
-          outline.emplace_back(std::cos(a), std::sin(a));
-        }
-        break;
-      case 1: outline = {{0, -1.25}, {1.25, 0}, {0, 1.25}, {-1.25, 0}}; break;
-      case 2: outline = {{-0.9, -0.9}, {0.9, -0.9}, {0.9, 0.9}, {-0.9, 0.9}}; break;
-      default: outline = {{0, -1.2}, {1.1, 0.8}, {-1.1, 0.8}}; break;
-    }
+    const std::vector<Vector2d> outline = MarkerOutline(shape);
     for (auto [r, c] : {std::pair{radius + std::max(1.0, 0.35 * radius), kInk},
                         std::pair{radius, fill}}) {
       for (std::size_t k = 0; k < outline.size(); ++k) {

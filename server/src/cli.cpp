@@ -63,6 +63,25 @@ void PrintErrors(std::ostream& err, const std::string& source,
   }
 }
 
+/// The arguments both subcommands share: --quiet and the one scenario file. False (with
+/// `error` set) for an unknown option or a second file.
+bool CommonArg(const std::string& arg, std::string* scenario_path, bool* have_path, bool* quiet,
+               std::string* error) {
+  if (arg == "-q" || arg == "--quiet") {
+    *quiet = true;
+  } else if (arg.size() > 1 && arg[0] == '-') {
+    *error = "unknown option " + arg;
+    return false;
+  } else if (*have_path) {
+    *error = "one scenario file only (got " + *scenario_path + " and " + arg + ")";
+    return false;
+  } else {
+    *scenario_path = arg;
+    *have_path = true;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::optional<SynthesizeArgs> ParseSynthesizeArgs(const std::vector<std::string>& args,
@@ -92,17 +111,8 @@ std::optional<SynthesizeArgs> ParseSynthesizeArgs(const std::vector<std::string>
         return std::nullopt;
       }
       parsed.max_samples = n;
-    } else if (arg == "-q" || arg == "--quiet") {
-      parsed.quiet = true;
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      *error = "unknown option " + arg;
+    } else if (!CommonArg(arg, &parsed.scenario_path, &have_path, &parsed.quiet, error)) {
       return std::nullopt;
-    } else if (have_path) {
-      *error = "one scenario file only (got " + parsed.scenario_path + " and " + arg + ")";
-      return std::nullopt;
-    } else {
-      parsed.scenario_path = arg;
-      have_path = true;
     }
   }
   if (!have_path) {
@@ -322,17 +332,8 @@ std::optional<SnapshotArgs> ParseSnapshotArgs(const std::vector<std::string>& ar
         return std::nullopt;
       }
       parsed.backend = *backend;
-    } else if (arg == "-q" || arg == "--quiet") {
-      parsed.quiet = true;
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      *error = "unknown option " + arg;
+    } else if (!CommonArg(arg, &parsed.scenario_path, &have_path, &parsed.quiet, error)) {
       return std::nullopt;
-    } else if (have_path) {
-      *error = "one scenario file only (got " + parsed.scenario_path + " and " + arg + ")";
-      return std::nullopt;
-    } else {
-      parsed.scenario_path = arg;
-      have_path = true;
     }
   }
   if (!have_path) {

@@ -289,9 +289,12 @@ class RunSynthesizer {
         IterationRecord record = Record(e, attempt, iteration);
         const std::optional<Hit> hit = e.hit;
         std::optional<Candidate> choice;
+        // The next controller starts from this one (the projection rule may drop a circumvent
+        // that was shown not to work; the run keeps the one that made this trajectory).
+        std::vector<Circumvent> next = e.circumvents;
         if (hit && iteration < algo.max_iterations) {
           choice = paper ? PaperChoice(*hit, e.sim.trajectory, e.positions)
-                         : ProjectionChoice(*hit, e.sim.trajectory, e.positions, &e.circumvents);
+                         : ProjectionChoice(*hit, e.sim.trajectory, e.positions, &next);
         }
         const bool success = e.success();
         const SimulationStatus status = e.sim.status;
@@ -327,7 +330,7 @@ class RunSynthesizer {
           break;
         }
         record.choice = Choice{choice->dim, choice->side, choice->why};
-        circumvents = With(run.circumvents, *hit, *choice, /*merge=*/!paper);
+        circumvents = With(std::move(next), *hit, *choice, /*merge=*/!paper);
         record.outcome = std::string(paper || circumvents.size() > run.circumvents.size()
                                          ? "added a circumvent on the "
                                          : "widened the circumvent on the ") +

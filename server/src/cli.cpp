@@ -198,7 +198,11 @@ int RunSynthesize(const SynthesizeArgs& args, std::ostream& out, std::ostream& e
   return all_succeeded ? kExitOk : kExitRunFailed;
 }
 
-int RunSynthesizeCommand(int argc, char** argv) {
+namespace {
+
+/// --help, then parse, then run: the shape every subcommand shares.
+template <class Parse, class Run>
+int RunCommand(const char* name, int argc, char** argv, Parse parse, Run run) {
   std::vector<std::string> args(argv + 1, argv + argc);
   for (const auto& arg : args) {
     if (arg == "-h" || arg == "--help") {
@@ -207,13 +211,19 @@ int RunSynthesizeCommand(int argc, char** argv) {
     }
   }
   std::string error;
-  auto parsed = ParseSynthesizeArgs(args, &error);
+  auto parsed = parse(args, &error);
   if (!parsed) {
-    std::cerr << "funnelras synthesize: " << error << "\n";
+    std::cerr << "funnelras " << name << ": " << error << "\n";
     PrintUsage(std::cerr);
     return kExitUsage;
   }
-  return RunSynthesize(*parsed, std::cout, std::cerr);
+  return run(*parsed, std::cout, std::cerr);
+}
+
+}  // namespace
+
+int RunSynthesizeCommand(int argc, char** argv) {
+  return RunCommand("synthesize", argc, argv, ParseSynthesizeArgs, RunSynthesize);
 }
 
 #ifdef FUNNELRAS_HAVE_RENDER
@@ -430,21 +440,7 @@ int RunSnapshot(const SnapshotArgs& args, std::ostream& out, std::ostream& err) 
 }
 
 int RunSnapshotCommand(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  for (const auto& arg : args) {
-    if (arg == "-h" || arg == "--help") {
-      PrintUsage(std::cout);
-      return kExitOk;
-    }
-  }
-  std::string error;
-  auto parsed = ParseSnapshotArgs(args, &error);
-  if (!parsed) {
-    std::cerr << "funnelras snapshot: " << error << "\n";
-    PrintUsage(std::cerr);
-    return kExitUsage;
-  }
-  return RunSnapshot(*parsed, std::cout, std::cerr);
+  return RunCommand("snapshot", argc, argv, ParseSnapshotArgs, RunSnapshot);
 }
 
 #else

@@ -257,6 +257,7 @@ struct StepPlan {
   std::vector<double> breakpoints;  // ascending, ending with the horizon
   struct Edge {
     double begin, end, cap;
+    double smoothness;  // the circumvent's k
   };
   std::vector<Edge> edges;
 
@@ -265,8 +266,8 @@ struct StepPlan {
       const double kr = c.smoothness * c.radius;
       const double width = std::min(40.0 * kr, 0.5 * c.radius);
       const double cap = std::max(2.0 * kr, 1e-7);
-      edges.push_back({c.active_begin(), c.active_begin() + width, cap});
-      edges.push_back({c.active_end() - width, c.active_end(), cap});
+      edges.push_back({c.active_begin(), c.active_begin() + width, cap, c.smoothness});
+      edges.push_back({c.active_end() - width, c.active_end(), cap, c.smoothness});
       for (double p : {c.active_begin(), c.active_begin() + width, c.active_end() - width,
                        c.active_end()}) {
         if (p > 0.0 && p < horizon) breakpoints.push_back(p);
@@ -280,6 +281,14 @@ struct StepPlan {
   double NextBreakpoint(double t) const {
     const auto it = std::upper_bound(breakpoints.begin(), breakpoints.end(), t + 1e-12);
     return it == breakpoints.end() ? breakpoints.back() : *it;
+  }
+
+  /// The edge t lies on (widened by `slack` on both sides), or nullptr.
+  const Edge* EdgeNear(double t, double slack) const {
+    for (const auto& e : edges) {
+      if (t >= e.begin - slack && t <= e.end + slack) return &e;
+    }
+    return nullptr;
   }
 
   double CapAt(double t, double max_step) const {
@@ -366,7 +375,17 @@ SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel&
       return fail(describe(what + " (step size adjustment failed)", t));
     }
     if (span.second - span.first < 1e-13 * std::max(1.0, span.second)) {
-      return fail(describe("the step size underflowed", span.first));
+      std::string what = "the step size underflowed";
+      if (const auto* edge = plan.EdgeNear(span.first, 1e-6 * std::max(1.0, span.first))) {
+        std::ostringstream why;
+        why << " on the edge of a circumvent with smoothness k = " << edge->smoothness
+            << " (its funnel bound moves faster than the closed loop can follow; a larger "
+               "/params/circumvent/smoothness softens it)";
+        what += why.str();
+      } else if (!loop.last_problem().empty()) {
+        what += " (" + loop.last_problem() + ")";
+      }
+      return fail(describe(what, span.first));
     }
     // Samples inside long steps keep the dense output usable for later hit tests.
     const double t1 = std::min(span.second, horizon);

@@ -30,6 +30,11 @@ if(FUNNELRAS_BUILD_SERVER)
   funnelras_add_test(server_tests
     SOURCES server_test.cpp
     LIBS funnelras::http)
+
+  # Extreme but valid numbers through decode, synthesis under the server's budget, encode.
+  funnelras_add_test(hostile_numbers_tests
+    SOURCES hostile_numbers_test.cpp
+    LIBS funnelras::http)
 endif()
 
 # Browser tests: the page served by the real `funnelras serve` in Debian's headless chromium,

@@ -294,6 +294,36 @@ TEST(Codec, StrategiesAndRobotRadius) {
   EXPECT_EQ(errors.front().pointer, "/params/algorithm/strategy");
 }
 
+TEST(Codec, InputLimitRoundTripsAndIsReportedPerRun) {
+  json document = BaseScenario();
+  EXPECT_FALSE(ScenarioToJson(ScenarioFromJson(document))["params"]["controller"].contains(
+      "input_limit"));
+  document["params"]["controller"]["input_limit"] = 40.0;
+  const Scenario s = ScenarioFromJson(document);
+  EXPECT_DOUBLE_EQ(s.params.controller.input_limit, 40.0);
+  EXPECT_DOUBLE_EQ(ScenarioToJson(s)["params"]["controller"]["input_limit"].get<double>(), 40.0);
+
+  SynthesisResult result;
+  RunResult run;
+  run.start = s.starts[0];
+  run.status = RunStatus::kFailed;
+  run.reason = "no controller keeps the input under the limit";
+  run.input_limit = InputLimitReport{40.0, false, 52.5, {0.016, 0.4}, 20, 18};
+  result.runs.push_back(run);
+  const json encoded = ResultToJson(s, result)["runs"][0]["input_limit"];
+  EXPECT_EQ(encoded["met"], false);
+  EXPECT_DOUBLE_EQ(encoded["peak"].get<double>(), 52.5);
+  EXPECT_DOUBLE_EQ(encoded["smoothness"].get<double>(), 0.016);
+  EXPECT_DOUBLE_EQ(encoded["margin_time"].get<double>(), 0.4);
+  EXPECT_EQ(encoded["tried"], 20);
+  EXPECT_EQ(encoded["succeeded"], 18);
+
+  document["params"]["controller"]["input_limit"] = -3;
+  const auto errors = DecodeErrors(document);
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(errors.front().pointer, "/params/controller/input_limit");
+}
+
 TEST(Codec, BaseScenariosAreValid) {
   EXPECT_TRUE(DecodeErrors(BaseScenario()).empty()) << Listing(DecodeErrors(BaseScenario()));
   EXPECT_TRUE(DecodeErrors(Base3d()).empty()) << Listing(DecodeErrors(Base3d()));

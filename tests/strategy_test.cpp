@@ -150,6 +150,71 @@ TEST(StrategyTest, RandomArenasVerifiedAndMerged) {
               successes[Strategy::kSearch]);
 }
 
+TEST(InputLimitTest, GridStartsAtTheScenarioAndStaysInBounds) {
+  const auto grid = InputTuningGrid(CircumventParams{});
+  ASSERT_FALSE(grid.empty());
+  EXPECT_DOUBLE_EQ(grid.front().smoothness, 0.001);
+  EXPECT_DOUBLE_EQ(grid.front().margin_time, 0.1);
+  for (std::size_t i = 1; i < grid.size(); ++i) {
+    EXPECT_GE(grid[i].smoothness, grid[i - 1].smoothness);
+    EXPECT_LE(grid[i].smoothness, 1.0);
+    EXPECT_LE(grid[i].margin_time, 0.8 + 1e-12);
+  }
+  // A smoothness above the bound is tried as it is, and only it.
+  CircumventParams gentle;
+  gentle.smoothness = 2.0;
+  for (const auto& setting : InputTuningGrid(gentle)) EXPECT_EQ(setting.smoothness, 2.0);
+}
+
+TEST(InputLimitTest, Task1IsTunedUnderALimitItsDefaultsExceed) {
+  Scenario s = testing::Task1();
+  s.params.algorithm.strategy = Strategy::kProjection;
+  const RunResult free = Synthesize(s).runs[0];
+  ASSERT_EQ(free.status, RunStatus::kSuccess) << free.reason;
+  EXPECT_FALSE(free.input_limit.has_value());
+  constexpr double kLimit = 20.0;
+  ASSERT_GT(free.metrics.max_abs_input, kLimit) << "the steep default edges must need tuning";
+
+  s.params.controller.input_limit = kLimit;
+  const RunResult run = Synthesize(s).runs[0];
+  ASSERT_EQ(run.status, RunStatus::kSuccess) << run.reason;
+  ASSERT_TRUE(run.input_limit.has_value());
+  const InputLimitReport& report = *run.input_limit;
+  EXPECT_TRUE(report.met);
+  EXPECT_LE(run.metrics.max_abs_input, kLimit);
+  EXPECT_DOUBLE_EQ(report.peak, run.metrics.max_abs_input);
+  EXPECT_GT(report.chosen.smoothness, s.params.circumvent.smoothness);
+  for (const auto& c : run.circumvents) EXPECT_DOUBLE_EQ(c.smoothness, report.chosen.smoothness);
+  // The returned controller is the tuned one, and it holds up on its own.
+  Scenario tuned = s;
+  tuned.params.circumvent.smoothness = report.chosen.smoothness;
+  tuned.params.circumvent.margin_time = report.chosen.margin_time;
+  EXPECT_TRUE(Verify(tuned, run).ok());
+}
+
+TEST(InputLimitTest, AnUnreachableLimitFailsSayingTheLowestPeak) {
+  Scenario s = testing::Task1();
+  s.params.algorithm.strategy = Strategy::kProjection;
+  s.params.controller.input_limit = 0.05;  // far below every peak the grid reaches
+  const RunResult run = Synthesize(s).runs[0];
+  EXPECT_EQ(run.status, RunStatus::kFailed);
+  ASSERT_TRUE(run.input_limit.has_value());
+  EXPECT_FALSE(run.input_limit->met);
+  EXPECT_EQ(run.input_limit->tried, static_cast<int>(InputTuningGrid(s.params.circumvent).size()));
+  EXPECT_GT(run.input_limit->peak, 0.05);
+  EXPECT_NE(run.reason.find("lowest input peak"), std::string::npos) << run.reason;
+  // What comes back is the best controller found, so the user sees how close it got.
+  EXPECT_DOUBLE_EQ(run.metrics.max_abs_input, run.input_limit->peak);
+}
+
+TEST(InputLimitTest, NegativeLimitIsRefusedNamingTheField) {
+  Scenario s = testing::Task1();
+  s.params.controller.input_limit = -1.0;
+  const auto errors = Validate(s);
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(errors.front().pointer, "/params/controller/input_limit");
+}
+
 }  // namespace
 }  // namespace funnelras
 

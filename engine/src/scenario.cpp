@@ -94,6 +94,19 @@ const char* ToString(Strategy strategy) {
   return "unknown";
 }
 
+std::vector<CircumventTuning> InputTuningGrid(const CircumventParams& circumvent) {
+  constexpr double kLargestSmoothness = 1.0;
+  constexpr int kMarginDoublings = 3;
+  std::vector<CircumventTuning> grid;
+  for (double k = circumvent.smoothness;; k *= 4.0) {
+    for (int j = 0; j <= kMarginDoublings; ++j) {
+      grid.push_back({k, circumvent.margin_time * std::ldexp(1.0, j)});
+    }
+    if (!(k * 4.0 <= kLargestSmoothness)) break;
+  }
+  return grid;
+}
+
 std::optional<Strategy> StrategyFromString(const std::string& name) {
   for (Strategy s : {Strategy::kPaper, Strategy::kProjection, Strategy::kSearch}) {
     if (name == ToString(s)) return s;
@@ -260,6 +273,8 @@ std::vector<FieldError> Validate(const Scenario& scenario) {
   }
   check.Number("/params/controller/gain", p.controller.gain, p.controller.gain > 0.0,
                "must be positive");
+  check.Number("/params/controller/input_limit", p.controller.input_limit,
+               p.controller.input_limit >= 0.0, "must not be negative (0: no limit)");
   check.Number("/params/circumvent/smoothness", p.circumvent.smoothness,
                p.circumvent.smoothness > 0.0, "must be positive");
   check.Number("/params/circumvent/margin_height", p.circumvent.margin_height,

@@ -635,6 +635,71 @@ class RunSynthesizer {
   std::set<std::tuple<int, int, int>> infeasible_;  // (obstacle, dim, side) shown not to work
 };
 
+/// Algorithm 1 for one start under params.controller.input_limit: the settings of
+/// InputTuningGrid in order, until a success whose largest input is under the limit. When
+/// none is, the success with the smallest peak comes back marked failed, with the reason.
+RunResult RunWithInputLimit(const Scenario& work, const Scenario& original,
+                            const ControlAffineModel& model, const SynthesisOptions& options,
+                            const StopCondition& stop, std::size_t index) {
+  const double limit = original.params.controller.input_limit;
+  const Vector& start = original.starts[index];
+  InputLimitReport report;
+  report.limit = limit;
+  std::optional<RunResult> first, best;
+  for (const CircumventTuning& tuning : InputTuningGrid(original.params.circumvent)) {
+    if (report.tried > 0 && stop.ShouldStop()) break;
+    Scenario tuned_work = work;
+    Scenario tuned_original = original;
+    for (Scenario* s : {&tuned_work, &tuned_original}) {
+      s->params.circumvent.smoothness = tuning.smoothness;
+      s->params.circumvent.margin_time = tuning.margin_time;
+    }
+    RunResult run =
+        RunSynthesizer(tuned_work, tuned_original, model, options, stop, index).Run(start);
+    ++report.tried;
+    const bool stopped = run.stopped;
+    if (run.status == RunStatus::kSuccess) {
+      ++report.succeeded;
+      if (!best || run.metrics.max_abs_input < best->input_limit->peak) {
+        report.peak = run.metrics.max_abs_input;
+        report.chosen = tuning;
+        run.input_limit = report;
+        best = std::move(run);
+      }
+      if (best->input_limit->peak <= limit) {
+        report.met = true;
+        break;
+      }
+    } else if (!first) {
+      report.chosen = tuning;
+      run.input_limit = report;
+      first = std::move(run);
+    }
+    if (stopped) break;
+  }
+  if (!best) {  // no setting succeeded: the scenario's own setting's failure, as it is
+    RunResult run = std::move(*first);
+    report.chosen = run.input_limit->chosen;
+    run.input_limit = report;
+    return run;
+  }
+  RunResult run = std::move(*best);
+  report.peak = run.input_limit->peak;
+  report.chosen = run.input_limit->chosen;
+  run.input_limit = report;
+  if (!report.met) {
+    std::ostringstream why;
+    why << "no controller keeps the input under the limit " << limit << ": of "
+        << report.tried << " settings of smoothness and margin_time tried, " << report.succeeded
+        << " reach, avoid and stay, and the lowest input peak among them is " << report.peak << " (smoothness " << report.chosen.smoothness << ", margin_time "
+        << report.chosen.margin_time << ")";
+    if (run.stopped) why << "; stopped by the deadline before every setting was tried";
+    run.status = RunStatus::kFailed;
+    run.reason = why.str();
+  }
+  return run;
+}
+
 }  // namespace
 }  // namespace internal
 
@@ -660,8 +725,10 @@ SynthesisResult Synthesize(const Scenario& scenario, const SynthesisOptions& opt
       run.stopped = true;
       run.reason = "not attempted: stopped by the caller's deadline";
     } else {
-      run = internal::RunSynthesizer(work, scenario, *model, options, stop, s)
-                .Run(scenario.starts[s]);
+      run = scenario.params.controller.input_limit > 0.0
+                ? internal::RunWithInputLimit(work, scenario, *model, options, stop, s)
+                : internal::RunSynthesizer(work, scenario, *model, options, stop, s)
+                      .Run(scenario.starts[s]);
       result.stopped = result.stopped || run.stopped;
     }
     result.runs.push_back(std::move(run));

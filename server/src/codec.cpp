@@ -453,7 +453,8 @@ void DecodeParams(Decoder& d, const json& value, Params* params) {
        {{"rho0", &params->funnel.rho0},
         {"rho_inf", &params->funnel.rho_inf},
         {"decay", &params->funnel.decay}}},
-      {"controller", {{"gain", &params->controller.gain}}},
+      {"controller",
+       {{"gain", &params->controller.gain}, {"input_limit", &params->controller.input_limit}}},
       {"circumvent",
        {{"smoothness", &params->circumvent.smoothness},
         {"margin_height", &params->circumvent.margin_height},
@@ -747,6 +748,17 @@ json EncodeRun(const RunResult& run, const ResultJsonOptions& options) {
       {"control_effort", Finite(m.control_effort, "control_effort")},
       {"min_funnel_margin", Finite(m.min_funnel_margin, "min_funnel_margin")}};
 
+  if (run.input_limit) {
+    const InputLimitReport& r = *run.input_limit;
+    out["input_limit"] = {{"limit", Finite(r.limit, "input limit")},
+                          {"met", r.met},
+                          {"peak", Finite(r.peak, "input peak")},
+                          {"smoothness", Finite(r.chosen.smoothness, "tuned smoothness")},
+                          {"margin_time", Finite(r.chosen.margin_time, "tuned margin_time")},
+                          {"tried", r.tried},
+                          {"succeeded", r.succeeded}};
+  }
+
   json log = json::array();
   for (const auto& record : run.log) log.push_back(EncodeLogEntry(record, options));
   out["log"] = std::move(log);
@@ -973,9 +985,12 @@ nlohmann::json ScenarioToJson(const Scenario& scenario) {
         {"seed", p.algorithm.seed},
         {"horizon", Finite(p.algorithm.horizon, "horizon")}}},
   };
-  // Written only when set, so the paper's examples (point robots) round-trip unchanged.
+  // Written only when set, so the paper's examples (point robots, no limit) round-trip unchanged.
   if (p.robot.radius != 0.0) {
     params["robot"] = {{"radius", Finite(p.robot.radius, "robot radius")}};
+  }
+  if (p.controller.input_limit != 0.0) {
+    params["controller"]["input_limit"] = Finite(p.controller.input_limit, "input_limit");
   }
 
   return {{"format", kScenarioFormat},

@@ -334,7 +334,9 @@ constexpr const char* kDocument = R"json({
             "properties": { "rho0": { "type": "number" }, "rho_inf": { "type": "number" },
                             "decay": { "type": "number" } } },
           "controller": { "type": "object", "additionalProperties": false,
-            "properties": { "gain": { "type": "number" } } },
+            "properties": { "gain": { "type": "number" },
+                            "input_limit": { "type": "number", "minimum": 0,
+                                             "description": "largest |u_k| allowed; 0 or absent: no limit. Synthesis tries circumvent smoothness from the given value up to 1 (factors of 4) and margin_time up to 8 times the given value until the largest input is under it; a run that cannot get there fails, saying the lowest peak found" } } },
           "circumvent": { "type": "object", "additionalProperties": false,
             "properties": { "smoothness": { "type": "number" }, "margin_height": { "type": "number" },
                             "margin_time": { "type": "number" } } },
@@ -415,12 +417,22 @@ constexpr const char* kDocument = R"json({
             "required": ["reach_time", "min_clearance", "max_abs_input", "control_effort",
                          "min_funnel_margin"],
             "properties": { "reach_time": { "type": ["number", "null"] },
-                            "min_clearance": { "type": "number" },
+                            "min_clearance": { "type": ["number", "null"], "description": "null without obstacles" },
                             "max_abs_input": { "type": "number" },
                             "control_effort": { "type": "number" },
                             "min_funnel_margin": { "type": "number" } }
           },
-          "log": { "type": "array", "items": { "$ref": "#/components/schemas/IterationRecord" } }
+          "log": { "type": "array", "items": { "$ref": "#/components/schemas/IterationRecord" } },
+          "input_limit": {
+            "type": "object", "description": "present when the scenario sets params.controller.input_limit",
+            "required": ["limit", "met", "peak", "smoothness", "margin_time", "tried", "succeeded"],
+            "properties": { "limit": { "type": "number" }, "met": { "type": "boolean" },
+                            "peak": { "type": "number", "description": "the returned run's largest |u_k|" },
+                            "smoothness": { "type": "number", "description": "k of the returned controller" },
+                            "margin_time": { "type": "number", "description": "δt of the returned controller" },
+                            "tried": { "type": "integer", "description": "settings synthesized" },
+                            "succeeded": { "type": "integer", "description": "of those, the ones that reach, avoid and stay" } }
+          }
         }
       },
       "Circumvent": {

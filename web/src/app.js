@@ -358,6 +358,14 @@ function renderParams() {
 }
 
 // ---------- runs panel, run picker ----------
+// "/ limit" after the largest input when the scenario sets one: green when met, red when not.
+function inputLimitBadge(limit) {
+  if (!limit) return '';
+  const title = `input limit ${fmt(limit.limit)} ${limit.met ? 'met' : 'not met'} with smoothness k = ${fmt(limit.smoothness)}, ` +
+    `margin δt = ${fmt(limit.margin_time)} s (${limit.tried} settings tried, ${limit.succeeded} succeeded)`;
+  return ` <span class="${limit.met ? 'limit-met' : 'limit-over'}" title="${title}">/ ${fmt(limit.limit)}</span>`;
+}
+
 function renderRuns() {
   const box = $('runs');
   const res = state.result;
@@ -375,7 +383,8 @@ function renderRuns() {
     const m = r.metrics || {};
     const cells = [`<span class="swatch" style="background:${COLORS[k % COLORS.length]}"></span>T${k + 1}`,
       `<span class="st-${r.status}">${r.status}</span>`, `${r.iterations}${r.attempts > 1 ? ` (${r.attempts})` : ''}`,
-      m.reach_time == null ? '—' : fmt(m.reach_time) + ' s', fmt(m.min_clearance), fmt(m.max_abs_input)];
+      m.reach_time == null ? '—' : fmt(m.reach_time) + ' s', fmt(m.min_clearance),
+      fmt(m.max_abs_input) + inputLimitBadge(r.input_limit)];
     tr.innerHTML = cells.map((c) => `<td>${c}</td>`).join('');
     tr.setAttribute('aria-label', `run T${k + 1}: ${r.status}${r.reason ? ', ' + r.reason : ''}`);
     const pickRun = () => { state.run = k; state.iter = 0; redrawResult(); };

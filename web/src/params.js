@@ -14,8 +14,10 @@ export const PARAM_GROUPS = [
       help: 'exponential decay rate of ρ(t) = (ρ₀ − ρ∞) e^(−l t) + ρ∞' },
   ] },
   { group: 'controller', title: 'Controller', fields: [
-    { name: 'gain', label: 'gain k̂', def: 1.0, min: 0.05, max: 20, step: 0.01, scale: 'log', unit: '1/s',
+    { name: 'gain', label: 'gain k̂', def: 1.0, min: 0.05, max: 20, step: 0.01, scale: 'log', unit: 'state units²/s',
       help: 'feedback gain k̂ of the funnel controller v = k̂ ξ̂ ε̂ − ½ γ̇_d ê' },
+    { name: 'input_limit', label: 'input limit', def: 0, min: 0, max: 2000, step: 1, unit: 'input units',
+      help: 'largest |u_k| the actuators allow (0: no limit). Synthesis raises the circumvent smoothness k (×4 up to 1) and the margin δt (×2 up to 8×) until the largest input is under it, or says it cannot' },
   ] },
   { group: 'circumvent', title: 'Circumvent', fields: [
     { name: 'smoothness', label: 'smoothness k', def: 0.001, min: 0.0001, max: 1, step: 0.0001, scale: 'log', unit: 'dimensionless',

@@ -23,6 +23,10 @@ struct FunnelParams {
 
 struct ControllerParams {
   double gain = 1.0;  // k̂ of eqn:Control_ras
+  /// Largest |u_k| the actuators allow; 0: no limit. With a limit, synthesis tunes the
+  /// circumvent smoothness and time margin within fixed bounds (InputTuningGrid) until the
+  /// run's largest input is under it, and says so when no setting gets there.
+  double input_limit = 0.0;
 };
 
 struct CircumventParams {
@@ -118,6 +122,18 @@ std::optional<FieldError> StartProblem(const Scenario& scenario, std::size_t ind
 double RhoInfBound(const Scenario& scenario, int i);
 
 const char* ToString(Strategy strategy);
+
+/// One (k, δt) setting tried for params.controller.input_limit.
+struct CircumventTuning {
+  double smoothness = 0.0;
+  double margin_time = 0.0;
+};
+
+/// The settings tried for an input limit, in order: k from the scenario's value upward by
+/// factors of 4 while it stays at most 1 (a gentler edge lowers the input peak ≈ 0.8 B/(4.5 k r)),
+/// and for each k, δt from the scenario's value doubled three times (a gentler bump needs more
+/// time to rise before the obstacle). The scenario's own setting comes first.
+std::vector<CircumventTuning> InputTuningGrid(const CircumventParams& circumvent);
 
 /// The scenario the synthesizer works in for a robot of radius r: every obstacle grown by r
 /// (boxes and polygons by their faces, a superset of the Minkowski sum; balls exactly) and the

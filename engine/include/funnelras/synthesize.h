@@ -54,6 +54,17 @@ struct Metrics {
   double min_funnel_margin = 0.0;    // smallest distance from x to a funnel bound
 };
 
+/// How params.controller.input_limit was met (or not) for one run.
+struct InputLimitReport {
+  double limit = 0.0;
+  bool met = false;
+  /// The returned run's largest |u_k|, or the smallest one of any success when none met it.
+  double peak = 0.0;
+  CircumventTuning chosen;  // the (k, δt) of the returned run
+  int tried = 0;            // settings of InputTuningGrid synthesized
+  int succeeded = 0;        // of those, how many reached, avoided and stayed
+};
+
 struct RunResult {
   Vector start;
   RunStatus status = RunStatus::kFailed;
@@ -67,6 +78,7 @@ struct RunResult {
   Metrics metrics;
   std::vector<IterationRecord> log;
   bool stopped = false;  // cut short by the stop condition
+  std::optional<InputLimitReport> input_limit;  // only with params.controller.input_limit
 };
 
 struct SynthesisResult {

@@ -1,7 +1,7 @@
 // Strategy report: a seeded generator of arena families, each solved by every strategy, with
 // success rate, mean iterations, median synthesis time, median largest input and the number
 // of successes the independent verifier rejects.
-//   build/bench/strategy_report [ARENAS_PER_FAMILY]      (default 50)
+//   build/bench/strategy_report [ARENAS_PER_FAMILY [FAMILY]]   (default 50, every family)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -85,6 +85,34 @@ Scenario Corridors(std::mt19937_64& rng) {
   return s;
 }
 
+/// The paper's own Tasks 1 and 3 drawn at random: `count` blocks centred near the path the
+/// closed loop takes with no obstacle (simulated first), as Task 1's block and Task 3's two
+/// blocks sit on it.
+Generator BlocksOnThePath(int count) {
+  return [count](std::mt19937_64& rng) {
+    Scenario s = Base(rng);
+    const RunResult free = Synthesize(s).runs[0];
+    // Arc length along the free path, to place the blocks by the fraction of the way.
+    const Trajectory& path = free.trajectory;
+    std::vector<double> length(path.size(), 0.0);
+    for (std::size_t k = 1; k < path.size(); ++k) {
+      length[k] = length[k - 1] + (path.x[k].head(2) - path.x[k - 1].head(2)).norm();
+    }
+    const auto at = [&](double fraction) -> Vector {
+      const auto it = std::lower_bound(length.begin(), length.end(), fraction * length.back());
+      return path.x[static_cast<std::size_t>(it - length.begin())].head(2);
+    };
+    for (int j = 0; j < count; ++j) {
+      const double along = count == 1 ? U(rng, 0.3, 0.6) : U(rng, 0.2, 0.35) + 0.3 * j;
+      const Vector centre = at(along) + Vec({U(rng, -0.15, 0.15), U(rng, -0.15, 0.15)});
+      const double half = 0.5 * U(rng, 0.4, 1.0);
+      s.obstacles.push_back(testing::BoxObstacle(Id("block", j), centre.array() - half,
+                                                 centre.array() + half));
+    }
+    return s;
+  };
+}
+
 /// An n-D single integrator from one corner region to the other with hypercubes between.
 Generator Cubes(int n) {
   return [n](std::mt19937_64& rng) {
@@ -148,9 +176,14 @@ double Median(std::vector<double> v) {
 int main(int argc, char** argv) {
   using namespace funnelras;
   const int per_family = argc > 1 ? std::atoi(argv[1]) : 50;
-  const std::vector<std::pair<std::string, Generator>> families = {
+  const std::string only = argc > 2 ? argv[2] : "";
+  std::vector<std::pair<std::string, Generator>> families = {
       {"boxes", Boxes},         {"discs", Discs},       {"walls", Walls},
-      {"corridors", Corridors}, {"cubes-3d", Cubes(3)}, {"cubes-4d", Cubes(4)}};
+      {"corridors", Corridors}, {"cubes-3d", Cubes(3)}, {"cubes-4d", Cubes(4)},
+      {"task1-like", BlocksOnThePath(1)}, {"task3-like", BlocksOnThePath(2)}};
+  if (!only.empty()) {
+    std::erase_if(families, [&](const auto& f) { return f.first != only; });
+  }
   const std::vector<Strategy> strategies = {Strategy::kPaper, Strategy::kProjection,
                                             Strategy::kSearch};
   std::mt19937_64 rng(20261213);

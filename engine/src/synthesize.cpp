@@ -170,7 +170,14 @@ class RunSynthesizer {
                      options_.simulation, stop_);
     if (!e.simulated()) return e;
     e.positions = Positions(e.sim.trajectory, model_.constrained());
-    e.hit = FirstHit(e.sim.trajectory, e.positions);
+    bool stopped = false;
+    e.hit = FirstHit(e.sim.trajectory, e.positions, &stopped);
+    if (stopped) {  // many obstacles: the hit test itself can outlast the deadline
+      e.sim.status = SimulationStatus::kStopped;
+      e.sim.reason = "stopped by the caller's deadline while testing the obstacles";
+      e.hit.reset();
+      return e;
+    }
     if (!e.hit) {
       e.problem = ReachStayProblem(scenario_, model_.constrained(), e.sim.trajectory, e.sim.status);
     }
@@ -223,10 +230,16 @@ class RunSynthesizer {
     return Finish(std::move(run));
   }
 
-  /// ĵ = argmin_j t̲^j (eqn:firstobs with Erratum 4).
-  std::optional<Hit> FirstHit(const Trajectory& trajectory, const Eigen::MatrixXd& positions) {
+  /// ĵ = argmin_j t̲^j (eqn:firstobs with Erratum 4). Sets *stopped, and gives up, when the
+  /// stop condition fires (checked every 64 obstacles).
+  std::optional<Hit> FirstHit(const Trajectory& trajectory, const Eigen::MatrixXd& positions,
+                              bool* stopped) {
     std::optional<Hit> first;
     for (std::size_t j = 0; j < scenario_.obstacles.size(); ++j) {
+      if ((j & 63) == 63 && stop_.ShouldStop()) {
+        *stopped = true;
+        return std::nullopt;
+      }
       const auto& obstacle = scenario_.obstacles[j];
       const auto hit = FindHit(trajectory, positions, model_.constrained(), *obstacle.shape);
       if (hit && (!first || hit->t_enter < first->t_enter)) {

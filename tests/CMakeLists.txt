@@ -28,7 +28,12 @@ if(FUNNELRAS_BUILD_SERVER)
   endif()
 
   funnelras_add_test(server_tests
-    SOURCES server_test.cpp
+    SOURCES server_test.cpp server_util.cpp
+    LIBS funnelras::http)
+
+  # The real server against a catalogue of hostile requests over raw sockets.
+  funnelras_add_test(hostile_http_tests
+    SOURCES hostile_http_test.cpp server_util.cpp
     LIBS funnelras::http)
 
   # Extreme but valid numbers through decode, synthesis under the server's budget, encode.

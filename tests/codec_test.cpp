@@ -514,11 +514,15 @@ TEST(ParseJson, RejectsTrailingGarbageAndEmptyText) {
   EXPECT_EQ(ParseErrors("[1, 2").size(), 1u);
 }
 
-TEST(ParseJson, RejectsNumberOverflow) {
+TEST(ParseJson, RejectsNumberOverflowNamingTheField) {
   const auto errors = ParseErrors(R"({"radius": 1e400})");
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_EQ(errors[0].pointer, "");
+  EXPECT_EQ(errors[0].pointer, "/radius");
   EXPECT_NE(errors[0].message.find("1e400"), std::string::npos) << errors[0].message;
+  const auto in_array = ParseErrors(R"({"a": {"b": [1, 2, -1e400]}})");
+  ASSERT_EQ(in_array.size(), 1u);
+  EXPECT_EQ(in_array[0].pointer, "/a/b/2");
+  EXPECT_EQ(ParseErrors("1e400").at(0).pointer, "");
 }
 
 TEST(ParseJson, RejectsDuplicateKeysWithTheirPointer) {

@@ -14,7 +14,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <future>
 #include <memory>
@@ -29,6 +28,7 @@
 #include "funnelras/codec.h"
 #include "funnelras/http_server.h"
 #include "funnelras/synthesize.h"
+#include "server_util.h"
 #ifdef FUNNELRAS_HAVE_RENDER
 #include "funnelras/render.h"
 #endif
@@ -45,27 +45,18 @@ int RunServeCommand(int argc, char** argv);
 namespace {
 
 namespace fs = std::filesystem;
+using http_test::kSentinel;
+using http_test::PaperFig;
+using http_test::RawExchange;
+using http_test::RawStatus;
+using http_test::ReadText;
+using http_test::RunningServer;
+using http_test::WebTree;
+using http_test::WithoutTiming;
 using Json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kSentinel = "SENTINEL-OUTSIDE-WEB-DIR";
 constexpr std::size_t kTestMaxBody = 64 * 1024;
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void WriteText(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-}
-
-Json PaperFig() {
-  return Json::parse(ReadText(fs::path(FUNNELRAS_EXAMPLES_DIR) / "paper-fig.json"));
-}
 
 // What POST /api/v1/snapshot answers here: 200 with the renderer and a GL context, 503 with
 // the renderer but no context, 501 in a build without the renderer.
@@ -83,118 +74,6 @@ int SnapshotStatus() {
 #else
   return 501;
 #endif
-}
-
-// A web directory with one file of each served type, inside a root that also holds a file
-// nothing may serve (the traversal target).
-class WebTree {
- public:
-  WebTree() {
-    std::string pattern = (fs::temp_directory_path() / "funnelras-server-test-XXXXXX").string();
-    const char* made = mkdtemp(pattern.data());
-    if (made == nullptr) throw std::runtime_error("mkdtemp failed");
-    root_ = made;
-    WriteText(root_ / "CMakeLists.txt", kSentinel);
-    WriteText(root_ / "web" / "index.html", "<!doctype html><title>funnelras</title>");
-    WriteText(root_ / "web" / "app.js", "export const answer = 42;\n");
-    WriteText(root_ / "web" / "style.css", "body { margin: 0; }\n");
-    WriteText(root_ / "web" / "data.json", "{\"ok\": true}\n");
-    WriteText(root_ / "web" / "logo.png", std::string("\x89PNG\r\n\x1a\n", 8));
-    WriteText(root_ / "web" / "icon.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\"/>");
-    WriteText(root_ / "web" / "sub" / "index.html", "<!doctype html><title>sub</title>");
-  }
-  ~WebTree() {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
-  WebTree(const WebTree&) = delete;
-  WebTree& operator=(const WebTree&) = delete;
-
-  fs::path web() const { return root_ / "web"; }
-
- private:
-  fs::path root_;
-};
-
-// bind_to_any_port, then Listen() on a thread of the test's; stopped and joined on scope exit.
-class RunningServer {
- public:
-  explicit RunningServer(ServerOptions options)
-      : server_(std::make_unique<HttpServer>(std::move(options))) {
-    port_ = server_->BindToAnyPort();
-    // The socket listens once bound, so a client may connect before the accept loop runs.
-    thread_ = std::thread([this] { listened_ = server_->Listen(); });
-  }
-  ~RunningServer() { StopAndJoin(); }
-  RunningServer(const RunningServer&) = delete;
-  RunningServer& operator=(const RunningServer&) = delete;
-
-  bool StopAndJoin() {
-    server_->Stop();
-    if (thread_.joinable()) thread_.join();
-    return listened_;
-  }
-
-  httplib::Client Client() const {
-    httplib::Client client("127.0.0.1", port_);
-    client.set_connection_timeout(5);
-    client.set_read_timeout(60);
-    client.set_write_timeout(10);
-    return client;
-  }
-  int port() const { return port_; }
-  HttpServer& server() { return *server_; }
-
- private:
-  std::unique_ptr<HttpServer> server_;
-  int port_ = 0;
-  bool listened_ = false;
-  std::thread thread_;
-};
-
-// Sends `bytes` as they are (no client-side normalization) and reads until the server closes.
-std::string RawExchange(int port, const std::string& bytes) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) return "";
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_port = htons(static_cast<std::uint16_t>(port));
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  std::string response;
-  if (connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0) {
-    std::size_t sent = 0;
-    while (sent < bytes.size()) {
-      const ssize_t n = send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
-      if (n <= 0) break;
-      sent += static_cast<std::size_t>(n);
-    }
-    char buffer[4096];
-    const auto deadline = Clock::now() + std::chrono::seconds(10);
-    while (Clock::now() < deadline) {
-      pollfd ready{fd, POLLIN, 0};
-      if (poll(&ready, 1, 200) <= 0) continue;
-      const ssize_t n = recv(fd, buffer, sizeof buffer, 0);
-      if (n <= 0) break;
-      response.append(buffer, static_cast<std::size_t>(n));
-      // One whole response is enough; a kept-alive connection would only close on timeout.
-      static const std::regex kLength(R"(\r\nContent-Length: *(\d+)\r\n)", std::regex::icase);
-      const auto head_end = response.find("\r\n\r\n");
-      std::smatch length;
-      const std::string head = response.substr(0, head_end);
-      if (head_end != std::string::npos && std::regex_search(head, length, kLength) &&
-          response.size() >= head_end + 4 + std::stoul(length[1].str())) {
-        break;
-      }
-    }
-  }
-  close(fd);
-  return response;
-}
-
-int RawStatus(const std::string& response) {
-  // "HTTP/1.1 404 Not Found"
-  if (response.size() < 12 || response.rfind("HTTP/1.", 0) != 0) return -1;
-  return std::atoi(response.c_str() + 9);
 }
 
 // ---- A small JSON Schema checker: the keywords the OpenAPI document uses. ----
@@ -404,11 +283,6 @@ bool MessageMentions(const Json& problem, const std::string& pointer, const std:
     }
   }
   return false;
-}
-
-Json WithoutTiming(Json result) {
-  result.erase("timing");
-  return result;
 }
 
 // ---- The contract ----
@@ -1142,6 +1016,8 @@ TEST(ServeCommandTest, FlagsAreChecked) {
   EXPECT_EQ(Serve({"serve", "--max-body", "12X"}), 2);
   EXPECT_EQ(Serve({"serve", "--max-horizon", "-1"}), 2);
   EXPECT_EQ(Serve({"serve", "--budget-ms=0"}), 2);
+  EXPECT_EQ(Serve({"serve", "--read-timeout-ms", "0"}), 2);
+  EXPECT_EQ(Serve({"serve", "--write-timeout-ms=x"}), 2);
   const std::string errors = testing::internal::GetCapturedStderr();
   EXPECT_NE(errors.find("unknown flag \"--bogus\""), std::string::npos) << errors;
   EXPECT_NE(errors.find("--threads"), std::string::npos) << errors;
@@ -1167,6 +1043,9 @@ TEST(ServerLifecycleTest, InvalidLimitsAreRejected) {
   EXPECT_THROW(HttpServer{options}, std::invalid_argument);
   options = ServerOptions{};
   options.threads = -1;
+  EXPECT_THROW(HttpServer{options}, std::invalid_argument);
+  options = ServerOptions{};
+  options.read_timeout = std::chrono::milliseconds(0);
   EXPECT_THROW(HttpServer{options}, std::invalid_argument);
 }
 

@@ -838,11 +838,19 @@ nlohmann::json ParseJson(std::string_view text) {
     }
     throw ScenarioError({{"", "invalid JSON at byte " + std::to_string(e.byte) + ": " + message}});
   } catch (const json::exception& e) {
+    // A number too large for a double ("1e999"): the parser stops on that value, before the
+    // callback sees it, so the open frame names the field it belongs to.
     std::string message = e.what();
     if (auto close = message.find("] "); close != std::string::npos) {
       message = message.substr(close + 2);
     }
-    throw ScenarioError({{"", "invalid JSON: " + message}});
+    std::string pointer;
+    if (!stack.empty()) {
+      const Frame& top = stack.back();
+      pointer = top.is_array ? JsonPointerAppend(top.pointer, top.next_index)
+                             : JsonPointerAppend(top.pointer, top.key);
+    }
+    throw ScenarioError({{pointer, "invalid JSON: " + message}});
   }
 }
 

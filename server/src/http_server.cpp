@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <ostream>
@@ -61,6 +62,8 @@ const char* StatusTitle(int status) {
       return "Method Not Allowed";
     case 408:
       return "Request Timeout";
+    case 411:
+      return "Length Required";
     case 413:
       return "Content Too Large";
     case 414:
@@ -71,6 +74,8 @@ const char* StatusTitle(int status) {
       return "Range Not Satisfiable";
     case 422:
       return "Unprocessable Content";
+    case 431:
+      return "Request Header Fields Too Large";
     case 500:
       return "Internal Server Error";
     case 501:
@@ -104,6 +109,25 @@ void SendProblem(httplib::Response& res, const Problem& problem) {
   };
   res.status = problem.status;
   res.set_content(body.dump(-1, ' ', false, Json::error_handler_t::replace), kProblemJson);
+}
+
+// Sends what `res` holds, then ends the connection. cpp-httplib decides before routing
+// whether a connection carries another request, and a "Connection: close" header does not
+// change its mind: the bytes after a refused head (an unread body) would be read as the next
+// request. A content provider that reports failure once it has written the whole body does.
+void EndConnectionAfter(httplib::Response& res) {
+  if (res.body.empty()) return;
+  auto body = std::make_shared<const std::string>(std::move(res.body));
+  res.body.clear();
+  const std::string type = res.get_header_value("Content-Type");
+  res.headers.erase("Content-Type");
+  res.set_header("Connection", "close");
+  res.set_content_provider(
+      body->size(), type.c_str(),
+      [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+        sink.write(body->data() + offset, length);
+        return false;
+      });
 }
 
 void SendJson(httplib::Response& res, const Json& body) {
@@ -178,6 +202,52 @@ bool IsHttpMethod(const std::string& method) {
                                          "CONNECT", "OPTIONS", "TRACE", "PATCH"};
   return std::any_of(std::begin(kMethods), std::end(kMethods),
                      [&](const char* known) { return method == known; });
+}
+
+// More header fields than any client of ours sends (a browser sends about 15).
+constexpr std::size_t kMaxHeaderFields = 100;
+
+// What cpp-httplib 0.11.4 would take on trust, checked before it reads a body: it reads a
+// chunked body of any size (--max-body bounds only a Content-Length), reads "-1" or "abc" as
+// a length, takes the first of two different lengths, keeps a decoded NUL in the path (the
+// file open stops there: "/index.html%00.png" served index.html as image/png) and keeps any
+// number of header fields.
+std::optional<Problem> RefusedRequest(const httplib::Request& req) {
+  // The server adds REMOTE_ADDR and REMOTE_PORT to the client's fields.
+  if (req.headers.size() > kMaxHeaderFields + 2) {
+    return Problem{431, "too-many-headers", "",
+                   std::to_string(req.headers.size()) + " header fields: at most " +
+                       std::to_string(kMaxHeaderFields) + " per request",
+                   {}};
+  }
+  if (req.has_header("Transfer-Encoding")) {
+    return Problem{411, "length-required", "",
+                   "a request body must come with a Content-Length (Transfer-Encoding \"" +
+                       Printable(req.get_header_value("Transfer-Encoding")) +
+                       "\" is not accepted)",
+                   {}};
+  }
+  const auto lengths = req.headers.equal_range("Content-Length");
+  for (auto it = lengths.first; it != lengths.second; ++it) {
+    const std::string& value = it->second;
+    const bool digits = !value.empty() && value.size() <= 18 &&
+                        std::all_of(value.begin(), value.end(),
+                                    [](unsigned char c) { return std::isdigit(c) != 0; });
+    if (!digits || value != lengths.first->second) {
+      return Problem{400, "bad-request", "",
+                     "invalid Content-Length \"" + Printable(value) +
+                         "\": one length, in decimal digits",
+                     {}};
+    }
+  }
+  if (req.path.find('\0') != std::string::npos) {
+    // Like every other path that names nothing: a 404, whatever the bytes around it.
+    return Problem{404, "not-found", "",
+                   "no route for " + Printable(req.method) + " " + Printable(req.path) +
+                       ": a path holding a NUL byte (%00) names nothing",
+                   {}};
+  }
+  return std::nullopt;
 }
 
 Json LimitsToJson(const ServerLimits& limits) {
@@ -614,12 +684,27 @@ httplib::Server::HandlerResponse HttpServer::Impl::OnError(const httplib::Reques
                                   " bytes (--max-body)";
       SendProblem(res, {413, "body-too-large", "", message, {{"", message}}});
       // The rest of the body was never read; the connection cannot carry another request.
-      res.set_header("Connection", "close");
+      EndConnectionAfter(res);
       break;
     }
-    case 400:
+    case 400: {
+      // cpp-httplib parses a multipart body itself and answers 400 when it is broken; to a
+      // route that takes JSON that is the wrong media type whatever the parts hold.
+      const auto allowed = AllowedMethods(req.path);
+      const std::string type = req.get_header_value("Content-Type");
+      if (req.method == "POST" && req.has_header("Content-Type") && !IsJsonMediaType(type) &&
+          std::find(allowed.begin(), allowed.end(), "POST") != allowed.end()) {
+        SendProblem(res, {415, "unsupported-media-type", "",
+                          "POST " + Printable(req.path) + " takes application/json, got \"" +
+                              Printable(type) + "\"",
+                          {}});
+        break;
+      }
       SendProblem(res, {400, "bad-request", "", "malformed HTTP request", {}});
+      // Where this request ends is unknown, so where the next one would begin is too.
+      EndConnectionAfter(res);
       break;
+    }
     default:
       SendProblem(res, {res.status,
                         res.status >= 500 ? "internal-error" : "http-error",
@@ -662,6 +747,9 @@ HttpServer::HttpServer(ServerOptions options)
     throw std::invalid_argument("HttpServer: every limit must be positive (restarts may be 0)");
   }
   if (options_.threads < 0) throw std::invalid_argument("HttpServer: threads must be >= 0");
+  if (options_.read_timeout.count() <= 0 || options_.write_timeout.count() <= 0) {
+    throw std::invalid_argument("HttpServer: read and write timeouts must be positive");
+  }
   const int hardware = static_cast<int>(std::thread::hardware_concurrency());
   threads_ = std::max(2, options_.threads > 0 ? options_.threads : hardware);
   openapi_ = BuildOpenApi(options_.limits);
@@ -682,6 +770,9 @@ void HttpServer::Install() {
   http.set_tcp_nodelay(true);
   // An idle keep-alive connection holds a worker; keep that short so the pool serves work.
   http.set_keep_alive_timeout(2);
+  // A stalled client holds a worker only this long (per read or write, not per request).
+  http.set_read_timeout(options_.read_timeout);
+  http.set_write_timeout(options_.write_timeout);
   http.set_default_headers({{"X-Content-Type-Options", "nosniff"}});
 
   // Browsers insist on exact types for ES modules; charset because the UI writes ρ, ψ, κ.
@@ -710,8 +801,14 @@ void HttpServer::Install() {
   }
 
   Impl& impl = *impl_;
-  http.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+  http.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
     t_request_start = Clock::now();
+    if (const auto problem = RefusedRequest(req)) {
+      SendProblem(res, *problem);
+      // The body (if any) is unread: this connection cannot carry another request.
+      EndConnectionAfter(res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
     // Debian's libcpp-httplib compresses with Brotli at quality 11 whenever a client accepts
     // "br": ~0.75 s for one paper-fig result (510 kB) and ~2.8 s for three.js, on every request
     // a browser makes. Hide "br" so such clients get gzip (~30 ms for the same result). The

@@ -51,6 +51,8 @@ front-end. Stops cleanly on SIGINT or SIGTERM.
   --max-restarts N       params.algorithm.restarts per request (default 50)
   --budget-ms MS         wall-clock budget per synthesis; past it the partial result is
                          returned marked stopped (default 10000)
+  --read-timeout-ms MS   a client silent this long mid-request is disconnected (default 5000)
+  --write-timeout-ms MS  a client that reads nothing this long is disconnected (default 5000)
   --quiet                no request log
   --help                 this text
 
@@ -182,6 +184,10 @@ Flags ParseFlags(int argc, char** argv) {
       limits.max_restarts = ParseInt(flag, value(), 0);
     } else if (flag == "--budget-ms") {
       limits.budget = std::chrono::milliseconds(ParseInt(flag, value(), 1));
+    } else if (flag == "--read-timeout-ms") {
+      o.read_timeout = std::chrono::milliseconds(ParseInt(flag, value(), 1));
+    } else if (flag == "--write-timeout-ms") {
+      o.write_timeout = std::chrono::milliseconds(ParseInt(flag, value(), 1));
     } else {
       throw FlagError{"unknown flag \"" + flag + "\""};
     }

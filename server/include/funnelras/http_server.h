@@ -45,6 +45,13 @@ struct ServerOptions {
   ServerLimits limits;
   int threads = 0;              // worker threads; 0: hardware concurrency, at least 2
   std::ostream* log = nullptr;  // one line per request; nullptr: no request log
+  /// A client that sends nothing for this long while the server waits for its request line,
+  /// headers or body loses its connection, so a stalled client frees its worker
+  /// (--read-timeout-ms). Between requests on a kept-alive connection the wait is 2 s.
+  std::chrono::milliseconds read_timeout{5000};
+  /// A client that takes nothing of a response for this long loses its connection
+  /// (--write-timeout-ms).
+  std::chrono::milliseconds write_timeout{5000};
 };
 
 /// One registered route, as the OpenAPI document names it ("/api/v1/examples/{name}").

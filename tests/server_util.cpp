@@ -1,0 +1,143 @@
+#include "server_util.h"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+namespace funnelras::http_test {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteText(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+nlohmann::json PaperFig() {
+  return nlohmann::json::parse(ReadText(fs::path(FUNNELRAS_EXAMPLES_DIR) / "paper-fig.json"));
+}
+
+nlohmann::json WithoutTiming(nlohmann::json result) {
+  result.erase("timing");
+  return result;
+}
+
+WebTree::WebTree() {
+  std::string pattern = (fs::temp_directory_path() / "funnelras-server-test-XXXXXX").string();
+  const char* made = mkdtemp(pattern.data());
+  if (made == nullptr) throw std::runtime_error("mkdtemp failed");
+  root_ = made;
+  WriteText(root_ / "CMakeLists.txt", kSentinel);
+  WriteText(root_ / "web" / "index.html", "<!doctype html><title>funnelras</title>");
+  WriteText(root_ / "web" / "app.js", "export const answer = 42;\n");
+  WriteText(root_ / "web" / "style.css", "body { margin: 0; }\n");
+  WriteText(root_ / "web" / "data.json", "{\"ok\": true}\n");
+  WriteText(root_ / "web" / "logo.png", std::string("\x89PNG\r\n\x1a\n", 8));
+  WriteText(root_ / "web" / "icon.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\"/>");
+  WriteText(root_ / "web" / "sub" / "index.html", "<!doctype html><title>sub</title>");
+}
+
+WebTree::~WebTree() {
+  std::error_code ec;
+  fs::remove_all(root_, ec);
+}
+
+RunningServer::RunningServer(ServerOptions options)
+    : server_(std::make_unique<HttpServer>(std::move(options))) {
+  port_ = server_->BindToAnyPort();
+  // The socket listens once bound, so a client may connect before the accept loop runs.
+  thread_ = std::thread([this] { listened_ = server_->Listen(); });
+}
+
+RunningServer::~RunningServer() { StopAndJoin(); }
+
+bool RunningServer::StopAndJoin() {
+  server_->Stop();
+  if (thread_.joinable()) thread_.join();
+  return listened_;
+}
+
+httplib::Client RunningServer::Client() const {
+  httplib::Client client("127.0.0.1", port_);
+  client.set_connection_timeout(5);
+  client.set_read_timeout(60);
+  client.set_write_timeout(10);
+  return client;
+}
+
+int ConnectLoopback(int port) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return -1;
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
+    close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+std::string ReadResponse(int fd, std::chrono::milliseconds wait) {
+  std::string response;
+  char buffer[4096];
+  const auto deadline = Clock::now() + wait;
+  while (Clock::now() < deadline) {
+    pollfd ready{fd, POLLIN, 0};
+    if (poll(&ready, 1, 50) <= 0) continue;
+    const ssize_t n = recv(fd, buffer, sizeof buffer, 0);
+    if (n <= 0) break;
+    response.append(buffer, static_cast<std::size_t>(n));
+    // One whole response is enough; a kept-alive connection would only close on timeout.
+    static const std::regex kLength(R"(\r\nContent-Length: *(\d+)\r\n)", std::regex::icase);
+    const auto head_end = response.find("\r\n\r\n");
+    std::smatch length;
+    const std::string head = response.substr(0, head_end);
+    if (head_end != std::string::npos && std::regex_search(head, length, kLength) &&
+        response.size() >= head_end + 4 + std::stoul(length[1].str())) {
+      break;
+    }
+  }
+  return response;
+}
+
+std::string RawExchange(int port, const std::string& bytes, std::chrono::milliseconds wait) {
+  const int fd = ConnectLoopback(port);
+  if (fd < 0) return "";
+  std::size_t sent = 0;
+  while (sent < bytes.size()) {
+    const ssize_t n = send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+    if (n <= 0) break;
+    sent += static_cast<std::size_t>(n);
+  }
+  std::string response = ReadResponse(fd, wait);
+  close(fd);
+  return response;
+}
+
+int RawStatus(const std::string& response) {
+  if (response.size() < 12 || response.rfind("HTTP/1.", 0) != 0) return -1;
+  return std::atoi(response.c_str() + 9);
+}
+
+}  // namespace funnelras::http_test

@@ -1,0 +1,85 @@
+#pragma once
+// What the server's test suites share: a real server on an ephemeral loopback port, a web
+// directory with a file beside it that nothing may serve, and a raw socket that sends bytes
+// exactly as given (for what a well-behaved client would never send).
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "funnelras/http_server.h"
+
+// After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would
+// rewrite a parameter name inside Eigen's headers.
+#include <httplib.h>
+
+namespace funnelras::http_test {
+
+/// The content of the file beside the web directory: no response may ever carry it.
+inline constexpr const char* kSentinel = "SENTINEL-OUTSIDE-WEB-DIR";
+
+std::string ReadText(const std::filesystem::path& path);
+/// Writes `text` to `path`, creating its directories.
+void WriteText(const std::filesystem::path& path, const std::string& text);
+/// examples/paper-fig.json as parsed JSON.
+nlohmann::json PaperFig();
+/// A result without its "timing" (wall-clock, the one part that differs between runs).
+nlohmann::json WithoutTiming(nlohmann::json result);
+
+/// A temporary web directory with one file of each served type, inside a root that also
+/// holds CMakeLists.txt containing kSentinel (the traversal target). Removed on scope exit.
+class WebTree {
+ public:
+  WebTree();
+  ~WebTree();
+  WebTree(const WebTree&) = delete;
+  WebTree& operator=(const WebTree&) = delete;
+
+  std::filesystem::path web() const { return root_ / "web"; }
+
+ private:
+  std::filesystem::path root_;
+};
+
+/// bind_to_any_port, then Listen() on a thread of the test's; stopped and joined on scope exit.
+class RunningServer {
+ public:
+  explicit RunningServer(ServerOptions options);
+  ~RunningServer();
+  RunningServer(const RunningServer&) = delete;
+  RunningServer& operator=(const RunningServer&) = delete;
+
+  /// Stops the server and joins its thread; returns what Listen() returned.
+  bool StopAndJoin();
+
+  /// A client of this server with generous timeouts (connect 5 s, read 60 s, write 10 s).
+  httplib::Client Client() const;
+  int port() const { return port_; }
+  HttpServer& server() { return *server_; }
+
+ private:
+  std::unique_ptr<HttpServer> server_;
+  int port_ = 0;
+  bool listened_ = false;
+  std::thread thread_;
+};
+
+/// A TCP connection to 127.0.0.1:`port`, or -1.
+int ConnectLoopback(int port);
+
+/// Sends `bytes` as they are (no client-side normalization) and reads one whole response, or
+/// until the server closes or `wait` passes. Empty if the server answered nothing.
+std::string RawExchange(int port, const std::string& bytes,
+                        std::chrono::milliseconds wait = std::chrono::seconds(10));
+
+/// Reads from `fd` until one whole response (by its Content-Length) is in, the peer closes or
+/// `wait` passes.
+std::string ReadResponse(int fd, std::chrono::milliseconds wait);
+
+/// The status of a raw response ("HTTP/1.1 404 Not Found" -> 404), or -1.
+int RawStatus(const std::string& response);
+
+}  // namespace funnelras::http_test

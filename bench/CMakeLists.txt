@@ -16,3 +16,19 @@ if(TARGET funnelras_render)
   target_link_libraries(render_bench PRIVATE funnelras::render benchmark::benchmark
                         funnelras_warnings)
 endif()
+
+# Soak of `funnelras serve`: `bench/soak.sh [SECONDS] [CLIENTS]` starts a server and runs this.
+if(TARGET funnelras_http)
+  add_executable(soak soak.cpp)
+  target_link_libraries(soak PRIVATE funnelras::http funnelras_warnings)
+  target_compile_definitions(soak PRIVATE
+    FUNNELRAS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  if(FUNNELRAS_BUILD_TESTS)
+    # A short soak in the normal suite: 20 s, 4 clients, every answer checked. Memory is the
+    # long run's to judge (bench/soak.sh 300 8): 15 s after a 5 s warm-up is only noise.
+    add_test(NAME soak_short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak.sh 20 4)
+    set_tests_properties(soak_short PROPERTIES
+      ENVIRONMENT "FUNNELRAS=$<TARGET_FILE:funnelras>;SOAK=$<TARGET_FILE:soak>;SOAK_FLAGS=--warmup 5 --max-rss-growth 50"
+      LABELS soak TIMEOUT 120)
+  endif()
+endif()

@@ -19,14 +19,9 @@ fi
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 scenario="$root/examples/paper-fig.json"
 
-bin="${FUNNELRAS:-}"
-if [[ -z "$bin" ]]; then
-  bin="$(ls -t "$root"/build*/server/funnelras 2>/dev/null | head -n 1 || true)"
-fi
-if [[ -z "$bin" || ! -x "$bin" ]]; then
-  echo "no funnelras binary: build it (cmake --build build --target funnelras) or set FUNNELRAS" >&2
-  exit 1
-fi
+# shellcheck source=bench/serve-lib.sh
+source "$root/bench/serve-lib.sh"
+bin="$(find_funnelras "$root")"
 
 if ! command -v wrk > /dev/null; then
   echo "wrk is missing; installing Debian's package" >&2
@@ -57,21 +52,7 @@ wrk.body = file:read("*a")
 file:close()
 EOF
 
-# shellcheck disable=SC2086  # SERVER_FLAGS is a list of flags
-"$bin" serve --host 127.0.0.1 --port 0 --quiet ${SERVER_FLAGS:-} 2> "$tmp/server.log" &
-server_pid=$!
-port=""
-for _ in $(seq 100); do
-  port="$(sed -n 's|^listening on http://127\.0\.0\.1:\([0-9]*\)$|\1|p' "$tmp/server.log")"
-  [[ -n "$port" ]] && break
-  kill -0 "$server_pid" 2> /dev/null || break
-  sleep 0.1
-done
-if [[ -z "$port" ]]; then
-  echo "the server did not start:" >&2
-  cat "$tmp/server.log" >&2
-  exit 1
-fi
+start_server "$bin" "$tmp/server.log"
 url="http://127.0.0.1:$port/api/v1/synthesize"
 
 status="$(curl -sS -o "$tmp/first.json" -w '%{http_code}' -H 'Content-Type: application/json' \

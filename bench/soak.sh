@@ -20,14 +20,9 @@ if ! [[ "$seconds" =~ ^[0-9]+$ && "$clients" =~ ^[0-9]+$ ]] || ((seconds < 1 || 
 fi
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-bin="${FUNNELRAS:-}"
-if [[ -z "$bin" ]]; then
-  bin="$(ls -t "$root"/build*/server/funnelras 2> /dev/null | head -n 1 || true)"
-fi
-if [[ -z "$bin" || ! -x "$bin" ]]; then
-  echo "no funnelras binary: build it (cmake --build build --target funnelras) or set FUNNELRAS" >&2
-  exit 1
-fi
+# shellcheck source=bench/serve-lib.sh
+source "$root/bench/serve-lib.sh"
+bin="$(find_funnelras "$root")"
 soak="${SOAK:-$(dirname "$bin")/../bench/soak}"
 if [[ ! -x "$soak" ]]; then
   echo "no soak binary at $soak: build it (cmake --build build --target soak) or set SOAK" >&2
@@ -45,22 +40,7 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# shellcheck disable=SC2086  # SERVER_FLAGS is a list of flags
-"$bin" serve --host 127.0.0.1 --port 0 --quiet --examples "$root/examples" ${SERVER_FLAGS:-} \
-  2> "$tmp/server.log" &
-server_pid=$!
-port=""
-for _ in $(seq 100); do
-  port="$(sed -n 's|^listening on http://127\.0\.0\.1:\([0-9]*\)$|\1|p' "$tmp/server.log")"
-  [[ -n "$port" ]] && break
-  kill -0 "$server_pid" 2> /dev/null || break
-  sleep 0.1
-done
-if [[ -z "$port" ]]; then
-  echo "the server did not start:" >&2
-  cat "$tmp/server.log" >&2
-  exit 1
-fi
+start_server "$bin" "$tmp/server.log" --examples "$root/examples"
 
 echo "server: $bin serve --port $port ${SERVER_FLAGS:-} (pid $server_pid)"
 echo "client: $soak --port $port --pid $server_pid --seconds $seconds --clients $clients ${SOAK_FLAGS:-}"

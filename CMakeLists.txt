@@ -13,6 +13,21 @@ endif()
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# Sanitizers for every target, tests included: -DFUNNELRAS_SANITIZE=address,undefined (the
+# `asan` preset). Any report is fatal, so a sanitizer finding fails the test that hit it.
+set(FUNNELRAS_SANITIZE "" CACHE STRING
+    "Comma-separated -fsanitize= list for the whole build, e.g. address,undefined")
+if(FUNNELRAS_SANITIZE)
+  add_compile_options(-fsanitize=${FUNNELRAS_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${FUNNELRAS_SANITIZE})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 reports std::regex internals (in cpp-httplib) as maybe uninitialized once ASan
+    # instruments them; the same code is clean without sanitizers.
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+endif()
+
 # Warnings on and clean, for every target of ours.
 add_library(funnelras_warnings INTERFACE)
 target_compile_options(funnelras_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

@@ -74,7 +74,8 @@ TEST(SynthesizeTest, DeterministicBySeed) {
     s.params.algorithm.seed = seed;
     s.params.algorithm.restarts = 0;
     std::string sides;
-    for (const auto& c : Synthesize(s).runs[0].circumvents) sides += ToString(c.side);
+    const SynthesisResult result = Synthesize(s);
+    for (const auto& c : result.runs[0].circumvents) sides += ToString(c.side);
     logs.insert(sides);
   }
   EXPECT_GT(logs.size(), 1u);

@@ -132,6 +132,9 @@ Verification Verify(const Scenario& scenario, const RunResult& run) {
   if (!v.metrics.reach_time) {
     note(&v.reaches_target, "does not end in the target" + At(tr.t_end()));
     v.stays_in_target = false;
+  } else if (tr.alpha.back().size() != funnel.alpha_size()) {
+    // The recorded α does not fit these circumvents (noted above): nothing to certify with.
+    note(&v.stays_in_target, "cannot be certified: its adaptive updates do not fit its funnel");
   } else if (!Certify(funnel, tr.t_end(), tr.alpha.back().data(), scenario.target.box,
                       Inflated(scenario).obstacles)) {
     note(&v.stays_in_target,

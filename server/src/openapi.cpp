@@ -124,8 +124,10 @@ constexpr const char* kDocument = R"json({
                    "content": { "application/json": {
                      "schema": { "$ref": "#/components/schemas/Result" } } } },
           "400": { "$ref": "#/components/responses/Problem" },
+          "411": { "$ref": "#/components/responses/Problem" },
           "413": { "$ref": "#/components/responses/Problem" },
           "415": { "$ref": "#/components/responses/Problem" },
+          "431": { "$ref": "#/components/responses/Problem" },
           "422": { "$ref": "#/components/responses/Problem" },
           "500": { "$ref": "#/components/responses/Problem" },
           "default": { "$ref": "#/components/responses/Problem" }
@@ -151,8 +153,10 @@ constexpr const char* kDocument = R"json({
           "200": { "description": "The snapshot, width × height pixels, 8-bit RGBA",
                    "content": { "image/png": { "schema": { "type": "string", "contentMediaType": "image/png" } } } },
           "400": { "$ref": "#/components/responses/Problem" },
+          "411": { "$ref": "#/components/responses/Problem" },
           "413": { "$ref": "#/components/responses/Problem" },
           "415": { "$ref": "#/components/responses/Problem" },
+          "431": { "$ref": "#/components/responses/Problem" },
           "422": { "$ref": "#/components/responses/Problem" },
           "500": { "$ref": "#/components/responses/Problem" },
           "501": { "$ref": "#/components/responses/Problem" },
@@ -165,7 +169,7 @@ constexpr const char* kDocument = R"json({
   "components": {
     "responses": {
       "Problem": {
-        "description": "An error (RFC 9457). 400 malformed JSON; 404 no such route or example; 405 wrong method (with an Allow header); 413 body over --max-body; 415 not application/json; 422 invalid scenario or options, or a bound exceeded; 500 internal error; 501 not in this build; 503 no off-screen GL context on this server.",
+        "description": "An error (RFC 9457). 400 malformed JSON; 404 no such route or example; 405 wrong method (with an Allow header); 411 a chunked body (send Content-Length); 413 body over --max-body; 415 not application/json; 431 more than 100 header fields; 422 invalid scenario or options, or a bound exceeded; 500 internal error; 501 not in this build; 503 no off-screen GL context on this server.",
         "content": { "application/problem+json": {
           "schema": { "$ref": "#/components/schemas/Problem" } } }
       }

@@ -204,7 +204,9 @@ std::unique_ptr<ControlAffineModel> MakeModel(const ModelSpec& spec) {
                                     " must be finite");
       }
       const auto& known = FindKind(spec.kind)->parameters;
-      if (std::none_of(known.begin(), known.end(), [&](const auto& p) { return p.name == key; })) {
+      // An init-capture: clang before 16 cannot capture a structured binding.
+      if (std::none_of(known.begin(), known.end(),
+                       [&name = key](const auto& p) { return p.name == name; })) {
         throw std::invalid_argument("model omnidirectional_current has no parameter \"" + key +
                                     "\"");
       }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace funnelras {
 namespace {
@@ -190,6 +191,18 @@ std::vector<FieldError> Validate(const Scenario& scenario) {
     point.params.robot.radius = 0.0;
     auto errors = Validate(point);
     if (!errors.empty()) return errors;
+    // A polygon grown by the radius can stop being strictly convex in floating point (a sliver
+    // whose edge normals are nearly parallel): an error of that obstacle, not an exception.
+    for (std::size_t j = 0; j < scenario.obstacles.size(); ++j) {
+      if (!scenario.obstacles[j].shape) continue;
+      try {
+        (void)Grown(*scenario.obstacles[j].shape, radius);
+      } catch (const std::invalid_argument& e) {
+        return {{JsonPointerAppend("/obstacles", j),
+                 "grown by the robot's radius " + Str(radius) + " it is no longer a valid shape (" +
+                     e.what() + ")"}};
+      }
+    }
     // The same checks in the arena the robot's centre sees.
     Scenario work = Inflated(scenario);
     work.params.robot.radius = 0.0;

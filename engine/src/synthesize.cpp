@@ -313,8 +313,11 @@ class RunSynthesizer {
         const SimulationStatus status = e.sim.status;
         Adopt(std::move(e), &run);
         if (status == SimulationStatus::kStopped) {
+          // Copied first: the order in which arguments are evaluated is unspecified, and clang
+          // moves `run` (and its log) into the parameter before reading the outcome.
+          const std::string why = record.outcome;
           run.log.push_back(std::move(record));
-          return Stopped(std::move(run), run.log.back().outcome);
+          return Stopped(std::move(run), why);
         }
         if (success) {
           run.log.push_back(std::move(record));
@@ -594,7 +597,8 @@ class RunSynthesizer {
       }
       if (nodes.back().sim.status == SimulationStatus::kStopped) {
         Adopt(std::move(nodes[best]), &run);
-        return Stopped(std::move(run), run.log.back().outcome);
+        const std::string why = run.log.back().outcome;  // before `run` is moved (see Iterate)
+        return Stopped(std::move(run), why);
       }
       // Expand the best unexpanded node that has a hit and room for another circumvent.
       std::optional<std::size_t> open;

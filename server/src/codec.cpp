@@ -318,6 +318,7 @@ Box DecodeBox(Decoder& d, const json& value, const std::string& pointer, const S
     *good = false;
     return box;
   }
+  int decoded = 0;
   for (const char* key : {"lower", "upper"}) {
     const json* member = d.Member(value, pointer, key, true);
     std::optional<Vector> bound;
@@ -330,6 +331,15 @@ Box DecodeBox(Decoder& d, const json& value, const std::string& pointer, const S
       continue;
     }
     (std::string(key) == "lower" ? box.lower : box.upper) = *bound;
+    ++decoded;
+  }
+  // Without a usable model no size is expected, but the bounds must still pair up: callers
+  // compare them component by component.
+  if (decoded == 2 && box.lower.size() != box.upper.size()) {
+    d.Error(JsonPointerAppend(pointer, "upper"),
+            "expected " + std::to_string(box.lower.size()) + " numbers (as many as lower), got " +
+                std::to_string(box.upper.size()));
+    *good = false;
   }
   return box;
 }

@@ -590,7 +590,13 @@ TEST_F(SnapshotRouteTest, BadOptionsAndResultsAre422NamingTheField) {
   };
   Json bare = scenario;
   bare["options"] = {{"height", 4097}};
+  // A state no pixel can show (found by fuzzing: it mapped to an infinite pixel).
+  const Json far_off = {{"status", "failed"},
+                        {"trajectory", {{"t", {0.0}}, {"x", {{0.5, -1.7e308, 0.0}}}}},
+                        {"funnel", {{"t", {0.0}}, {"lower", {{0.0, 0.0}}}, {"upper", {{5.0, 5.0}}}}}};
   const std::vector<Case> cases = {
+      {Json{{"scenario", scenario}, {"result", {{"runs", {far_off}}}}},
+       "/result/runs/0/trajectory/x/0/1", "outside the state space", "invalid-scenario"},
       {wrapped({{"width", 5000}}), "/options/width", "4096", "invalid-options"},
       {bare, "/options/height", "4096", "invalid-options"},
       {wrapped({{"width", 0}}), "/options/width", "from 1", "invalid-options"},

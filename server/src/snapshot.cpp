@@ -168,6 +168,42 @@ RunResult RunFromJson(const json& value, std::size_t state_size, std::size_t con
   return run;
 }
 
+// The arena is drawn to scale, so a sample far outside it has no pixel (a state at -1.8e308
+// maps to an infinite one, found by fuzzing). Samples of the constrained components and funnel
+// bounds must lie within kDrawableWidths widths of the state space.
+constexpr double kDrawableWidths = 1000.0;
+
+void CheckDrawable(const RunResult& run, const Box& space, const std::vector<int>& constrained,
+                   const std::string& pointer, Errors* errors) {
+  const auto check = [&](double v, Eigen::Index c, const std::string& at) {
+    const double width = space.upper[c] - space.lower[c];
+    if (v < space.lower[c] - kDrawableWidths * width ||
+        v > space.upper[c] + kDrawableWidths * width) {
+      errors->Add(at, "lies more than 1000 state-space widths outside the state space (got " +
+                          json(v).dump() + "): it cannot be drawn");
+      return false;
+    }
+    return true;
+  };
+  const Trajectory& tr = run.trajectory;
+  for (std::size_t k = 0; k < tr.x.size(); ++k) {
+    for (std::size_t c = 0; c < constrained.size(); ++c) {
+      const auto ci = static_cast<Eigen::Index>(c);
+      const std::string at =
+          At(At(At(At(pointer, "trajectory"), "x"), k), static_cast<std::size_t>(constrained[c]));
+      if (!check(tr.x[k][constrained[c]], ci, at)) return;
+    }
+  }
+  for (const auto& [bounds, key] : {std::pair{&tr.lower, "lower"}, std::pair{&tr.upper, "upper"}}) {
+    for (std::size_t k = 0; k < bounds->size(); ++k) {
+      for (Eigen::Index c = 0; c < (*bounds)[k].size(); ++c) {
+        const std::string at = At(At(At(At(pointer, "funnel"), key), k), static_cast<std::size_t>(c));
+        if (!check((*bounds)[k][c], c, at)) return;
+      }
+    }
+  }
+}
+
 template <typename T>
 std::optional<T> Whole(const json& value, const std::string& pointer, Errors* errors) {
   // 3.0 counts as 3 (as the codec's counts do), 2.5 does not.
@@ -214,6 +250,12 @@ SynthesisResult ResultFromJson(const nlohmann::json& document, const Scenario& s
   for (std::size_t k = 0; k < runs.size() && !errors.full(); ++k) {
     result.runs.push_back(
         RunFromJson(runs[k], state_size, constrained, At(At(pointer, "runs"), k), &errors));
+  }
+  errors.ThrowIfAny();
+  const auto model = MakeModel(scenario.model);
+  for (std::size_t k = 0; k < result.runs.size(); ++k) {
+    CheckDrawable(result.runs[k], scenario.state_space, model->constrained(),
+                  At(At(pointer, "runs"), k), &errors);
   }
   errors.ThrowIfAny();
   return result;

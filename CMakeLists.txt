@@ -6,6 +6,7 @@ option(FUNNELRAS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FUNNELRAS_BUILD_SERVER "Build the codec, the CLI and the HTTP server" ON)
 option(FUNNELRAS_BUILD_BROWSER_TESTS "Run the browser tests (node, npm ci in web/, Debian chromium)" ON)
 option(FUNNELRAS_BUILD_RENDER "Build the off-screen renderer (snapshot PNGs; OSMesa or EGL)" ON)
+option(FUNNELRAS_BUILD_FUZZ "Build the libFuzzer targets of fuzz/ (clang; instruments every target)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -26,6 +27,18 @@ if(FUNNELRAS_SANITIZE)
     # instruments them; the same code is clean without sanitizers.
     add_compile_options(-Wno-maybe-uninitialized)
   endif()
+endif()
+
+# libFuzzer: every target gets coverage instrumentation and ASan/UBSan (any report fatal);
+# only the fuzz targets link the fuzzer's main (fuzz/CMakeLists.txt).
+if(FUNNELRAS_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FUNNELRAS_BUILD_FUZZ needs clang (libFuzzer), got ${CMAKE_CXX_COMPILER_ID}; "
+                        "configure with -DCMAKE_CXX_COMPILER=clang++ or use scripts/fuzz.sh")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 # Warnings on and clean, for every target of ours.
@@ -68,4 +81,10 @@ endif()
 if(FUNNELRAS_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+# The fuzz targets (FUNNELRAS_BUILD_FUZZ), and with the tests a replay of their corpus that
+# needs no libFuzzer (any compiler).
+if(FUNNELRAS_BUILD_FUZZ OR (FUNNELRAS_BUILD_TESTS AND FUNNELRAS_BUILD_SERVER))
+  add_subdirectory(fuzz)
 endif()

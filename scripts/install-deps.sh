@@ -11,6 +11,7 @@ packages=(
   libpng-dev
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev
   libegl-mesa0 libgl1-mesa-dri
+  clang libclang-rt-14-dev
   curl python3
 )
 

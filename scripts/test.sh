@@ -1,22 +1,48 @@
 #!/usr/bin/env bash
-# Every test: installs what is missing, builds with tests, runs the whole CTest suite.
+# Every test: installs what is missing, then
+#   1. the Release build with tests and benchmarks, and the whole CTest suite (browser tests
+#      included);
+#   2. the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer (the `asan`
+#      preset; no browser tests or benchmarks), any report fatal;
+#   3. each libFuzzer target for FUZZ_SECONDS (default 60) from the checked-in corpus.
+# FUNNELRAS_TEST_STAGES picks stages (default "release asan fuzz").
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install-deps.sh
-# The browser tests: Debian's chromium (never a downloaded browser) and the npm packages of
-# web/ (three, uplot; playwright-core as a devDependency), from the lock file.
-web_missing=()
-command -v chromium >/dev/null 2>&1 || web_missing+=(chromium)
-command -v npm >/dev/null 2>&1 || web_missing+=(npm)
-if ((${#web_missing[@]} > 0)); then
-  echo "test.sh: installing ${web_missing[*]}"
-  sudo=""
-  if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
-  export DEBIAN_FRONTEND=noninteractive
-  $sudo apt-get update -qq
-  $sudo apt-get install -y -qq --no-install-recommends "${web_missing[@]}"
-fi
-(cd web && npm ci --no-audit --no-fund)
-scripts/build.sh -DFUNNELRAS_BUILD_TESTS=ON -DFUNNELRAS_BUILD_BENCH=ON
+stages=${FUNNELRAS_TEST_STAGES:-release asan fuzz}
 jobs=$(nproc 2>/dev/null || echo 2)
-ctest --test-dir build --output-on-failure -j"$jobs"
+scripts/install-deps.sh
+
+stage() { [[ " $stages " == *" $1 "* ]]; }
+
+if stage release; then
+  # The browser tests: Debian's chromium (never a downloaded browser) and the npm packages of
+  # web/ (three, uplot; playwright-core as a devDependency), from the lock file.
+  web_missing=()
+  command -v chromium >/dev/null 2>&1 || web_missing+=(chromium)
+  command -v npm >/dev/null 2>&1 || web_missing+=(npm)
+  if ((${#web_missing[@]} > 0)); then
+    echo "test.sh: installing ${web_missing[*]}"
+    sudo=""
+    if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
+    export DEBIAN_FRONTEND=noninteractive
+    $sudo apt-get update -qq
+    $sudo apt-get install -y -qq --no-install-recommends "${web_missing[@]}"
+  fi
+  (cd web && npm ci --no-audit --no-fund)
+  echo "test.sh: [release] build and test"
+  scripts/build.sh -DFUNNELRAS_BUILD_TESTS=ON -DFUNNELRAS_BUILD_BENCH=ON
+  ctest --test-dir build --output-on-failure -j"$jobs"
+fi
+
+if stage asan; then
+  echo "test.sh: [asan] build and test with AddressSanitizer + UndefinedBehaviorSanitizer"
+  cmake --preset asan
+  cmake --build --preset asan -j"$jobs"
+  ctest --preset asan -j"$jobs"
+fi
+
+if stage fuzz; then
+  echo "test.sh: [fuzz] every libFuzzer target for ${FUZZ_SECONDS:-60} s"
+  scripts/fuzz.sh "${FUZZ_SECONDS:-60}"
+fi
+echo "test.sh: every stage passed ($stages)"

@@ -658,59 +658,56 @@ class RunSynthesizer {
 RunResult RunWithInputLimit(const Scenario& work, const Scenario& original,
                             const ControlAffineModel& model, const SynthesisOptions& options,
                             const StopCondition& stop, std::size_t index) {
-  const double limit = original.params.controller.input_limit;
-  const Vector& start = original.starts[index];
   InputLimitReport report;
-  report.limit = limit;
-  std::optional<RunResult> first, best;
+  report.limit = original.params.controller.input_limit;
+  std::optional<RunResult> first_failure, best;  // best: the success with the lowest peak
+  CircumventTuning first_failure_tuning;
+  bool cut_short = false;
   for (const CircumventTuning& tuning : InputTuningGrid(original.params.circumvent)) {
-    if (report.tried > 0 && stop.ShouldStop()) break;
+    if (report.tried > 0 && stop.ShouldStop()) {
+      cut_short = true;
+      break;
+    }
     Scenario tuned_work = work;
     Scenario tuned_original = original;
     for (Scenario* s : {&tuned_work, &tuned_original}) {
       s->params.circumvent.smoothness = tuning.smoothness;
       s->params.circumvent.margin_time = tuning.margin_time;
     }
-    RunResult run =
-        RunSynthesizer(tuned_work, tuned_original, model, options, stop, index).Run(start);
+    RunResult run = RunSynthesizer(tuned_work, tuned_original, model, options, stop, index)
+                        .Run(original.starts[index]);
     ++report.tried;
-    const bool stopped = run.stopped;
+    cut_short = run.stopped;
     if (run.status == RunStatus::kSuccess) {
       ++report.succeeded;
-      if (!best || run.metrics.max_abs_input < best->input_limit->peak) {
+      if (!best || run.metrics.max_abs_input < report.peak) {
         report.peak = run.metrics.max_abs_input;
         report.chosen = tuning;
-        run.input_limit = report;
         best = std::move(run);
       }
-      if (best->input_limit->peak <= limit) {
-        report.met = true;
-        break;
-      }
-    } else if (!first) {
-      report.chosen = tuning;
-      run.input_limit = report;
-      first = std::move(run);
+      report.met = report.peak <= report.limit;
+      if (report.met) break;
+    } else if (!first_failure) {
+      first_failure_tuning = tuning;
+      first_failure = std::move(run);
     }
-    if (stopped) break;
+    if (cut_short) break;
   }
-  if (!best) {  // no setting succeeded: the scenario's own setting's failure, as it is
-    RunResult run = std::move(*first);
-    report.chosen = run.input_limit->chosen;
-    run.input_limit = report;
-    return run;
+  if (!best) {  // no setting succeeded: the first failure as it is (the scenario's own setting)
+    report.chosen = first_failure_tuning;
+    first_failure->input_limit = report;
+    return std::move(*first_failure);
   }
   RunResult run = std::move(*best);
-  report.peak = run.input_limit->peak;
-  report.chosen = run.input_limit->chosen;
   run.input_limit = report;
   if (!report.met) {
     std::ostringstream why;
-    why << "no controller keeps the input under the limit " << limit << ": of "
+    why << "no controller keeps the input under the limit " << report.limit << ": of "
         << report.tried << " settings of smoothness and margin_time tried, " << report.succeeded
-        << " reach, avoid and stay, and the lowest input peak among them is " << report.peak << " (smoothness " << report.chosen.smoothness << ", margin_time "
+        << " reach, avoid and stay, and the lowest input peak among them is " << report.peak
+        << " (smoothness " << report.chosen.smoothness << ", margin_time "
         << report.chosen.margin_time << ")";
-    if (run.stopped) why << "; stopped by the deadline before every setting was tried";
+    if (cut_short) why << "; stopped by the deadline before every setting was tried";
     run.status = RunStatus::kFailed;
     run.reason = why.str();
   }

@@ -39,7 +39,7 @@ if(FUNNELRAS_BUILD_SERVER)
   # Extreme but valid numbers through decode, synthesis under the server's budget, encode.
   funnelras_add_test(hostile_numbers_tests
     SOURCES hostile_numbers_test.cpp
-    LIBS funnelras::http)
+    LIBS funnelras::http funnelras_fuzz_check)
 endif()
 
 # Browser tests: the page served by the real `funnelras serve` in Debian's headless chromium,

@@ -9,12 +9,12 @@
 #include <fstream>
 #include <functional>
 #include <random>
-#include <set>
 #include <sstream>
 #include <string>
 
 #include "funnelras/codec.h"
 #include "funnelras/http_server.h"
+#include "fuzz_check.h"
 
 namespace funnelras::codec {
 namespace {
@@ -28,21 +28,18 @@ json Task1Json() {
   return ParseJson(text.str());
 }
 
-// Every null in `value`, as JSON pointers, except under the members the format lets be null.
+// Every null in `value` where the result format expects a value, as JSON pointers (the rule
+// the fuzz targets check, fuzz::NullAllowed).
 void CollectNulls(const json& value, const std::string& pointer, std::vector<std::string>& out) {
-  // The members the result format types as "number or null" or "object or null".
-  static const std::set<std::string> kMayBeNull = {"reach_time", "min_clearance", "reason",
-                                                   "hit", "choice"};
   if (value.is_null()) {
-    out.push_back(pointer);
+    if (!fuzz::NullAllowed(pointer)) out.push_back(pointer);
   } else if (value.is_object()) {
     for (const auto& [key, member] : value.items()) {
-      if (member.is_null() && kMayBeNull.count(key)) continue;
-      CollectNulls(member, std::string(pointer).append("/").append(key), out);
+      CollectNulls(member, JsonPointerAppend(pointer, key), out);
     }
   } else if (value.is_array()) {
     for (std::size_t i = 0; i < value.size(); ++i) {
-      CollectNulls(value[i], std::string(pointer).append("/").append(std::to_string(i)), out);
+      CollectNulls(value[i], JsonPointerAppend(pointer, i), out);
     }
   }
 }

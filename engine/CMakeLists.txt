@@ -9,6 +9,8 @@ add_library(funnelras_engine
   src/hit.cpp
   src/synthesize.cpp
   src/verify.cpp
+  src/clearance.cpp
+  src/thinning.cpp
 )
 add_library(funnelras::engine ALIAS funnelras_engine)
 target_include_directories(funnelras_engine

@@ -231,8 +231,9 @@ TEST(RobotRadiusTest, ClearanceIsAtLeastTheRadius) {
     const Verification v = Verify(s, run);
     EXPECT_TRUE(v.ok()) << ToString(strategy) << ": "
                         << (v.violations.empty() ? "" : v.violations.front());
+    // min_clearance is the gap between the disc and the obstacle.
     ASSERT_TRUE(run.metrics.min_clearance.has_value());
-    EXPECT_GE(*run.metrics.min_clearance, 0.15) << ToString(strategy);
+    EXPECT_GE(*run.metrics.min_clearance, Clearance(s)) << ToString(strategy);
     // And the disc stays inside the state space.
     for (const auto& x : run.trajectory.x) {
       EXPECT_GE(x.head(2).minCoeff(), 0.15);
@@ -245,10 +246,11 @@ TEST(RobotRadiusTest, APointRobotsControllerIsRejectedForADisc) {
   // A trajectory that passes an obstacle closer than the radius fails the disc's verifier.
   Scenario s = testing::PaperFig();
   const SynthesisResult points = Synthesize(s);
-  const RunResult& close = points.runs[2];  // T3 passes within 0.003 of an obstacle
+  const RunResult& close = points.runs[0];  // T1 passes 0.134 from wall-1
+  ASSERT_EQ(close.status, RunStatus::kSuccess);
   ASSERT_TRUE(close.metrics.min_clearance.has_value());
-  ASSERT_LT(*close.metrics.min_clearance, 0.05);
-  s.params.robot.radius = 0.05;
+  ASSERT_LT(*close.metrics.min_clearance, 0.2);
+  s.params.robot.radius = 0.2;
   const Verification v = Verify(s, close);
   EXPECT_FALSE(v.avoids_obstacles);
   ASSERT_FALSE(v.violations.empty());

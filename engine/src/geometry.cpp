@@ -78,8 +78,17 @@ std::optional<SegmentClip> BoxShape::Clip(const Eigen::Ref<const Vector>& p0,
 }
 
 double BoxShape::SignedDistance(const Eigen::Ref<const Vector>& p) const {
-  const Vector q = (box_.lower - p).cwiseMax(p - box_.upper);
-  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+  // q_i = max(lower_i − p_i, p_i − upper_i): outside, the norm of q's positive part; inside,
+  // the largest (least negative) q_i. A loop, not Eigen temporaries: the verifier calls this
+  // in its inner loop and must not allocate.
+  double outside = 0.0;
+  double deepest = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < box_.dimension(); ++i) {
+    const double q = std::max(box_.lower[i] - p[i], p[i] - box_.upper[i]);
+    if (q > 0.0) outside += q * q;
+    deepest = std::max(deepest, q);
+  }
+  return std::sqrt(outside) + std::min(deepest, 0.0);
 }
 
 std::pair<double, double> BoxShape::Projection(int i) const {

@@ -53,9 +53,10 @@ class Checker {
 
 bool CheckBox(Checker& check, const std::string& pointer, const Box& box, int n,
               const std::string& what) {
-  const bool sized = check.Size(pointer + "/lower", box.lower, n, what) &
-                     check.Size(pointer + "/upper", box.upper, n, what);
-  if (!sized) return false;
+  // Both sizes are checked, so both errors are reported.
+  const bool lower_sized = check.Size(pointer + "/lower", box.lower, n, what);
+  const bool upper_sized = check.Size(pointer + "/upper", box.upper, n, what);
+  if (!lower_sized || !upper_sized) return false;
   if (!check.Finite(pointer + "/lower", box.lower) || !check.Finite(pointer + "/upper", box.upper)) {
     return false;
   }
@@ -163,22 +164,48 @@ std::shared_ptr<const Shape> Grown(const Shape& shape, double r) {
 
 }  // namespace
 
+double Clearance(const Scenario& scenario) {
+  if (scenario.params.verify.clearance) return *scenario.params.verify.clearance;
+  const Box& x = scenario.state_space;
+  if (x.lower.size() == 0 || x.lower.size() != x.upper.size()) return 0.0;
+  return kDefaultClearanceFraction * (x.upper - x.lower).maxCoeff();
+}
+
+double ClearanceTolerance(const Scenario& scenario) {
+  const Box& x = scenario.state_space;
+  if (x.lower.size() == 0 || x.lower.size() != x.upper.size()) return 0.0;
+  return 1e-5 * (x.upper - x.lower).maxCoeff();
+}
+
 Scenario Inflated(const Scenario& scenario) {
   const double r = scenario.params.robot.radius;
-  if (!(r > 0.0)) return scenario;
+  const double grow = r + Clearance(scenario);
   Scenario work = scenario;
-  work.state_space.lower.array() += r;
-  work.state_space.upper.array() -= r;
+  work.params.robot.radius = 0.0;
+  work.params.verify.clearance = 0.0;
+  if (!(grow > 0.0)) return work;
+  if (r > 0.0) {
+    work.state_space.lower.array() += r;
+    work.state_space.upper.array() -= r;
+  }
   for (auto& obstacle : work.obstacles) {
-    if (obstacle.shape) obstacle.shape = Grown(*obstacle.shape, r);
+    if (obstacle.shape) obstacle.shape = Grown(*obstacle.shape, grow);
   }
   return work;
 }
+
+namespace {
+std::vector<FieldError> ValidateArena(const Scenario& scenario);
+}  // namespace
 
 std::vector<FieldError> Validate(const Scenario& scenario) {
   const double radius = scenario.params.robot.radius;
   if (!std::isfinite(radius) || radius < 0.0) {
     return {{"/params/robot/radius", "must be a finite number, zero or more"}};
+  }
+  const std::optional<double> clearance = scenario.params.verify.clearance;
+  if (clearance && (!std::isfinite(*clearance) || *clearance < 0.0)) {
+    return {{"/params/verify/clearance", "must be a finite number, zero or more"}};
   }
   if (radius > 0.0) {
     const Box& x = scenario.state_space;
@@ -187,29 +214,38 @@ std::vector<FieldError> Validate(const Scenario& scenario) {
       return {{"/params/robot/radius", "a robot of radius " + Str(radius) +
                                            " does not fit in the state space"}};
     }
-    Scenario point = scenario;
-    point.params.robot.radius = 0.0;
-    auto errors = Validate(point);
-    if (!errors.empty()) return errors;
-    // A polygon grown by the radius can stop being strictly convex in floating point (a sliver
-    // whose edge normals are nearly parallel): an error of that obstacle, not an exception.
-    for (std::size_t j = 0; j < scenario.obstacles.size(); ++j) {
-      if (!scenario.obstacles[j].shape) continue;
-      try {
-        (void)Grown(*scenario.obstacles[j].shape, radius);
-      } catch (const std::invalid_argument& e) {
-        return {{JsonPointerAppend("/obstacles", j),
-                 "grown by the robot's radius " + Str(radius) + " it is no longer a valid shape (" +
-                     e.what() + ")"}};
-      }
-    }
-    // The same checks in the arena the robot's centre sees.
-    Scenario work = Inflated(scenario);
-    work.params.robot.radius = 0.0;
-    errors = Validate(work);
-    for (auto& e : errors) e.message += " (with the obstacles grown by the robot's radius)";
-    return errors;
   }
+  Scenario point = scenario;
+  point.params.robot.radius = 0.0;
+  point.params.verify.clearance = 0.0;
+  if (radius == 0.0 && clearance && *clearance == 0.0) return ValidateArena(point);
+  auto errors = ValidateArena(point);
+  if (!errors.empty()) return errors;
+  // The synthesizer sees every obstacle grown by the radius and the clearance.
+  const double grow = radius + Clearance(scenario);
+  const std::string grown = radius > 0.0 ? "the robot's radius and the clearance" : "the clearance";
+  // A polygon grown can stop being strictly convex in floating point (a sliver whose edge
+  // normals are nearly parallel): an error of that obstacle, not an exception.
+  for (std::size_t j = 0; j < scenario.obstacles.size(); ++j) {
+    if (!scenario.obstacles[j].shape) continue;
+    try {
+      (void)Grown(*scenario.obstacles[j].shape, grow);
+    } catch (const std::invalid_argument& e) {
+      return {{JsonPointerAppend("/obstacles", j),
+               "grown by " + grown + " (" + Str(grow) + ") it is no longer a valid shape (" +
+                   e.what() + ")"}};
+    }
+  }
+  // The same checks in the arena the robot's centre sees.
+  errors = ValidateArena(Inflated(scenario));
+  for (auto& e : errors) e.message += " (with the obstacles grown by " + grown + ")";
+  return errors;
+}
+
+namespace {
+
+/// Validate for a point robot with no clearance: the arena as given.
+std::vector<FieldError> ValidateArena(const Scenario& scenario) {
   Checker check;
   int n = 0;
   try {
@@ -330,10 +366,12 @@ std::vector<FieldError> Validate(const Scenario& scenario) {
   return check.Take();
 }
 
+}  // namespace
+
 std::optional<FieldError> StartProblem(const Scenario& original, std::size_t index) {
   const Scenario scenario = Inflated(original);
-  const std::string grown =
-      original.params.robot.radius > 0.0 ? " (grown by the robot's radius)" : "";
+  const double radius = original.params.robot.radius;
+  const double clearance = Clearance(original);
   const std::string pointer = JsonPointerAppend("/starts", index);
   const Vector& start = scenario.starts.at(index);
   const auto model = MakeModel(scenario.model);
@@ -354,13 +392,26 @@ std::optional<FieldError> StartProblem(const Scenario& original, std::size_t ind
   }
   if (!scenario.state_space.ContainsStrictly(position)) {
     return FieldError{pointer, "the start must lie in the interior of the state space" +
-                                   std::string(grown.empty() ? "" : ", a robot's radius from "
-                                                                    "its faces")};
+                                   std::string(radius > 0.0 ? ", a robot's radius from its faces"
+                                                            : "")};
   }
-  for (const auto& obstacle : scenario.obstacles) {
-    if (obstacle.shape->Contains(position)) {
-      return FieldError{pointer, "the start lies inside obstacle \"" + obstacle.id + "\"" + grown};
+  if (!scenario.state_space.ContainsStrictly(position, clearance)) {
+    return FieldError{pointer, "the start lies closer than the clearance " + Str(clearance) +
+                                   " (/params/verify/clearance) to a face of the state space" +
+                                   (radius > 0.0 ? " (a robot's radius in from the faces)" : "")};
+  }
+  for (std::size_t j = 0; j < scenario.obstacles.size(); ++j) {
+    const Obstacle& grown = scenario.obstacles[j];
+    if (!grown.shape->Contains(position)) continue;
+    const Obstacle& obstacle = original.obstacles[j];
+    if (obstacle.shape->SignedDistance(position) <= radius) {
+      return FieldError{pointer, "the start lies inside obstacle \"" + obstacle.id + "\"" +
+                                     (radius > 0.0 ? " (grown by the robot's radius)" : "")};
     }
+    return FieldError{pointer, "the start lies inside obstacle \"" + obstacle.id +
+                                   "\" grown by the clearance " + Str(clearance) +
+                                   " (/params/verify/clearance)" +
+                                   (radius > 0.0 ? " and the robot's radius" : "")};
   }
   return std::nullopt;
 }

@@ -44,6 +44,15 @@ Vector Trajectory::StateAt(double time) const {
   return h00 * x[k] + h10 * h * xdot[k] + h01 * x[k + 1] + h11 * h * xdot[k + 1];
 }
 
+double ControlEffort(const Trajectory& trajectory) {
+  double effort = 0.0;
+  for (std::size_t k = 1; k < trajectory.size(); ++k) {
+    effort += 0.5 * (trajectory.t[k] - trajectory.t[k - 1]) *
+              (trajectory.u[k].squaredNorm() + trajectory.u[k - 1].squaredNorm());
+  }
+  return effort;
+}
+
 bool Certify(const AdaptiveFunnel& funnel, double t, const double* alpha, const Box& target,
              const std::vector<Obstacle>& obstacles) {
   if (t < funnel.last_active_end()) return false;
@@ -216,11 +225,17 @@ class ClosedLoop {
     }
   }
 
-  /// Appends the physical sample at (y, t). Returns why it could not, or nullptr.
-  const char* Record(const double* y, double t, Trajectory* out) {
+  /// Evaluates the physical sample at (y, t) into the loop's buffers. Returns why it could
+  /// not, or nullptr.
+  const char* Sample(const double* y, double t) {
     if (const char* problem = Evaluate(y, t); problem != nullptr) return problem;
     model_.ApplyInverse(x_, v_, u_);
     if (!x_.allFinite() || !u_.allFinite()) return "the state or input became non-finite";
+    return nullptr;
+  }
+
+  /// Appends the sample last computed by Sample.
+  void Append(double t, Trajectory* out) const {
     out->t.push_back(t);
     out->x.push_back(x_);
     out->xdot.push_back(xdot_);
@@ -228,8 +243,18 @@ class ClosedLoop {
     out->alpha.push_back(Eigen::Map<const Vector>(alpha_.data(), na_));
     out->lower.push_back(point_.lower);
     out->upper.push_back(point_.upper);
+  }
+
+  /// Appends the physical sample at (y, t). Returns why it could not, or nullptr.
+  const char* Record(const double* y, double t, Trajectory* out) {
+    if (const char* problem = Sample(y, t); problem != nullptr) return problem;
+    Append(t, out);
     return nullptr;
   }
+
+  const Vector& x() const { return x_; }
+  const Vector& xdot() const { return xdot_; }
+  const std::vector<int>& constrained() const { return model_.constrained(); }
 
   long evaluations() const { return evaluations_; }
   const std::string& last_problem() const { return last_problem_; }
@@ -250,6 +275,38 @@ class ClosedLoop {
   long evaluations_ = 0;
   std::string last_problem_;
 };
+
+std::string Fmt(double value) {
+  std::ostringstream out;
+  out.precision(4);
+  out << value;
+  return out.str();
+}
+
+/// Why the funnel cannot stay open at t when circumvents on the lower and the upper bound of
+/// one component are active together: the bumps push the two bounds towards each other, and
+/// where they overlap the funnel is squeezed shut (MATH.md, Algorithm 1: a later circumvent
+/// took the other side of an earlier one). Empty when no such pair is active at t.
+std::string Squeeze(const AdaptiveFunnel& funnel, double t) {
+  const auto& circumvents = funnel.circumvents();
+  const auto active = [t](const Circumvent& c) {
+    const double slack = 1e-9 * std::max(1.0, std::abs(t));
+    return t >= c.active_begin() - slack && t <= c.active_end() + slack;
+  };
+  for (const auto& lower : circumvents) {
+    if (lower.side != Side::kLower || !active(lower)) continue;
+    for (const auto& upper : circumvents) {
+      if (upper.side != Side::kUpper || upper.dim != lower.dim || !active(upper)) continue;
+      return "the funnel was squeezed shut on component " + std::to_string(lower.dim) +
+             ": the circumvent raising its lower bound for obstacle \"" + lower.obstacle_id +
+             "\" (active " + Fmt(lower.active_begin()) + " to " + Fmt(lower.active_end()) +
+             " s) overlaps the one lowering its upper bound for obstacle \"" + upper.obstacle_id +
+             "\" (" + Fmt(upper.active_begin()) + " to " + Fmt(upper.active_end()) +
+             " s): opposite sides of one component cannot both be circumvented at once";
+    }
+  }
+  return {};
+}
 
 /// Where the step size is capped: near each window's edges, where a circumvent with small k
 /// rises or falls within ≈ 4.5 k r.
@@ -347,6 +404,56 @@ SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel&
     why << what << " at t = " << t << " s";
     return why.str();
   };
+  // A failure of the law during a squeeze is the squeeze's fault: say so first.
+  const auto explain = [&](const std::string& what, double t) {
+    std::string squeeze = internal::Squeeze(funnel, t);
+    return squeeze.empty() ? describe(what, t) : describe(squeeze + " (" + what + ")", t);
+  };
+  const Box& space = funnel.reach().state_space();
+  const double dense_tolerance =
+      options.dense_tolerance * (space.upper - space.lower).maxCoeff();
+  const double chord_tolerance =
+      options.chord_tolerance * (space.upper - space.lower).maxCoeff();
+  Vector midpoint(model.state_size());
+  std::vector<double> targets;
+  // Records samples from the last one up to `goal`, halving each gap until the Hermite
+  // midpoint agrees with the dense output. Returns why it could not, or empty.
+  const auto record_agreeing = [&](double goal) -> std::string {
+    const double shortest = 1e-3 * (goal - tr.t.back());
+    targets.assign(1, goal);
+    while (!targets.empty()) {
+      const double tb = targets.back();
+      const double ta = tr.t.back();
+      const double tm = 0.5 * (ta + tb);
+      const bool check = tb - ta > shortest;
+      if (check) {
+        stepper.calc_state(tm, between);
+        if (const char* problem = loop.Sample(between.data(), tm)) return explain(problem, tm);
+        midpoint = loop.x();
+      }
+      stepper.calc_state(tb, between);
+      if (const char* problem = loop.Sample(between.data(), tb)) return explain(problem, tb);
+      if (check) {
+        // H(½) = (x_a + x_b)/2 + h (ẋ_a − ẋ_b)/8: it must agree with the dense output, and
+        // bulge little from the chord, which the hit test and the published path follow.
+        const double h = tb - ta;
+        double worst = 0.0, bulge = 0.0;
+        for (int i : model.constrained()) {
+          const double off_chord = 0.125 * h * (tr.xdot.back()[i] - loop.xdot()[i]);
+          const double hermite = 0.5 * (tr.x.back()[i] + loop.x()[i]) + off_chord;
+          worst = std::max(worst, std::abs(hermite - midpoint[i]));
+          bulge = std::max(bulge, std::abs(off_chord));
+        }
+        if (worst > dense_tolerance || bulge > chord_tolerance) {
+          targets.push_back(tm);
+          continue;
+        }
+      }
+      loop.Append(tb, &tr);
+      targets.pop_back();
+    }
+    return {};
+  };
 
   while (true) {
     const double t = stepper.current_time();
@@ -372,11 +479,13 @@ SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel&
       const std::string what = loop.last_problem().empty()
                                    ? std::string("the integrator could not meet its tolerance")
                                    : loop.last_problem();
-      return fail(describe(what + " (step size adjustment failed)", t));
+      return fail(explain(what + ", the step size adjustment failed", t));
     }
     if (span.second - span.first < 1e-13 * std::max(1.0, span.second)) {
       std::string what = "the step size underflowed";
-      if (const auto* edge = plan.EdgeNear(span.first, 1e-6 * std::max(1.0, span.first))) {
+      if (std::string squeeze = internal::Squeeze(funnel, span.first); !squeeze.empty()) {
+        what = squeeze + " (" + what + ")";
+      } else if (const auto* edge = plan.EdgeNear(span.first, 1e-6 * std::max(1.0, span.first))) {
         std::ostringstream why;
         why << " on the edge of a circumvent with smoothness k = " << edge->smoothness
             << " (its funnel bound moves faster than the closed loop can follow; a larger "
@@ -387,23 +496,16 @@ SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel&
       }
       return fail(describe(what, span.first));
     }
-    // Samples inside long steps keep the dense output usable for later hit tests.
+    // Samples at most sample_step apart, and close enough that the cubic Hermite through them
+    // (Trajectory::StateAt, the path the verifier bounds) agrees with the integrator's own
+    // dense output at each midpoint within the dense tolerance: where it does not (on the
+    // steep edge of a circumvent), the gap is halved.
     const double t1 = std::min(span.second, horizon);
-    const int pieces = static_cast<int>(std::ceil((t1 - span.first) / options.sample_step - 1e-9));
-    for (int p = 1; p < pieces; ++p) {
-      const double tp = span.first + (t1 - span.first) * p / pieces;
-      stepper.calc_state(tp, between);
-      if (const char* problem = loop.Record(between.data(), tp, &result.trajectory)) {
-        return fail(describe(problem, tp));
-      }
-    }
-    const State* end_state = &stepper.current_state();
-    if (span.second > horizon) {
-      stepper.calc_state(horizon, between);
-      end_state = &between;
-    }
-    if (const char* problem = loop.Record(end_state->data(), t1, &result.trajectory)) {
-      return fail(describe(problem, t1));
+    const int pieces =
+        std::max(1, static_cast<int>(std::ceil((t1 - span.first) / options.sample_step - 1e-9)));
+    for (int p = 1; p <= pieces; ++p) {
+      const double tp = p == pieces ? t1 : span.first + (t1 - span.first) * p / pieces;
+      if (std::string problem = record_agreeing(tp); !problem.empty()) return fail(problem);
     }
     ++result.steps;
     if (options.stop_when_certified &&

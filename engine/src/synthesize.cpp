@@ -94,9 +94,10 @@ struct Evaluation {
   std::vector<Circumvent> circumvents;
   SimulationResult sim;
   Eigen::MatrixXd positions;  // constrained components per sample
-  std::optional<Hit> hit;     // the first obstacle entered
+  std::optional<Hit> hit;     // the first obstacle come closer to than the clearance
   std::string problem;        // without a hit: why reach or stay fails (empty: success)
   double effort = 0.0;
+  std::optional<Metrics> metrics;  // measured by the verifier, when it ran
 
   bool simulated() const {
     return sim.status == SimulationStatus::kHorizon || sim.status == SimulationStatus::kCertified;
@@ -181,11 +182,20 @@ class RunSynthesizer {
     if (!e.hit) {
       e.problem = ReachStayProblem(scenario_, model_.constrained(), e.sim.trajectory, e.sim.status);
     }
-    const Trajectory& tr = e.sim.trajectory;
-    for (std::size_t k = 1; k < tr.size(); ++k) {
-      e.effort +=
-          0.5 * (tr.t[k] - tr.t[k - 1]) * (tr.u[k].squaredNorm() + tr.u[k - 1].squaredNorm());
+    if (!e.hit && e.problem.empty()) {
+      // Every would-be success goes through the independent verifier, on the continuous path
+      // and against the user's arena. A path that comes closer than the clearance to an
+      // obstacle between the samples the hit test saw is a hit like any other.
+      const Verification v = Verify(original_, e.circumvents, e.sim.trajectory);
+      e.metrics = v.metrics;
+      if (v.contact) {
+        e.hit = Hit{v.contact->obstacle, v.contact->obstacle_id, v.contact->t_enter,
+                    v.contact->t_exit};
+      } else if (!v.ok()) {
+        e.problem = "fails the verifier: it " + v.violations.front();
+      }
     }
+    e.effort = ControlEffort(e.sim.trajectory);
     return e;
   }
 
@@ -194,7 +204,8 @@ class RunSynthesizer {
     if (e.sim.status == SimulationStatus::kFailed) return "the closed loop failed: " + e.sim.reason;
     if (e.sim.status == SimulationStatus::kStopped) return e.sim.reason;
     if (e.hit) {
-      return "enters obstacle \"" + e.hit->obstacle_id + "\" at t = " + Fmt(e.hit->t_enter) + " s";
+      return "comes within the clearance of obstacle \"" + e.hit->obstacle_id + "\" at t = " +
+             Fmt(e.hit->t_enter) + " s";
     }
     if (!e.problem.empty()) return "the trajectory " + e.problem;
     return "reach, avoid and stay hold";
@@ -211,15 +222,21 @@ class RunSynthesizer {
   }
 
   /// Moves an evaluation into the run as its controller and trajectory.
-  static void Adopt(Evaluation&& e, RunResult* run) {
+  void Adopt(Evaluation&& e, RunResult* run) {
     run->circumvents = std::move(e.circumvents);
     run->iterations = static_cast<int>(run->circumvents.size());
     run->trajectory = std::move(e.sim.trajectory);
     run->end = e.sim.status;
+    adopted_metrics_ = std::move(e.metrics);
   }
 
+  /// The run's metrics: the verifier's, when it measured the adopted trajectory.
   RunResult Finish(RunResult run) {
-    if (!run.trajectory.empty()) run.metrics = ComputeMetrics(original_, run.trajectory);
+    if (adopted_metrics_) {
+      run.metrics = *adopted_metrics_;
+    } else if (!run.trajectory.empty()) {
+      run.metrics = ComputeMetrics(original_, run.trajectory);
+    }
     return run;
   }
 
@@ -330,7 +347,7 @@ class RunSynthesizer {
           break;
         }
         if (iteration >= algo.max_iterations) {
-          record.outcome = "still enters obstacle \"" + hit->obstacle_id +
+          record.outcome = "still comes within the clearance of obstacle \"" + hit->obstacle_id +
                            "\" at t = " + Fmt(hit->t_enter) + " s after " +
                            std::to_string(iteration) + " circumvents (the iteration cap)";
           last_outcome = record.outcome;
@@ -567,14 +584,6 @@ class RunSynthesizer {
       return k.str();
     };
     const auto add = [&](Evaluation e, int d, const std::optional<Candidate>& choice) {
-      if (e.success()) {
-        // Only a result the independent verifier accepts counts.
-        RunResult candidate;
-        candidate.circumvents = e.circumvents;
-        candidate.trajectory = e.sim.trajectory;
-        const Verification v = Verify(original_, candidate);
-        if (!v.ok()) e.problem = "fails the verifier: " + v.violations.front();
-      }
       IterationRecord record = Record(e, static_cast<int>(nodes.size()), d);
       if (choice) record.choice = Choice{choice->dim, choice->side, choice->why};
       run.log.push_back(std::move(record));
@@ -650,6 +659,7 @@ class RunSynthesizer {
   Rng rng_;
   Vector start_;
   std::set<std::tuple<int, int, int>> infeasible_;  // (obstacle, dim, side) shown not to work
+  std::optional<Metrics> adopted_metrics_;
 };
 
 /// Algorithm 1 for one start under params.controller.input_limit: the settings of
@@ -722,8 +732,7 @@ SynthesisResult Synthesize(const Scenario& scenario, const SynthesisOptions& opt
   if (auto errors = Validate(scenario); !errors.empty()) throw ScenarioError(std::move(errors));
   const auto started = std::chrono::steady_clock::now();
   const auto model = MakeModel(scenario.model);
-  Scenario work = Inflated(scenario);
-  work.params.robot.radius = 0.0;  // already applied
+  const Scenario work = Inflated(scenario);
   SynthesisResult result;
   for (std::size_t s = 0; s < scenario.starts.size(); ++s) {
     RunResult run;

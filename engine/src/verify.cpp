@@ -5,69 +5,109 @@
 #include <limits>
 #include <sstream>
 
+#include "clearance.h"
+
 namespace funnelras {
 namespace {
 
-constexpr int kSubsamples = 8;  // Hermite points per segment, beyond the samples themselves
-
-Vector Position(const Vector& x, const std::vector<int>& constrained) {
-  Vector p(static_cast<Eigen::Index>(constrained.size()));
-  for (std::size_t k = 0; k < constrained.size(); ++k) p[static_cast<Eigen::Index>(k)] = x[constrained[k]];
-  return p;
-}
-
-std::string At(double t) {
+std::string Num(double value) {
   std::ostringstream out;
   out.precision(4);
-  out << " at t = " << t << " s";
+  out << value;
   return out.str();
+}
+
+std::string At(double t) { return " at t = " + Num(t) + " s"; }
+
+/// The branch and bound's own bracket, far inside ClearanceTolerance.
+double BracketTolerance(const Scenario& scenario) { return 1e-2 * ClearanceTolerance(scenario); }
+
+std::vector<const Shape*> Shapes(const Scenario& scenario) {
+  std::vector<const Shape*> shapes;
+  for (const auto& obstacle : scenario.obstacles) shapes.push_back(obstacle.shape.get());
+  return shapes;
+}
+
+/// The state space the robot's centre must keep to.
+Box CentreSpace(const Scenario& scenario) {
+  Box space = scenario.state_space;
+  space.lower.array() += scenario.params.robot.radius;
+  space.upper.array() -= scenario.params.robot.radius;
+  return space;
+}
+
+struct Measured {
+  Metrics metrics;
+  std::optional<internal::DistanceBracket> obstacles;  // gap to the nearest obstacle
+};
+
+Measured Measure(const Scenario& scenario, const Trajectory& trajectory,
+                 const internal::HermitePath& path) {
+  Measured out;
+  Metrics& m = out.metrics;
+  m.clearance_tolerance = ClearanceTolerance(scenario);
+  if (trajectory.empty()) return out;
+  const std::size_t count = trajectory.size();
+
+  // Reach time: the start of the final stretch of segments that lie in T, curve and all.
+  const Box& target = scenario.target.box;
+  const auto inside = [&](std::size_t k) {
+    for (int i = 0; i < path.dimension(); ++i) {
+      const auto [lo, hi] = path.Range(k, i);
+      if (lo < target.lower[i] || hi > target.upper[i]) return false;
+    }
+    return true;
+  };
+  if (target.Contains(path.sample(count - 1))) {
+    std::size_t first = count - 1;
+    while (first > 0 && inside(first - 1)) --first;
+    m.reach_time = trajectory.t[first];
+  }
+
+  out.obstacles = internal::MinimumDistance(path, Shapes(scenario), scenario.params.robot.radius,
+                                            BracketTolerance(scenario));
+  if (out.obstacles) {
+    m.min_clearance = out.obstacles->lower;
+    // A bracket left wider than its own tolerance (the work bound ran out) widens the stated one.
+    m.clearance_tolerance +=
+        std::max(0.0, out.obstacles->upper - out.obstacles->lower - BracketTolerance(scenario));
+  }
+
+  double margin = std::numeric_limits<double>::infinity();
+  double max_input = 0.0;
+  for (std::size_t s = 0; s < count; ++s) {
+    const auto p = path.sample(s);
+    for (Eigen::Index k = 0; k < p.size(); ++k) {
+      margin = std::min({margin, p[k] - trajectory.lower[s][k], trajectory.upper[s][k] - p[k]});
+    }
+    max_input = std::max(max_input, trajectory.u[s].cwiseAbs().maxCoeff());
+  }
+  m.min_funnel_margin = margin;
+  m.max_abs_input = max_input;
+  m.control_effort = ControlEffort(trajectory);
+  return out;
 }
 
 }  // namespace
 
 Metrics ComputeMetrics(const Scenario& scenario, const Trajectory& trajectory) {
-  Metrics m;
-  if (trajectory.empty()) return m;
+  if (trajectory.empty()) {
+    Metrics m;
+    m.clearance_tolerance = ClearanceTolerance(scenario);
+    return m;
+  }
   const auto model = MakeModel(scenario.model);
-  const auto& constrained = model->constrained();
-  const std::size_t count = trajectory.size();
-
-  // Reach time: the start of the final stretch of samples inside T.
-  std::optional<std::size_t> settled;
-  for (std::size_t s = count; s-- > 0;) {
-    if (!scenario.target.box.Contains(Position(trajectory.x[s], constrained))) break;
-    settled = s;
-  }
-  if (settled) m.reach_time = trajectory.t[*settled];
-
-  double clearance = std::numeric_limits<double>::infinity();
-  double margin = std::numeric_limits<double>::infinity();
-  double max_input = 0.0;
-  double effort = 0.0;
-  for (std::size_t s = 0; s < count; ++s) {
-    const Vector p = Position(trajectory.x[s], constrained);
-    for (const auto& obstacle : scenario.obstacles) {
-      clearance = std::min(clearance, obstacle.shape->SignedDistance(p));
-    }
-    for (Eigen::Index k = 0; k < p.size(); ++k) {
-      margin = std::min({margin, p[k] - trajectory.lower[s][k], trajectory.upper[s][k] - p[k]});
-    }
-    max_input = std::max(max_input, trajectory.u[s].cwiseAbs().maxCoeff());
-    if (s > 0) {
-      effort += 0.5 * (trajectory.t[s] - trajectory.t[s - 1]) *
-                (trajectory.u[s].squaredNorm() + trajectory.u[s - 1].squaredNorm());
-    }
-  }
-  if (!scenario.obstacles.empty()) m.min_clearance = clearance;
-  m.min_funnel_margin = margin;
-  m.max_abs_input = max_input;
-  m.control_effort = effort;
-  return m;
+  const internal::HermitePath path(trajectory, model->constrained());
+  return Measure(scenario, trajectory, path).metrics;
 }
 
 Verification Verify(const Scenario& scenario, const RunResult& run) {
+  return Verify(scenario, run.circumvents, run.trajectory);
+}
+
+Verification Verify(const Scenario& scenario, const std::vector<Circumvent>& circumvents,
+                    const Trajectory& tr) {
   Verification v;
-  const Trajectory& tr = run.trajectory;
   if (tr.empty()) {
     v.avoids_obstacles = v.stays_in_state_space = v.reaches_target = v.stays_in_target =
         v.inside_funnel = false;
@@ -76,35 +116,55 @@ Verification Verify(const Scenario& scenario, const RunResult& run) {
   }
   const auto model = MakeModel(scenario.model);
   const auto& constrained = model->constrained();
-  const AdaptiveFunnel funnel = BuildFunnel(scenario, run.circumvents);
+  const AdaptiveFunnel funnel = BuildFunnel(scenario, circumvents);
   const double radius = scenario.params.robot.radius;
-  Box space = scenario.state_space;  // where the robot's centre may go
-  space.lower.array() += radius;
-  space.upper.array() -= radius;
+  const double clearance = Clearance(scenario);
+  const internal::HermitePath path(tr, constrained);
   const auto note = [&v](bool* flag, const std::string& what) {
     if (*flag) v.violations.push_back(what);
     *flag = false;
   };
+  Measured measured = Measure(scenario, tr, path);
+  v.metrics = measured.metrics;
 
-  // Avoid and stay in X on a finer resampling of the dense output, by signed distance.
-  for (std::size_t s = 0; s < tr.size(); ++s) {
-    const int pieces = s + 1 < tr.size() ? kSubsamples : 1;
-    for (int q = 0; q < pieces; ++q) {
-      const double t =
-          q == 0 ? tr.t[s] : tr.t[s] + (tr.t[s + 1] - tr.t[s]) * q / static_cast<double>(pieces);
-      const Vector p = Position(q == 0 ? tr.x[s] : tr.StateAt(t), constrained);
-      for (const auto& obstacle : scenario.obstacles) {
-        if (v.avoids_obstacles && obstacle.shape->SignedDistance(p) <= radius) {
-          note(&v.avoids_obstacles,
-               (radius > 0.0 ? "comes within the robot's radius of obstacle \""
-                             : "enters obstacle \"") +
-                   obstacle.id + "\"" + At(t));
-        }
-      }
-      if (v.stays_in_state_space && !space.Contains(p)) {
-        note(&v.stays_in_state_space, "leaves the state space" + At(t));
-      }
+  // Avoid: the continuous gap to every obstacle, at least the clearance. The first obstacle
+  // in time that the path comes closer to is the contact.
+  if (measured.obstacles && measured.obstacles->lower < clearance) {
+    for (std::size_t j = 0; j < scenario.obstacles.size(); ++j) {
+      const Obstacle& obstacle = scenario.obstacles[j];
+      const auto window = internal::CloserThan(path, *obstacle.shape, radius, clearance);
+      if (!window || (v.contact && v.contact->t_enter <= window->first)) continue;
+      v.contact = ObstacleContact{static_cast<int>(j), obstacle.id, window->first,
+                                  window->second, 0.0};
     }
+    if (!v.contact) {  // the bracket straddles the clearance: the minimum's own place
+      const auto& nearest = *measured.obstacles;
+      const auto j = static_cast<std::size_t>(nearest.shape);
+      v.contact = ObstacleContact{nearest.shape, scenario.obstacles[j].id, nearest.t, nearest.t,
+                                  0.0};
+    }
+    const auto one = internal::MinimumDistance(
+        path, {scenario.obstacles[static_cast<std::size_t>(v.contact->obstacle)].shape.get()},
+        radius, BracketTolerance(scenario));
+    v.contact->clearance = one ? one->lower : measured.obstacles->lower;
+    const bool inside = v.contact->clearance < 0.0;
+    note(&v.avoids_obstacles,
+         std::string(inside ? (radius > 0.0 ? "comes within the robot's radius of obstacle \""
+                                            : "enters obstacle \"")
+                            : "comes closer than the clearance " + Num(clearance) +
+                                  " to obstacle \"") +
+             v.contact->obstacle_id + "\"" + At(v.contact->t_enter) + " (gap " +
+             Num(v.contact->clearance) + ")");
+  }
+
+  // Stay in X, the clearance in from its faces.
+  const auto [face_gap, face_time] = internal::MinimumFaceDistance(path, CentreSpace(scenario));
+  if (face_gap < clearance) {
+    note(&v.stays_in_state_space,
+         std::string(face_gap < 0.0 ? "leaves the state space"
+                                    : "comes closer than the clearance " + Num(clearance) +
+                                          " to a face of the state space") +
+             At(face_time) + " (gap " + Num(face_gap) + ")");
   }
 
   // Inside its funnel, re-evaluated from the circumvents and the recorded α.
@@ -118,7 +178,7 @@ Verification Verify(const Scenario& scenario, const RunResult& run) {
       break;
     }
     funnel.Evaluate(tr.t[s], tr.alpha[s].data(), zeros.data(), &point);
-    const Vector p = Position(tr.x[s], constrained);
+    const auto p = path.sample(s);
     for (Eigen::Index k = 0; k < p.size(); ++k) {
       const double slack = 1e-9 * std::max(1.0, point.upper[k] - point.lower[k]);
       if (!(p[k] >= point.lower[k] - slack && p[k] <= point.upper[k] + slack)) {
@@ -128,7 +188,6 @@ Verification Verify(const Scenario& scenario, const RunResult& run) {
     }
   }
 
-  v.metrics = ComputeMetrics(scenario, tr);
   if (!v.metrics.reach_time) {
     note(&v.reaches_target, "does not end in the target" + At(tr.t_end()));
     v.stays_in_target = false;

@@ -77,7 +77,21 @@ struct RobotParams {
   double radius = 0.0;
 };
 
+/// What a success must keep (MATH.md, "What a verdict means").
+struct VerifyParams {
+  /// The smallest distance a successful run keeps from every obstacle (grown by the robot's
+  /// radius) and from the faces of the state space, over the continuous trajectory, in the
+  /// state space's units. Obstacles are closed sets: a touch is a hit. Absent: the default,
+  /// kDefaultClearanceFraction of the state space's longest side (see Clearance).
+  std::optional<double> clearance;
+};
+
+/// The default clearance as a fraction of the state space's longest side: far above the
+/// verifier's tolerance (ClearanceTolerance, 1e-5 of the side) and below any gap a user draws.
+inline constexpr double kDefaultClearanceFraction = 1e-3;
+
 struct Params {
+  VerifyParams verify;
   RobotParams robot;
   FunnelParams funnel;
   ControllerParams controller;
@@ -135,9 +149,19 @@ struct CircumventTuning {
 /// time to rise before the obstacle). The scenario's own setting comes first.
 std::vector<CircumventTuning> InputTuningGrid(const CircumventParams& circumvent);
 
-/// The scenario the synthesizer works in for a robot of radius r: every obstacle grown by r
-/// (boxes and polygons by their faces, a superset of the Minkowski sum; balls exactly) and the
-/// state space shrunk by r. The scenario itself when r = 0.
+/// The clearance in force: params.verify.clearance, or kDefaultClearanceFraction of the state
+/// space's longest side.
+double Clearance(const Scenario& scenario);
+
+/// How far the reported minimum clearance may lie from the continuous trajectory's: the
+/// verifier's bracket plus the dense output's agreement with the integrator, 1e-5 of the state
+/// space's longest side (checked against an independent simulator in tests/oracle_test.cpp).
+double ClearanceTolerance(const Scenario& scenario);
+
+/// The arena the synthesizer works in: every obstacle grown by the robot's radius r plus the
+/// clearance c (boxes and polygons by their faces, a superset of the Minkowski sum; balls
+/// exactly), so that Algorithm 1's hit test treats "closer than the clearance" as a hit, and
+/// the state space shrunk by r. Its own radius and clearance are 0 (already applied).
 Scenario Inflated(const Scenario& scenario);
 
 }  // namespace funnelras

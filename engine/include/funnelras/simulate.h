@@ -25,6 +25,12 @@ struct SimulationOptions {
   double abs_tol = 1e-7;
   double max_step = 0.05;       // s, anywhere
   double sample_step = 0.02;    // s, longest gap between recorded samples
+  /// Samples are added until the cubic Hermite through them agrees with the integrator's dense
+  /// output at every midpoint within this fraction of the state space's longest side.
+  double dense_tolerance = 1e-6;
+  /// ... and until the curve bulges from the chord between two samples by at most this
+  /// fraction at its midpoint (the hit test and the published path follow the chords).
+  double chord_tolerance = 1e-4;
   int max_steps = 400000;       // accepted steps before giving up
   bool stop_when_certified = true;
 };
@@ -45,6 +51,9 @@ struct Trajectory {
   /// Cubic Hermite interpolation of x at time `time` in [t.front(), t.back()].
   Vector StateAt(double time) const;
 };
+
+/// ∫ ‖u‖² dt over the samples, by the trapezoidal rule.
+double ControlEffort(const Trajectory& trajectory);
 
 enum class SimulationStatus {
   kHorizon,    // integrated to the horizon

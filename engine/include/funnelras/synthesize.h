@@ -48,7 +48,10 @@ struct IterationRecord {
 /// Figures of merit of one closed-loop run (the result format's "metrics").
 struct Metrics {
   std::optional<double> reach_time;  // first time from which x stays in T to the end
-  std::optional<double> min_clearance;  // smallest signed distance to any obstacle (none: no obstacles)
+  /// Smallest signed distance from the robot to any obstacle over the continuous trajectory
+  /// (none: no obstacles), within clearance_tolerance of the truth.
+  std::optional<double> min_clearance;
+  double clearance_tolerance = 0.0;
   double max_abs_input = 0.0;        // largest |u_k|
   double control_effort = 0.0;       // ∫ ‖u‖² dt
   double min_funnel_margin = 0.0;    // smallest distance from x to a funnel bound

@@ -1,8 +1,17 @@
 #pragma once
-// An independent check of a run: it re-reads the trajectory with its own geometry (signed
-// distances on a finer resampling of the dense output, never the synthesizer's segment hit
-// test) and re-evaluates the funnel from the run's circumvents.
+// An independent check of a run on its continuous trajectory. It never calls the
+// synthesizer's segment hit test: it bounds the signed distance of the whole path between
+// samples (the cubic Hermite dense output, see Trajectory::StateAt) to every obstacle and to
+// the faces of the state space by branch and bound, re-evaluates the funnel from the run's
+// circumvents, and re-checks the certificate of stay with the obstacles grown by the
+// clearance.
+//
+// A verdict of ok() means: over [0, t_end] the path keeps at least Clearance(scenario) from
+// every obstacle (grown by the robot's radius) and from the faces of the state space, lies in
+// its funnel, ends in the target and stays there from the reach time on, and at t_end the
+// funnel lies in the target for good (Certify), so the state stays there forever.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,12 +20,22 @@
 
 namespace funnelras {
 
+/// The first obstacle (by time) the path comes closer to than the clearance.
+struct ObstacleContact {
+  int obstacle = -1;
+  std::string obstacle_id;
+  double t_enter = 0.0;  // first and last time closer than the clearance
+  double t_exit = 0.0;
+  double clearance = 0.0;  // the smallest gap to it (negative: inside)
+};
+
 struct Verification {
-  bool avoids_obstacles = true;
-  bool stays_in_state_space = true;
+  bool avoids_obstacles = true;      // keeps the clearance from every obstacle
+  bool stays_in_state_space = true;  // keeps the clearance from the faces of X
   bool reaches_target = true;
   bool stays_in_target = true;  // from the reach time to the end, and for good (Certify)
   bool inside_funnel = true;
+  std::optional<ObstacleContact> contact;  // set when avoids_obstacles is false
   std::vector<std::string> violations;  // human sentences, one per failed check
   Metrics metrics;
 
@@ -26,10 +45,14 @@ struct Verification {
   }
 };
 
-/// Re-checks a run against its scenario. @pre the run's trajectory is not empty.
+/// Re-checks a run against its scenario.
 Verification Verify(const Scenario& scenario, const RunResult& run);
+Verification Verify(const Scenario& scenario, const std::vector<Circumvent>& circumvents,
+                    const Trajectory& trajectory);
 
-/// The metrics of a trajectory (shared by the synthesizer's result and the verifier).
+/// The metrics of a trajectory, measured on its continuous path: min_clearance is a lower
+/// bound on the smallest gap between the robot and any obstacle, within clearance_tolerance
+/// (ClearanceTolerance) of it; reach_time is the first sample from which the path stays in T.
 Metrics ComputeMetrics(const Scenario& scenario, const Trajectory& trajectory);
 
 }  // namespace funnelras

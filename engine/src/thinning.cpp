@@ -1,0 +1,69 @@
+#include "funnelras/thinning.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "clearance.h"
+
+namespace funnelras {
+namespace {
+
+/// Distance from p to the segment [a, b].
+double ToSegment(const Eigen::Ref<const Vector>& p, const Eigen::Ref<const Vector>& a,
+                 const Eigen::Ref<const Vector>& b) {
+  const Vector d = b - a;
+  const double length2 = d.squaredNorm();
+  const double s = length2 > 0.0 ? std::clamp((p - a).dot(d) / length2, 0.0, 1.0) : 0.0;
+  return (p - (a + s * d)).norm();
+}
+
+}  // namespace
+
+ThinnedPath ThinPath(const Trajectory& trajectory, const std::vector<int>& constrained,
+                     double tolerance) {
+  ThinnedPath out;
+  const std::size_t n = trajectory.size();
+  if (n == 0) return out;
+  const internal::HermitePath path(trajectory, constrained);
+  // How far the curve of segment k can stray from its own chord (h² max|H''| / 8, s ∈ [0, 1]).
+  std::vector<double> bulge(path.segments());
+  for (std::size_t k = 0; k < path.segments(); ++k) {
+    bulge[k] = 0.125 * path.CurvatureBound(k, 0.0, 1.0);
+  }
+  std::vector<bool> kept(n, false);
+  kept[0] = kept[n - 1] = true;
+  std::vector<std::pair<std::size_t, std::size_t>> ranges;
+  if (n > 1) ranges.emplace_back(0, n - 1);
+  std::vector<double> off(n, 0.0);
+  while (!ranges.empty()) {
+    const auto [a, b] = ranges.back();
+    ranges.pop_back();
+    // The chord [a, b] stands for segments a..b-1 if each one's curve stays within tolerance.
+    double error = 0.0;
+    std::size_t farthest = a;
+    double far = -1.0;
+    for (std::size_t k = a + 1; k < b; ++k) {
+      off[k] = ToSegment(path.sample(k), path.sample(a), path.sample(b));
+      if (off[k] > far) {
+        far = off[k];
+        farthest = k;
+      }
+    }
+    off[a] = off[b] = 0.0;
+    for (std::size_t k = a; k < b; ++k) error = std::max(error, std::max(off[k], off[k + 1]) + bulge[k]);
+    if (error <= tolerance || b == a + 1) {
+      out.deviation = std::max(out.deviation, error);
+      continue;
+    }
+    kept[farthest] = true;
+    ranges.emplace_back(farthest, b);
+    ranges.emplace_back(a, farthest);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (kept[k]) out.keep.push_back(k);
+  }
+  return out;
+}
+
+}  // namespace funnelras

@@ -16,6 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "funnelras/synthesize.h"
+#include "test_util.h"
+
 namespace funnelras::codec {
 namespace {
 
@@ -292,6 +295,40 @@ TEST(Codec, StrategiesAndRobotRadius) {
   errors = DecodeErrors(document);
   ASSERT_FALSE(errors.empty());
   EXPECT_EQ(errors.front().pointer, "/params/algorithm/strategy");
+}
+
+TEST(Codec, ClearanceRoundTripsAndTheResultStatesItsTolerances) {
+  json document = BaseScenario();
+  // The default (a thousandth of the arena) writes no verify group.
+  EXPECT_FALSE(ScenarioToJson(ScenarioFromJson(document))["params"].contains("verify"));
+  document["params"]["verify"]["clearance"] = 0.02;
+  const Scenario s = ScenarioFromJson(document);
+  ASSERT_TRUE(s.params.verify.clearance.has_value());
+  EXPECT_DOUBLE_EQ(*s.params.verify.clearance, 0.02);
+  EXPECT_DOUBLE_EQ(ScenarioToJson(s)["params"]["verify"]["clearance"].get<double>(), 0.02);
+  document["params"]["verify"]["clearance"] = 0;  // allowed: a touch is still a hit
+  EXPECT_TRUE(DecodeErrors(document).empty());
+  for (const json& bad : {json(-0.1), json("wide"), json(nullptr)}) {
+    document["params"]["verify"]["clearance"] = bad;
+    const auto errors = DecodeErrors(document);
+    ASSERT_FALSE(errors.empty()) << bad;
+    EXPECT_EQ(errors.front().pointer, "/params/verify/clearance") << bad;
+  }
+  document["params"]["verify"] = {{"margin", 1}};
+  auto errors = DecodeErrors(document);
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(errors.front().pointer, "/params/verify/margin");
+
+  // Every run states how far its clearance and its drawn path may be from the truth.
+  const Scenario fig = funnelras::testing::PaperFig();
+  const json result = ResultToJson(fig, Synthesize(fig));
+  for (const auto& run : result["runs"]) {
+    EXPECT_DOUBLE_EQ(run["metrics"]["clearance_tolerance"].get<double>(), 5e-5);
+    const double drawn = run["trajectory"]["tolerance"].get<double>();
+    EXPECT_GT(drawn, 0.0);
+    EXPECT_LE(drawn, 2.5e-4 * 5.0 + 1e-5);
+    EXPECT_LT(drawn, run["metrics"]["min_clearance"].get<double>());
+  }
 }
 
 TEST(Codec, InputLimitRoundTripsAndIsReportedPerRun) {

@@ -306,8 +306,10 @@ TEST_F(ServerTest, RouteTableAndOpenApiPathsAgree) {
       std::string upper = method;
       std::transform(upper.begin(), upper.end(), upper.begin(),
                      [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+      // A named copy: clang 14 cannot capture a structured binding.
+      const std::string& route = path;
       const bool served = std::any_of(routes.begin(), routes.end(), [&](const RouteInfo& r) {
-        return r.method == upper && r.path == path;
+        return r.method == upper && r.path == route;
       });
       EXPECT_TRUE(served) << upper << " " << path << " is in openapi.json but not served";
       EXPECT_TRUE(operation.contains("responses")) << upper << " " << path;

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -17,6 +18,7 @@
 #include "funnelras/funnel.h"
 #include "funnelras/geometry.h"
 #include "funnelras/model.h"
+#include "funnelras/thinning.h"
 
 namespace funnelras::codec {
 namespace {
@@ -444,10 +446,21 @@ Obstacle DecodeObstacle(Decoder& d, const json& value, std::size_t index, const 
 void DecodeParams(Decoder& d, const json& value, Params* params) {
   const std::string pointer = "/params";
   if (!d.Object(value, pointer,
-                {"robot", "funnel", "controller", "circumvent", "adaptation", "smooth_max",
-                 "algorithm"},
+                {"verify", "robot", "funnel", "controller", "circumvent", "adaptation",
+                 "smooth_max", "algorithm"},
                 "the parameters")) {
     return;
+  }
+  if (const json* verify = d.Member(value, pointer, "verify", false)) {
+    const std::string group_pointer = "/params/verify";
+    if (d.Object(*verify, group_pointer, {"clearance"}, "the verification parameters")) {
+      double clearance = 0.0;
+      if (d.Member(*verify, group_pointer, "clearance", false) != nullptr) {
+        const std::size_t before = d.count();
+        d.OptionalNumber(*verify, group_pointer, "clearance", &clearance);
+        if (d.count() == before) params->verify.clearance = clearance;
+      }
+    }
   }
   struct NumberField {
     const char* name;
@@ -581,7 +594,7 @@ double MaxAbs(const Vector& vector) {
   return vector.size() == 0 ? 0.0 : vector.cwiseAbs().maxCoeff();
 }
 
-// Samples kept when a trajectory is thinned to at most `max_samples`: the time range is split
+// Samples kept for the input plots when a trajectory is thinned to at most `max_samples`: the time range is split
 // into equal buckets; each bucket keeps its first sample and the one with the largest max|u_k|,
 // so the input peaks of steep circumvent edges survive; the last sample is always kept.
 std::vector<std::size_t> ThinnedIndices(const Trajectory& trajectory, std::size_t max_samples) {
@@ -691,7 +704,61 @@ json EncodeCircumvent(const Circumvent& c) {
           {"smoothness", Finite(c.smoothness, "circumvent smoothness")}};
 }
 
-json EncodeLogEntry(const IterationRecord& record, const ResultJsonOptions& options) {
+// What the thinning of one scenario's trajectories needs.
+struct Publishing {
+  std::vector<int> constrained;  // empty: the model could not be built; buckets only
+  double tolerance = 0.0;        // absolute, in state units
+};
+
+Publishing PublishingFor(const Scenario& scenario, const ResultJsonOptions& options) {
+  Publishing out;
+  try {
+    out.constrained = MakeModel(scenario.model)->constrained();
+  } catch (const std::invalid_argument&) {
+    return out;
+  }
+  const Box& x = scenario.state_space;
+  if (x.lower.size() > 0 && x.lower.size() == x.upper.size()) {
+    out.tolerance = options.path_tolerance * (x.upper - x.lower).maxCoeff();
+  }
+  return out;
+}
+
+struct Published {
+  std::vector<std::size_t> keep;
+  std::optional<double> deviation;  // the drawn path's bound, when it is known
+};
+
+// The samples to write: the error-bounded path's and the input plots' buckets, merged.
+Published PublishedSamples(const Trajectory& trajectory, const ResultJsonOptions& options,
+                           const Publishing& publishing) {
+  Published out;
+  out.keep = ThinnedIndices(trajectory, options.max_samples);
+  const bool sized = !publishing.constrained.empty() &&
+                     std::all_of(trajectory.x.begin(), trajectory.x.end(), [&](const Vector& x) {
+                       return x.size() > *std::max_element(publishing.constrained.begin(),
+                                                           publishing.constrained.end());
+                     }) &&
+                     trajectory.xdot.size() == trajectory.size();
+  if (!sized || trajectory.empty()) return out;
+  const ThinnedPath path = ThinPath(trajectory, publishing.constrained, publishing.tolerance);
+  std::vector<std::size_t> merged;
+  merged.reserve(out.keep.size() + path.keep.size());
+  std::set_union(out.keep.begin(), out.keep.end(), path.keep.begin(), path.keep.end(),
+                 std::back_inserter(merged));
+  out.keep = std::move(merged);
+  // Rounding each coordinate to kSampleDigits moves a point by at most this much more.
+  double largest = 0.0;
+  for (std::size_t k : out.keep) {
+    for (int i : publishing.constrained) largest = std::max(largest, std::abs(trajectory.x[k][i]));
+  }
+  out.deviation = path.deviation + 0.5e-6 * largest *
+                                       std::sqrt(static_cast<double>(publishing.constrained.size()));
+  return out;
+}
+
+json EncodeLogEntry(const IterationRecord& record, const ResultJsonOptions& options,
+                    const Publishing& publishing) {
   json out = {{"attempt", record.attempt}, {"iteration", record.iteration}};
   if (record.hit) {
     out["hit"] = {{"obstacle", record.hit->obstacle_id},
@@ -711,14 +778,15 @@ json EncodeLogEntry(const IterationRecord& record, const ResultJsonOptions& opti
   if (options.include_iteration_trajectories && record.trajectory) {
     const Trajectory& trajectory = *record.trajectory;
     CheckSize(trajectory.x, trajectory.size(), "states");
-    const auto keep = ThinnedIndices(trajectory, options.max_samples);
+    const auto keep = PublishedSamples(trajectory, options, publishing).keep;
     out["trajectory"] = {{"t", EncodeTimes(trajectory.t, keep)},
                          {"x", EncodeSamples(trajectory.x, keep, "state")}};
   }
   return out;
 }
 
-json EncodeRun(const RunResult& run, const ResultJsonOptions& options) {
+json EncodeRun(const RunResult& run, const ResultJsonOptions& options,
+               const Publishing& publishing) {
   json out;
   out["start"] = EncodeVector(run.start, "start");
   out["status"] = ToString(run.status);
@@ -738,11 +806,15 @@ json EncodeRun(const RunResult& run, const ResultJsonOptions& options) {
   CheckSize(trajectory.u, n, "inputs");
   CheckSize(trajectory.lower, n, "lower funnel bounds");
   CheckSize(trajectory.upper, n, "upper funnel bounds");
-  const auto keep = ThinnedIndices(trajectory, options.max_samples);
+  const Published published = PublishedSamples(trajectory, options, publishing);
+  const auto& keep = published.keep;
   json times = EncodeTimes(trajectory.t, keep);
   out["trajectory"] = {{"t", times},
                        {"x", EncodeSamples(trajectory.x, keep, "state")},
                        {"u", EncodeSamples(trajectory.u, keep, "input")}};
+  if (published.deviation) {
+    out["trajectory"]["tolerance"] = Finite(*published.deviation, "trajectory tolerance");
+  }
   out["funnel"] = {{"t", std::move(times)},
                    {"lower", EncodeSamples(trajectory.lower, keep, "funnel bound")},
                    {"upper", EncodeSamples(trajectory.upper, keep, "funnel bound")}};
@@ -754,6 +826,7 @@ json EncodeRun(const RunResult& run, const ResultJsonOptions& options) {
       // Absent when the arena has no obstacles: there is nothing to be clear of.
       {"min_clearance",
        m.min_clearance ? json(Finite(*m.min_clearance, "min_clearance")) : json(nullptr)},
+      {"clearance_tolerance", Finite(m.clearance_tolerance, "clearance_tolerance")},
       {"max_abs_input", Finite(m.max_abs_input, "max_abs_input")},
       {"control_effort", Finite(m.control_effort, "control_effort")},
       {"min_funnel_margin", Finite(m.min_funnel_margin, "min_funnel_margin")}};
@@ -770,7 +843,7 @@ json EncodeRun(const RunResult& run, const ResultJsonOptions& options) {
   }
 
   json log = json::array();
-  for (const auto& record : run.log) log.push_back(EncodeLogEntry(record, options));
+  for (const auto& record : run.log) log.push_back(EncodeLogEntry(record, options, publishing));
   out["log"] = std::move(log);
   return out;
 }
@@ -1003,7 +1076,11 @@ nlohmann::json ScenarioToJson(const Scenario& scenario) {
         {"seed", p.algorithm.seed},
         {"horizon", Finite(p.algorithm.horizon, "horizon")}}},
   };
-  // Written only when set, so the paper's examples (point robots, no limit) round-trip unchanged.
+  // Written only when set, so the paper's examples (point robots, no limit, the default
+  // clearance) round-trip unchanged.
+  if (p.verify.clearance) {
+    params["verify"] = {{"clearance", Finite(*p.verify.clearance, "clearance")}};
+  }
   if (p.robot.radius != 0.0) {
     params["robot"] = {{"radius", Finite(p.robot.radius, "robot radius")}};
   }
@@ -1027,7 +1104,8 @@ nlohmann::json ScenarioToJson(const Scenario& scenario) {
 nlohmann::json ResultToJson(const Scenario& scenario, const SynthesisResult& result,
                             const ResultJsonOptions& options) {
   json runs = json::array();
-  for (const auto& run : result.runs) runs.push_back(EncodeRun(run, options));
+  const Publishing publishing = PublishingFor(scenario, options);
+  for (const auto& run : result.runs) runs.push_back(EncodeRun(run, options, publishing));
   json warnings = json::array();
   for (const auto& warning : result.warnings) warnings.push_back(warning);
   return {{"format", kResultFormat},

@@ -331,6 +331,9 @@ constexpr const char* kDocument = R"json({
         "additionalProperties": false,
         "description": "Every field is optional, with the paper's value as default.",
         "properties": {
+          "verify": { "type": "object", "additionalProperties": false,
+            "properties": { "clearance": { "type": "number", "minimum": 0,
+                                           "description": "the smallest gap a success keeps from every obstacle (grown by the robot's radius) and from the state-space faces, over the continuous trajectory, in state units; obstacles are closed, a touch is a hit; Algorithm 1 treats closer than this as a hit. Default: 0.001 of the state space's longest side" } } },
           "robot": { "type": "object", "additionalProperties": false,
             "properties": { "radius": { "type": "number", "minimum": 0,
                                         "description": "the robot as a disc: obstacles grow and the state-space faces move in by this much; default 0 (a point)" } } },
@@ -408,7 +411,8 @@ constexpr const char* kDocument = R"json({
             "type": "object", "required": ["t", "x", "u"],
             "properties": { "t": { "$ref": "#/components/schemas/Numbers" },
                             "x": { "type": "array", "items": { "$ref": "#/components/schemas/Numbers" } },
-                            "u": { "type": "array", "items": { "$ref": "#/components/schemas/Numbers" } } }
+                            "u": { "type": "array", "items": { "$ref": "#/components/schemas/Numbers" } },
+                            "tolerance": { "type": "number", "description": "the polyline through these samples lies within this distance of the continuous path, and the path within it of the polyline" } }
           },
           "funnel": {
             "type": "object", "required": ["t", "lower", "upper"],
@@ -418,10 +422,11 @@ constexpr const char* kDocument = R"json({
           },
           "metrics": {
             "type": "object",
-            "required": ["reach_time", "min_clearance", "max_abs_input", "control_effort",
-                         "min_funnel_margin"],
+            "required": ["reach_time", "min_clearance", "clearance_tolerance", "max_abs_input",
+                         "control_effort", "min_funnel_margin"],
             "properties": { "reach_time": { "type": ["number", "null"] },
-                            "min_clearance": { "type": ["number", "null"], "description": "null without obstacles" },
+                            "min_clearance": { "type": ["number", "null"], "description": "a lower bound on the smallest gap between the robot and any obstacle over the continuous trajectory; null without obstacles" },
+                            "clearance_tolerance": { "type": "number", "description": "min_clearance lies within this of the continuous trajectory's true minimum" },
                             "max_abs_input": { "type": "number" },
                             "control_effort": { "type": "number" },
                             "min_funnel_margin": { "type": "number" } }

@@ -2,7 +2,7 @@
 // panels, tabs, scrubber, import/export, URL fragment and localStorage.
 import { Arena, pick, round } from './arena.js';
 import { Plots } from './plots.js';
-import { PARAM_GROUPS, toSlider, fromSlider } from './params.js';
+import { PARAM_GROUPS, toSlider, fromSlider, defaultOf } from './params.js';
 import { COLORS, download, fmt, b64encode, b64decode } from './util.js';
 
 const $ = (id) => document.getElementById(id);
@@ -281,7 +281,7 @@ function renderSelection() {
 // ---------- parameters panel ----------
 function paramValue(group, f) {
   const g = state.scenario && state.scenario.params && state.scenario.params[group];
-  return g && g[f.name] !== undefined ? g[f.name] : f.def;
+  return g && g[f.name] !== undefined ? g[f.name] : defaultOf(f, state.scenario);
 }
 function setParam(group, name, v, live) {
   const m = (s) => { s.params = s.params || {}; s.params[group] = s.params[group] || {}; s.params[group][name] = v; };
@@ -300,7 +300,8 @@ function buildParams() {
       row.className = 'prow';
       row.dataset.param = `${g.group}.${f.name}`;
       const id = `p-${g.group}-${f.name}`;
-      const tip = `${g.group}.${f.name}: ${f.help}${f.unit ? ` [${f.unit}]` : ''}; default ${f.def}`;
+      const defText = f.defText || f.def;
+      const tip = `${g.group}.${f.name}: ${f.help}${f.unit ? ` [${f.unit}]` : ''}; default ${defText}`;
       row.title = tip;
       const lab = document.createElement('label'); lab.htmlFor = id; lab.textContent = f.label; row.appendChild(lab);
       if (f.options) {
@@ -330,7 +331,7 @@ function buildParams() {
       }
       const d = document.createElement('button');
       d.type = 'button'; d.className = 'default'; d.textContent = '↺';
-      d.title = `reset to the default ${f.def}`; d.setAttribute('aria-label', `reset ${f.label} to default ${f.def}`);
+      d.title = `reset to the default ${defText}`; d.setAttribute('aria-label', `reset ${f.label} to default ${defText}`);
       d.addEventListener('click', () => commit((s) => { if (s.params && s.params[g.group]) { delete s.params[g.group][f.name]; if (!Object.keys(s.params[g.group]).length) delete s.params[g.group]; } }));
       row.appendChild(d);
       const err = document.createElement('div');
@@ -352,8 +353,11 @@ function renderParams() {
     if (document.activeElement !== n) n.value = v;
     const r = row.querySelector('input[type=range]');
     if (r && document.activeElement !== r) r.value = toSlider(f, Number(v));
-    row.classList.toggle('is-default', v === f.def);
-    row.classList.toggle('changed', v !== f.def);
+    const def = defaultOf(f, state.scenario);
+    const op = row.querySelector('datalist option');
+    if (op) op.value = toSlider(f, def);
+    row.classList.toggle('is-default', v === def);
+    row.classList.toggle('changed', v !== def);
   }
 }
 

@@ -1,6 +1,11 @@
 // The scenario's `params`: groups, defaults (the paper's, README), units and meanings.
 // scale: 'log' for values that span decades; integer: whole numbers only.
 export const PARAM_GROUPS = [
+  { group: 'verify', title: 'Verdict', fields: [
+    { name: 'clearance', label: 'clearance', def: 0.005, defText: '0.001 × the longest side',
+      defFrom: (scenario) => 0.001 * longestSide(scenario), min: 0, max: 0.5, step: 0.001, unit: 'state units',
+      help: 'the smallest gap a success must keep from every obstacle and from the state-space faces, on the continuous trajectory (a touch is a hit). Default: 0.001 of the state space\'s longest side' },
+  ] },
   { group: 'robot', title: 'Robot', fields: [
     { name: 'radius', label: 'radius', def: 0.0, min: 0, max: 1, step: 0.01, unit: 'state units',
       help: 'the robot as a disc: obstacles grow and the state-space faces move in by this much (0: a point, as in the paper)' },
@@ -56,6 +61,17 @@ export const PARAM_GROUPS = [
 ];
 
 // Slider position (0..1000) <-> value.
+function longestSide(scenario) {
+  const x = scenario && scenario.state_space;
+  if (!x || !Array.isArray(x.lower) || !Array.isArray(x.upper)) return 5;
+  return Math.max(...x.upper.map((u, i) => u - x.lower[i]));
+}
+
+// A field's default for this scenario: most are constants, the clearance scales with the arena.
+export function defaultOf(f, scenario) {
+  return f.defFrom ? Number(f.defFrom(scenario).toPrecision(6)) : f.def;
+}
+
 export function toSlider(f, v) {
   const lo = f.min, hi = f.max;
   const c = Math.min(hi, Math.max(lo, v));

@@ -35,11 +35,15 @@ Scenario ScenarioFromJson(const nlohmann::json& json);
 nlohmann::json ScenarioToJson(const Scenario& scenario);
 
 struct ResultJsonOptions {
-  /// Longest trajectory written per run; longer ones are thinned over (max_samples − 1) / 2
-  /// equal time buckets, keeping each bucket's first sample and its largest max|u_k| so input
-  /// peaks survive, plus the last sample. The same samples are kept for t, x, u and the funnel.
-  /// Values below 3 count as 3.
+  /// Trajectories are thinned for display, the same samples kept for t, x, u and the funnel:
+  /// every sample the error-bounded thinning keeps (ThinPath with path_tolerance, so the
+  /// drawn polyline stays within trajectory.tolerance of the continuous path), and over
+  /// (max_samples − 1) / 2 equal time buckets each bucket's first sample and its largest
+  /// max|u_k|, so input peaks survive. Values below 3 count as 3.
   std::size_t max_samples = 2000;
+  /// The thinning's tolerance as a fraction of the state space's longest side: a quarter of
+  /// the default clearance, so the drawing never crosses an obstacle the path clears.
+  double path_tolerance = 2.5e-4;
   bool include_iteration_trajectories = false;
 };
 

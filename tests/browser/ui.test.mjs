@@ -111,7 +111,6 @@ test('the page loads paper-fig synthesized, with no console errors', async () =>
   assert.equal(await page.locator('#runs .st-success').count(), 3);
   const shot = path.join(OUT, 'ui-paper-fig.png');
   await page.screenshot({ path: shot });
-  fs.copyFileSync(shot, path.join(root, 'tests', 'data', 'ui-paper-fig.png'));
   for (const tab of ['input', 'tube', 'iterations', 'funnels']) {
     await page.click(`#tab-${tab}`);
     await page.waitForTimeout(tab === 'tube' ? 800 : 200);

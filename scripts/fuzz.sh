@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of fuzz/ with clang (ASan + UBSan, every target instrumented)
-# into build-fuzz/ and runs each for SECONDS (default 60), one process each, on a scratch
-# corpus (build-fuzz/corpus/<target>/, kept between runs) merged with fuzz/corpus/<target>/.
+# Builds the libFuzzer targets of fuzz/ in the `asan` preset's build (clang, ASan + UBSan,
+# every target instrumented; build-asan/) and runs each for SECONDS (default 60), one process
+# each and side by side, on a scratch corpus (build-fuzz/corpus/<target>/, kept between runs)
+# merged with fuzz/corpus/<target>/.
 #
 #   scripts/fuzz.sh [SECONDS] [TARGET...]     targets: fuzz_scenario fuzz_result (default both)
 #
 # Exits non-zero when a target finds anything (crash, sanitizer report, leak, timeout, out of
 # memory); the input is written to build-fuzz/findings/<target>/. Replay one with
-#   build-fuzz/fuzz/<target> build-fuzz/findings/<target>/crash-…
+#   build-asan/fuzz/<target> build-fuzz/findings/<target>/crash-…
 # and add it as fuzz/corpus/<target>/regress-<what>.json so the test build replays it.
 # FUZZ_MERGE=1 merges the inputs that add coverage into fuzz/corpus/ (this changes the repo).
 # FUZZ_MAX_LEN overrides the longest input (default 8192 bytes, 16384 for fuzz_result).
@@ -29,36 +30,46 @@ for target in "${targets[@]}"; do
   fi
 done
 
-clang=${FUZZ_CXX:-clang++}
-if ! command -v "$clang" >/dev/null 2>&1; then
-  echo "fuzz.sh: $clang not found; libFuzzer needs clang (Debian: clang, libclang-rt-dev)" >&2
+if ! command -v clang++ >/dev/null 2>&1; then
+  echo "fuzz.sh: clang++ not found; libFuzzer needs clang (Debian: clang, libclang-rt-14-dev)" >&2
   exit 2
 fi
 jobs=$(nproc 2>/dev/null || echo 2)
-# -O2 with assertions (Eigen's bounds checks stay on); the renderer is built because the
-# result decoder lives with the snapshot route; tests, benchmarks and the CLI are not.
-cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER="$clang" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g" -DFUNNELRAS_BUILD_FUZZ=ON \
-  -DFUNNELRAS_BUILD_TESTS=OFF -DFUNNELRAS_BUILD_BENCH=OFF -DFUNNELRAS_BUILD_BROWSER_TESTS=OFF \
-  >/dev/null
-cmake --build build-fuzz -j"$jobs" --target "${targets[@]}"
-
+# The one sanitizer build (the `asan` preset: clang, ASan + UBSan and libFuzzer coverage on
+# every target, assertions on so Eigen's bounds checks stay) serves the test suite and the
+# fuzz targets alike; scripts/test.sh has built it by the time it calls this.
+cmake --preset asan >/dev/null
+cmake --build --preset asan -j"$jobs" --target "${targets[@]}"
+bin=build-asan/fuzz
+work=build-fuzz  # corpora, findings and logs, kept between runs
 status=0
 summary=()
-for target in "${targets[@]}"; do
-  corpus=build-fuzz/corpus/$target
-  findings=build-fuzz/findings/$target
-  log=build-fuzz/$target.log
+run_target() {
+  local target=$1
+  local corpus=$work/corpus/$target findings=$work/findings/$target log=$work/$target.log
   mkdir -p "$corpus" "$findings"
   cp -n fuzz/corpus/"$target"/* "$corpus"/ 2>/dev/null || true
-  max_len=${FUZZ_MAX_LEN:-$([[ $target == fuzz_result ]] && echo 16384 || echo 8192)}
-  echo "fuzz.sh: $target for ${seconds} s (log: $log)"
+  local max_len=${FUZZ_MAX_LEN:-$([[ $target == fuzz_result ]] && echo 16384 || echo 8192)}
+  local started rc=0
   started=$(date +%s)
-  rc=0
-  build-fuzz/fuzz/"$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  "$bin/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -max_len="$max_len" -dict=fuzz/funnelras.dict -print_final_stats=1 \
     -artifact_prefix="$findings"/ "$corpus" >"$log" 2>&1 || rc=$?
-  wall=$(($(date +%s) - started))
+  echo "$rc $(($(date +%s) - started))" >"$log.status"
+}
+# One process per target, side by side (one core each).
+pids=()
+for target in "${targets[@]}"; do
+  echo "fuzz.sh: $target for ${seconds} s (log: $work/$target.log)"
+  run_target "$target" &
+  pids+=($!)
+done
+wait "${pids[@]}"
+for target in "${targets[@]}"; do
+  corpus=$work/corpus/$target
+  findings=$work/findings/$target
+  log=$work/$target.log
+  read -r rc wall <"$log.status"
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n1)
   rss=$(sed -n 's/^stat::peak_rss_mb: *//p' "$log" | tail -n1)
   line="$target: ${execs:-?} executions in ${wall} s, peak RSS ${rss:-?} MB, corpus $(ls "$corpus" | wc -l) inputs"
@@ -67,8 +78,8 @@ for target in "${targets[@]}"; do
     line+=", FINDING (exit $rc; see $findings/)"
     tail -n 60 "$log" >&2
   elif [[ ${FUZZ_MERGE:-0} == 1 ]]; then
-    build-fuzz/fuzz/"$target" -merge=1 -max_len="$max_len" fuzz/corpus/"$target" "$corpus" \
-      >>"$log" 2>&1
+    max_len=${FUZZ_MAX_LEN:-$([[ $target == fuzz_result ]] && echo 16384 || echo 8192)}
+    "$bin/$target" -merge=1 -max_len="$max_len" fuzz/corpus/"$target" "$corpus" >>"$log" 2>&1
   fi
   grep '^stat::' "$log" || true
   summary+=("$line")

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Every test: installs what is missing, then
 #   1. the Release build with tests and benchmarks, and the whole CTest suite (browser tests
-#      included);
-#   2. the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer (the `asan`
-#      preset; no browser tests or benchmarks), any report fatal;
-#   3. each libFuzzer target for FUZZ_SECONDS (default 60) from the checked-in corpus.
+#      and the oracle over 1000 arenas included);
+#   2. the one sanitizer build (the `asan` preset: clang, AddressSanitizer +
+#      UndefinedBehaviorSanitizer and libFuzzer coverage on every target; no browser tests or
+#      benchmarks) and the same suite on it but the oracle (label `oracle`, run once in
+#      Release), any report fatal;
+#   3. each libFuzzer target of that build for FUZZ_SECONDS (default 60), side by side, from
+#      the checked-in corpus.
 # FUNNELRAS_TEST_STAGES picks stages (default "release asan fuzz").
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -35,7 +38,7 @@ if stage release; then
 fi
 
 if stage asan; then
-  echo "test.sh: [asan] build and test with AddressSanitizer + UndefinedBehaviorSanitizer"
+  echo "test.sh: [asan] build and test with AddressSanitizer + UndefinedBehaviorSanitizer (clang)"
   cmake --preset asan
   cmake --build --preset asan -j"$jobs"
   ctest --preset asan -j"$jobs"

@@ -174,7 +174,7 @@ double Clearance(const Scenario& scenario) {
 double ClearanceTolerance(const Scenario& scenario) {
   const Box& x = scenario.state_space;
   if (x.lower.size() == 0 || x.lower.size() != x.upper.size()) return 0.0;
-  return 1e-5 * (x.upper - x.lower).maxCoeff();
+  return 1e-4 * (x.upper - x.lower).maxCoeff();
 }
 
 Scenario Inflated(const Scenario& scenario) {

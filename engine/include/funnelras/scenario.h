@@ -86,8 +86,8 @@ struct VerifyParams {
   std::optional<double> clearance;
 };
 
-/// The default clearance as a fraction of the state space's longest side: far above the
-/// verifier's tolerance (ClearanceTolerance, 1e-5 of the side) and below any gap a user draws.
+/// The default clearance as a fraction of the state space's longest side: ten times the
+/// verifier's stated tolerance (ClearanceTolerance) and below any gap a user draws.
 inline constexpr double kDefaultClearanceFraction = 1e-3;
 
 struct Params {
@@ -153,9 +153,11 @@ std::vector<CircumventTuning> InputTuningGrid(const CircumventParams& circumvent
 /// space's longest side.
 double Clearance(const Scenario& scenario);
 
-/// How far the reported minimum clearance may lie from the continuous trajectory's: the
-/// verifier's bracket plus the dense output's agreement with the integrator, 1e-5 of the state
-/// space's longest side (checked against an independent simulator in tests/oracle_test.cpp).
+/// How far the reported minimum clearance may lie from the true closed loop's: 1e-4 of the
+/// state space's longest side. Its parts: the verifier's bracket (1e-6), the Hermite path's
+/// agreement with the integrator's dense output (1e-6), and the integrator's own error on the
+/// steep circumvent edges, which is not bounded a priori: an independent simulator
+/// (tests/oracle_test.cpp) measures it on every success of a 1000-arena suite.
 double ClearanceTolerance(const Scenario& scenario);
 
 /// The arena the synthesizer works in: every obstacle grown by the robot's radius r plus the

@@ -1,19 +1,23 @@
 # One helper adds a GoogleTest suite and registers its tests with CTest.
 function(funnelras_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABELS" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
                         funnelras_warnings)
   target_compile_definitions(${name} PRIVATE
     FUNNELRAS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
     FUNNELRAS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(ARG_LABELS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${ARG_LABELS})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 funnelras_add_test(engine_tests
   SOURCES geometry_test.cpp model_test.cpp funnel_test.cpp controller_test.cpp
           simulate_test.cpp synthesize_test.cpp verify_test.cpp scenario_test.cpp
-          errata_test.cpp property_test.cpp strategy_test.cpp test_util.cpp
+          errata_test.cpp property_test.cpp strategy_test.cpp verdict_test.cpp test_util.cpp
   LIBS funnelras::engine)
 
 if(FUNNELRAS_BUILD_SERVER)
@@ -58,3 +62,11 @@ if(FUNNELRAS_BUILD_RENDER)
     SOURCES render_test.cpp test_util.cpp
     LIBS funnelras::render)
 endif()
+
+# The independent oracle (tests/oracle/) the engine is checked against, with the seeded arena
+# families (tests/arenas.h). Label `oracle`: 1000 arenas, run once, in Release (the sanitizer
+# preset leaves it out).
+funnelras_add_test(oracle_tests
+  SOURCES oracle_test.cpp oracle/oracle.cpp arenas.cpp test_util.cpp
+  LIBS funnelras::engine Boost::boost
+  LABELS oracle)

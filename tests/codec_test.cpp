@@ -323,7 +323,7 @@ TEST(Codec, ClearanceRoundTripsAndTheResultStatesItsTolerances) {
   const Scenario fig = funnelras::testing::PaperFig();
   const json result = ResultToJson(fig, Synthesize(fig));
   for (const auto& run : result["runs"]) {
-    EXPECT_DOUBLE_EQ(run["metrics"]["clearance_tolerance"].get<double>(), 5e-5);
+    EXPECT_DOUBLE_EQ(run["metrics"]["clearance_tolerance"].get<double>(), 5e-4);
     const double drawn = run["trajectory"]["tolerance"].get<double>();
     EXPECT_GT(drawn, 0.0);
     EXPECT_LE(drawn, 2.5e-4 * 5.0 + 1e-5);

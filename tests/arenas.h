@@ -1,0 +1,60 @@
+#pragma once
+// Seeded arena families shared by the strategy report (bench/strategy_report.cpp) and the
+// oracle's soundness suite (tests/oracle_test.cpp).
+//
+// Every draw comes from SplitMix64 and one fixed map to doubles, never from a standard-library
+// distribution (their output differs between standard libraries), so a seed names the same
+// arenas with every compiler. Some families run the engine's synthesis while they are drawn
+// (to place obstacles on the path the closed loop takes), so their arenas also depend on the
+// engine's numerics.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "funnelras/scenario.h"
+
+namespace funnelras::arenas {
+
+/// SplitMix64 (Steele, Lea, Flood 2014): a 64-bit state, fully specified output.
+class SplitMix64 {
+ public:
+  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t Next();
+  /// A double in [0, 1): the top 53 bits of Next() times 2^-53.
+  double Unit() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
+  /// A double in [lo, hi).
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * Unit(); }
+
+ private:
+  std::uint64_t state_;
+};
+
+using Generator = std::function<Scenario(SplitMix64&)>;
+
+struct Family {
+  std::string name;
+  Generator generate;
+};
+
+/// Every family, in report order:
+///  - boxes, discs: 3 to 7 boxes or discs between a start on the left and a target on the right;
+///  - walls: 2 or 3 walls from the lower or the upper face, as in the paper's figure;
+///  - corridors: a gap between two walls and a block beyond it;
+///  - cubes-3d, cubes-4d: a single integrator among 2 to 5 hypercubes;
+///  - task1-like, task3-like: one or two blocks centred near the path the closed loop takes with
+///    no obstacle, as the paper's Task 1 and Task 3 place theirs;
+///  - corner-graze: a box with a corner on, or within 1e-3 of, that free path (as paper-fig's
+///    start (0.5, 4.5) runs along x + y = 5 through wall-2's corner (3, 2));
+///  - steep-edge: a task1-like arena solved with k = 0.001, plus a small box with a corner 1e-3
+///    to 2e-2 from that solution's trajectory where a circumvent's steep edge moves it fastest.
+const std::vector<Family>& Families();
+
+/// The family of that name. @throws std::invalid_argument for an unknown name.
+const Family& FamilyNamed(const std::string& name);
+
+/// Draws from `family` until the arena passes Validate and its start passes StartProblem.
+Scenario DrawValid(const Family& family, SplitMix64& rng);
+
+}  // namespace funnelras::arenas

@@ -427,8 +427,9 @@ SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel&
       const double tm = 0.5 * (ta + tb);
       const bool check = tb - ta > shortest;
       if (check) {
+        // Only the state is compared here: the closed loop without the input's g inverse.
         stepper.calc_state(tm, between);
-        if (const char* problem = loop.Sample(between.data(), tm)) return explain(problem, tm);
+        if (const char* problem = loop.Evaluate(between.data(), tm)) return explain(problem, tm);
         midpoint = loop.x();
       }
       stepper.calc_state(tb, between);

@@ -5,7 +5,8 @@ target_link_libraries(engine_bench PRIVATE funnelras::engine benchmark::benchmar
                       funnelras_warnings)
 
 # Strategies compared on seeded arena families: `build/bench/strategy_report [ARENAS_PER_FAMILY]`.
-add_executable(strategy_report strategy_report.cpp ${PROJECT_SOURCE_DIR}/tests/test_util.cpp)
+add_executable(strategy_report strategy_report.cpp ${PROJECT_SOURCE_DIR}/tests/arenas.cpp
+               ${PROJECT_SOURCE_DIR}/tests/test_util.cpp)
 target_include_directories(strategy_report PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(strategy_report PRIVATE funnelras::engine funnelras_warnings)
 

@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "funnelras/synthesize.h"
+#include "funnelras/verify.h"
 #include "test_util.h"
 
 namespace funnelras {
@@ -45,6 +46,23 @@ void BM_SimulateOne(benchmark::State& state) {
   ReportSimulation(state, sim);
 }
 BENCHMARK(BM_SimulateOne)->Unit(benchmark::kMicrosecond);
+
+// The continuous verifier on each of paper-fig's three successes (every success passes it, so
+// its cost is part of every synthesis): compare with BM_SynthesizePaperFig.
+void BM_VerifyPaperFig(benchmark::State& state) {
+  const Scenario s = testing::PaperFig();
+  const SynthesisResult r = Synthesize(s);
+  std::size_t samples = 0;
+  for (const auto& run : r.runs) samples += run.trajectory.size();
+  for (auto _ : state) {
+    for (const auto& run : r.runs) {
+      const Verification v = Verify(s, run);
+      benchmark::DoNotOptimize(v);
+    }
+  }
+  state.counters["samples"] = static_cast<double>(samples);
+}
+BENCHMARK(BM_VerifyPaperFig)->Unit(benchmark::kMillisecond);
 
 // The same without a circumvent: the reach funnel alone.
 void BM_SimulateReachOnly(benchmark::State& state) {

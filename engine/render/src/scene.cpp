@@ -846,7 +846,9 @@ void Layout(const Scenario& scenario, const SynthesisResult& result,
     case ViewPreset::kTop: azimuth = -90.0; elevation = 90.0; break;
     case ViewPreset::kSide: azimuth = -90.0; elevation = 0.0; break;
   }
-  if (options.azimuth) azimuth = *options.azimuth;
+  // Any finite azimuth is a direction: reduced to one turn first, since the radians of
+  // ±1.8e308 degrees overflow to infinity and the camera to NaN.
+  if (options.azimuth) azimuth = std::fmod(*options.azimuth, 360.0);
   if (options.elevation) elevation = *options.elevation;
   const double a = Radians(azimuth), e = Radians(elevation);
   const Vector3d eye(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));

@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
+
 #include "funnelras/synthesize.h"
 #include "funnelras/verify.h"
 #include "test_util.h"
@@ -51,6 +57,21 @@ TEST(SimulateTest, SteepCircumventIsFollowedAndTheBarrierHolds) {
   }
   // The edge forces a large, reported input: a property of the paper's design.
   EXPECT_GT(ComputeMetrics(s, tr).max_abs_input, 100.0);
+}
+
+TEST(SimulateTest, OptionsAreChecked) {
+  const Scenario s = testing::Task1();
+  for (auto spoil : std::vector<void (*)(SimulationOptions*)>{
+           [](SimulationOptions* o) { o->sample_step = 0.0; },
+           [](SimulationOptions* o) { o->rel_tol = -1.0; },
+           [](SimulationOptions* o) { o->max_step = std::nan(""); },
+           [](SimulationOptions* o) { o->dense_tolerance = 0.0; },
+           [](SimulationOptions* o) { o->max_steps = 0; }}) {
+    SimulationOptions options;
+    spoil(&options);
+    EXPECT_THROW(SimulateCase(s, {}, options), std::invalid_argument);
+  }
+  EXPECT_NO_THROW(SimulateCase(s, {}, SimulationOptions{}));
 }
 
 TEST(SimulateTest, TighterTolerancesGiveTheSameTrajectory) {
@@ -107,12 +128,48 @@ TEST(SimulateTest, LawIsRobustToDrift) {
 
 TEST(SimulateTest, HermiteDenseOutputInterpolatesSamples) {
   const Scenario s = testing::Task1();
-  const SimulationResult r = SimulateCase(s, {});
+  const SimulationResult r = SimulateCase(s, {Task1LowerBump(s, 0.5, 1.5)});
   const Trajectory& tr = r.trajectory;
   ASSERT_GT(tr.size(), 10u);
   EXPECT_EQ(tr.StateAt(tr.t[5]), tr.x[5]);
-  const double mid = 0.5 * (tr.t[5] + tr.t[6]);
-  EXPECT_LT((tr.StateAt(mid) - 0.5 * (tr.x[5] + tr.x[6])).norm(), 1e-2);
+  // The cubic Hermite's midpoint, H(½) = (x_a + x_b)/2 + h (ẋ_a − ẋ_b)/8, where the velocity
+  // changes most (the steep edge): linear interpolation would miss it by the second term.
+  std::size_t k = 0;
+  double turn = 0.0;
+  for (std::size_t j = 0; j + 1 < tr.size(); ++j) {
+    const double d = (tr.t[j + 1] - tr.t[j]) * (tr.xdot[j] - tr.xdot[j + 1]).norm();
+    if (d > turn) {
+      turn = d;
+      k = j;
+    }
+  }
+  const double h = tr.t[k + 1] - tr.t[k];
+  const Vector hermite = 0.5 * (tr.x[k] + tr.x[k + 1]) + 0.125 * h * (tr.xdot[k] - tr.xdot[k + 1]);
+  const Vector mid = tr.StateAt(tr.t[k] + 0.5 * h);
+  EXPECT_LT((mid - hermite).norm(), 1e-12);
+  EXPECT_GT((mid - 0.5 * (tr.x[k] + tr.x[k + 1])).norm(), 1e-9);
+}
+
+TEST(SimulateTest, TheDenseOutputFollowsAFinerSimulationBetweenSamples) {
+  // The simulator adds samples until the Hermite path agrees with the integrator's own dense
+  // output; against a run 1e4 times tighter with samples every millisecond, the path between
+  // the samples stays within the stated clearance tolerance (1e-4 of the arena's side).
+  const Scenario s = testing::Task1();
+  const std::vector<Circumvent> bump = {Task1LowerBump(s, 0.5, 1.5)};
+  const Trajectory coarse = SimulateCase(s, bump).trajectory;
+  SimulationOptions fine_options;
+  fine_options.rel_tol = 1e-10;
+  fine_options.abs_tol = 1e-11;
+  fine_options.sample_step = 1e-3;
+  const Trajectory fine = SimulateCase(s, bump, fine_options).trajectory;
+  double worst = 0.0;
+  const double end = std::min(coarse.t_end(), fine.t_end());
+  for (std::size_t k = 0; k + 1 < coarse.size() && coarse.t[k + 1] <= end; ++k) {
+    const double t = 0.5 * (coarse.t[k] + coarse.t[k + 1]);
+    worst = std::max(worst, (coarse.StateAt(t) - fine.StateAt(t)).head(2).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, ClearanceTolerance(s));
+  std::printf("coarse vs fine dense output: largest gap at a midpoint %.3g\n", worst);
 }
 
 }  // namespace

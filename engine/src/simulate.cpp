@@ -373,6 +373,19 @@ SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel&
   if (funnel.dimension() != model.constrained_size()) {
     throw std::invalid_argument("Simulate: funnel and model disagree on the constrained size");
   }
+  for (const auto& [name, value] :
+       {std::pair{"rel_tol", options.rel_tol}, std::pair{"abs_tol", options.abs_tol},
+        std::pair{"max_step", options.max_step}, std::pair{"sample_step", options.sample_step},
+        std::pair{"dense_tolerance", options.dense_tolerance},
+        std::pair{"chord_tolerance", options.chord_tolerance}}) {
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      throw std::invalid_argument(std::string("Simulate: SimulationOptions::") + name +
+                                  " must be a positive finite number");
+    }
+  }
+  if (options.max_steps < 1) {
+    throw std::invalid_argument("Simulate: SimulationOptions::max_steps must be at least 1");
+  }
 
   SimulationResult result;
   internal::ClosedLoop loop(model, funnel, gain);

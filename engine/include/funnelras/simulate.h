@@ -81,7 +81,7 @@ bool Certify(const AdaptiveFunnel& funnel, double t, const double* alpha, const 
 
 /// Runs the closed loop from x0 over [0, horizon].
 /// `target` and `obstacles` are only used for the early stop (Certify).
-/// @throws std::invalid_argument if sizes disagree.
+/// @throws std::invalid_argument if sizes disagree or an option is not positive (misuse).
 SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel& funnel,
                           double gain, const Vector& x0, double horizon, const Box& target,
                           const std::vector<Obstacle>& obstacles,

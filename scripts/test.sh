@@ -14,6 +14,8 @@ cd "$(dirname "$0")/.."
 stages=${FUNNELRAS_TEST_STAGES:-release asan fuzz}
 jobs=$(nproc 2>/dev/null || echo 2)
 scripts/install-deps.sh
+# Debian 12's Mesa starts both GL backends: a render test that skips for want of one fails here.
+export FUNNELRAS_REQUIRE_GL=${FUNNELRAS_REQUIRE_GL:-1}
 
 stage() { [[ " $stages " == *" $1 "* ]]; }
 
@@ -32,20 +34,20 @@ if stage release; then
     $sudo apt-get install -y -qq --no-install-recommends "${web_missing[@]}"
   fi
   (cd web && npm ci --no-audit --no-fund)
-  echo "test.sh: [release] build and test"
+  echo "test.sh: [release] build and test (at ${SECONDS} s)"
   scripts/build.sh -DFUNNELRAS_BUILD_TESTS=ON -DFUNNELRAS_BUILD_BENCH=ON
   ctest --test-dir build --output-on-failure -j"$jobs"
 fi
 
 if stage asan; then
-  echo "test.sh: [asan] build and test with AddressSanitizer + UndefinedBehaviorSanitizer (clang)"
+  echo "test.sh: [asan] build and test with AddressSanitizer + UndefinedBehaviorSanitizer (clang; at ${SECONDS} s)"
   cmake --preset asan
   cmake --build --preset asan -j"$jobs"
   ctest --preset asan -j"$jobs"
 fi
 
 if stage fuzz; then
-  echo "test.sh: [fuzz] every libFuzzer target for ${FUZZ_SECONDS:-60} s"
+  echo "test.sh: [fuzz] every libFuzzer target for ${FUZZ_SECONDS:-60} s (at ${SECONDS} s)"
   scripts/fuzz.sh "${FUZZ_SECONDS:-60}"
 fi
-echo "test.sh: every stage passed ($stages)"
+echo "test.sh: every stage passed ($stages) in ${SECONDS} s"

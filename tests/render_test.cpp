@@ -108,6 +108,13 @@ class RenderTest : public ::testing::TestWithParam<GlBackend> {
     std::string why;
     renderer_ = RendererFor(GetParam(), &why);
     if (renderer_ == nullptr) {
+      // FUNNELRAS_REQUIRE_GL=1 (scripts/test.sh sets it): every backend must start, so the
+      // suite cannot pass with nothing drawn.
+      const char* require = std::getenv("FUNNELRAS_REQUIRE_GL");
+      if (require != nullptr && std::string(require) == "1") {
+        FAIL() << render::ToString(GetParam())
+               << " cannot initialise here (FUNNELRAS_REQUIRE_GL=1): " << why;
+      }
       GTEST_SKIP() << render::ToString(GetParam()) << " cannot initialise here: " << why;
     }
     ASSERT_EQ(renderer_->backend(), GetParam());

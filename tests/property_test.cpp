@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
+#include "arenas.h"
 #include "funnelras/synthesize.h"
 #include "funnelras/verify.h"
 #include "test_util.h"
@@ -14,8 +14,10 @@ namespace {
 
 using testing::Vec;
 
-Scenario RandomArena(std::mt19937_64& rng, int index) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
+/// Portable draws (SplitMix64, never a standard-library distribution): a seed names the same
+/// arenas with every standard library.
+Scenario RandomArena(arenas::SplitMix64& rng, int index) {
+  const auto u = [](arenas::SplitMix64& r) { return r.Unit(); };
   Scenario s;
   s.name = std::string("random-").append(std::to_string(index));
   s.state_space = {Vec({0.0, 0.0}), Vec({5.0, 5.0})};
@@ -50,7 +52,7 @@ bool Finite(const Metrics& m) {
 }
 
 TEST(PropertyTest, EverySuccessPassesTheVerifier) {
-  std::mt19937_64 rng(20261213);
+  arenas::SplitMix64 rng(20261213);
   int valid = 0, successes = 0, failures = 0, rejected = 0, invalid = 0;
   for (int index = 0; index < 300; ++index) {
     const Scenario s = RandomArena(rng, index);
@@ -92,7 +94,7 @@ TEST(PropertyTest, EverySuccessPassesTheVerifier) {
 }
 
 TEST(PropertyTest, SameSeedSameAnswer) {
-  std::mt19937_64 rng(99);
+  arenas::SplitMix64 rng(99);
   for (int index = 0; index < 20; ++index) {
     const Scenario s = RandomArena(rng, index);
     if (!Validate(s).empty()) continue;

@@ -17,8 +17,8 @@ using testing::Vec;
 
 double ToSegment(const Vector& p, const Vector& a, const Vector& b) {
   const Vector d = b - a;
-  const double s = d.squaredNorm() > 0.0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0)
-                                         : 0.0;
+  const double s =
+      d.squaredNorm() > 0.0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
   return (p - (a + s * d)).norm();
 }
 

@@ -52,7 +52,8 @@ HermitePath::HermitePath(const Trajectory& trajectory, const std::vector<int>& c
   d_.resize(n, segments);
   for (std::size_t k = 0; k < count; ++k) {
     for (Eigen::Index i = 0; i < n; ++i) {
-      samples_(i, static_cast<Eigen::Index>(k)) = trajectory.x[k][constrained[static_cast<std::size_t>(i)]];
+      samples_(i, static_cast<Eigen::Index>(k)) =
+          trajectory.x[k][constrained[static_cast<std::size_t>(i)]];
     }
   }
   for (Eigen::Index k = 0; k < segments; ++k) {
@@ -223,8 +224,8 @@ std::optional<DistanceBracket> MinimumDistance(const HermitePath& path,
     const Shape& shape = *shapes[static_cast<std::size_t>(piece.shape)];
     const bool splittable = piece.s1 - piece.s0 > kShortestPiece;
     if (piece.lower < best.upper - tolerance && splittable) {
-      piece.lower = std::max(
-          piece.lower, bounder.TightLower(shape, piece.segment, piece.s0, piece.s1) - offset);
+      piece.lower = std::max(piece.lower,
+                             bounder.TightLower(shape, piece.segment, piece.s0, piece.s1) - offset);
     }
     if (piece.lower < best.upper - tolerance && splittable) {
       queue.push(piece);
@@ -269,10 +270,10 @@ std::optional<DistanceBracket> MinimumDistance(const HermitePath& path,
       best.t = path.time(piece.segment, mid);
       best.shape = piece.shape;
     }
-    offer({bounder.Lower(shape, piece.segment, piece.s0, mid) - offset, piece.shape,
-           piece.segment, piece.s0, mid});
-    offer({bounder.Lower(shape, piece.segment, mid, piece.s1) - offset, piece.shape,
-           piece.segment, mid, piece.s1});
+    offer({bounder.Lower(shape, piece.segment, piece.s0, mid) - offset, piece.shape, piece.segment,
+           piece.s0, mid});
+    offer({bounder.Lower(shape, piece.segment, mid, piece.s1) - offset, piece.shape, piece.segment,
+           mid, piece.s1});
   }
   best.lower = std::min({best.upper, settled, queue.empty() ? kInfinity : queue.top().lower});
   return best;
@@ -285,8 +286,7 @@ namespace {
 /// when it runs out the piece at hand counts as closer (as a lower bound under the threshold
 /// says it may be).
 std::optional<double> Extreme(Bounder& bounder, const Shape& shape, std::size_t k, double s0,
-                              double s1, double offset, double threshold, bool first,
-                              int* budget) {
+                              double s1, double offset, double threshold, bool first, int* budget) {
   if (bounder.Lower(shape, k, s0, s1) - offset >= threshold) return std::nullopt;
   const double end = first ? s0 : s1;
   if (bounder.At(shape, k, end) - offset < threshold) return end;

@@ -33,7 +33,9 @@ class HermitePath {
   double time(std::size_t k, double s) const { return t_[k] + s * (t_[k + 1] - t_[k]); }
   double sample_time(std::size_t k) const { return t_[k]; }
   /// The sample k itself (k < samples()).
-  Eigen::Ref<const Vector> sample(std::size_t k) const { return samples_.col(static_cast<Eigen::Index>(k)); }
+  Eigen::Ref<const Vector> sample(std::size_t k) const {
+    return samples_.col(static_cast<Eigen::Index>(k));
+  }
   /// H_k(s), written into `out` (sized dimension()).
   void At(std::size_t k, double s, Vector* out) const;
   /// A bound on |H_k''(s)| over [s0, s1] (per unit s², in state units).
@@ -43,7 +45,7 @@ class HermitePath {
 
  private:
   std::vector<double> t_;
-  Eigen::MatrixXd samples_;  // dimension × samples
+  Eigen::MatrixXd samples_;        // dimension × samples
   Eigen::MatrixXd a_, b_, c_, d_;  // dimension × segments
 };
 

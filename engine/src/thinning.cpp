@@ -51,7 +51,8 @@ ThinnedPath ThinPath(const Trajectory& trajectory, const std::vector<int>& const
       }
     }
     off[a] = off[b] = 0.0;
-    for (std::size_t k = a; k < b; ++k) error = std::max(error, std::max(off[k], off[k + 1]) + bulge[k]);
+    for (std::size_t k = a; k < b; ++k)
+      error = std::max(error, std::max(off[k], off[k + 1]) + bulge[k]);
     if (error <= tolerance || b == a + 1) {
       out.deviation = std::max(out.deviation, error);
       continue;

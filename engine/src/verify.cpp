@@ -134,14 +134,14 @@ Verification Verify(const Scenario& scenario, const std::vector<Circumvent>& cir
       const Obstacle& obstacle = scenario.obstacles[j];
       const auto window = internal::CloserThan(path, *obstacle.shape, radius, clearance);
       if (!window || (v.contact && v.contact->t_enter <= window->first)) continue;
-      v.contact = ObstacleContact{static_cast<int>(j), obstacle.id, window->first,
-                                  window->second, 0.0};
+      v.contact =
+          ObstacleContact{static_cast<int>(j), obstacle.id, window->first, window->second, 0.0};
     }
     if (!v.contact) {  // the bracket straddles the clearance: the minimum's own place
       const auto& nearest = *measured.obstacles;
       const auto j = static_cast<std::size_t>(nearest.shape);
-      v.contact = ObstacleContact{nearest.shape, scenario.obstacles[j].id, nearest.t, nearest.t,
-                                  0.0};
+      v.contact =
+          ObstacleContact{nearest.shape, scenario.obstacles[j].id, nearest.t, nearest.t, 0.0};
     }
     const auto one = internal::MinimumDistance(
         path, {scenario.obstacles[static_cast<std::size_t>(v.contact->obstacle)].shape.get()},

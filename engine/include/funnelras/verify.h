@@ -36,7 +36,7 @@ struct Verification {
   bool stays_in_target = true;  // from the reach time to the end, and for good (Certify)
   bool inside_funnel = true;
   std::optional<ObstacleContact> contact;  // set when avoids_obstacles is false
-  std::vector<std::string> violations;  // human sentences, one per failed check
+  std::vector<std::string> violations;     // human sentences, one per failed check
   Metrics metrics;
 
   bool ok() const {

@@ -31,7 +31,11 @@ struct SimulationOptions {
   /// ... and until the curve bulges from the chord between two samples by at most this
   /// fraction at its midpoint (the hit test and the published path follow the chords).
   double chord_tolerance = 1e-4;
-  int max_steps = 400000;       // accepted steps before giving up
+  /// Accepted steps before giving up. A 120 s horizon (the server's bound) without the early
+  /// stop needs about 10,000 (the stiff loop holds the explicit stepper near 0.013 s) plus a few
+  /// hundred per circumvent edge; a run that needs ten times that has stalled, and every step
+  /// it takes is stored.
+  int max_steps = 100000;
   bool stop_when_certified = true;
 };
 

@@ -43,7 +43,8 @@ if stage asan; then
   echo "test.sh: [asan] build and test with AddressSanitizer + UndefinedBehaviorSanitizer (clang; at ${SECONDS} s)"
   cmake --preset asan
   cmake --build --preset asan -j"$jobs"
-  ctest --preset asan -j"$jobs"
+  # One slot more than cores: the hostile catalogue mostly waits out its clients' timeouts.
+  ctest --preset asan -j"$((jobs + 1))"
 fi
 
 if stage fuzz; then

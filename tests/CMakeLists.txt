@@ -1,17 +1,22 @@
 # One helper adds a GoogleTest suite and registers its tests with CTest.
 function(funnelras_add_test name)
-  cmake_parse_arguments(ARG "" "LABELS" "SOURCES;LIBS" ${ARGN})
+  # COST: CTest starts the costliest first, so the long suites (the oracle, the hostile
+  # catalogue's timeouts) do not start last and hold up the run.
+  cmake_parse_arguments(ARG "" "LABELS;COST" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
                         funnelras_warnings)
   target_compile_definitions(${name} PRIVATE
     FUNNELRAS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
     FUNNELRAS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  set(properties TIMEOUT 600)
   if(ARG_LABELS)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${ARG_LABELS})
-  else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    list(APPEND properties LABELS ${ARG_LABELS})
   endif()
+  if(ARG_COST)
+    list(APPEND properties COST ${ARG_COST})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 funnelras_add_test(engine_tests
@@ -39,7 +44,8 @@ if(FUNNELRAS_BUILD_SERVER)
   # The real server against a catalogue of hostile requests over raw sockets.
   funnelras_add_test(hostile_http_tests
     SOURCES hostile_http_test.cpp server_util.cpp
-    LIBS funnelras::http)
+    LIBS funnelras::http
+    COST 500)
 
   # Extreme but valid numbers through decode, synthesis under the server's budget, encode.
   funnelras_add_test(hostile_numbers_tests
@@ -55,7 +61,7 @@ if(FUNNELRAS_BUILD_BROWSER_TESTS AND TARGET funnelras)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(browser_tests PROPERTIES
     ENVIRONMENT "FUNNELRAS_BIN=$<TARGET_FILE:funnelras>;FUNNELRAS_BROWSER_OUT=${CMAKE_BINARY_DIR}/browser"
-    TIMEOUT 900)
+    TIMEOUT 900 COST 800)
 endif()
 
 if(FUNNELRAS_BUILD_RENDER)
@@ -70,4 +76,5 @@ endif()
 funnelras_add_test(oracle_tests
   SOURCES oracle_test.cpp oracle/oracle.cpp arenas.cpp test_util.cpp
   LIBS funnelras::engine Boost::boost
-  LABELS oracle)
+  LABELS oracle
+  COST 1000)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "test_util.h"
 
@@ -72,7 +73,7 @@ TEST(ScenarioTest, NonFiniteNumbersAndBadGains) {
   Scenario s = testing::Task1();
   s.params.controller.gain = std::nan("");
   s.params.smooth_max.nu = -1.0;
-  s.params.algorithm.horizon = INFINITY;
+  s.params.algorithm.horizon = std::numeric_limits<double>::infinity();
   s.params.circumvent.margin_time = 0.0;
   const auto p = Pointers(s);
   EXPECT_TRUE(Has(p, "/params/controller/gain"));
@@ -102,7 +103,8 @@ TEST(ScenarioTest, DuplicateObstacleIds) {
 
 TEST(ScenarioTest, StartProblems) {
   Scenario s = testing::Task1();
-  s.starts = {Vec({2.5, 3.0, 0.0}), Vec({-1.0, 2.0, 0.0}), Vec({1.0, 2.0}), Vec({1.0, 2.0, NAN}),
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s.starts = {Vec({2.5, 3.0, 0.0}), Vec({-1.0, 2.0, 0.0}), Vec({1.0, 2.0}), Vec({1.0, 2.0, nan}),
               Vec({1.0, 2.0, 0.0})};
   EXPECT_NE(StartProblem(s, 0)->message.find("inside obstacle"), std::string::npos);
   EXPECT_EQ(StartProblem(s, 1)->pointer, "/starts/1");

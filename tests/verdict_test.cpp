@@ -47,6 +47,14 @@ TEST(VerdictTest, TheClearanceDefaultsToAThousandthOfTheArena) {
   EXPECT_EQ(Validate(s).front().pointer, "/params/verify/clearance");
   s.params.verify.clearance = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(Validate(s).front().pointer, "/params/verify/clearance");
+  // A clearance so large that the grown obstacles swallow η: the conflict where it shows, and
+  // the clearance named too.
+  s = testing::Task1();
+  s.params.verify.clearance = 2.5;
+  const auto errors = Validate(s);
+  ASSERT_GE(errors.size(), 2u);
+  EXPECT_EQ(errors.front().pointer, "/target");
+  EXPECT_EQ(errors.back().pointer, "/params/verify/clearance");
 }
 
 TEST(VerdictTest, PaperFigT3NowGetsACircumventAndARealClearance) {

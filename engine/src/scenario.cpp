@@ -239,6 +239,13 @@ std::vector<FieldError> Validate(const Scenario& scenario) {
   // The same checks in the arena the robot's centre sees.
   errors = ValidateArena(Inflated(scenario));
   for (auto& e : errors) e.message += " (with the obstacles grown by " + grown + ")";
+  if (!errors.empty() && clearance && *clearance > 0.0) {
+    // The user's own clearance made the arena unusable: say so where it was set, too.
+    errors.push_back({"/params/verify/clearance",
+                      "a clearance of " + Str(*clearance) +
+                          " grows the obstacles until the arena no longer works: " +
+                          errors.front().pointer + " " + errors.front().message});
+  }
   return errors;
 }
 

@@ -2,6 +2,7 @@
 // clearance (docs/MATH.md, "What a verdict means").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -140,6 +141,21 @@ TEST(VerdictTest, TheReportedClearanceMatchesADenseSweepOfThePath) {
   }
 }
 
+/// The largest distance from the continuous path to the polyline through `keep`.
+double WorstOffPolyline(const Trajectory& tr, const std::vector<std::size_t>& keep) {
+  std::size_t chord = 0;
+  double worst = 0.0;
+  for (std::size_t k = 0; k + 1 < tr.size(); ++k) {
+    while (keep[chord + 1] <= k) ++chord;
+    const Vector a = tr.x[keep[chord]].head(2), b = tr.x[keep[chord + 1]].head(2);
+    for (int q = 0; q <= 16; ++q) {
+      const Vector p = tr.StateAt(tr.t[k] + (tr.t[k + 1] - tr.t[k]) * q / 16.0).head(2);
+      worst = std::max(worst, ToSegment(p, a, b));
+    }
+  }
+  return worst;
+}
+
 TEST(VerdictTest, ThePublishedPathStaysWithinItsToleranceAndClearOfObstacles) {
   const Scenario s = testing::PaperFig();
   for (const RunResult& run : Synthesize(s).runs) {
@@ -152,17 +168,7 @@ TEST(VerdictTest, ThePublishedPathStaysWithinItsToleranceAndClearOfObstacles) {
     EXPECT_LE(thin.deviation, tolerance);
     EXPECT_LT(thin.keep.size(), tr.size() / 2) << "thinning kept almost everything";
     // Every point of the continuous path lies within the deviation of the polyline.
-    std::size_t chord = 0;
-    double worst = 0.0;
-    for (std::size_t k = 0; k + 1 < tr.size(); ++k) {
-      while (thin.keep[chord + 1] <= k) ++chord;
-      const Vector a = tr.x[thin.keep[chord]].head(2), b = tr.x[thin.keep[chord + 1]].head(2);
-      for (int q = 0; q <= 16; ++q) {
-        const Vector p = tr.StateAt(tr.t[k] + (tr.t[k + 1] - tr.t[k]) * q / 16.0).head(2);
-        worst = std::max(worst, ToSegment(p, a, b));
-      }
-    }
-    EXPECT_LE(worst, thin.deviation * (1.0 + 1e-9) + 1e-12);
+    EXPECT_LE(WorstOffPolyline(tr, thin.keep), thin.deviation * (1.0 + 1e-9) + 1e-12);
     // And the polyline crosses no obstacle (each chord clipped exactly).
     for (std::size_t c = 0; c + 1 < thin.keep.size(); ++c) {
       for (const auto& o : s.obstacles) {
@@ -170,6 +176,15 @@ TEST(VerdictTest, ThePublishedPathStaysWithinItsToleranceAndClearOfObstacles) {
             << o.id;
       }
     }
+    // Samples kept for another reason (the input plots' peaks) count in the stated bound: a
+    // chord split off the thinned one can lie farther from the path than its parent did.
+    std::vector<std::size_t> peaks;
+    for (std::size_t k = 3; k < tr.size(); k += 7) peaks.push_back(k);
+    const ThinnedPath merged = ThinPath(tr, {0, 1}, tolerance, peaks);
+    for (std::size_t k : peaks) {
+      EXPECT_TRUE(std::binary_search(merged.keep.begin(), merged.keep.end(), k));
+    }
+    EXPECT_LE(WorstOffPolyline(tr, merged.keep), merged.deviation * (1.0 + 1e-9) + 1e-12);
   }
 }
 

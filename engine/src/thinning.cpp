@@ -21,7 +21,7 @@ double ToSegment(const Eigen::Ref<const Vector>& p, const Eigen::Ref<const Vecto
 }  // namespace
 
 ThinnedPath ThinPath(const Trajectory& trajectory, const std::vector<int>& constrained,
-                     double tolerance) {
+                     double tolerance, const std::vector<std::size_t>& also_keep) {
   ThinnedPath out;
   const std::size_t n = trajectory.size();
   if (n == 0) return out;
@@ -31,30 +31,42 @@ ThinnedPath ThinPath(const Trajectory& trajectory, const std::vector<int>& const
   for (std::size_t k = 0; k < path.segments(); ++k) {
     bulge[k] = 0.125 * path.CurvatureBound(k, 0.0, 1.0);
   }
-  std::vector<bool> kept(n, false);
-  kept[0] = kept[n - 1] = true;
-  std::vector<std::pair<std::size_t, std::size_t>> ranges;
-  if (n > 1) ranges.emplace_back(0, n - 1);
+  // How far the curve of segments a..b-1 lies from the chord [a, b], at most; and the sample
+  // between a and b farthest from the chord, where Douglas-Peucker splits.
   std::vector<double> off(n, 0.0);
-  while (!ranges.empty()) {
-    const auto [a, b] = ranges.back();
-    ranges.pop_back();
-    // The chord [a, b] stands for segments a..b-1 if each one's curve stays within tolerance.
-    double error = 0.0;
-    std::size_t farthest = a;
+  const auto error = [&](std::size_t a, std::size_t b, std::size_t* farthest) {
     double far = -1.0;
+    off[a] = off[b] = 0.0;
     for (std::size_t k = a + 1; k < b; ++k) {
       off[k] = ToSegment(path.sample(k), path.sample(a), path.sample(b));
       if (off[k] > far) {
         far = off[k];
-        farthest = k;
+        *farthest = k;
       }
     }
-    off[a] = off[b] = 0.0;
+    double worst = 0.0;
     for (std::size_t k = a; k < b; ++k)
-      error = std::max(error, std::max(off[k], off[k + 1]) + bulge[k]);
-    if (error <= tolerance || b == a + 1) {
-      out.deviation = std::max(out.deviation, error);
+      worst = std::max(worst, std::max(off[k], off[k + 1]) + bulge[k]);
+    return worst;
+  };
+  std::vector<bool> kept(n, false);
+  kept[0] = kept[n - 1] = true;
+  for (std::size_t k : also_keep) {
+    if (k < n) kept[k] = true;
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> ranges;
+  for (std::size_t a = 0, b = 1; b < n; ++b) {
+    if (!kept[b]) continue;
+    ranges.emplace_back(a, b);
+    a = b;
+  }
+  while (!ranges.empty()) {
+    const auto [a, b] = ranges.back();
+    ranges.pop_back();
+    std::size_t farthest = a;
+    const double worst = error(a, b, &farthest);
+    if (worst <= tolerance || b == a + 1) {
+      out.deviation = std::max(out.deviation, worst);
       continue;
     }
     kept[farthest] = true;

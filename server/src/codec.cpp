@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <iterator>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -454,11 +453,9 @@ void DecodeParams(Decoder& d, const json& value, Params* params) {
   if (const json* verify = d.Member(value, pointer, "verify", false)) {
     const std::string group_pointer = "/params/verify";
     if (d.Object(*verify, group_pointer, {"clearance"}, "the verification parameters")) {
-      double clearance = 0.0;
-      if (d.Member(*verify, group_pointer, "clearance", false) != nullptr) {
-        const std::size_t before = d.count();
-        d.OptionalNumber(*verify, group_pointer, "clearance", &clearance);
-        if (d.count() == before) params->verify.clearance = clearance;
+      // Absent means the arena's default, so the optional stays empty.
+      if (const json* member = d.Member(*verify, group_pointer, "clearance", false)) {
+        params->verify.clearance = d.Number(*member, group_pointer + "/clearance");
       }
     }
   }
@@ -594,8 +591,8 @@ double MaxAbs(const Vector& vector) {
   return vector.size() == 0 ? 0.0 : vector.cwiseAbs().maxCoeff();
 }
 
-// Samples kept for the input plots when a trajectory is thinned to at most `max_samples`: the time range is split
-// into equal buckets; each bucket keeps its first sample and the one with the largest max|u_k|,
+// Samples kept for the input plots when a trajectory is thinned to at most `max_samples`: the
+// time range is split into equal buckets; each bucket keeps its first sample and the one with the largest max|u_k|,
 // so the input peaks of steep circumvent edges survive; the last sample is always kept.
 std::vector<std::size_t> ThinnedIndices(const Trajectory& trajectory, std::size_t max_samples) {
   const std::size_t n = trajectory.size();
@@ -729,24 +726,24 @@ struct Published {
   std::optional<double> deviation;  // the drawn path's bound, when it is known
 };
 
-// The samples to write: the error-bounded path's and the input plots' buckets, merged.
+// The samples to write: the input plots' buckets, and what the error-bounded thinning adds
+// to them so the polyline through all of them stays within the tolerance of the path.
 Published PublishedSamples(const Trajectory& trajectory, const ResultJsonOptions& options,
                            const Publishing& publishing) {
   Published out;
   out.keep = ThinnedIndices(trajectory, options.max_samples);
-  const bool sized = !publishing.constrained.empty() &&
-                     std::all_of(trajectory.x.begin(), trajectory.x.end(), [&](const Vector& x) {
-                       return x.size() > *std::max_element(publishing.constrained.begin(),
-                                                           publishing.constrained.end());
-                     }) &&
-                     trajectory.xdot.size() == trajectory.size();
-  if (!sized || trajectory.empty()) return out;
-  const ThinnedPath path = ThinPath(trajectory, publishing.constrained, publishing.tolerance);
-  std::vector<std::size_t> merged;
-  merged.reserve(out.keep.size() + path.keep.size());
-  std::set_union(out.keep.begin(), out.keep.end(), path.keep.begin(), path.keep.end(),
-                 std::back_inserter(merged));
-  out.keep = std::move(merged);
+  if (publishing.constrained.empty() || trajectory.empty()) return out;
+  const int highest =
+      *std::max_element(publishing.constrained.begin(), publishing.constrained.end());
+  const bool sized =
+      trajectory.xdot.size() == trajectory.size() &&
+      std::all_of(trajectory.x.begin(), trajectory.x.end(),
+                  [highest](const Vector& x) { return x.size() > highest; }) &&
+      std::all_of(trajectory.xdot.begin(), trajectory.xdot.end(),
+                  [highest](const Vector& x) { return x.size() > highest; });
+  if (!sized) return out;
+  ThinnedPath path = ThinPath(trajectory, publishing.constrained, publishing.tolerance, out.keep);
+  out.keep = std::move(path.keep);
   // Rounding each coordinate to kSampleDigits moves a point by at most this much more.
   double largest = 0.0;
   for (std::size_t k : out.keep) {

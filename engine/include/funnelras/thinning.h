@@ -19,9 +19,11 @@ struct ThinnedPath {
 
 /// Douglas-Peucker on the path with a rigorous bound per segment: a chord between kept samples
 /// a and b stands for the path when every sample between them lies within `tolerance` of it,
-/// less the bulge bound of the segments beside it (clearance.h). An obstacle the path clears
-/// by more than `deviation` is never crossed by the polyline.
+/// less the bulge bound of the segments beside it (clearance.h). `also_keep` (ascending) are
+/// kept whatever the path does (the input plots' peaks); the stated deviation is that of the
+/// polyline through every kept sample, these included. An obstacle the path clears by more than
+/// `deviation` is never crossed by the polyline.
 ThinnedPath ThinPath(const Trajectory& trajectory, const std::vector<int>& constrained,
-                     double tolerance);
+                     double tolerance, const std::vector<std::size_t>& also_keep = {});
 
 }  // namespace funnelras

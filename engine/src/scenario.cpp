@@ -7,14 +7,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "text.h"
+
 namespace funnelras {
 namespace {
 
-std::string Str(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
+std::string Str(double value) { return internal::Short(value); }
 
 class Checker {
  public:

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "funnelras/controller.h"
+#include "text.h"
 
 namespace funnelras {
 
@@ -254,7 +255,6 @@ class ClosedLoop {
 
   const Vector& x() const { return x_; }
   const Vector& xdot() const { return xdot_; }
-  const std::vector<int>& constrained() const { return model_.constrained(); }
 
   long evaluations() const { return evaluations_; }
   const std::string& last_problem() const { return last_problem_; }
@@ -276,13 +276,6 @@ class ClosedLoop {
   std::string last_problem_;
 };
 
-std::string Fmt(double value) {
-  std::ostringstream out;
-  out.precision(4);
-  out << value;
-  return out.str();
-}
-
 /// Why the funnel cannot stay open at t when circumvents on the lower and the upper bound of
 /// one component are active together: the bumps push the two bounds towards each other, and
 /// where they overlap the funnel is squeezed shut (MATH.md, Algorithm 1: a later circumvent
@@ -299,9 +292,9 @@ std::string Squeeze(const AdaptiveFunnel& funnel, double t) {
       if (upper.side != Side::kUpper || upper.dim != lower.dim || !active(upper)) continue;
       return "the funnel was squeezed shut on component " + std::to_string(lower.dim) +
              ": the circumvent raising its lower bound for obstacle \"" + lower.obstacle_id +
-             "\" (active " + Fmt(lower.active_begin()) + " to " + Fmt(lower.active_end()) +
+             "\" (active " + Short(lower.active_begin(), 4) + " to " + Short(lower.active_end(), 4) +
              " s) overlaps the one lowering its upper bound for obstacle \"" + upper.obstacle_id +
-             "\" (" + Fmt(upper.active_begin()) + " to " + Fmt(upper.active_end()) +
+             "\" (" + Short(upper.active_begin(), 4) + " to " + Short(upper.active_end(), 4) +
              " s): opposite sides of one component cannot both be circumvented at once";
     }
   }

@@ -10,6 +10,7 @@
 
 #include "funnelras/verify.h"
 #include "hit.h"
+#include "text.h"
 
 namespace funnelras {
 
@@ -55,12 +56,7 @@ class Rng {
   std::uint64_t state_;
 };
 
-std::string Fmt(double value) {
-  std::ostringstream out;
-  out.precision(3);
-  out << value;
-  return out.str();
-}
+std::string Fmt(double value) { return Short(value, 3); }
 
 /// Why a trajectory that avoids every obstacle still fails the spec, or empty if it holds.
 std::string ReachStayProblem(const Scenario& scenario, const std::vector<int>& constrained,

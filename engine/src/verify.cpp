@@ -3,21 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include "clearance.h"
+#include "text.h"
 
 namespace funnelras {
 namespace {
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(4);
-  out << value;
-  return out.str();
-}
+using internal::Short;
 
-std::string At(double t) { return " at t = " + Num(t) + " s"; }
+std::string At(double t) { return " at t = " + Short(t, 4) + " s"; }
 
 /// The branch and bound's own bracket, far inside ClearanceTolerance.
 double BracketTolerance(const Scenario& scenario) { return 1e-2 * ClearanceTolerance(scenario); }
@@ -26,14 +21,6 @@ std::vector<const Shape*> Shapes(const Scenario& scenario) {
   std::vector<const Shape*> shapes;
   for (const auto& obstacle : scenario.obstacles) shapes.push_back(obstacle.shape.get());
   return shapes;
-}
-
-/// The state space the robot's centre must keep to.
-Box CentreSpace(const Scenario& scenario) {
-  Box space = scenario.state_space;
-  space.lower.array() += scenario.params.robot.radius;
-  space.upper.array() -= scenario.params.robot.radius;
-  return space;
 }
 
 struct Measured {
@@ -91,11 +78,6 @@ Measured Measure(const Scenario& scenario, const Trajectory& trajectory,
 }  // namespace
 
 Metrics ComputeMetrics(const Scenario& scenario, const Trajectory& trajectory) {
-  if (trajectory.empty()) {
-    Metrics m;
-    m.clearance_tolerance = ClearanceTolerance(scenario);
-    return m;
-  }
   const auto model = MakeModel(scenario.model);
   const internal::HermitePath path(trajectory, model->constrained());
   return Measure(scenario, trajectory, path).metrics;
@@ -151,20 +133,21 @@ Verification Verify(const Scenario& scenario, const std::vector<Circumvent>& cir
     note(&v.avoids_obstacles,
          std::string(inside ? (radius > 0.0 ? "comes within the robot's radius of obstacle \""
                                             : "enters obstacle \"")
-                            : "comes closer than the clearance " + Num(clearance) +
+                            : "comes closer than the clearance " + Short(clearance, 4) +
                                   " to obstacle \"") +
              v.contact->obstacle_id + "\"" + At(v.contact->t_enter) + " (gap " +
-             Num(v.contact->clearance) + ")");
+             Short(v.contact->clearance, 4) + ")");
   }
 
-  // Stay in X, the clearance in from its faces.
-  const auto [face_gap, face_time] = internal::MinimumFaceDistance(path, CentreSpace(scenario));
+  // Stay in X, the clearance in from its faces (the funnel's own X: shrunk by the radius).
+  const auto [face_gap, face_time] =
+      internal::MinimumFaceDistance(path, funnel.reach().state_space());
   if (face_gap < clearance) {
     note(&v.stays_in_state_space,
          std::string(face_gap < 0.0 ? "leaves the state space"
-                                    : "comes closer than the clearance " + Num(clearance) +
+                                    : "comes closer than the clearance " + Short(clearance, 4) +
                                           " to a face of the state space") +
-             At(face_time) + " (gap " + Num(face_gap) + ")");
+             At(face_time) + " (gap " + Short(face_gap, 4) + ")");
   }
 
   // Inside its funnel, re-evaluated from the circumvents and the recorded α.

@@ -18,7 +18,7 @@
 #include "funnelras/model.h"
 #include "funnelras/render.h"
 #include "fuzz_check.h"
-#include "snapshot.h"
+#include "funnelras/snapshot.h"
 
 namespace funnelras::fuzz {
 namespace {

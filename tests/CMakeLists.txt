@@ -39,7 +39,7 @@ if(FUNNELRAS_BUILD_SERVER)
 
   funnelras_add_test(server_tests
     SOURCES server_test.cpp server_util.cpp
-    LIBS funnelras::http)
+    LIBS funnelras::cli)
 
   # The real server against a catalogue of hostile requests over raw sockets.
   funnelras_add_test(hostile_http_tests

@@ -39,7 +39,7 @@
 
 namespace funnelras {
 
-// From server/src/serve_command.h, which is private to the server's targets.
+// From server/cli/serve_command.h, which is private to the command line's library.
 int RunServeCommand(int argc, char** argv);
 
 namespace {

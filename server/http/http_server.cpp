@@ -24,7 +24,7 @@
 #include "funnelras/synthesize.h"
 #ifdef FUNNELRAS_HAVE_RENDER
 #include "funnelras/render.h"
-#include "snapshot.h"
+#include "funnelras/snapshot.h"
 #endif
 
 // After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would

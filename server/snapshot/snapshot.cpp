@@ -1,4 +1,4 @@
-#include "snapshot.h"
+#include "funnelras/snapshot.h"
 
 #include <algorithm>
 #include <cmath>

@@ -16,7 +16,7 @@
 #include "funnelras/codec.h"
 #include "funnelras/error.h"
 #ifdef FUNNELRAS_HAVE_RENDER
-#include "snapshot.h"
+#include "funnelras/snapshot.h"
 #endif
 
 namespace funnelras::cli {

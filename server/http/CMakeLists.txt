@@ -1,0 +1,23 @@
+# HTTP server (cpp-httplib): routes, OpenAPI document, problem+json errors, static web/.
+find_package(Threads REQUIRED)
+# Debian ships cpp-httplib split: httplib.h declares, libcpp-httplib.so implements, and the
+# library was built with OpenSSL, zlib and Brotli on. Its pkg-config file carries the matching
+# -D flags; without them httplib::Request has a different layout than the library's (ODR).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_path(HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
+add_library(funnelras_http
+  http_server.cpp
+  openapi.cpp
+)
+add_library(funnelras::http ALIAS funnelras_http)
+target_include_directories(funnelras_http PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(funnelras_http SYSTEM PUBLIC ${HTTPLIB_INCLUDE_DIR})
+target_link_libraries(funnelras_http PUBLIC funnelras::codec Threads::Threads PRIVATE funnelras_warnings)
+target_link_libraries(funnelras_http PUBLIC PkgConfig::CPP_HTTPLIB)
+target_compile_definitions(funnelras_http PUBLIC
+  FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PRIVATE FUNNELRAS_VERSION="${PROJECT_VERSION}")
+if(TARGET funnelras_snapshot)
+  target_link_libraries(funnelras_http PUBLIC funnelras::snapshot)
+endif()

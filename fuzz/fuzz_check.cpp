@@ -40,7 +40,8 @@ std::string UnderRun(const std::string& pointer) {
 
 bool NullAllowed(const std::string& pointer) {
   const std::string rest = UnderRun(pointer);
-  if (rest == "/reason" || rest == "/metrics/reach_time" || rest == "/metrics/min_clearance") {
+  if (rest == "/reason" || rest == "/metrics/reach_time" || rest == "/metrics/min_clearance" ||
+      rest == "/metrics/clearance_tolerance") {
     return true;
   }
   // "/log/<j>/hit" and "/log/<j>/choice".

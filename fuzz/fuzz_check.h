@@ -16,7 +16,7 @@ namespace funnelras::fuzz {
 }
 
 /// Whether the result format (funnel-ras-result/1) lets `pointer` be null: a run's reason, the
-/// metrics reach_time and min_clearance, and a log entry's hit and choice.
+/// metrics reach_time, min_clearance and clearance_tolerance, and a log entry's hit and choice.
 bool NullAllowed(const std::string& pointer);
 
 /// Fails on a non-finite number anywhere in `value`, and on a null the format does not allow

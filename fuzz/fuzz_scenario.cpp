@@ -66,8 +66,10 @@ void CheckMetrics(const Scenario& scenario, const nlohmann::json& result) {
     for (const char* key : {"max_abs_input", "control_effort", "min_funnel_margin"}) {
       if (!run["metrics"][key].is_number()) Fail(at + "/metrics/" + key + " is not a number");
     }
-    // Null only where there is nothing to be clear of (or no trajectory to measure).
+    // Null only where there is nothing to be clear of (or no trajectory to measure, or a path
+    // that cannot be bounded, which the tolerance's null says).
     if (!scenario.obstacles.empty() && !run["trajectory"]["t"].empty() &&
+        run["metrics"]["clearance_tolerance"].is_number() &&
         !run["metrics"]["min_clearance"].is_number()) {
       Fail(at + "/metrics/min_clearance is not a number though the arena has obstacles");
     }

@@ -12,6 +12,9 @@
 # and add it as fuzz/corpus/<target>/regress-<what>.json so the test build replays it.
 # FUZZ_MERGE=1 merges the inputs that add coverage into fuzz/corpus/ (this changes the repo).
 # FUZZ_MAX_LEN overrides the longest input (default 8192 bytes, 16384 for fuzz_result).
+# FUZZ_SEED fixes libFuzzer's random seed (default 0: a fresh one each run). scripts/test.sh
+# fixes it, so the test command explores the same inputs on every machine and a finding there
+# replays here; exploring further is a longer run with another seed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -52,7 +55,7 @@ run_target() {
   local max_len=${FUZZ_MAX_LEN:-$([[ $target == fuzz_result ]] && echo 16384 || echo 8192)}
   local started rc=0
   started=$(date +%s)
-  "$bin/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  "$bin/$target" -seed="${FUZZ_SEED:-0}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -max_len="$max_len" -dict=fuzz/funnelras.dict -print_final_stats=1 \
     -artifact_prefix="$findings"/ "$corpus" >"$log" 2>&1 || rc=$?
   echo "$rc $(($(date +%s) - started))" >"$log.status"

@@ -7,7 +7,8 @@
 #      benchmarks) and the same suite on it but the oracle (label `oracle`, run once in
 #      Release), any report fatal;
 #   3. each libFuzzer target of that build for FUZZ_SECONDS (default 60), side by side, from
-#      the checked-in corpus.
+#      the checked-in corpus, with the seed FUZZ_SEED (default 1) so every machine explores the
+#      same inputs.
 # FUNNELRAS_TEST_STAGES picks stages (default "release asan fuzz").
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -49,6 +50,6 @@ fi
 
 if stage fuzz; then
   echo "test.sh: [fuzz] every libFuzzer target for ${FUZZ_SECONDS:-60} s (at ${SECONDS} s)"
-  scripts/fuzz.sh "${FUZZ_SECONDS:-60}"
+  FUZZ_SEED=${FUZZ_SEED:-1} scripts/fuzz.sh "${FUZZ_SECONDS:-60}"
 fi
 echo "test.sh: every stage passed ($stages) in ${SECONDS} s"

@@ -798,6 +798,10 @@ TEST(ResultToJson, NeverWritesNonFiniteNumbers) {
   result.runs.push_back(FakeRun(20, 3));
   result.runs[0].metrics.reach_time = inf;
   EXPECT_TRUE(ResultToJson(Task1(), result)["runs"][0]["metrics"]["reach_time"].is_null());
+  // So is the clearance's tolerance when the path cannot be bounded (ComputeMetrics makes it ∞).
+  result.runs[0].metrics.clearance_tolerance = inf;
+  EXPECT_TRUE(
+      ResultToJson(Task1(), result)["runs"][0]["metrics"]["clearance_tolerance"].is_null());
 }
 
 TEST(ResultToJson, MismatchedSampleCountsAreABug) {

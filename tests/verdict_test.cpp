@@ -96,6 +96,26 @@ TEST(VerdictTest, TheVerifierBoundsThePathBetweenSamples) {
   EXPECT_GT(v.contact->t_exit, 0.5);
 }
 
+TEST(VerdictTest, APathWhoseCurveOverflowsIsNeverClear) {
+  // Derivatives of 1e200 (a fuzzed drift can do this before the step size underflows): the
+  // curve's bound overflows a double, so nothing bounds the gap between the samples. The
+  // samples are far from the ball; the verdict must still refuse, and the metrics must say
+  // the tolerance is unknown rather than carry −∞ or NaN into the result.
+  Scenario s = testing::EmptyArena(Vec({4.0, 4.0}), Vec({4.5, 4.5}), Vec({0.5, 0.5, 0.0}));
+  s.obstacles.push_back(testing::BallObstacle("far", Vec({3.0, 3.0}), 0.1));
+  Trajectory tr = Arc();
+  tr.xdot = {Vec({1e200, 1e200, 0.0}), Vec({-1e200, 1e200, 0.0})};
+  const Metrics m = ComputeMetrics(s, tr);
+  ASSERT_TRUE(m.min_clearance.has_value());
+  EXPECT_TRUE(std::isfinite(*m.min_clearance));
+  EXPECT_TRUE(std::isinf(m.clearance_tolerance));
+  const Verification v = Verify(s, {}, tr);
+  EXPECT_FALSE(v.avoids_obstacles);
+  EXPECT_FALSE(v.stays_in_state_space);
+  ASSERT_FALSE(v.violations.empty());
+  EXPECT_NE(v.violations.front().find("overflow"), std::string::npos) << v.violations.front();
+}
+
 TEST(VerdictTest, APathAlongAWallAtAConstantGapIsBracketedQuickly) {
   // The worst case for a branch and bound on balls around chords: every piece is as near as
   // the minimum. Here a straight path runs 0.1 from the slanted face y = x − 1 of a triangle

@@ -222,6 +222,13 @@ std::optional<DistanceBracket> MinimumDistance(const HermitePath& path,
   // tolerance: first by the cheap bound, then by the tight one.
   const auto offer = [&](Piece piece) {
     const Shape& shape = *shapes[static_cast<std::size_t>(piece.shape)];
+    // A bound that is not a finite number (the curve's derivatives overflow) bounds nothing,
+    // and splitting cannot mend it (the pieces share the segment's coefficients): settle the
+    // piece at −∞ so the bracket says so instead of dropping it.
+    if (!std::isfinite(piece.lower)) {
+      settled = -kInfinity;
+      return;
+    }
     const bool splittable = piece.s1 - piece.s0 > kShortestPiece;
     if (piece.lower < best.upper - tolerance && splittable) {
       piece.lower = std::max(piece.lower,
@@ -333,6 +340,7 @@ std::pair<double, double> MinimumFaceDistance(const HermitePath& path, const Box
   double best = kInfinity;
   double when = 0.0;
   const auto consider = [&](double d, double t) {
+    if (std::isnan(d)) d = -kInfinity;  // an overflowing curve: no bound, so no clearance
     if (d < best) {
       best = d;
       when = t;

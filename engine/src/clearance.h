@@ -50,7 +50,8 @@ class HermitePath {
 };
 
 /// A bracket of the continuous minimum of a distance: lower <= min <= upper, and the path
-/// attains `upper` at time `t`, nearest to shape `shape`.
+/// attains `upper` at time `t`, nearest to shape `shape`. `lower` is −∞ where the curve
+/// cannot be bounded (its derivatives overflow a double).
 struct DistanceBracket {
   double lower = 0.0;
   double upper = 0.0;

@@ -53,11 +53,16 @@ Measured Measure(const Scenario& scenario, const Trajectory& trajectory,
 
   out.obstacles = internal::MinimumDistance(path, Shapes(scenario), scenario.params.robot.radius,
                                             BracketTolerance(scenario));
-  if (out.obstacles) {
+  if (out.obstacles && std::isfinite(out.obstacles->lower)) {
     m.min_clearance = out.obstacles->lower;
     // A bracket left wider than its own tolerance (the work bound ran out) widens the stated one.
     m.clearance_tolerance +=
         std::max(0.0, out.obstacles->upper - out.obstacles->lower - BracketTolerance(scenario));
+  } else if (out.obstacles) {
+    // The curve cannot be bounded (its derivatives overflow): the smallest gap seen at the
+    // samples, with no tolerance to state.
+    if (std::isfinite(out.obstacles->upper)) m.min_clearance = out.obstacles->upper;
+    m.clearance_tolerance = std::numeric_limits<double>::infinity();
   }
 
   double margin = std::numeric_limits<double>::infinity();
@@ -129,14 +134,21 @@ Verification Verify(const Scenario& scenario, const std::vector<Circumvent>& cir
         path, {scenario.obstacles[static_cast<std::size_t>(v.contact->obstacle)].shape.get()},
         radius, BracketTolerance(scenario));
     v.contact->clearance = one ? one->lower : measured.obstacles->lower;
-    const bool inside = v.contact->clearance < 0.0;
-    note(&v.avoids_obstacles,
-         std::string(inside ? (radius > 0.0 ? "comes within the robot's radius of obstacle \""
-                                            : "enters obstacle \"")
-                            : "comes closer than the clearance " + Short(clearance, 4) +
-                                  " to obstacle \"") +
-             v.contact->obstacle_id + "\"" + At(v.contact->t_enter) + " (gap " +
-             Short(v.contact->clearance, 4) + ")");
+    if (!std::isfinite(v.contact->clearance)) {
+      v.contact->clearance = -std::numeric_limits<double>::infinity();
+      note(&v.avoids_obstacles, "cannot be kept clear of obstacle \"" + v.contact->obstacle_id +
+                                    "\": the path's derivatives overflow" +
+                                    At(v.contact->t_enter));
+    } else {
+      const bool inside = v.contact->clearance < 0.0;
+      note(&v.avoids_obstacles,
+           std::string(inside ? (radius > 0.0 ? "comes within the robot's radius of obstacle \""
+                                              : "enters obstacle \"")
+                              : "comes closer than the clearance " + Short(clearance, 4) +
+                                    " to obstacle \"") +
+               v.contact->obstacle_id + "\"" + At(v.contact->t_enter) + " (gap " +
+               Short(v.contact->clearance, 4) + ")");
+    }
   }
 
   // Stay in X, the clearance in from its faces (the funnel's own X: shrunk by the radius).

@@ -823,7 +823,10 @@ json EncodeRun(const RunResult& run, const ResultJsonOptions& options,
       // Absent when the arena has no obstacles: there is nothing to be clear of.
       {"min_clearance",
        m.min_clearance ? json(Finite(*m.min_clearance, "min_clearance")) : json(nullptr)},
-      {"clearance_tolerance", Finite(m.clearance_tolerance, "clearance_tolerance")},
+      // Null when the path's curve cannot be bounded (its derivatives overflow a double).
+      {"clearance_tolerance", std::isfinite(m.clearance_tolerance)
+                                  ? json(m.clearance_tolerance)
+                                  : json(nullptr)},
       {"max_abs_input", Finite(m.max_abs_input, "max_abs_input")},
       {"control_effort", Finite(m.control_effort, "control_effort")},
       {"min_funnel_margin", Finite(m.min_funnel_margin, "min_funnel_margin")}};

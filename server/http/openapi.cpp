@@ -426,7 +426,7 @@ constexpr const char* kDocument = R"json({
                          "control_effort", "min_funnel_margin"],
             "properties": { "reach_time": { "type": ["number", "null"] },
                             "min_clearance": { "type": ["number", "null"], "description": "a lower bound on the smallest gap between the robot and any obstacle over the continuous trajectory; null without obstacles" },
-                            "clearance_tolerance": { "type": "number", "description": "min_clearance lies within this of the continuous trajectory's true minimum" },
+                            "clearance_tolerance": { "type": ["number", "null"], "description": "min_clearance lies within this of the continuous trajectory's true minimum; null when the path cannot be bounded (its derivatives overflow), min_clearance then being the smallest gap at the samples" },
                             "max_abs_input": { "type": "number" },
                             "control_effort": { "type": "number" },
                             "min_funnel_margin": { "type": "number" } }

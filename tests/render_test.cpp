@@ -31,7 +31,7 @@ using render::Renderer;
 using render::SnapshotOptions;
 using render::ViewPreset;
 
-// The obstacle colour of the scene (scene.cpp's kObstacle), which a cap seen from straight
+// The obstacle colour of the scene (color.h's kObstacle), which a cap seen from straight
 // above shows unshaded.
 constexpr int kObstacleRgb[3] = {128, 135, 153};
 

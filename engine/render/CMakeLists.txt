@@ -4,6 +4,12 @@
 # the backend (OSMesaGetProcAddress, eglGetProcAddress), so libGL itself is never linked.
 add_library(funnelras_render
   src/font.cpp
+  src/ticks.cpp
+  src/camera.cpp
+  src/pen.cpp
+  src/world.cpp
+  src/axes.cpp
+  src/legend.cpp
   src/scene.cpp
   src/options.cpp
   src/png.cpp

@@ -1,3 +1,6 @@
+export const $ = (id) => document.getElementById(id);
+export const clone = (v) => JSON.parse(JSON.stringify(v));
+
 export const COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#17becf', '#8c564b', '#e377c2', '#bcbd22', '#7f7f7f'];
 
 // Linear interpolation of rows xs (array of arrays) at time t; clamps to the ends.

@@ -1,0 +1,63 @@
+// Edits and their history: a discrete edit (commit), a continuous one (begin, live, end: one
+// undo step for a whole drag or slide), undo, redo, and loading a scenario.
+import { state, probe } from './state.js';
+import { $, clone } from './util.js';
+import { arena } from './views.js';
+import { persist } from './persistence.js';
+import { scheduleSynthesis } from './scheduler.js';
+import { renderSelection, validateSelection } from './panels/selection.js';
+import { renderParams } from './panels/parameters.js';
+
+export function markEdit() {
+  state.version++;
+  probe.editAt.set(state.version, performance.now());
+  persist();
+  scheduleSynthesis();
+}
+export function commit(mutator) {            // one discrete, undoable edit
+  const before = clone(state.scenario);
+  mutator(state.scenario);
+  if (JSON.stringify(before) === JSON.stringify(state.scenario)) return;
+  state.undo.push(before); state.redo = [];
+  afterChange();
+}
+export function beginEdit() { if (!state.editBase) state.editBase = clone(state.scenario); }
+export function liveEdit(mutator) { mutator(state.scenario); arena.render(); renderSelection(); markEdit(); }
+export function endEdit() {
+  if (!state.editBase) return;
+  if (JSON.stringify(state.editBase) !== JSON.stringify(state.scenario)) { state.undo.push(state.editBase); state.redo = []; }
+  state.editBase = null;
+  updateHistoryButtons(); renderParams();
+}
+export function afterChange() {
+  document.title = `${(state.scenario && state.scenario.name) || 'untitled'} · FunnelRAS studio`;
+  updateHistoryButtons();
+  validateSelection();
+  arena.render(); renderSelection(); renderParams();
+  markEdit();
+}
+export function undo() {
+  if (state.editBase) endEdit();
+  if (!state.undo.length) return;
+  state.redo.push(clone(state.scenario));
+  state.scenario = state.undo.pop();
+  afterChange();
+}
+export function redo() {
+  if (!state.redo.length) return;
+  state.undo.push(clone(state.scenario));
+  state.scenario = state.redo.pop();
+  afterChange();
+}
+export function updateHistoryButtons() {
+  $('btn-undo').disabled = state.undo.length === 0;
+  $('btn-redo').disabled = state.redo.length === 0;
+  $('btn-delete').disabled = !state.selection || state.selection.kind === 'target';
+}
+export function loadScenario(sc, { undoable = true } = {}) {
+  if (undoable && state.scenario) { state.undo.push(clone(state.scenario)); state.redo = []; }
+  state.scenario = sc;
+  state.selection = null; state.run = 0; state.iter = 0;
+  state.result = null;
+  afterChange();
+}

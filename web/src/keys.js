@@ -1,0 +1,34 @@
+// Keyboard shortcuts: undo and redo, Delete, Space to play, arrows to scrub, Esc, tool keys.
+import { state, tMax } from './state.js';
+import { redo, undo } from './history.js';
+import { select } from './panels/selection.js';
+import { setTime, togglePlay } from './playback.js';
+import { deleteSelection, setTool } from './tools.js';
+
+function isTyping(e) {
+  const t = e.target;
+  return t && (t.tagName === 'INPUT' && t.type !== 'range' && t.type !== 'checkbox' || t.tagName === 'TEXTAREA' || t.tagName === 'SELECT' || t.isContentEditable);
+}
+export function wireKeys() {
+  document.addEventListener('keydown', (e) => {
+    const mod = e.ctrlKey || e.metaKey;
+    if (mod && (e.key === 'z' || e.key === 'Z')) { if (isTyping(e)) return; e.preventDefault(); if (e.shiftKey) redo(); else undo(); return; }
+    if (mod && (e.key === 'y' || e.key === 'Y')) { if (isTyping(e)) return; e.preventDefault(); redo(); return; }
+    if (isTyping(e) || mod || e.altKey) return;
+    const onSlider = e.target && e.target.type === 'range' && e.target.id !== 'time';
+    if (e.key === 'Delete' || e.key === 'Backspace') { if (state.selection) { e.preventDefault(); deleteSelection(); } return; }
+    // Space plays / pauses everywhere but on a button that Space would press (tabs and the play button excepted)
+    if (e.key === ' ' && !(e.target && e.target.tagName === 'BUTTON' && e.target.getAttribute('role') !== 'tab' && e.target.id !== 'btn-play')) {
+      e.preventDefault(); togglePlay(); return;
+    }
+    if ((e.key === 'ArrowLeft' || e.key === 'ArrowRight') && !onSlider && e.target.id !== 'time') {
+      e.preventDefault();
+      const tm = tMax() || 1;
+      const d = (e.shiftKey ? tm / 1000 : tm / 100) * (e.key === 'ArrowLeft' ? -1 : 1);
+      setTime(state.time + d); return;
+    }
+    if (e.key === 'Escape') { setTool('select'); select(null); return; }
+    const toolKeys = { b: 'box', d: 'disc', s: 'start', t: 'target' };
+    if (toolKeys[e.key] && e.target.tagName !== 'INPUT') setTool(toolKeys[e.key]);
+  });
+}

@@ -1,0 +1,64 @@
+// A synthesis answer shown: a result in every view, or the server's problem next to its fields.
+import { state, probe, tMax } from './state.js';
+import { $ } from './util.js';
+import { arena, plots, updateTube } from './views.js';
+import { setStatus } from './status.js';
+import { markPointer, showErrors } from './errors.js';
+import { renderRuns } from './panels/runs.js';
+import { renderIterations } from './panels/iterations.js';
+import { setTime } from './playback.js';
+
+export function onResult(result, version, rtt) {
+  state.result = result; state.resultVersion = version;
+  state.stale = false;
+  showErrors([]);
+  const runs = result.runs;
+  const ok = runs.filter((r) => r.status === 'success').length;
+  const ms = result.timing && typeof result.timing.total_ms === 'number' ? result.timing.total_ms : rtt;
+  setStatus(`last synthesis took ${ms.toFixed(1)} ms, ${ok}/${runs.length} runs succeeded` +
+    (result.warnings && result.warnings.length ? ` · ${result.warnings.length} warning(s): ${result.warnings.join('; ')}` : ''));
+  // highlight rejected starts where the run names a pointer
+  for (const r of runs) if (r.pointer) markPointer(r.pointer);
+  if (state.run >= runs.length) state.run = 0;
+  // show a run that has a trajectory when the chosen one has none (e.g. a rejected start)
+  const drawable = (r) => r && r.trajectory && r.trajectory.t.length > 1;
+  if (!drawable(runs[state.run])) { const k = runs.findIndex(drawable); if (k >= 0) state.run = k; }
+  const r0 = performance.now();
+  redrawResult();
+  probe.lastRenderMs = performance.now() - r0;
+  probe.lastRoundTripMs = rtt;
+  const at = probe.editAt.get(version);
+  if (at !== undefined) {
+    probe.lastLatencyMs = performance.now() - at;
+    probe.latencies.push(probe.lastLatencyMs);
+    for (const k of probe.editAt.keys()) if (k <= version) probe.editAt.delete(k);
+  }
+  probe.draws++; probe.drawnVersion = version;
+}
+
+export function onProblem(json, status, text, version) {
+  state.stale = true;
+  const errors = json && Array.isArray(json.errors) && json.errors.length ? json.errors
+    : [{ pointer: '', message: (json && (json.detail || json.title)) || text || `HTTP ${status}` }];
+  showErrors(errors);
+  setStatus(`the server rejected the scenario (${status}): ${errors.map((e) => (e.pointer ? e.pointer + ': ' : '') + e.message).join('; ')}`, true);
+  arena.stale = true;
+  arena.render();
+  probe.draws++; probe.drawnVersion = version;
+}
+
+export function redrawResult() {
+  arena.result = state.result; arena.stale = false;
+  const tm = tMax();
+  const slider = $('time');
+  slider.max = String(tm || 1);
+  slider.step = String((tm || 1) / 1000);
+  if (state.time > tm) state.time = tm;
+  arena.time = state.time;
+  renderRuns();
+  renderIterations();
+  arena.render();
+  plots.update(state.result, state.run, tm);
+  updateTube(tm);
+  setTime(state.time);
+}

@@ -1,0 +1,32 @@
+// The studio's state: the scenario being designed, its last result, the undo and redo stacks,
+// what is selected and shown; and the hooks tests and debugging read (window.__funnelras).
+import { clone } from './util.js';
+
+export const state = {
+  scenario: null,
+  result: null,          // last successful result
+  resultVersion: -1,
+  version: 0,            // bumps on every change of the scenario
+  undo: [], redo: [],
+  editBase: null,        // scenario before a continuous edit (drag, slider)
+  selection: null,
+  run: 0,
+  time: 0, playing: false,
+  tab: 'funnels',
+  errors: [],
+  iter: 0,
+};
+// Test and debugging hooks (read-only use).
+export const probe = window.__funnelras = {
+  requests: 0, draws: 0, drawnVersion: -1, lastLatencyMs: null, latencies: [],
+  editAt: new Map(), getScenario: () => clone(state.scenario), getResult: () => state.result,
+  get version() { return state.version; }, inFlight: false, maxInFlight: 0, openRequests: 0,
+};
+
+// The last time of the result's longest run, 0 without a result.
+export function tMax() {
+  const r = state.result;
+  let m = 0;
+  if (r) for (const run of r.runs) if (run.trajectory && run.trajectory.t.length) m = Math.max(m, run.trajectory.t[run.trajectory.t.length - 1]);
+  return m;
+}

@@ -1,0 +1,33 @@
+// The views' tabs: Funnels, Input, 3D tube, Iterations; arrow keys move between them.
+import { state } from './state.js';
+import { $ } from './util.js';
+import { arena, plots, showTube } from './views.js';
+import { renderIterations } from './panels/iterations.js';
+
+const tabs = ['funnels', 'input', 'tube', 'iterations'];
+
+async function showTab(name) {
+  state.tab = name;
+  for (const t of tabs) {
+    const on = t === name;
+    $('tab-' + t).setAttribute('aria-selected', String(on));
+    $('tab-' + t).tabIndex = on ? 0 : -1;
+    $('view-' + t).hidden = !on;
+  }
+  if (name === 'tube') await showTube();
+  if (name === 'funnels' || name === 'input') { plots.resize(); plots.setTime(state.time); }
+  renderIterations();
+  arena.render();
+}
+
+export function wireTabs() {
+  for (const t of tabs) {
+    $('tab-' + t).addEventListener('click', () => showTab(t));
+    $('tab-' + t).addEventListener('keydown', (e) => {
+      if (e.key !== 'ArrowLeft' && e.key !== 'ArrowRight') return;
+      e.preventDefault(); e.stopPropagation();
+      const k = (tabs.indexOf(t) + (e.key === 'ArrowRight' ? 1 : tabs.length - 1)) % tabs.length;
+      showTab(tabs[k]); $('tab-' + tabs[k]).focus();
+    });
+  }
+}

@@ -1,0 +1,31 @@
+// The views the state is drawn in: the arena editor, the plots, and the 3-D tube, loaded the
+// first time its tab is shown and redrawn there only when it has missed a result.
+import { Arena } from './arena.js';
+import { Plots } from './plots.js';
+import { state, tMax } from './state.js';
+import { $ } from './util.js';
+
+export let arena = null, plots = null;
+let tube = null, tubeDirty = true;
+
+// `callbacks`: what the arena calls on an edit (see Arena).
+export function createViews(callbacks) {
+  arena = new Arena($('arena'), callbacks);
+  plots = new Plots($('view-funnels'), $('view-input'));
+}
+
+export async function showTube() {
+  if (!tube) { const { Tube } = await import('./tube.js'); tube = new Tube($('tube')); }
+  tube.resize();
+  if (tubeDirty) { tube.update(state.scenario, state.result, state.run, tMax()); tubeDirty = false; }
+  tube.setTime(state.time);
+}
+export function updateTube(tm) {
+  if (tube && state.tab === 'tube') tube.update(state.scenario, state.result, state.run, tm);
+  else tubeDirty = true;
+}
+export function setTubeTime(t) { if (tube && state.tab === 'tube') tube.setTime(t); }
+export function presetTube(view) { if (tube) tube.preset(view); }
+export function tubeReady() { return Boolean(tube && tube.ok); }
+// The tube as a PNG blob. @pre tubeReady()
+export async function tubePng() { return (await fetch(tube.toDataURL())).blob(); }

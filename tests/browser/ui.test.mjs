@@ -277,6 +277,44 @@ test('undo restores the previous arena, redo reapplies', async () => {
   assert.deepEqual(consoleErrors, []);
 });
 
+test('a slider drag is one undo step, and the undo and redo buttons follow the history', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  const a = await scenario(page);
+  assert.equal(await page.locator('#btn-redo').isDisabled(), true);
+  // three input events and a change: one continuous edit
+  await page.evaluate(() => {
+    const r = document.querySelector('[data-param="funnel.decay"] input[type=range]');
+    for (const v of [600, 650, 700]) { r.value = String(v); r.dispatchEvent(new Event('input', { bubbles: true })); }
+    r.dispatchEvent(new Event('change', { bubbles: true }));
+  });
+  await settled(page);
+  const b = await scenario(page);
+  assert.notEqual(b.params.funnel.decay, a.params.funnel.decay);
+  assert.equal(Number(await page.locator('#p-funnel-decay').inputValue()), b.params.funnel.decay);
+  assert.ok(await page.locator('[data-param="funnel.decay"]').evaluate((e) => e.classList.contains('changed')));
+  await page.locator('#arena').focus();
+  await page.keyboard.press('Control+z');
+  await settled(page);
+  assert.deepEqual(await scenario(page), a);
+  assert.equal(Number(await page.locator('#p-funnel-decay').inputValue()), a.params.funnel.decay);
+  assert.equal(await page.locator('#btn-redo').isDisabled(), false);
+  await page.click('#btn-redo');
+  await settled(page);
+  assert.deepEqual(await scenario(page), b);
+  assert.equal(await page.locator('#btn-redo').isDisabled(), true);
+  // a new edit after an undo drops what could be redone
+  await page.click('#btn-undo');
+  await settled(page);
+  assert.equal(await page.locator('#btn-redo').isDisabled(), false);
+  const c = await centerOf(page, 'obstacle-0');
+  await drag(page, c, { x: c.x + 30, y: c.y });
+  await settled(page);
+  assert.equal(await page.locator('#btn-redo').isDisabled(), true);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
 test('export and re-import give the same scenario', async () => {
   const page = await openPage();
   await freshPaperFig(page);
@@ -294,11 +332,29 @@ test('export and re-import give the same scenario', async () => {
   assert.match(fs.readFileSync(path.join(OUT, 'exported-trajectories.csv'), 'utf8').split('\n')[0], /^run,t,x1,x2,x3,u1,u2,u3$/);
   await pickExample(page, 'task1');
   assert.notDeepEqual(await scenario(page), exported);
+  const task1 = await scenario(page);
   await page.setInputFiles('#import-file', file);
   await settled(page);
   await page.waitForFunction(() => window.__funnelras.getScenario().name === 'paper-fig');
   await settled(page);
   assert.deepEqual(await scenario(page), exported);
+  // the result export is the result drawn
+  const [res] = await Promise.all([page.waitForEvent('download'), page.selectOption('#export-picker', 'result')]);
+  await res.saveAs(path.join(OUT, 'exported-result.json'));
+  assert.deepEqual(JSON.parse(fs.readFileSync(path.join(OUT, 'exported-result.json'), 'utf8')),
+    await page.evaluate(() => JSON.parse(JSON.stringify(window.__funnelras.getResult()))));
+  // an import is one undoable load
+  await page.locator('#arena').focus();
+  await page.keyboard.press('Control+z');
+  await settled(page);
+  assert.deepEqual(await scenario(page), task1);
+  // a file that is not a scenario is refused and changes nothing
+  const bad = path.join(OUT, 'not-a-scenario.json');
+  fs.writeFileSync(bad, '{"hello": 1}\n');
+  await page.setInputFiles('#import-file', bad);
+  await page.waitForFunction(() => /^import failed: not a funnel-ras\/1 scenario/.test(document.getElementById('status').textContent));
+  assert.ok(await page.locator('#status').evaluate((e) => e.classList.contains('error')));
+  assert.deepEqual(await scenario(page), task1);
   await page.close();
   assert.deepEqual(consoleErrors, []);
 });
@@ -324,6 +380,65 @@ test('the URL reopens the same design', async () => {
   const last = await openPage(base + '/');
   assert.equal((await scenario(last)).name, 'task3');
   await last.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('a share link pasted into an open page loads its design, undoably', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  const c = await centerOf(page, 'obstacle-1');
+  await drag(page, c, { x: c.x + 25, y: c.y - 15 });
+  await settled(page);
+  const design = await scenario(page);
+  await page.click('#btn-share');
+  await page.waitForFunction(() => document.getElementById('share-note').textContent !== '');
+  const hash = await page.evaluate(() => location.hash);
+  await pickExample(page, 'task3');
+  const v = await page.evaluate(() => window.__funnelras.version);
+  await page.evaluate((h) => { location.hash = h; }, hash);
+  await page.waitForFunction((old) => window.__funnelras.version > old, v);
+  await settled(page);
+  assert.deepEqual(await scenario(page), design);
+  await page.locator('#arena').focus();
+  await page.keyboard.press('Control+z');
+  await settled(page);
+  assert.equal((await scenario(page)).name, 'task3');
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('tabs follow the arrow keys, the 3D tube loads on first show, play runs the clock', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await page.click('#tab-funnels');
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await page.locator('#tab-input').getAttribute('aria-selected'), 'true');
+  assert.equal(await page.locator('#view-input').isHidden(), false);
+  assert.equal(await page.locator('#view-funnels').isHidden(), true);
+  assert.equal(await page.locator('#tube canvas').count(), 0);
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await page.locator('#tab-tube').getAttribute('aria-selected'), 'true');
+  await page.waitForSelector('#tube canvas');
+  const [png] = await Promise.all([page.waitForEvent('download'), page.click('#btn-tube-png')]);
+  assert.match(png.suggestedFilename(), /^paper-fig\.tube\.png$/);
+  await page.focus('#tab-tube');
+  await page.keyboard.press('ArrowLeft');
+  await page.keyboard.press('ArrowLeft');
+  assert.equal(await page.locator('#tab-funnels').getAttribute('aria-selected'), 'true');
+  await page.keyboard.press('ArrowLeft');
+  assert.equal(await page.locator('#tab-iterations').getAttribute('aria-selected'), 'true');
+  // the scrubber and the play button
+  await page.evaluate(() => { const r = document.getElementById('time'); r.value = '0'; r.dispatchEvent(new Event('input', { bubbles: true })); });
+  assert.equal(await page.locator('#time-label').textContent(), 't = 0.00 s');
+  await page.click('#btn-play');
+  assert.equal(await page.locator('#btn-play').getAttribute('aria-label'), 'Pause');
+  await page.waitForFunction(() => Number(document.getElementById('time').value) > 0.5);
+  await page.click('#btn-play');
+  assert.equal(await page.locator('#btn-play').getAttribute('aria-label'), 'Play');
+  const t = await page.locator('#time').inputValue();
+  await page.waitForTimeout(200);
+  assert.equal(await page.locator('#time').inputValue(), t);
+  await page.close();
   assert.deepEqual(consoleErrors, []);
 });
 

@@ -1,5 +1,6 @@
 add_library(funnelras_engine
   src/error.cpp
+  src/param_table.cpp
   src/geometry.cpp
   src/model.cpp
   src/scenario.cpp

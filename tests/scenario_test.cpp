@@ -113,5 +113,31 @@ TEST(ScenarioTest, StartProblems) {
   EXPECT_FALSE(StartProblem(s, 4).has_value());
 }
 
+// The one collector of the engine, the codec and the snapshot decoder.
+TEST(FieldErrors, ListsUpToItsLimitThenCountsAndSaysSo) {
+  FieldErrors errors(2);
+  EXPECT_TRUE(errors.empty());
+  errors.Add("/a", "first");
+  errors.Add("/b", "second");
+  EXPECT_TRUE(errors.full());
+  errors.Add("/c", "third");
+  EXPECT_EQ(errors.count(), 3u);
+  const auto listed = errors.Take();
+  ASSERT_EQ(listed.size(), 3u);
+  EXPECT_EQ(listed[1].pointer, "/b");
+  EXPECT_EQ(listed[2].pointer, "");
+  EXPECT_EQ(listed[2].message, "too many problems; only the first 2 are listed");
+  EXPECT_TRUE(errors.empty());
+  EXPECT_NO_THROW(errors.ThrowIfAny());
+  errors.Add("/d", "fourth");
+  try {
+    errors.ThrowIfAny();
+    ADD_FAILURE() << "no throw";
+  } catch (const ScenarioError& e) {
+    ASSERT_EQ(e.errors().size(), 1u);
+    EXPECT_EQ(e.errors()[0].pointer, "/d");
+  }
+}
+
 }  // namespace
 }  // namespace funnelras

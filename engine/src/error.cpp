@@ -32,6 +32,26 @@ std::string Escape(const std::string& part) {
 ScenarioError::ScenarioError(std::vector<FieldError> errors)
     : std::invalid_argument(Summarize(errors)), errors_(std::move(errors)) {}
 
+void FieldErrors::Add(std::string pointer, std::string message) {
+  ++count_;
+  if (!full()) errors_.push_back({std::move(pointer), std::move(message)});
+}
+
+std::vector<FieldError> FieldErrors::Take() {
+  if (count_ > errors_.size()) {
+    errors_.push_back(
+        {"", "too many problems; only the first " + std::to_string(limit_) + " are listed"});
+  }
+  std::vector<FieldError> out = std::move(errors_);
+  errors_.clear();
+  count_ = 0;
+  return out;
+}
+
+void FieldErrors::ThrowIfAny() {
+  if (!empty()) throw ScenarioError(Take());
+}
+
 std::string JsonPointer(std::initializer_list<std::string> parts) {
   std::string pointer;
   for (const auto& part : parts) pointer = JsonPointerAppend(pointer, part);

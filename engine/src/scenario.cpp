@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "funnelras/param_table.h"
 #include "text.h"
 
 namespace funnelras {
@@ -14,48 +15,32 @@ namespace {
 
 std::string Str(double value) { return internal::Short(value); }
 
-class Checker {
- public:
-  void Add(std::string pointer, std::string message) {
-    errors_.push_back({std::move(pointer), std::move(message)});
-  }
-  /// value must be finite and satisfy `ok`; otherwise reports `rule`.
-  void Number(const std::string& pointer, double value, bool ok, const std::string& rule) {
-    if (!std::isfinite(value)) {
-      Add(pointer, "must be a finite number");
-    } else if (!ok) {
-      Add(pointer, rule + " (got " + Str(value) + ")");
+bool CheckFinite(FieldErrors& check, const std::string& pointer, const Vector& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) {
+      check.Add(JsonPointerAppend(pointer, static_cast<std::size_t>(i)), "must be a finite number");
+      return false;
     }
   }
-  bool Finite(const std::string& pointer, const Vector& v) {
-    for (Eigen::Index i = 0; i < v.size(); ++i) {
-      if (!std::isfinite(v[i])) {
-        Add(JsonPointerAppend(pointer, static_cast<std::size_t>(i)), "must be a finite number");
-        return false;
-      }
-    }
-    return true;
-  }
-  bool Size(const std::string& pointer, const Vector& v, int expected, const std::string& what) {
-    if (v.size() == expected) return true;
-    Add(pointer, "expected " + std::to_string(expected) + " numbers (" + what + "), got " +
-                     std::to_string(v.size()));
-    return false;
-  }
-  std::vector<FieldError> Take() { return std::move(errors_); }
-  bool empty() const { return errors_.empty(); }
+  return true;
+}
 
- private:
-  std::vector<FieldError> errors_;
-};
+bool CheckSize(FieldErrors& check, const std::string& pointer, const Vector& v, int expected,
+               const std::string& what) {
+  if (v.size() == expected) return true;
+  check.Add(pointer, "expected " + std::to_string(expected) + " numbers (" + what + "), got " +
+                         std::to_string(v.size()));
+  return false;
+}
 
-bool CheckBox(Checker& check, const std::string& pointer, const Box& box, int n,
+bool CheckBox(FieldErrors& check, const std::string& pointer, const Box& box, int n,
               const std::string& what) {
   // Both sizes are checked, so both errors are reported.
-  const bool lower_sized = check.Size(pointer + "/lower", box.lower, n, what);
-  const bool upper_sized = check.Size(pointer + "/upper", box.upper, n, what);
+  const bool lower_sized = CheckSize(check, pointer + "/lower", box.lower, n, what);
+  const bool upper_sized = CheckSize(check, pointer + "/upper", box.upper, n, what);
   if (!lower_sized || !upper_sized) return false;
-  if (!check.Finite(pointer + "/lower", box.lower) || !check.Finite(pointer + "/upper", box.upper)) {
+  if (!CheckFinite(check, pointer + "/lower", box.lower) ||
+      !CheckFinite(check, pointer + "/upper", box.upper)) {
     return false;
   }
   for (int i = 0; i < n; ++i) {
@@ -197,14 +182,14 @@ std::vector<FieldError> ValidateArena(const Scenario& scenario);
 }  // namespace
 
 std::vector<FieldError> Validate(const Scenario& scenario) {
+  // The radius and the clearance grow the arena: out of range, nothing else can be checked.
+  FieldErrors growth;
+  for (const char* pointer : {"/params/robot/radius", "/params/verify/clearance"}) {
+    if (auto problem = RangeProblem(scenario.params, pointer)) growth.Add(pointer, *problem);
+  }
+  if (!growth.empty()) return growth.Take();
   const double radius = scenario.params.robot.radius;
-  if (!std::isfinite(radius) || radius < 0.0) {
-    return {{"/params/robot/radius", "must be a finite number, zero or more"}};
-  }
   const std::optional<double> clearance = scenario.params.verify.clearance;
-  if (clearance && (!std::isfinite(*clearance) || *clearance < 0.0)) {
-    return {{"/params/verify/clearance", "must be a finite number, zero or more"}};
-  }
   if (radius > 0.0) {
     const Box& x = scenario.state_space;
     if (x.lower.size() == x.upper.size() && x.lower.size() > 0 &&
@@ -251,7 +236,7 @@ namespace {
 
 /// Validate for a point robot with no clearance: the arena as given.
 std::vector<FieldError> ValidateArena(const Scenario& scenario) {
-  Checker check;
+  FieldErrors check;
   int n = 0;
   try {
     n = MakeModel(scenario.model)->constrained_size();
@@ -288,9 +273,9 @@ std::vector<FieldError> ValidateArena(const Scenario& scenario) {
   if (space_ok && target_ok && obstacles_ok) {
     const Vector eta = scenario.eta();
     const std::string where = scenario.target.eta ? "/target/eta" : "/target";
-    if (scenario.target.eta && !check.Size(where, eta, n, "one per constrained component")) {
+    if (scenario.target.eta && !CheckSize(check, where, eta, n, "one per constrained component")) {
       // reported
-    } else if (check.Finite(where, eta)) {
+    } else if (CheckFinite(check, where, eta)) {
       if (!scenario.target.box.ContainsStrictly(eta)) {
         check.Add(where, "η must lie in the interior of the target");
       }
@@ -307,13 +292,11 @@ std::vector<FieldError> ValidateArena(const Scenario& scenario) {
   }
 
   const Params& p = scenario.params;
-  check.Number("/params/funnel/rho0", p.funnel.rho0, p.funnel.rho0 > 0.0 && p.funnel.rho0 <= 1.0,
-               "must be in (0, 1]: with ρ0 = 1 the funnel starts as the whole state space");
-  check.Number("/params/funnel/decay", p.funnel.decay, p.funnel.decay > 0.0,
-               "must be positive: with l = 0 the funnel never closes onto the target");
-  if (!std::isfinite(p.funnel.rho_inf)) {
-    check.Add("/params/funnel/rho_inf", "must be a finite number");
-  } else if (space_ok && target_ok && check.empty()) {
+  const bool arena_clean = check.empty();
+  CheckRanges(p, check);
+  // eqn:perform's bound comes from ρ0 and the arena: only with both sound.
+  if (space_ok && target_ok && arena_clean && !RangeProblem(p, "/params/funnel/rho0") &&
+      !RangeProblem(p, "/params/funnel/rho_inf")) {
     for (int i = 0; i < n; ++i) {
       const double bound = RhoInfBound(scenario, i);
       if (!(p.funnel.rho_inf > 0.0 && p.funnel.rho_inf < bound)) {
@@ -325,33 +308,6 @@ std::vector<FieldError> ValidateArena(const Scenario& scenario) {
       }
     }
   }
-  check.Number("/params/controller/gain", p.controller.gain, p.controller.gain > 0.0,
-               "must be positive");
-  check.Number("/params/controller/input_limit", p.controller.input_limit,
-               p.controller.input_limit >= 0.0, "must not be negative (0: no limit)");
-  check.Number("/params/circumvent/smoothness", p.circumvent.smoothness,
-               p.circumvent.smoothness > 0.0, "must be positive");
-  check.Number("/params/circumvent/margin_height", p.circumvent.margin_height,
-               p.circumvent.margin_height >= 0.0, "must not be negative");
-  check.Number("/params/circumvent/margin_time", p.circumvent.margin_time,
-               p.circumvent.margin_time > 0.0, "must be positive (δt ∈ R+)");
-  check.Number("/params/adaptation/kappa", p.adaptation.kappa, p.adaptation.kappa > 0.0,
-               "must be positive");
-  check.Number("/params/adaptation/theta0", p.adaptation.theta0, p.adaptation.theta0 > 0.0,
-               "must be positive");
-  check.Number("/params/adaptation/sign_sharpness", p.adaptation.sign_sharpness,
-               p.adaptation.sign_sharpness > 0.0, "must be positive");
-  check.Number("/params/smooth_max/nu", p.smooth_max.nu, p.smooth_max.nu > 0.0,
-               "must be positive");
-  check.Number("/params/algorithm/horizon", p.algorithm.horizon, p.algorithm.horizon > 0.0,
-               "must be positive");
-  if (p.algorithm.max_iterations < 0) {
-    check.Add("/params/algorithm/max_iterations", "must not be negative");
-  }
-  if (p.algorithm.restarts < 0) check.Add("/params/algorithm/restarts", "must not be negative");
-
-  check.Number("/params/adaptation/mu", p.adaptation.mu, p.adaptation.mu > 0.0,
-               "must be positive");
   if (std::isfinite(p.adaptation.mu) && p.adaptation.mu > 0.0 && space_ok && obstacles_ok &&
       std::isfinite(p.circumvent.margin_height)) {
     // Erratum 3: the opened funnel must fit between the obstacle and the state-space face.

@@ -1,6 +1,8 @@
 #pragma once
 // Errors raised for misuse of the engine (bad input), as opposed to outcomes (a status).
 
+#include <cstddef>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,6 +24,33 @@ class ScenarioError : public std::invalid_argument {
 
  private:
   std::vector<FieldError> errors_;
+};
+
+/// Collects the problems of a document or value, every front door's and the engine's alike.
+/// Past `limit` problems it only counts them, and the list ends with one note at pointer ""
+/// saying how many are listed (a body with thousands of bad entries would otherwise get an
+/// answer larger than itself).
+class FieldErrors {
+ public:
+  explicit FieldErrors(std::size_t limit = std::numeric_limits<std::size_t>::max())
+      : limit_(limit) {}
+
+  void Add(std::string pointer, std::string message);
+  /// Problems found so far, those past the limit included; comparing two counts tells
+  /// whether a part was clean.
+  std::size_t count() const { return count_; }
+  bool empty() const { return count_ == 0; }
+  /// The list holds `limit` problems: looking for more only counts them.
+  bool full() const { return errors_.size() >= limit_; }
+  /// The problems, with the note when some were left out; the collector is empty after.
+  std::vector<FieldError> Take();
+  /// @throws ScenarioError with Take() when any problem was found.
+  void ThrowIfAny();
+
+ private:
+  std::vector<FieldError> errors_;
+  std::size_t count_ = 0;
+  std::size_t limit_;
 };
 
 /// Builds "/a/b/3" from parts, escaping '~' and '/' as RFC 6901 asks.

@@ -1,6 +1,15 @@
 # Codec: JSON <-> engine values. The only place the engine's values meet nlohmann_json.
 add_library(funnelras_codec
-  codec.cpp
+  decoder.cpp
+  encode.cpp
+  errors.cpp
+  json_text.cpp
+  models.cpp
+  params.cpp
+  result_decode.cpp
+  result_encode.cpp
+  scenario_decode.cpp
+  scenario_encode.cpp
 )
 add_library(funnelras::codec ALIAS funnelras_codec)
 target_include_directories(funnelras_codec PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

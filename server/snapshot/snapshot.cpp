@@ -16,157 +16,8 @@ namespace {
 
 using nlohmann::json;
 
-// A result document with thousands of bad samples would otherwise answer with a longer list.
+// A body with thousands of bad samples or options would otherwise answer with a longer list.
 constexpr std::size_t kMaxErrors = 50;
-
-class Errors {
- public:
-  void Add(std::string pointer, std::string message) {
-    ++count_;
-    if (errors_.size() < kMaxErrors) errors_.push_back({std::move(pointer), std::move(message)});
-  }
-  std::size_t count() const { return count_; }
-  bool full() const { return errors_.size() >= kMaxErrors; }
-  void ThrowIfAny() {
-    if (count_ == 0) return;
-    if (count_ > errors_.size()) {
-      errors_.push_back({"", "too many problems; only the first " + std::to_string(kMaxErrors) +
-                                 " are listed"});
-    }
-    throw ScenarioError(std::move(errors_));
-  }
-
- private:
-  std::vector<FieldError> errors_;
-  std::size_t count_ = 0;
-};
-
-std::string At(const std::string& base, const std::string& key) {
-  return JsonPointerAppend(base, key);
-}
-std::string At(const std::string& base, std::size_t index) {
-  return JsonPointerAppend(base, index);
-}
-
-// A row of finite numbers of the given size, or nothing (with the problem recorded).
-std::optional<Vector> NumberRow(const json& value, std::size_t size, const std::string& pointer,
-                                const char* what, Errors* errors) {
-  if (!value.is_array() || value.size() != size) {
-    errors->Add(pointer, std::string("expected ") + what + ": an array of " +
-                             std::to_string(size) + " numbers");
-    return std::nullopt;
-  }
-  Vector row(static_cast<Eigen::Index>(size));
-  for (std::size_t k = 0; k < size; ++k) {
-    const json& item = value[k];
-    if (!item.is_number() || !std::isfinite(item.get<double>())) {
-      errors->Add(At(pointer, k), "expected a finite number");
-      return std::nullopt;
-    }
-    row[static_cast<Eigen::Index>(k)] = item.get<double>();
-  }
-  return row;
-}
-
-// An array of rows under `key` of `object`, each of `size` numbers, `count` of them.
-std::vector<Vector> Rows(const json& object, const char* key, std::size_t size, std::size_t count,
-                         const std::string& pointer, const char* what, Errors* errors) {
-  std::vector<Vector> rows;
-  const std::string here = At(pointer, key);
-  if (!object.contains(key) || !object[key].is_array()) {
-    errors->Add(here, std::string("expected an array of ") + what);
-    return rows;
-  }
-  const json& array = object[key];
-  if (array.size() != count) {
-    errors->Add(here, "expected " + std::to_string(count) + " " + what +
-                          " (one per time in trajectory/t), got " + std::to_string(array.size()));
-    return rows;
-  }
-  rows.reserve(count);
-  for (std::size_t k = 0; k < count && !errors->full(); ++k) {
-    auto row = NumberRow(array[k], size, At(here, k), what, errors);
-    if (row) rows.push_back(std::move(*row));
-  }
-  return rows;
-}
-
-std::vector<double> Times(const json& object, const std::string& pointer, Errors* errors) {
-  std::vector<double> times;
-  const std::string here = At(pointer, "t");
-  if (!object.contains("t") || !object["t"].is_array()) {
-    errors->Add(here, "expected an array of times");
-    return times;
-  }
-  double previous = -std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < object["t"].size(); ++k) {
-    const json& item = object["t"][k];
-    if (!item.is_number() || !std::isfinite(item.get<double>()) || item.get<double>() < previous) {
-      errors->Add(At(here, k), "expected a finite time, not before the one before it");
-      if (errors->full()) break;
-      continue;
-    }
-    previous = item.get<double>();
-    times.push_back(previous);
-  }
-  return times;
-}
-
-RunResult RunFromJson(const json& value, std::size_t state_size, std::size_t constrained,
-                      const std::string& pointer, Errors* errors) {
-  RunResult run;
-  if (!value.is_object()) {
-    errors->Add(pointer, "expected a run (an object)");
-    return run;
-  }
-  const std::string status_at = At(pointer, "status");
-  if (!value.contains("status") || !value["status"].is_string()) {
-    errors->Add(status_at, "expected \"success\", \"failed\" or \"rejected\"");
-  } else {
-    const auto& status = value["status"].get_ref<const std::string&>();
-    if (status == "success") {
-      run.status = RunStatus::kSuccess;
-    } else if (status == "failed") {
-      run.status = RunStatus::kFailed;
-    } else if (status == "rejected") {
-      run.status = RunStatus::kRejected;
-    } else {
-      errors->Add(status_at, "expected \"success\", \"failed\" or \"rejected\", got \"" +
-                                 status.substr(0, 40) + "\"");
-    }
-  }
-  if (value.contains("reason") && value["reason"].is_string()) {
-    run.reason = value["reason"].get<std::string>();
-  }
-  // A rejected run has nothing to draw; its trajectory may be empty or absent.
-  if (!value.contains("trajectory") && run.status == RunStatus::kRejected) return run;
-  const std::string trajectory_at = At(pointer, "trajectory");
-  if (!value.contains("trajectory") || !value["trajectory"].is_object()) {
-    errors->Add(trajectory_at, "expected the trajectory (an object with t and x)");
-    return run;
-  }
-  const json& trajectory = value["trajectory"];
-  const std::size_t before = errors->count();
-  run.trajectory.t = Times(trajectory, trajectory_at, errors);
-  if (errors->count() != before) return run;
-  const std::size_t n = run.trajectory.t.size();
-  run.trajectory.x = Rows(trajectory, "x", state_size, n, trajectory_at, "states", errors);
-  if (n == 0) return run;
-  const std::string funnel_at = At(pointer, "funnel");
-  if (!value.contains("funnel") || !value["funnel"].is_object()) {
-    errors->Add(funnel_at, "expected the funnel (an object with t, lower and upper)");
-    return run;
-  }
-  const json& funnel = value["funnel"];
-  const auto funnel_t = Times(funnel, funnel_at, errors);
-  if (funnel_t.size() != n) {
-    errors->Add(At(funnel_at, "t"), "expected the trajectory's " + std::to_string(n) + " times");
-    return run;
-  }
-  run.trajectory.lower = Rows(funnel, "lower", constrained, n, funnel_at, "lower bounds", errors);
-  run.trajectory.upper = Rows(funnel, "upper", constrained, n, funnel_at, "upper bounds", errors);
-  return run;
-}
 
 // The arena is drawn to scale, so a sample far outside it has no pixel (a state at -1.8e308
 // maps to an infinite one, found by fuzzing). Samples of the constrained components and funnel
@@ -174,7 +25,7 @@ RunResult RunFromJson(const json& value, std::size_t state_size, std::size_t con
 constexpr double kDrawableWidths = 1000.0;
 
 void CheckDrawable(const RunResult& run, const Box& space, const std::vector<int>& constrained,
-                   const std::string& pointer, Errors* errors) {
+                   const std::string& pointer, FieldErrors* errors) {
   const auto check = [&](double v, Eigen::Index c, const std::string& at) {
     const double width = space.upper[c] - space.lower[c];
     if (v < space.lower[c] - kDrawableWidths * width ||
@@ -190,14 +41,15 @@ void CheckDrawable(const RunResult& run, const Box& space, const std::vector<int
     for (std::size_t c = 0; c < constrained.size(); ++c) {
       const auto ci = static_cast<Eigen::Index>(c);
       const std::string at =
-          At(At(At(At(pointer, "trajectory"), "x"), k), static_cast<std::size_t>(constrained[c]));
+          pointer + JsonPointer({"trajectory", "x", std::to_string(k), std::to_string(constrained[c])});
       if (!check(tr.x[k][constrained[c]], ci, at)) return;
     }
   }
   for (const auto& [bounds, key] : {std::pair{&tr.lower, "lower"}, std::pair{&tr.upper, "upper"}}) {
     for (std::size_t k = 0; k < bounds->size(); ++k) {
       for (Eigen::Index c = 0; c < (*bounds)[k].size(); ++c) {
-        const std::string at = At(At(At(At(pointer, "funnel"), key), k), static_cast<std::size_t>(c));
+        const std::string at =
+            pointer + JsonPointer({"funnel", key, std::to_string(k), std::to_string(c)});
         if (!check((*bounds)[k][c], c, at)) return;
       }
     }
@@ -205,7 +57,7 @@ void CheckDrawable(const RunResult& run, const Box& space, const std::vector<int
 }
 
 template <typename T>
-std::optional<T> Whole(const json& value, const std::string& pointer, Errors* errors) {
+std::optional<T> Whole(const json& value, const std::string& pointer, FieldErrors* errors) {
   // 3.0 counts as 3 (as the codec's counts do), 2.5 does not.
   if (value.is_number()) {
     const double d = value.get<double>();
@@ -223,39 +75,12 @@ std::optional<T> Whole(const json& value, const std::string& pointer, Errors* er
 
 SynthesisResult ResultFromJson(const nlohmann::json& document, const Scenario& scenario,
                                const std::string& pointer) {
-  Errors errors;
-  SynthesisResult result;
-  std::size_t state_size = 0;
-  try {
-    state_size = static_cast<std::size_t>(MakeModel(scenario.model)->state_size());
-  } catch (const std::exception& e) {
-    throw ScenarioError(std::vector<FieldError>{{"/model", e.what()}});
-  }
-  const auto constrained = static_cast<std::size_t>(scenario.state_space.dimension());
-  if (!document.is_object()) {
-    errors.Add(pointer, "expected a result (an object, format funnel-ras-result/1)");
-    errors.ThrowIfAny();
-  }
-  if (document.contains("format") &&
-      (!document["format"].is_string() || document["format"].get_ref<const std::string&>() !=
-                                          codec::kResultFormat)) {
-    errors.Add(At(pointer, "format"),
-               std::string("expected \"") + codec::kResultFormat + "\"");
-  }
-  if (!document.contains("runs") || !document["runs"].is_array()) {
-    errors.Add(At(pointer, "runs"), "expected the runs (an array)");
-    errors.ThrowIfAny();
-  }
-  const json& runs = document["runs"];
-  for (std::size_t k = 0; k < runs.size() && !errors.full(); ++k) {
-    result.runs.push_back(
-        RunFromJson(runs[k], state_size, constrained, At(At(pointer, "runs"), k), &errors));
-  }
-  errors.ThrowIfAny();
+  SynthesisResult result = codec::ResultFromJson(document, scenario, pointer);
+  FieldErrors errors(kMaxErrors);
   const auto model = MakeModel(scenario.model);
   for (std::size_t k = 0; k < result.runs.size(); ++k) {
     CheckDrawable(result.runs[k], scenario.state_space, model->constrained(),
-                  At(At(pointer, "runs"), k), &errors);
+                  JsonPointerAppend(JsonPointerAppend(pointer, "runs"), k), &errors);
   }
   errors.ThrowIfAny();
   return result;
@@ -263,7 +88,7 @@ SynthesisResult ResultFromJson(const nlohmann::json& document, const Scenario& s
 
 render::SnapshotOptions OptionsFromJson(const nlohmann::json& document,
                                         const std::string& pointer) {
-  Errors errors;
+  FieldErrors errors(kMaxErrors);
   render::SnapshotOptions options;
   if (!document.is_object()) {
     errors.Add(pointer, "expected the snapshot options (an object)");
@@ -272,7 +97,7 @@ render::SnapshotOptions OptionsFromJson(const nlohmann::json& document,
   for (const auto& item : document.items()) {
     const std::string& key = item.key();
     const json& value = item.value();
-    const std::string here = At(pointer, key);
+    const std::string here = JsonPointerAppend(pointer, key);
     if (key == "width" || key == "height") {
       if (auto v = Whole<long>(value, here, &errors)) {
         // Whole() bounds |v| below 10⁹, so it fits; CheckOptions names the 4096 bound.
@@ -303,7 +128,7 @@ render::SnapshotOptions OptionsFromJson(const nlohmann::json& document,
         continue;
       }
       for (std::size_t k = 0; k < 2; ++k) {
-        if (auto v = Whole<long>(value[k], At(here, k), &errors)) {
+        if (auto v = Whole<long>(value[k], JsonPointerAppend(here, k), &errors)) {
           options.components[k] = static_cast<int>(*v);
         }
       }
@@ -342,7 +167,7 @@ Request DecodeRequest(const nlohmann::json& body) {
   if (wrapped) {
     for (const auto& item : body.items()) {
       if (item.key() != "scenario" && item.key() != "result" && item.key() != "options") {
-        errors.push_back({At("", item.key()),
+        errors.push_back({JsonPointerAppend("", item.key()),
                           "unknown field \"" + item.key().substr(0, 40) +
                               "\" (expected scenario, result, options)"});
       }

@@ -54,6 +54,25 @@ struct ResultJsonOptions {
 nlohmann::json ResultToJson(const Scenario& scenario, const SynthesisResult& result,
                             const ResultJsonOptions& options = {});
 
+/// Decodes, from a result document (funnel-ras-result/1), what a result's runs draw: per run
+/// the status, the reason, trajectory.t and trajectory.x, funnel.lower and funnel.upper (on
+/// the trajectory's times). Other fields are not read. Checks sizes against the scenario's
+/// model (x rows of the state size, bounds of the constrained size), that every number is
+/// finite and that times do not go back. `pointer` prefixes every error's pointer ("/result"
+/// in a request body). @throws ScenarioError with every problem found (at most 50).
+SynthesisResult ResultFromJson(const nlohmann::json& json, const Scenario& scenario,
+                               const std::string& pointer = "");
+
+/// The parameter table (param_table.h) as the API serves it: {"groups": [{name, title,
+/// fields: [{name, pointer, label, kind (real | integer | choice), unit, help, rule, schema,
+/// default, default_note?, default_per_longest_side?, slider? {min, max, step, log}}]}]}.
+/// `schema` is the field's JSON Schema (type, range, enum, default), the one ParamsSchema()
+/// gives it; `default` is null where it is computed from the arena (see default_note).
+nlohmann::json ParamTableToJson();
+
+/// The JSON Schema of a scenario's "params" object, made from the parameter table.
+nlohmann::json ParamsSchema();
+
 /// The model catalogue: {"models": [{kind, description, state_size, constrained, parameters:
 /// [{name, default, description}], state_names, input_names}]}. A kind whose size the user
 /// picks has state_size and constrained null and a "dimension": {minimum, maximum, description}.

@@ -13,10 +13,9 @@
 
 namespace funnelras::snapshot {
 
-/// Decodes, from a result document (funnel-ras-result/1), what a snapshot draws: per run the
-/// status, the reason, trajectory.t and trajectory.x, funnel.lower and funnel.upper (on the
-/// trajectory's times). Other fields are not read. Checks sizes against the scenario's model
-/// (x rows of the state size, bounds of the constrained size) and that every number is finite.
+/// Decodes, from a result document (funnel-ras-result/1), what a snapshot draws: the codec's
+/// ResultFromJson (status, reason, trajectory and funnel, sizes checked against the scenario),
+/// and then that every sample can be drawn (within 1000 state-space widths of the arena).
 /// `pointer` prefixes every error's pointer ("/result" in a request body).
 /// @throws ScenarioError with every problem found (at most 50).
 SynthesisResult ResultFromJson(const nlohmann::json& json, const Scenario& scenario,

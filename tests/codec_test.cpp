@@ -14,8 +14,11 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "funnelras/http_server.h"
+#include "funnelras/param_table.h"
 #include "funnelras/synthesize.h"
 #include "test_util.h"
 
@@ -457,6 +460,257 @@ TEST(Codec, DefaultsAreFilled) {
   const Scenario partial = ScenarioFromJson(document);
   EXPECT_DOUBLE_EQ(partial.params.adaptation.kappa, 0.5);
   EXPECT_DOUBLE_EQ(partial.params.adaptation.mu, defaults.adaptation.mu);
+}
+
+// ---- The parameter table: one row per field drives the decoder, the encoder, Validate's
+// ranges, the OpenAPI schema and the studio's panel. Every check below walks the table.
+
+// A value of `field`'s kind, as the format writes it.
+json Written(const ParamField& field, double number) {
+  if (field.integer()) return static_cast<std::int64_t>(number);
+  return number;
+}
+
+// Values next to the field's range, one per finite bound: `outside`, the bound itself when it
+// is exclusive and the next representable value beyond it when inclusive; inside, the reverse.
+std::vector<json> NextToTheRange(const ParamField& field, bool outside) {
+  std::vector<json> values;
+  if (outside && !field.choices.empty()) values.push_back("no-such-choice");
+  if (!outside) {
+    for (const auto& choice : field.choices) values.push_back(std::string(choice));
+  }
+  const auto next = [&field](double value, double direction) {
+    return field.integer() ? value + direction : std::nextafter(value, direction * kNoParamBound);
+  };
+  for (const auto& [bound, away] : {std::pair{field.lower, -1.0}, std::pair{field.upper, 1.0}}) {
+    if (!std::isfinite(bound.value)) continue;
+    const bool step = outside == bound.inclusive;
+    const double value = step ? next(bound.value, outside ? away : -away) : bound.value;
+    values.push_back(Written(field, value));
+  }
+  return values;
+}
+
+// The problems of the base scenario with `field` set to `value` in the document.
+std::vector<FieldError> ErrorsWith(const ParamField& field, const json& value) {
+  json document = BaseScenario();
+  document[json::json_pointer(field.pointer())] = value;
+  return DecodeErrors(document);
+}
+
+TEST(ParamTable, EveryFieldHasAPointerAGroupAndABound) {
+  for (const auto& field : ParamTable()) {
+    SCOPED_TRACE(field.pointer());
+    EXPECT_EQ(&FindParam(field.pointer()), &field);
+    EXPECT_FALSE(field.help.empty());
+    EXPECT_FALSE(field.label.empty());
+    const bool bounded = std::isfinite(field.lower.value) || std::isfinite(field.upper.value);
+    EXPECT_TRUE(bounded || !field.choices.empty()) << "no range and no choices";
+    EXPECT_FALSE(RangeRule(field).empty());
+  }
+}
+
+// The ranges, written out once more as the format's contract (MATH.md, README): every other
+// test here takes them from the table, so only this one fails when a range moves.
+TEST(ParamTable, TheRangesAreTheFormatsContract) {
+  const std::vector<std::pair<std::string, std::string>> kRules = {
+      {"/params/verify/clearance", "must not be negative"},
+      {"/params/robot/radius", "must not be negative"},
+      {"/params/funnel/rho0",
+       "must be in (0, 1]: with ρ0 = 1 the funnel starts as the whole state space"},
+      {"/params/funnel/rho_inf", "must be in (0, 1)"},
+      {"/params/funnel/decay",
+       "must be positive: with l = 0 the funnel never closes onto the target"},
+      {"/params/controller/gain", "must be positive"},
+      {"/params/controller/input_limit", "must not be negative (0: no limit)"},
+      {"/params/circumvent/smoothness", "must be positive"},
+      {"/params/circumvent/margin_height", "must not be negative"},
+      {"/params/circumvent/margin_time", "must be positive (δt ∈ R+)"},
+      {"/params/adaptation/mu", "must be positive"},
+      {"/params/adaptation/kappa", "must be positive"},
+      {"/params/adaptation/theta0", "must be positive"},
+      {"/params/adaptation/sign_sharpness", "must be positive"},
+      {"/params/smooth_max/nu", "must be positive"},
+      {"/params/algorithm/strategy", "must be one of: paper, projection, search"},
+      // 0: the plain funnel controller, no circumvent (the engine's tests use it).
+      {"/params/algorithm/max_iterations", "must not be negative"},
+      {"/params/algorithm/restarts", "must not be negative"},
+      {"/params/algorithm/seed", "must not be negative"},
+      {"/params/algorithm/horizon", "must be positive"},
+  };
+  ASSERT_EQ(kRules.size(), ParamTable().size());
+  for (std::size_t k = 0; k < kRules.size(); ++k) {
+    EXPECT_EQ(ParamTable()[k].pointer(), kRules[k].first);
+    EXPECT_EQ(RangeRule(ParamTable()[k]), kRules[k].second) << kRules[k].first;
+  }
+}
+
+TEST(ParamTable, TheDecoderRejectsAValueJustOutsideTheRangeNamingTheField) {
+  for (const auto& field : ParamTable()) {
+    for (const json& value : NextToTheRange(field, true)) {
+      SCOPED_TRACE(field.pointer() + " = " + value.dump());
+      const auto errors = ErrorsWith(field, value);
+      const FieldError* error = FindPointer(errors, field.pointer());
+      ASSERT_NE(error, nullptr) << Listing(errors);
+      if (field.choices.empty() && !field.integer()) {
+        // Validate's message: the table's rule and the value.
+        EXPECT_EQ(error->message.rfind(RangeRule(field) + " (got ", 0), 0u) << error->message;
+      }
+    }
+  }
+}
+
+TEST(ParamTable, TheDecoderAcceptsEveryValueJustInsideTheRange) {
+  for (const auto& field : ParamTable()) {
+    for (const json& value : NextToTheRange(field, false)) {
+      SCOPED_TRACE(field.pointer() + " = " + value.dump());
+      // Rules between fields may still object (ρ0 tiny leaves no room for ρ∞; ρ∞ near 1 is
+      // beyond eqn:perform's bound for this target), but no range check of the field.
+      for (const auto& error : ErrorsWith(field, value)) {
+        if (error.pointer != field.pointer()) continue;
+        const bool between_fields = error.message.find("eqn:perform") != std::string::npos;
+        EXPECT_TRUE(between_fields) << error.message;
+      }
+    }
+  }
+}
+
+TEST(ParamTable, ValidateChecksEveryRangeOfAScenarioBuiltInCode) {
+  for (const auto& field : ParamTable()) {
+    for (const json& value : NextToTheRange(field, true)) {
+      if (!field.choices.empty() || !value.is_number()) continue;
+      SCOPED_TRACE(field.pointer() + " = " + value.dump());
+      Scenario scenario = ScenarioFromJson(BaseScenario());
+      const ParamValue current = field.get(scenario.params);
+      if (std::holds_alternative<int>(current)) {
+        field.set(scenario.params, value.get<int>());
+      } else if (std::holds_alternative<std::uint64_t>(current)) {
+        continue;  // its only bound is 0, below which no uint64 goes
+      } else if (std::holds_alternative<std::optional<double>>(current)) {
+        field.set(scenario.params, std::optional<double>(value.get<double>()));
+      } else {
+        field.set(scenario.params, value.get<double>());
+      }
+      const auto errors = Validate(scenario);
+      EXPECT_NE(FindPointer(errors, field.pointer()), nullptr) << Listing(errors);
+    }
+  }
+}
+
+TEST(ParamTable, EveryDefaultRoundTrips) {
+  const Scenario decoded = ScenarioFromJson(BaseScenario());
+  const json written = ScenarioToJson(decoded);
+  for (const auto& field : ParamTable()) {
+    SCOPED_TRACE(field.pointer());
+    const ParamValue default_value = field.default_value();
+    EXPECT_EQ(field.get(decoded.params), default_value);
+    const json::json_pointer at(field.pointer());
+    if (field.omit_default || std::holds_alternative<std::optional<double>>(default_value)) {
+      EXPECT_FALSE(written.contains(at)) << "written at its default: " << written[at];
+    } else {
+      ASSERT_TRUE(written.contains(at));
+    }
+    // Given explicitly, the default decodes to itself and is written as when left out.
+    json document = BaseScenario();
+    if (written.contains(at)) {
+      document[at] = written[at];
+      const Scenario explicit_default = ScenarioFromJson(document);
+      EXPECT_EQ(field.get(explicit_default.params), default_value);
+      EXPECT_EQ(ScenarioToJson(explicit_default), written);
+    }
+  }
+}
+
+TEST(ParamTable, TheServedTableAndTheSchemasAgreeWithIt) {
+  const json served = ParamTableToJson();
+  const json schema = ParamsSchema();
+  const json openapi = BuildOpenApi(ServerLimits{})["components"]["schemas"]["Params"];
+  const json written = ScenarioToJson(ScenarioFromJson(BaseScenario()));
+  std::size_t rows = 0;
+  ASSERT_EQ(served["groups"].size(), ParamGroups().size());
+  for (std::size_t g = 0; g < ParamGroups().size(); ++g) {
+    const json& group = served["groups"][g];
+    EXPECT_EQ(group["name"], std::string(ParamGroups()[g].name));
+    EXPECT_EQ(group["title"], std::string(ParamGroups()[g].title));
+    for (const json& row : group["fields"]) {
+      ++rows;
+      const ParamField& field = FindParam(row["pointer"].get<std::string>());
+      SCOPED_TRACE(field.pointer());
+      EXPECT_EQ(row["name"], std::string(field.name));
+      EXPECT_EQ(row["rule"], RangeRule(field));
+      const char* kind = !field.choices.empty() ? "choice" : field.integer() ? "integer" : "real";
+      EXPECT_EQ(row["kind"], kind);
+      const json& own = row["schema"];
+      EXPECT_EQ(schema["properties"][group["name"].get<std::string>()]["properties"]
+                      [row["name"].get<std::string>()],
+                own);
+      const json& published = openapi["properties"][group["name"].get<std::string>()]["properties"]
+                                     [row["name"].get<std::string>()];
+      // The OpenAPI document adds the server's own maxima (--max-horizon, …), nothing else.
+      for (const auto& [key, value] : own.items()) EXPECT_EQ(published[key], value) << key;
+      const auto bound = [&own](const char* inclusive, const char* exclusive) -> ParamBound {
+        if (own.contains(inclusive)) return {own[inclusive].get<double>(), true};
+        if (own.contains(exclusive)) return {own[exclusive].get<double>(), false};
+        return {kNoParamBound, false};
+      };
+      if (field.choices.empty()) {
+        EXPECT_EQ(own["type"], field.integer() ? "integer" : "number");
+        const ParamBound lower = bound("minimum", "exclusiveMinimum");
+        const ParamBound upper = bound("maximum", "exclusiveMaximum");
+        EXPECT_EQ(std::isfinite(lower.value), std::isfinite(field.lower.value));
+        if (std::isfinite(field.lower.value)) {
+          EXPECT_EQ(lower.value, field.lower.value);
+          EXPECT_EQ(lower.inclusive, field.lower.inclusive);
+        }
+        EXPECT_EQ(std::isfinite(upper.value), std::isfinite(field.upper.value));
+        if (std::isfinite(field.upper.value)) {
+          EXPECT_EQ(upper.value, field.upper.value);
+          EXPECT_EQ(upper.inclusive, field.upper.inclusive);
+        }
+      } else {
+        ASSERT_EQ(own["enum"].size(), field.choices.size());
+      }
+      const ParamValue default_value = field.default_value();
+      if (std::holds_alternative<std::optional<double>>(default_value)) {
+        EXPECT_TRUE(row["default"].is_null());
+        EXPECT_FALSE(own.contains("default"));
+      } else {
+        if (!field.omit_default) {
+          EXPECT_EQ(row["default"], written[json::json_pointer(field.pointer())]);
+        }
+        EXPECT_EQ(own["default"], row["default"]);
+      }
+    }
+  }
+  EXPECT_EQ(rows, ParamTable().size());
+}
+
+// The studio's slider comes from the table too: it must never offer a value Validate refuses
+// (params.js once let margin_time reach 0 where δt ∈ R+ is required), and must show the default.
+TEST(ParamTable, EverySliderLiesInsideTheValidRangeAndShowsTheDefault) {
+  for (const auto& field : ParamTable()) {
+    if (!field.choices.empty()) continue;
+    SCOPED_TRACE(field.pointer());
+    const ParamSlider& slider = field.slider;
+    EXPECT_LT(slider.min, slider.max);
+    EXPECT_GT(slider.step, 0.0);
+    if (slider.log) {
+      EXPECT_GT(slider.min, 0.0);
+    }
+    const auto value_at = [&field](double x) {
+      return field.integer() ? ParamValue(static_cast<int>(x)) : ParamValue(x);
+    };
+    for (double end : {slider.min, slider.max}) {
+      const auto problem = RangeProblem(field, value_at(end));
+      EXPECT_FALSE(problem.has_value()) << "the slider reaches " << end << ": " << *problem;
+    }
+    const ParamValue default_value = field.default_value();
+    if (const auto* real = std::get_if<double>(&default_value)) {
+      EXPECT_GE(*real, slider.min);
+      EXPECT_LE(*real, slider.max);
+    }
+  }
+  EXPECT_GT(FindParam("/params/circumvent/margin_time").slider.min, 0.0);
 }
 
 TEST(Codec, ModelParametersDefaultFromTheCatalogue) {

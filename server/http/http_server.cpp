@@ -850,6 +850,9 @@ void HttpServer::Install() {
   impl.Add("GET", "/api/v1/models", [](const httplib::Request&, httplib::Response& res) {
     SendJson(res, codec::ModelsToJson());
   });
+  impl.Add("GET", "/api/v1/params", [](const httplib::Request&, httplib::Response& res) {
+    SendJson(res, codec::ParamTableToJson());
+  });
   impl.Add("GET", "/api/v1/examples",
            [&impl](const httplib::Request&, httplib::Response& res) { impl.ListExamples(res); });
   impl.Add(

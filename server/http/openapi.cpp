@@ -79,6 +79,18 @@ constexpr const char* kDocument = R"json({
         }
       }
     },
+    "/api/v1/params": {
+      "get": {
+        "operationId": "params",
+        "summary": "The scenario's params, one row per field: pointer, default, valid range (as the field's JSON Schema), unit, meaning, and the studio's label and slider",
+        "responses": {
+          "200": { "description": "The parameter table (components/schemas/Params is made from it)",
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/ParamTable" } } } },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
     "/api/v1/examples": {
       "get": {
         "operationId": "listExamples",
@@ -277,6 +289,34 @@ constexpr const char* kDocument = R"json({
           "input_names": { "type": "array", "items": { "type": "string" } }
         }
       },
+      "ParamTable": {
+        "type": "object",
+        "required": ["groups"],
+        "properties": {
+          "groups": { "type": "array", "items": {
+            "type": "object", "required": ["name", "title", "fields"],
+            "properties": {
+              "name": { "type": "string" }, "title": { "type": "string" },
+              "fields": { "type": "array", "items": {
+                "type": "object",
+                "required": ["name", "pointer", "label", "kind", "unit", "help", "rule", "schema", "default"],
+                "properties": {
+                  "name": { "type": "string" },
+                  "pointer": { "type": "string", "description": "RFC 6901 pointer into the scenario, e.g. /params/funnel/rho0" },
+                  "label": { "type": "string" },
+                  "kind": { "enum": ["real", "integer", "choice"] },
+                  "unit": { "type": "string" },
+                  "help": { "type": "string" },
+                  "rule": { "type": "string", "description": "the valid range in words, as range errors say it" },
+                  "schema": { "type": "object", "description": "the field's JSON Schema, as in components/schemas/Params" },
+                  "default": { "type": ["number", "string", "null"], "description": "null: computed from the arena (default_note)" },
+                  "default_note": { "type": "string" },
+                  "default_per_longest_side": { "type": "number" },
+                  "slider": { "type": "object", "required": ["min", "max", "step", "log"],
+                              "properties": { "min": { "type": "number" }, "max": { "type": "number" },
+                                              "step": { "type": "number" }, "log": { "type": "boolean" } } } } } } } } }
+        }
+      },
       "ExampleList": {
         "type": "array",
         "items": {
@@ -325,42 +365,6 @@ constexpr const char* kDocument = R"json({
                                           "items": { "type": "array", "minItems": 2, "maxItems": 2,
                                                      "items": { "type": "number" } } } } }
         ]
-      },
-      "Params": {
-        "type": "object",
-        "additionalProperties": false,
-        "description": "Every field is optional, with the paper's value as default.",
-        "properties": {
-          "verify": { "type": "object", "additionalProperties": false,
-            "properties": { "clearance": { "type": "number", "minimum": 0,
-                                           "description": "the smallest gap a success keeps from every obstacle (grown by the robot's radius) and from the state-space faces, over the continuous trajectory, in state units; obstacles are closed, a touch is a hit; Algorithm 1 treats closer than this as a hit. Default: 0.001 of the state space's longest side" } } },
-          "robot": { "type": "object", "additionalProperties": false,
-            "properties": { "radius": { "type": "number", "minimum": 0,
-                                        "description": "the robot as a disc: obstacles grow and the state-space faces move in by this much; default 0 (a point)" } } },
-          "funnel": { "type": "object", "additionalProperties": false,
-            "properties": { "rho0": { "type": "number" }, "rho_inf": { "type": "number" },
-                            "decay": { "type": "number" } } },
-          "controller": { "type": "object", "additionalProperties": false,
-            "properties": { "gain": { "type": "number" },
-                            "input_limit": { "type": "number", "minimum": 0,
-                                             "description": "largest |u_k| allowed; 0 or absent: no limit. Synthesis tries circumvent smoothness from the given value up to 1 (factors of 4) and margin_time up to 8 times the given value until the largest input is under it; a run that cannot get there fails, saying the lowest peak found" } } },
-          "circumvent": { "type": "object", "additionalProperties": false,
-            "properties": { "smoothness": { "type": "number" }, "margin_height": { "type": "number" },
-                            "margin_time": { "type": "number" } } },
-          "adaptation": { "type": "object", "additionalProperties": false,
-            "properties": { "mu": { "type": "number" }, "kappa": { "type": "number" },
-                            "theta0": { "type": "number" }, "sign_sharpness": { "type": "number" } } },
-          "smooth_max": { "type": "object", "additionalProperties": false,
-            "properties": { "nu": { "type": "number" } } },
-          "algorithm": { "type": "object", "additionalProperties": false,
-            "properties": {
-              "strategy": { "enum": ["paper", "projection", "search"],
-                            "description": "paper: the paper's random rule; projection: deterministic projection windows with merging (the paper's rule if that fails); search: best-first search over both" },
-              "max_iterations": { "type": "integer", "minimum": 1 },
-              "restarts": { "type": "integer", "minimum": 0 },
-              "seed": { "type": "integer", "minimum": 0 },
-              "horizon": { "type": "number", "exclusiveMinimum": 0 } } }
-        }
       },
       "Scenario": {
         "type": "object",
@@ -512,6 +516,7 @@ nlohmann::json BuildOpenApi(const ServerLimits& limits) {
   doc["info"]["version"] = FUNNELRAS_VERSION;
   Json& schemas = doc["components"]["schemas"];
   schemas["Model"] = ModelSchema();
+  schemas["Params"] = codec::ParamsSchema();
   schemas["Scenario"]["properties"]["format"]["const"] = codec::kScenarioFormat;
   schemas["Result"]["properties"]["format"]["const"] = codec::kResultFormat;
 

@@ -12,7 +12,7 @@ packages=(
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev
   libegl-mesa0 libgl1-mesa-dri
   clang libclang-rt-14-dev
-  curl python3
+  curl python3 python3-jsonschema
 )
 
 missing=()

@@ -40,6 +40,14 @@ if(FUNNELRAS_BUILD_SERVER)
   funnelras_add_test(server_tests
     SOURCES server_test.cpp server_util.cpp
     LIBS funnelras::cli)
+  # The contract test checks answers against the OpenAPI document's schemas with a real JSON
+  # Schema 2020-12 validator: tests/validate_json.py on Debian's python3 and python3-jsonschema
+  # (scripts/install-deps.sh), which /usr/bin/python3 sees whatever else is first on PATH.
+  find_program(FUNNELRAS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(FUNNELRAS_PYTHON3 python3 REQUIRED)
+  target_compile_definitions(server_tests PRIVATE
+    FUNNELRAS_PYTHON="${FUNNELRAS_PYTHON3}"
+    FUNNELRAS_VALIDATE_JSON="${CMAKE_CURRENT_SOURCE_DIR}/validate_json.py")
 
   # The real server against a catalogue of hostile requests over raw sockets.
   funnelras_add_test(hostile_http_tests

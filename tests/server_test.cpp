@@ -6,14 +6,19 @@
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <spawn.h>
 #include <sys/socket.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <future>
 #include <memory>
@@ -76,125 +81,90 @@ int SnapshotStatus() {
 #endif
 }
 
-// ---- A small JSON Schema checker: the keywords the OpenAPI document uses. ----
+// ---- The OpenAPI document's schemas, checked by a real JSON Schema 2020-12 validator ----
 
-bool IsType(const Json& value, const std::string& type) {
-  if (type == "object") return value.is_object();
-  if (type == "array") return value.is_array();
-  if (type == "string") return value.is_string();
-  if (type == "boolean") return value.is_boolean();
-  if (type == "null") return value.is_null();
-  if (type == "number") return value.is_number();
-  if (type == "integer") {
-    return value.is_number_integer() ||
-           (value.is_number_float() &&
-            value.get<double>() == static_cast<double>(value.get<std::int64_t>()));
+// tests/validate_json.py (python3-jsonschema) with the document, started once and asked over
+// two pipes, one JSON line per check: a Python start per check would cost more than the tests.
+class SchemaValidator {
+ public:
+  explicit SchemaValidator(const Json& document) : document_(document) {
+    static int count = 0;
+    file_ = fs::temp_directory_path() /
+            ("funnelras-openapi-" + std::to_string(getpid()) + "-" + std::to_string(++count) +
+             ".json");
+    std::ofstream(file_) << document.dump();
+    int to_child[2], from_child[2];
+    if (pipe(to_child) != 0 || pipe(from_child) != 0) throw std::runtime_error("pipe failed");
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, to_child[0], STDIN_FILENO);
+    posix_spawn_file_actions_adddup2(&actions, from_child[1], STDOUT_FILENO);
+    for (int fd : {to_child[0], to_child[1], from_child[0], from_child[1]}) {
+      posix_spawn_file_actions_addclose(&actions, fd);
+    }
+    std::string python = FUNNELRAS_PYTHON, script = FUNNELRAS_VALIDATE_JSON, doc = file_.string();
+    char* argv[] = {python.data(), script.data(), doc.data(), nullptr};
+    const int spawned = posix_spawn(&pid_, python.c_str(), &actions, nullptr, argv, environ);
+    posix_spawn_file_actions_destroy(&actions);
+    close(to_child[0]);
+    close(from_child[1]);
+    if (spawned != 0) pid_ = -1;
+    // A validator that died must fail the check that asks it, not kill the test with SIGPIPE.
+    std::signal(SIGPIPE, SIG_IGN);
+    to_ = fdopen(to_child[1], "w");
+    from_ = fdopen(from_child[0], "r");
   }
-  return false;
-}
+  ~SchemaValidator() {
+    std::fclose(to_);  // end of input: the script exits
+    std::fclose(from_);
+    if (pid_ > 0) waitpid(pid_, nullptr, 0);
+    fs::remove(file_);
+  }
+  SchemaValidator(const SchemaValidator&) = delete;
+  SchemaValidator& operator=(const SchemaValidator&) = delete;
 
-void CheckSchema(const Json& schema, const Json& value, const Json& root, const std::string& at,
-                 std::vector<std::string>* problems) {
-  if (schema.is_boolean()) {
-    if (!schema.get<bool>()) problems->push_back(at + ": not allowed");
-    return;
-  }
-  if (schema.contains("$ref")) {
-    const std::string ref = schema["$ref"].get<std::string>();
-    ASSERT_EQ(ref.rfind("#/", 0), 0u) << ref;
-    CheckSchema(root.at(Json::json_pointer(ref.substr(1))), value, root, at, problems);
-  }
-  if (schema.contains("type")) {
-    const Json& type = schema["type"];
-    bool ok = false;
-    if (type.is_string()) {
-      ok = IsType(value, type.get<std::string>());
-    } else {
-      for (const auto& one : type) ok = ok || IsType(value, one.get<std::string>());
-    }
-    if (!ok) {
-      problems->push_back(at + ": expected type " + type.dump() + ", got " + value.type_name());
-      return;
-    }
-  }
-  if (schema.contains("const") && value != schema["const"]) {
-    problems->push_back(at + ": expected " + schema["const"].dump() + ", got " + value.dump());
-  }
-  if (schema.contains("enum") &&
-      std::find(schema["enum"].begin(), schema["enum"].end(), value) == schema["enum"].end()) {
-    problems->push_back(at + ": " + value.dump() + " not in " + schema["enum"].dump());
-  }
-  if (value.is_number()) {
-    const double x = value.get<double>();
-    if (schema.contains("minimum") && x < schema["minimum"].get<double>()) {
-      problems->push_back(at + ": below minimum");
-    }
-    if (schema.contains("maximum") && x > schema["maximum"].get<double>()) {
-      problems->push_back(at + ": above maximum");
-    }
-    if (schema.contains("exclusiveMinimum") && !(x > schema["exclusiveMinimum"].get<double>())) {
-      problems->push_back(at + ": not above exclusiveMinimum");
-    }
-  }
-  if (value.is_string()) {
-    const auto& text = value.get_ref<const std::string&>();
-    if (schema.contains("minLength") && text.size() < schema["minLength"].get<std::size_t>()) {
-      problems->push_back(at + ": shorter than minLength");
-    }
-    if (schema.contains("pattern") &&
-        !std::regex_search(text, std::regex(schema["pattern"].get<std::string>()))) {
-      problems->push_back(at + ": does not match " + schema["pattern"].dump());
-    }
-  }
-  if (value.is_object()) {
-    for (const auto& key : schema.value("required", Json::array())) {
-      if (!value.contains(key.get<std::string>())) {
-        problems->push_back(at + ": missing required " + key.dump());
-      }
-    }
-    const Json properties = schema.value("properties", Json::object());
-    for (const auto& [key, member] : value.items()) {
-      const std::string where = at + "/" + key;
-      if (properties.contains(key)) {
-        CheckSchema(properties[key], member, root, where, problems);
-      } else if (schema.contains("additionalProperties")) {
-        CheckSchema(schema["additionalProperties"], member, root, where, problems);
-      }
-    }
-  }
-  if (value.is_array()) {
-    if (schema.contains("minItems") && value.size() < schema["minItems"].get<std::size_t>()) {
-      problems->push_back(at + ": fewer than minItems");
-    }
-    if (schema.contains("maxItems") && value.size() > schema["maxItems"].get<std::size_t>()) {
-      problems->push_back(at + ": more than maxItems");
-    }
-    if (schema.contains("items")) {
-      for (std::size_t k = 0; k < value.size(); ++k) {
-        CheckSchema(schema["items"], value[k], root, at + "/" + std::to_string(k), problems);
-      }
-    }
-  }
-  for (const char* combinator : {"oneOf", "anyOf"}) {
-    if (!schema.contains(combinator)) continue;
-    int passing = 0;
-    for (const auto& option : schema[combinator]) {
-      std::vector<std::string> option_problems;
-      CheckSchema(option, value, root, at, &option_problems);
-      if (option_problems.empty()) ++passing;
-    }
-    const bool ok = std::string(combinator) == "oneOf" ? passing == 1 : passing >= 1;
-    if (!ok) {
-      problems->push_back(at + ": " + std::to_string(passing) + " options of " + combinator +
-                          " match");
-    }
-  }
-}
+  const Json& document() const { return document_; }
 
-std::vector<std::string> SchemaProblems(const Json& schema, const Json& value, const Json& doc) {
-  std::vector<std::string> problems;
-  CheckSchema(schema, value, doc, "", &problems);
-  return problems;
+  // The errors of `instance` against the schema at `pointer` in the document, each as
+  // "<pointer into the instance>: <message>"; empty when it is valid.
+  std::vector<std::string> Problems(const std::string& pointer, const Json& instance) {
+    const std::string request = Json{{"schema", pointer}, {"instance", instance}}.dump() + "\n";
+    std::string answer;
+    if (pid_ > 0 && std::fputs(request.c_str(), to_) >= 0 && std::fflush(to_) == 0) {
+      char* line = nullptr;
+      std::size_t capacity = 0;
+      if (getline(&line, &capacity, from_) > 0) answer = line;
+      std::free(line);
+    }
+    if (answer.empty()) {
+      return {std::string("tests/validate_json.py (run by ") + FUNNELRAS_PYTHON +
+              ") gave no answer: see its message above"};
+    }
+    std::vector<std::string> problems;
+    for (const auto& error : Json::parse(answer)) {
+      problems.push_back(error["path"].get<std::string>() + ": " +
+                         error["message"].get<std::string>());
+    }
+    return problems;
+  }
+
+ private:
+  Json document_;
+  fs::path file_;
+  pid_t pid_ = -1;
+  std::FILE* to_ = nullptr;
+  std::FILE* from_ = nullptr;
+};
+
+// The errors of `value` against the schema at `pointer` in the OpenAPI document `doc`.
+std::vector<std::string> SchemaProblems(const std::string& pointer, const Json& value,
+                                        const Json& doc) {
+  static std::unique_ptr<SchemaValidator> validator;
+  if (!validator || validator->document() != doc) {
+    validator.reset();
+    validator = std::make_unique<SchemaValidator>(doc);
+  }
+  return validator->Problems(pointer, value);
 }
 
 std::string Join(const std::vector<std::string>& lines) {
@@ -257,7 +227,7 @@ class ServerTest : public ::testing::Test {
     Json body = Json::parse(result->body, nullptr, false);
     EXPECT_FALSE(body.is_discarded()) << result->body;
     const auto problems =
-        SchemaProblems(openapi()["components"]["schemas"]["Problem"], body, openapi());
+        SchemaProblems("/components/schemas/Problem", body, openapi());
     EXPECT_TRUE(problems.empty()) << Join(problems) << result->body;
     EXPECT_EQ(body.value("status", 0), status);
     EXPECT_EQ(body.value("type", std::string()).rfind("urn:funnelras:problem:", 0), 0u);
@@ -355,16 +325,17 @@ TEST_F(ServerTest, EveryRouteAnswersAsDocumented) {
       ADD_FAILURE() << "not in openapi.json";
       continue;
     }
-    const Json& responses = doc.at(operation).at("responses");
     const std::string status = std::to_string(result->status);
-    ASSERT_TRUE(responses.contains(status)) << "status " << status << " is not documented";
-    Json response = responses[status];
-    if (response.contains("$ref")) {
-      response = doc.at(Json::json_pointer(response["$ref"].get<std::string>().substr(1)));
+    std::string response = operation.to_string() + "/responses/" + status;
+    ASSERT_TRUE(doc.contains(Json::json_pointer(response)))
+        << "status " << status << " is not documented";
+    if (const Json& named = doc.at(Json::json_pointer(response)); named.contains("$ref")) {
+      response = named["$ref"].get<std::string>().substr(1);
     }
     const std::string media = MediaType(result->get_header_value("Content-Type"));
-    ASSERT_TRUE(response["content"].contains(media)) << "content type " << media;
-    const Json& schema = response["content"][media]["schema"];
+    const std::string schema = response + "/content/" +
+                               std::regex_replace(media, std::regex("/"), "~1") + "/schema";
+    ASSERT_TRUE(doc.contains(Json::json_pointer(schema))) << "content type " << media;
     if (media.find("json") == std::string::npos) continue;
     const Json body = Json::parse(result->body);
     const auto problems = SchemaProblems(schema, body, doc);
@@ -397,48 +368,64 @@ TEST_F(ServerTest, EveryExampleMatchesTheScenarioSchema) {
     EXPECT_EQ(scenario, Json::parse(ReadText(fs::path(FUNNELRAS_EXAMPLES_DIR) / (name + ".json"))));
     EXPECT_EQ(example["description"], scenario.value("description", std::string()));
     const auto problems =
-        SchemaProblems(openapi()["components"]["schemas"]["Scenario"], scenario, openapi());
+        SchemaProblems("/components/schemas/Scenario", scenario, openapi());
     EXPECT_TRUE(problems.empty()) << Join(problems);
   }
   EXPECT_TRUE(saw_paper_fig);
 }
 
-// The checker the tests above rely on does reject what breaks a schema.
-TEST_F(ServerTest, SchemaCheckerRejectsWhatBreaksTheSchema) {
-  const Json& schemas = openapi()["components"]["schemas"];
+// Whether `problems` names the instance path `path` (the validator's "<path>: <message>").
+bool Reports(const std::vector<std::string>& problems, const std::string& path) {
+  return std::any_of(problems.begin(), problems.end(),
+                     [&](const std::string& p) { return p.rfind(path + ": ", 0) == 0; });
+}
+
+// The validator the tests above rely on rejects what breaks a schema, at the instance path
+// that breaks it, through the document's $refs.
+TEST_F(ServerTest, SchemaValidatorRejectsWhatBreaksTheSchema) {
+  const std::string kProblem = "/components/schemas/Problem";
+  const std::string kScenario = "/components/schemas/Scenario";
+  const std::string kResult = "/components/schemas/Result";
   const Json problem = {{"type", "urn:funnelras:problem:x"},
                         {"title", "t"},
                         {"status", 422},
                         {"detail", "d"},
                         {"errors", Json::array()}};
-  EXPECT_TRUE(SchemaProblems(schemas["Problem"], problem, openapi()).empty());
+  EXPECT_EQ(SchemaProblems(kProblem, problem, openapi()), std::vector<std::string>{});
   Json broken = problem;
   broken.erase("errors");
-  EXPECT_FALSE(SchemaProblems(schemas["Problem"], broken, openapi()).empty());
+  EXPECT_TRUE(Reports(SchemaProblems(kProblem, broken, openapi()), ""));
   broken = problem;
   broken["status"] = "422";
-  EXPECT_FALSE(SchemaProblems(schemas["Problem"], broken, openapi()).empty());
+  EXPECT_TRUE(Reports(SchemaProblems(kProblem, broken, openapi()), "/status"));
 
   const Json scenario = PaperFig();
-  EXPECT_TRUE(SchemaProblems(schemas["Scenario"], scenario, openapi()).empty());
-  for (const auto& edit : std::vector<std::function<void(Json&)>>{
-           [](Json& s) { s["colour"] = "red"; },
-           [](Json& s) { s["model"]["kind"] = "unicycle"; },
-           [](Json& s) { s["obstacles"][0]["shape"] = "cone"; },
-           [](Json& s) { s["params"]["algorithm"]["horizon"] = 500.0; },
-           [](Json& s) { s["starts"] = Json::array(); },
+  EXPECT_EQ(SchemaProblems(kScenario, scenario, openapi()), std::vector<std::string>{});
+  for (const auto& [path, edit] : std::vector<std::pair<std::string, std::function<void(Json&)>>>{
+           {"", [](Json& s) { s["colour"] = "red"; }},
+           {"/model", [](Json& s) { s["model"]["kind"] = "unicycle"; }},
+           {"/obstacles/0", [](Json& s) { s["obstacles"][0]["shape"] = "cone"; }},
+           {"/params/algorithm/horizon", [](Json& s) { s["params"]["algorithm"]["horizon"] = 500.0; }},
+           {"/starts", [](Json& s) { s["starts"] = Json::array(); }},
        }) {
     Json bad = scenario;
     edit(bad);
-    EXPECT_FALSE(SchemaProblems(schemas["Scenario"], bad, openapi()).empty()) << bad.dump();
+    const auto problems = SchemaProblems(kScenario, bad, openapi());
+    EXPECT_TRUE(Reports(problems, path)) << "expected a problem at \"" << path << "\" in\n"
+                                         << Join(problems) << bad.dump();
   }
 
+  // A real answer of the server, then the same answer with one field broken.
   const auto result = Synthesize(scenario);
   ASSERT_TRUE(result);
   Json body = Json::parse(result->body);
-  EXPECT_TRUE(SchemaProblems(schemas["Result"], body, openapi()).empty());
+  EXPECT_EQ(SchemaProblems(kResult, body, openapi()), std::vector<std::string>{});
   body["runs"][0]["status"] = "maybe";
-  EXPECT_FALSE(SchemaProblems(schemas["Result"], body, openapi()).empty());
+  const auto problems = SchemaProblems(kResult, body, openapi());
+  EXPECT_TRUE(Reports(problems, "/runs/0/status")) << Join(problems);
+
+  // A pointer the document does not have is an error, never a pass.
+  EXPECT_FALSE(SchemaProblems("/components/schemas/Nothing", body, openapi()).empty());
 }
 
 // ---- Routes ----

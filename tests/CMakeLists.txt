@@ -23,8 +23,8 @@ funnelras_add_test(engine_tests
   SOURCES geometry_test.cpp model_test.cpp funnel_test.cpp controller_test.cpp
           simulate_test.cpp synthesize_test.cpp verify_test.cpp scenario_test.cpp
           errata_test.cpp property_test.cpp strategy_test.cpp verdict_test.cpp arenas.cpp
-          test_util.cpp
-  LIBS funnelras::engine)
+          test_util.cpp oracle/oracle.cpp
+  LIBS funnelras::engine Boost::boost)
 
 if(FUNNELRAS_BUILD_SERVER)
   funnelras_add_test(codec_tests

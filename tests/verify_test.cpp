@@ -3,6 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "oracle/oracle.h"
 #include "test_util.h"
 
 namespace funnelras {
@@ -50,21 +57,98 @@ TEST(VerifyTest, DetectsATruncatedRunThatNeverReaches) {
   EXPECT_FALSE(v.ok());
 }
 
-TEST(VerifyTest, MetricsAreConsistent) {
-  const Scenario s = testing::PaperFig();
-  for (const auto& run : Synthesize(s).runs) {
-    const Metrics m = ComputeMetrics(s, run.trajectory);
-    EXPECT_EQ(m.max_abs_input, run.metrics.max_abs_input);
-    EXPECT_GT(m.control_effort, 0.0);
-    EXPECT_GE(m.max_abs_input, run.trajectory.u.front().cwiseAbs().maxCoeff());
-    // reach_time is when the final stay in T began: x is in T from then on.
-    ASSERT_TRUE(m.reach_time.has_value());
-    for (std::size_t k = 0; k < run.trajectory.size(); ++k) {
-      if (run.trajectory.t[k] >= *m.reach_time) {
-        EXPECT_TRUE(s.target.box.Contains(run.trajectory.x[k].head(2)));
+// The metrics of a run measured again here, by brute force on the same continuous path (the
+// cubic Hermite through the samples, written again below) with the oracle's own geometry, and
+// against the oracle's own closed loop.
+struct BruteMetrics {
+  double min_clearance = std::numeric_limits<double>::infinity();
+  double resolution = 0.0;  // the longest step between two points of the sweep
+  std::optional<double> reach_time;
+  double max_abs_input = 0.0;
+  double control_effort = 0.0;
+  double min_funnel_margin = std::numeric_limits<double>::infinity();
+};
+
+// H(s) on segment k, s ∈ [0, 1], from (x, ẋ) at both ends.
+Vector Hermite(const Trajectory& tr, std::size_t k, double s) {
+  const double h = tr.t[k + 1] - tr.t[k];
+  const double s2 = s * s, s3 = s2 * s;
+  return (2 * s3 - 3 * s2 + 1) * tr.x[k] + (s3 - 2 * s2 + s) * h * tr.xdot[k] +
+         (-2 * s3 + 3 * s2) * tr.x[k + 1] + (s3 - s2) * h * tr.xdot[k + 1];
+}
+
+BruteMetrics Sweep(const Scenario& s, const Trajectory& tr) {
+  BruteMetrics b;
+  const double side = (s.state_space.upper - s.state_space.lower).maxCoeff();
+  const double spacing = 2e-5 * side;
+  const auto n = s.state_space.dimension();  // the constrained components lead the state
+  const auto outside_target = [&](const Vector& x) { return !s.target.box.Contains(x.head(n)); };
+  std::size_t stay_from = 0;  // the first sample from which every point is in T
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    b.max_abs_input = std::max(b.max_abs_input, tr.u[k].cwiseAbs().maxCoeff());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      b.min_funnel_margin =
+          std::min({b.min_funnel_margin, tr.x[k][i] - tr.lower[k][i], tr.upper[k][i] - tr.x[k][i]});
+    }
+    if (k + 1 == tr.size()) {
+      if (outside_target(tr.x[k])) stay_from = tr.size();
+      break;
+    }
+    b.control_effort +=
+        0.5 * (tr.t[k + 1] - tr.t[k]) * (tr.u[k].squaredNorm() + tr.u[k + 1].squaredNorm());
+    const double chord = (tr.x[k + 1] - tr.x[k]).head(n).norm();
+    const int pieces = std::max(8, static_cast<int>(std::ceil(chord / spacing)));
+    Vector previous = tr.x[k];
+    for (int j = 0; j <= pieces; ++j) {
+      const Vector x = Hermite(tr, k, static_cast<double>(j) / pieces);
+      b.resolution = std::max(b.resolution, (x - previous).head(n).norm());
+      previous = x;
+      for (const auto& obstacle : s.obstacles) {
+        b.min_clearance =
+            std::min(b.min_clearance,
+                     oracle::SignedDistance(*obstacle.shape, x.head(n)) - s.params.robot.radius);
       }
+      if (outside_target(x)) stay_from = k + 1;
     }
   }
+  if (stay_from < tr.size()) b.reach_time = tr.t[stay_from];
+  return b;
+}
+
+void ExpectMetricsMatchBruteForce(const Scenario& s) {
+  for (const auto& run : Synthesize(s).runs) {
+    std::ostringstream start;
+    start << run.start.transpose();
+    SCOPED_TRACE(s.name + " from " + start.str());
+    ASSERT_EQ(run.status, RunStatus::kSuccess) << run.reason;
+    const Metrics m = ComputeMetrics(s, run.trajectory);
+    const BruteMetrics b = Sweep(s, run.trajectory);
+    // min_clearance is a lower bound on the path's minimum, within the branch and bound's
+    // bracket of it; the sweep sees the path no closer than its minimum, and within half a
+    // step of it.
+    const double side = (s.state_space.upper - s.state_space.lower).maxCoeff();
+    ASSERT_TRUE(m.min_clearance.has_value());
+    EXPECT_LE(*m.min_clearance, b.min_clearance + 1e-12);
+    EXPECT_GE(*m.min_clearance, b.min_clearance - b.resolution - 1e-6 * side);
+    // ... and within its stated tolerance of the oracle's closed loop of the same controller.
+    const oracle::OracleReport replay =
+        oracle::Replay(s, run.circumvents, run.start, run.trajectory.t_end());
+    ASSERT_TRUE(replay.ok) << replay.failure;
+    EXPECT_NEAR(*m.min_clearance, replay.min_clearance, m.clearance_tolerance);
+    EXPECT_EQ(m.reach_time, b.reach_time);
+    EXPECT_EQ(m.max_abs_input, b.max_abs_input);
+    EXPECT_NEAR(m.control_effort, b.control_effort, 1e-12 * b.control_effort);
+    EXPECT_EQ(m.min_funnel_margin, b.min_funnel_margin);
+  }
+}
+
+TEST(VerifyTest, MetricsMatchABruteForceSweep) {
+  ExpectMetricsMatchBruteForce(testing::PaperFig());
+  // A disc robot: every gap is measured from its rim.
+  Scenario disc = testing::Task1();
+  disc.name = "task1-disc";
+  disc.params.robot.radius = 0.05;
+  ExpectMetricsMatchBruteForce(disc);
 }
 
 }  // namespace

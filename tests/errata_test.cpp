@@ -122,9 +122,9 @@ TEST(ErrataTest, Erratum3PrintedMuIsInfeasible) {
 struct FirstObstacleCase {
   std::string name;
   Scenario scenario;
-  std::string first;                  // the box met first in time
-  int misleading_component;           // where the other box's projection is entered first
-  std::optional<Side> side;           // forced by the wall the first box is
+  std::string first;         // the box met first in time
+  int misleading_component;  // where the other box's projection is entered first
+  std::optional<Side> side;  // forced by the wall the first box is
 };
 
 FirstObstacleCase FirstObstacleArena(std::string name, Vector start, Vector target_lower,
@@ -170,11 +170,10 @@ std::vector<FirstObstacleCase> FirstObstacleCases() {
              Vec({2.4, 2.6}), Vec({3.0, 5.0}), 0, Side::kUpper),
       planar("down, y misleads, wall on the upper x face", false, Vec({1.6, 1.0}), Vec({2.0, 3.8}),
              Vec({2.6, 2.4}), Vec({5.0, 3.0}), 1, Side::kUpper),
-      FirstObstacleArena("3-d, z misleads", Vec({0.5, 0.5, 0.5}), Vec({4.0, 4.0, 4.0}),
-                         Vec({4.5, 4.5, 4.5}),
-                         BoxObstacle("decoy", Vec({2.8, 2.8, 1.0}), Vec({3.4, 3.4, 4.0})),
-                         BoxObstacle("first", Vec({2.0, 1.5, 1.7}), Vec({2.6, 2.4, 2.4})), 2,
-                         std::nullopt),
+      FirstObstacleArena(
+          "3-d, z misleads", Vec({0.5, 0.5, 0.5}), Vec({4.0, 4.0, 4.0}), Vec({4.5, 4.5, 4.5}),
+          BoxObstacle("decoy", Vec({2.8, 2.8, 1.0}), Vec({3.4, 3.4, 4.0})),
+          BoxObstacle("first", Vec({2.0, 1.5, 1.7}), Vec({2.6, 2.4, 2.4})), 2, std::nullopt),
   };
 }
 
@@ -304,8 +303,8 @@ TEST(ErrataTest, Erratum6SignNeedsASharpnessAndSuccessNeedsReach) {
   const RunResult& run20 = r20.runs[0];
   ASSERT_EQ(run20.status, RunStatus::kSuccess) << run20.reason;
   EXPECT_TRUE(Verify(sharp, run20).ok());
-  const oracle::OracleReport report = oracle::Replay(sharp, run20.circumvents, run20.start,
-                                                     run20.trajectory.t_end());
+  const oracle::OracleReport report =
+      oracle::Replay(sharp, run20.circumvents, run20.start, run20.trajectory.t_end());
   ASSERT_TRUE(report.ok) << report.failure;
   EXPECT_TRUE(report.end_in_target);
   EXPECT_GT(report.min_clearance, 0.0);

@@ -36,20 +36,18 @@ Eigen::MatrixXd OmnidirectionalG(const Eigen::VectorXd& x) {
 // The reference of `kind` with state size n, or nothing for a kind this file does not know.
 std::optional<Reference> ReferenceOf(const std::string& kind, int n) {
   if (kind == "omnidirectional") {
-    return Reference{{0, 1},
-                     [](const Eigen::VectorXd&, const Parameters&) {
-                       return Eigen::VectorXd::Zero(3).eval();
-                     },
-                     OmnidirectionalG};
+    return Reference{
+        {0, 1},
+        [](const Eigen::VectorXd&, const Parameters&) { return Eigen::VectorXd::Zero(3).eval(); },
+        OmnidirectionalG};
   }
   if (kind == "single_integrator") {
     std::vector<int> all;
     for (int i = 0; i < n; ++i) all.push_back(i);
-    return Reference{all,
-                     [n](const Eigen::VectorXd&, const Parameters&) {
-                       return Eigen::VectorXd::Zero(n).eval();
-                     },
-                     [n](const Eigen::VectorXd&) { return Eigen::MatrixXd::Identity(n, n).eval(); }};
+    return Reference{
+        all,
+        [n](const Eigen::VectorXd&, const Parameters&) { return Eigen::VectorXd::Zero(n).eval(); },
+        [n](const Eigen::VectorXd&) { return Eigen::MatrixXd::Identity(n, n).eval(); }};
   }
   if (kind == "omnidirectional_current") {
     // f(x, y, θ) = (current_x + shear·y, current_y + swirl·sin x, 0).
@@ -107,7 +105,8 @@ std::vector<Case> CasesOf(const ModelKindInfo& info, std::mt19937_64& rng) {
 
 std::string Name(const Case& c) {
   std::string name = c.spec.kind + " n=" + std::to_string(c.n);
-  for (const auto& [key, value] : c.spec.parameters) name += " " + key + "=" + std::to_string(value);
+  for (const auto& [key, value] : c.spec.parameters)
+    name += " " + key + "=" + std::to_string(value);
   return name;
 }
 

@@ -89,9 +89,8 @@ class SchemaValidator {
  public:
   explicit SchemaValidator(const Json& document) : document_(document) {
     static int count = 0;
-    file_ = fs::temp_directory_path() /
-            ("funnelras-openapi-" + std::to_string(getpid()) + "-" + std::to_string(++count) +
-             ".json");
+    file_ = fs::temp_directory_path() / ("funnelras-openapi-" + std::to_string(getpid()) + "-" +
+                                         std::to_string(++count) + ".json");
     std::ofstream(file_) << document.dump();
     int to_child[2], from_child[2];
     if (pipe(to_child) != 0 || pipe(from_child) != 0) throw std::runtime_error("pipe failed");
@@ -226,8 +225,7 @@ class ServerTest : public ::testing::Test {
     EXPECT_EQ(result->get_header_value("Content-Type"), "application/problem+json");
     Json body = Json::parse(result->body, nullptr, false);
     EXPECT_FALSE(body.is_discarded()) << result->body;
-    const auto problems =
-        SchemaProblems("/components/schemas/Problem", body, openapi());
+    const auto problems = SchemaProblems("/components/schemas/Problem", body, openapi());
     EXPECT_TRUE(problems.empty()) << Join(problems) << result->body;
     EXPECT_EQ(body.value("status", 0), status);
     EXPECT_EQ(body.value("type", std::string()).rfind("urn:funnelras:problem:", 0), 0u);
@@ -333,8 +331,8 @@ TEST_F(ServerTest, EveryRouteAnswersAsDocumented) {
       response = named["$ref"].get<std::string>().substr(1);
     }
     const std::string media = MediaType(result->get_header_value("Content-Type"));
-    const std::string schema = response + "/content/" +
-                               std::regex_replace(media, std::regex("/"), "~1") + "/schema";
+    const std::string schema =
+        response + "/content/" + std::regex_replace(media, std::regex("/"), "~1") + "/schema";
     ASSERT_TRUE(doc.contains(Json::json_pointer(schema))) << "content type " << media;
     if (media.find("json") == std::string::npos) continue;
     const Json body = Json::parse(result->body);
@@ -367,8 +365,7 @@ TEST_F(ServerTest, EveryExampleMatchesTheScenarioSchema) {
     const Json scenario = Json::parse(one->body);
     EXPECT_EQ(scenario, Json::parse(ReadText(fs::path(FUNNELRAS_EXAMPLES_DIR) / (name + ".json"))));
     EXPECT_EQ(example["description"], scenario.value("description", std::string()));
-    const auto problems =
-        SchemaProblems("/components/schemas/Scenario", scenario, openapi());
+    const auto problems = SchemaProblems("/components/schemas/Scenario", scenario, openapi());
     EXPECT_TRUE(problems.empty()) << Join(problems);
   }
   EXPECT_TRUE(saw_paper_fig);
@@ -405,7 +402,8 @@ TEST_F(ServerTest, SchemaValidatorRejectsWhatBreaksTheSchema) {
            {"", [](Json& s) { s["colour"] = "red"; }},
            {"/model", [](Json& s) { s["model"]["kind"] = "unicycle"; }},
            {"/obstacles/0", [](Json& s) { s["obstacles"][0]["shape"] = "cone"; }},
-           {"/params/algorithm/horizon", [](Json& s) { s["params"]["algorithm"]["horizon"] = 500.0; }},
+           {"/params/algorithm/horizon",
+            [](Json& s) { s["params"]["algorithm"]["horizon"] = 500.0; }},
            {"/starts", [](Json& s) { s["starts"] = Json::array(); }},
        }) {
     Json bad = scenario;

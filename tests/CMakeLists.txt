@@ -23,8 +23,8 @@ funnelras_add_test(engine_tests
   SOURCES geometry_test.cpp model_test.cpp funnel_test.cpp controller_test.cpp
           simulate_test.cpp synthesize_test.cpp verify_test.cpp scenario_test.cpp
           errata_test.cpp property_test.cpp strategy_test.cpp verdict_test.cpp arenas.cpp
-          test_util.cpp
-  LIBS funnelras::engine)
+          test_util.cpp oracle/oracle.cpp
+  LIBS funnelras::engine Boost::boost)
 
 if(FUNNELRAS_BUILD_SERVER)
   funnelras_add_test(codec_tests
@@ -40,6 +40,14 @@ if(FUNNELRAS_BUILD_SERVER)
   funnelras_add_test(server_tests
     SOURCES server_test.cpp server_util.cpp
     LIBS funnelras::cli)
+  # The contract test checks answers against the OpenAPI document's schemas with a real JSON
+  # Schema 2020-12 validator: tests/validate_json.py on Debian's python3 and python3-jsonschema
+  # (scripts/install-deps.sh), which /usr/bin/python3 sees whatever else is first on PATH.
+  find_program(FUNNELRAS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(FUNNELRAS_PYTHON3 python3 REQUIRED)
+  target_compile_definitions(server_tests PRIVATE
+    FUNNELRAS_PYTHON="${FUNNELRAS_PYTHON3}"
+    FUNNELRAS_VALIDATE_JSON="${CMAKE_CURRENT_SOURCE_DIR}/validate_json.py")
 
   # The real server against a catalogue of hostile requests over raw sockets.
   funnelras_add_test(hostile_http_tests

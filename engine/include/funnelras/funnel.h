@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "funnelras/geometry.h"
-#include "funnelras/scenario.h"
+#include "funnelras/params.h"
 
 namespace funnelras {
 

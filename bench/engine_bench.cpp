@@ -34,12 +34,18 @@ BENCHMARK(BM_SynthesizePaperFig)->Unit(benchmark::kMillisecond);
 // One closed-loop simulation: paper-fig's first start with the two circumvents it needs.
 void BM_SimulateOne(benchmark::State& state) {
   const Scenario s = testing::PaperFig();
-  const RunResult run = Synthesize(s).runs[0];
-  const auto model = MakeModel(s.model);
-  const AdaptiveFunnel funnel = BuildFunnel(s, run.circumvents);
+  const Problem problem = Problem::Make(s);
+  const RunResult run = Synthesize(problem).runs[0];
+  const AdaptiveFunnel funnel = BuildFunnel(problem, run.circumvents);
   SimulationResult sim;
   for (auto _ : state) {
-    sim = Simulate(*model, funnel, 1.0, run.start, 20.0, s.target.box, s.obstacles);
+    sim = Simulate({.model = problem.model(),
+                    .funnel = funnel,
+                    .gain = 1.0,
+                    .x0 = run.start,
+                    .horizon = 20.0,
+                    .target = s.target.box,
+                    .obstacles = s.obstacles});
     benchmark::DoNotOptimize(sim);
   }
   state.counters["circumvents"] = static_cast<double>(run.circumvents.size());
@@ -50,13 +56,13 @@ BENCHMARK(BM_SimulateOne)->Unit(benchmark::kMicrosecond);
 // The continuous verifier on each of paper-fig's three successes (every success passes it, so
 // its cost is part of every synthesis): compare with BM_SynthesizePaperFig.
 void BM_VerifyPaperFig(benchmark::State& state) {
-  const Scenario s = testing::PaperFig();
-  const SynthesisResult r = Synthesize(s);
+  const Problem problem = Problem::Make(testing::PaperFig());
+  const SynthesisResult r = Synthesize(problem);
   std::size_t samples = 0;
   for (const auto& run : r.runs) samples += run.trajectory.size();
   for (auto _ : state) {
     for (const auto& run : r.runs) {
-      const Verification v = Verify(s, run);
+      const Verification v = Verify(problem, run);
       benchmark::DoNotOptimize(v);
     }
   }
@@ -67,11 +73,17 @@ BENCHMARK(BM_VerifyPaperFig)->Unit(benchmark::kMillisecond);
 // The same without a circumvent: the reach funnel alone.
 void BM_SimulateReachOnly(benchmark::State& state) {
   const Scenario s = testing::PaperFig();
-  const auto model = MakeModel(s.model);
-  const AdaptiveFunnel funnel = BuildFunnel(s, {});
+  const Problem problem = Problem::Make(s);
+  const AdaptiveFunnel funnel = BuildFunnel(problem, {});
   SimulationResult sim;
   for (auto _ : state) {
-    sim = Simulate(*model, funnel, 1.0, s.starts[0], 20.0, s.target.box, s.obstacles);
+    sim = Simulate({.model = problem.model(),
+                    .funnel = funnel,
+                    .gain = 1.0,
+                    .x0 = s.starts[0],
+                    .horizon = 20.0,
+                    .target = s.target.box,
+                    .obstacles = s.obstacles});
     benchmark::DoNotOptimize(sim);
   }
   ReportSimulation(state, sim);
@@ -130,15 +142,22 @@ BENCHMARK(BM_SynthesizeVsComponents)->DenseRange(2, 8, 2)->Unit(benchmark::kMill
 // One simulation integrated to the horizon (no early stop), for horizons 5 to 40 s.
 void BM_SimulateVsHorizon(benchmark::State& state) {
   const Scenario s = testing::PaperFig();
-  const RunResult run = Synthesize(s).runs[0];
-  const auto model = MakeModel(s.model);
-  const AdaptiveFunnel funnel = BuildFunnel(s, run.circumvents);
+  const Problem problem = Problem::Make(s);
+  const RunResult run = Synthesize(problem).runs[0];
+  const AdaptiveFunnel funnel = BuildFunnel(problem, run.circumvents);
   SimulationOptions options;
   options.stop_when_certified = false;
   const auto horizon = static_cast<double>(state.range(0));
   SimulationResult sim;
   for (auto _ : state) {
-    sim = Simulate(*model, funnel, 1.0, run.start, horizon, s.target.box, s.obstacles, options);
+    sim = Simulate({.model = problem.model(),
+                    .funnel = funnel,
+                    .gain = 1.0,
+                    .x0 = run.start,
+                    .horizon = horizon,
+                    .target = s.target.box,
+                    .obstacles = s.obstacles},
+                   options);
     benchmark::DoNotOptimize(sim);
   }
   ReportSimulation(state, sim);

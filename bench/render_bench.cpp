@@ -38,10 +38,11 @@ void Snapshot(benchmark::State& state, GlBackend backend, bool encode) {
   options.width = 1024;
   options.height = 768;
   options.view = render::ViewPreset::kIso;
+  const Problem problem = Problem::Make(PaperFig());
   const SynthesisResult& result = PaperFigResult();
   std::size_t bytes = 0;
   for (auto _ : state) {
-    const render::Image image = renderer->Render(PaperFig(), result, options);
+    const render::Image image = renderer->Render(problem, result, options);
     if (encode) bytes = render::EncodePng(image).size();
     benchmark::DoNotOptimize(image.rgba.data());
   }

@@ -31,14 +31,15 @@ Outcome Solve(Scenario s, Strategy strategy, std::uint64_t seed) {
   s.params.algorithm.restarts = 0;
   s.params.algorithm.seed = seed;
   const auto t0 = std::chrono::steady_clock::now();
-  const SynthesisResult r = Synthesize(s);
+  const Problem problem = Problem::Make(s);
+  const SynthesisResult r = Synthesize(problem);
   Outcome o;
   o.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const RunResult& run = r.runs[0];
   o.success = run.status == RunStatus::kSuccess;
   o.iterations = run.iterations;
   o.max_input = run.metrics.max_abs_input;
-  if (o.success) o.verifier_rejects = !Verify(s, run).ok();
+  if (o.success) o.verifier_rejects = !Verify(problem, run).ok();
   return o;
 }
 

@@ -3,10 +3,17 @@ add_library(funnelras_engine
   src/geometry.cpp
   src/model.cpp
   src/scenario.cpp
+  src/problem.cpp
   src/funnel.cpp
   src/controller.cpp
   src/simulate.cpp
   src/hit.cpp
+  src/run_context.cpp
+  src/iterate.cpp
+  src/paper.cpp
+  src/projection.cpp
+  src/search.cpp
+  src/input_limit.cpp
   src/synthesize.cpp
   src/verify.cpp
   src/clearance.cpp

@@ -15,7 +15,7 @@
 
 #include "funnelras/codec.h"
 #include "funnelras/error.h"
-#include "funnelras/model.h"
+#include "funnelras/problem.h"
 #include "funnelras/render.h"
 #include "fuzz_check.h"
 #include "funnelras/snapshot.h"
@@ -23,10 +23,9 @@
 namespace funnelras::fuzz {
 namespace {
 
-void CheckSizes(const Scenario& scenario, const SynthesisResult& result) {
-  const auto model = MakeModel(scenario.model);
-  const auto n = static_cast<Eigen::Index>(model->state_size());
-  const Eigen::Index nc = scenario.state_space.dimension();
+void CheckSizes(const Problem& problem, const SynthesisResult& result) {
+  const auto n = static_cast<Eigen::Index>(problem.model().state_size());
+  const Eigen::Index nc = problem.scenario().state_space.dimension();
   for (const RunResult& run : result.runs) {
     const Trajectory& tr = run.trajectory;
     if (tr.x.size() != tr.size()) Fail("decoded run: x and t differ in length");
@@ -45,19 +44,19 @@ void CheckSizes(const Scenario& scenario, const SynthesisResult& result) {
 }
 
 // The decoder reads what a snapshot draws; the encoder also wants inputs: zeros.
-SynthesisResult WithInputs(const Scenario& scenario, SynthesisResult result) {
-  const auto m = static_cast<Eigen::Index>(MakeModel(scenario.model)->input_size());
+SynthesisResult WithInputs(const Problem& problem, SynthesisResult result) {
+  const auto m = static_cast<Eigen::Index>(problem.model().input_size());
   for (RunResult& run : result.runs) {
     run.trajectory.u.assign(run.trajectory.size(), Vector::Zero(m));
   }
   return result;
 }
 
-nlohmann::json Encode(const Scenario& scenario, const SynthesisResult& result) {
+nlohmann::json Encode(const Problem& problem, const SynthesisResult& result) {
   codec::ResultJsonOptions options;
   options.max_samples = std::numeric_limits<std::size_t>::max();  // no thinning
   try {
-    return codec::ResultToJson(scenario, WithInputs(scenario, result), options);
+    return codec::ResultToJson(problem.scenario(), WithInputs(problem, result), options);
   } catch (const std::logic_error& e) {
     Fail(std::string("ResultToJson refused a decoded result: ") + e.what());
   }
@@ -79,13 +78,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   if (!request.result) return 0;
-  const Scenario& scenario = request.scenario;
+  const Problem problem = Problem::Make(request.scenario);
+  const Scenario& scenario = problem.scenario();
   const SynthesisResult& decoded = *request.result;
-  fuzz::CheckSizes(scenario, decoded);
+  fuzz::CheckSizes(problem, decoded);
 
   // Encoding rounds the samples for display, so the first encoding is the fixed point: decoding
   // it and encoding again must give the same document.
-  const nlohmann::json first = fuzz::Encode(scenario, decoded);
+  const nlohmann::json first = fuzz::Encode(problem, decoded);
   fuzz::CheckResultNumbers(first);
   SynthesisResult again;
   try {
@@ -94,20 +94,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Fail("ResultFromJson rejects what ResultToJson wrote: " + e.errors().front().pointer + ": " +
          e.errors().front().message);
   }
-  if (fuzz::Encode(scenario, again) != first) Fail("the result does not round-trip");
+  if (fuzz::Encode(problem, again) != first) Fail("the result does not round-trip");
 
   // The options were checked against this result, and the decoder refuses samples more than
   // 1000 widths outside the state space (a state at -1.8e308 once mapped to an infinite
   // pixel): every sample it accepts has a finite pixel position.
-  const auto model = MakeModel(scenario.model);
-  const auto& constrained = model->constrained();
+  const auto& constrained = problem.model().constrained();
   const int i = constrained[static_cast<std::size_t>(request.options.components[0])];
   const int j = constrained[static_cast<std::size_t>(request.options.components[1])];
   for (const RunResult& run : decoded.runs) {
     if (run.trajectory.empty()) continue;
     for (std::size_t k : {std::size_t{0}, run.trajectory.size() - 1}) {
       const Vector& x = run.trajectory.x[k];
-      const auto position = render::ImagePosition(scenario, decoded, request.options, x[i], x[j],
+      const auto position = render::ImagePosition(problem, decoded, request.options, x[i], x[j],
                                                   run.trajectory.t[k]);
       if (!std::isfinite(position[0]) || !std::isfinite(position[1])) {
         Fail("ImagePosition is not finite for a sample of the result");

@@ -61,9 +61,16 @@ TEST(ErrataTest, Erratum3PrintedMuIsInfeasible) {
   const SynthesisResult solved = Synthesize(good);
   ASSERT_EQ(solved.runs[0].status, RunStatus::kSuccess);
   const auto model = MakeModel(bad.model);
-  const AdaptiveFunnel funnel = BuildFunnel(bad, solved.runs[0].circumvents);
-  const SimulationResult sim = Simulate(*model, funnel, 1.0, bad.starts[0], 20.0,
-                                        bad.target.box, bad.obstacles);
+  const AdaptiveFunnel funnel(ReachFunnel(bad.state_space, bad.eta(), bad.params.funnel),
+                              solved.runs[0].circumvents, bad.params.adaptation,
+                              bad.params.smooth_max);
+  const SimulationResult sim = Simulate({.model = *model,
+                                         .funnel = funnel,
+                                         .gain = 1.0,
+                                         .x0 = bad.starts[0],
+                                         .horizon = 20.0,
+                                         .target = bad.target.box,
+                                         .obstacles = bad.obstacles});
   EXPECT_EQ(sim.status, SimulationStatus::kFailed);
   EXPECT_NE(sim.reason.find("singular"), std::string::npos) << sim.reason;
 }
@@ -124,7 +131,7 @@ TEST(ErrataTest, Erratum6SignNeedsASharpnessAndSuccessNeedsReach) {
   const Scenario sharp = SmallArena(20.0);
   const SynthesisResult r20 = Synthesize(sharp);
   EXPECT_EQ(r20.runs[0].status, RunStatus::kSuccess) << r20.runs[0].reason;
-  EXPECT_TRUE(Verify(sharp, r20.runs[0]).ok());
+  EXPECT_TRUE(Verify(Problem::Make(sharp), r20.runs[0]).ok());
 }
 
 }  // namespace

@@ -109,7 +109,7 @@ void ExpectAllSucceed(const std::string& name) {
         << name << " run " << k << ": " << ToString(run.status) << ": " << run.reason;
     if (run.status != RunStatus::kSuccess) continue;
     // A success must also hold for the independent verifier.
-    const Verification check = Verify(scenario, run);
+    const Verification check = Verify(Problem::Make(scenario), run);
     EXPECT_TRUE(check.ok()) << name << " run " << k << ": "
                             << (check.violations.empty() ? "" : check.violations.front());
     EXPECT_TRUE(run.metrics.reach_time.has_value()) << name << " run " << k;

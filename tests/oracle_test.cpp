@@ -233,7 +233,7 @@ TEST(OracleTest, CatchesAnObstacleOnThePath) {
       "[ oracle ] corner %.0e beside the path at t = %.6f (speed %.0f): clearance %.12f "
       "at t = %.9f; the engine's samples say %.12f\n",
       kGap, t_pass, speed, gap.clearance, gap.time,
-      ComputeMetrics(beside, run.trajectory).min_clearance.value_or(-1.0));
+      ComputeMetrics(Problem::Make(beside), run.trajectory).min_clearance.value_or(-1.0));
   EXPECT_LE(gap.clearance, kGap + 1e-9);
   EXPECT_GE(gap.clearance, kGap - 1e-7);  // the path's curvature over ~1e-4 brings it nearer
   EXPECT_NEAR(gap.time, t_pass, 1e-5);

@@ -68,7 +68,7 @@ TEST(PropertyTest, EverySuccessPassesTheVerifier) {
     switch (run.status) {
       case RunStatus::kSuccess: {
         ++successes;
-        const Verification v = Verify(s, run);
+        const Verification v = Verify(Problem::Make(s), run);
         EXPECT_TRUE(v.ok()) << s.name << ": " << v.violations.front();
         break;
       }
@@ -79,6 +79,9 @@ TEST(PropertyTest, EverySuccessPassesTheVerifier) {
       case RunStatus::kRejected:
         ++rejected;
         EXPECT_EQ(run.pointer, "/starts/0");
+        break;
+      case RunStatus::kStopped:
+        ADD_FAILURE() << s.name << ": stopped, with no stop condition given";
         break;
     }
     EXPECT_TRUE(Finite(run.metrics)) << s.name;

@@ -62,8 +62,13 @@ const Scenario& PaperFig() {
   return scenario;
 }
 
+const Problem& PaperFigProblem() {
+  static const Problem problem = Problem::Make(PaperFig());
+  return problem;
+}
+
 const SynthesisResult& PaperFigResult() {
-  static const SynthesisResult result = Synthesize(PaperFig());
+  static const SynthesisResult result = Synthesize(PaperFigProblem());
   return result;
 }
 
@@ -122,7 +127,7 @@ class RenderTest : public ::testing::TestWithParam<GlBackend> {
 
   Image Render(const Scenario& scenario, const SynthesisResult& result,
                const SnapshotOptions& options) {
-    return renderer_->Render(scenario, result, options);
+    return renderer_->Render(Problem::Make(scenario), result, options);
   }
 
   // Compares with tests/data/<name>; FUNNELRAS_UPDATE_GOLDEN=1 writes it instead.
@@ -191,7 +196,8 @@ TEST_P(RenderTest, FromTheTopObstaclesShowTheirColourAndTheCornersTheBackground)
     SCOPED_TRACE(obstacle.id);
     const Box box = obstacle.shape->BoundingBox();
     const Vector c = box.center();
-    const auto at = render::ImagePosition(PaperFig(), PaperFigResult(), options, c[0], c[1], t_top);
+    const auto at =
+        render::ImagePosition(PaperFigProblem(), PaperFigResult(), options, c[0], c[1], t_top);
     const auto pixel = image.Pixel(static_cast<int>(at[0]), static_cast<int>(at[1]));
     EXPECT_LE(ChannelDistance(pixel, kObstacleRgb), 6)
         << "at (" << at[0] << ", " << at[1] << "): " << int{pixel[0]} << " " << int{pixel[1]}
@@ -207,8 +213,10 @@ TEST_P(RenderTest, FromTheTopObstaclesShowTheirColourAndTheCornersTheBackground)
 TEST_P(RenderTest, TheTimeAxisIsVerticalInTheSideView) {
   SnapshotOptions options;
   options.view = ViewPreset::kSide;
-  const auto low = render::ImagePosition(PaperFig(), PaperFigResult(), options, 2.0, 2.0, 0.0);
-  const auto high = render::ImagePosition(PaperFig(), PaperFigResult(), options, 2.0, 2.0, 2.0);
+  const auto low =
+      render::ImagePosition(PaperFigProblem(), PaperFigResult(), options, 2.0, 2.0, 0.0);
+  const auto high =
+      render::ImagePosition(PaperFigProblem(), PaperFigResult(), options, 2.0, 2.0, 2.0);
   EXPECT_NEAR(low[0], high[0], 1e-6);
   EXPECT_GT(low[1], high[1] + 50.0);  // later is higher up
 }
@@ -226,8 +234,8 @@ TEST_P(RenderTest, AFailedRunStillRendersWithItsEndCrossedInRed) {
   options.view = ViewPreset::kTop;
   const Image image = Render(scenario, result, options);
   const auto& tr = result.runs[0].trajectory;
-  const auto end = render::ImagePosition(scenario, result, options, tr.x.back()[0], tr.x.back()[1],
-                                         tr.t.back());
+  const auto end = render::ImagePosition(Problem::Make(scenario), result, options,
+                                         tr.x.back()[0], tr.x.back()[1], tr.t.back());
   // The red cross over the last state.
   int red = 0;
   for (int dy = -8; dy <= 8; ++dy) {
@@ -243,7 +251,7 @@ TEST_P(RenderTest, AFailedRunStillRendersWithItsEndCrossedInRed) {
   const auto& ok = PaperFigResult().runs[0];
   ASSERT_EQ(ok.status, RunStatus::kSuccess);
   const Image good = Render(PaperFig(), PaperFigResult(), options);
-  const auto ok_end = render::ImagePosition(PaperFig(), PaperFigResult(), options,
+  const auto ok_end = render::ImagePosition(PaperFigProblem(), PaperFigResult(), options,
                                             ok.trajectory.x.back()[0], ok.trajectory.x.back()[1],
                                             ok.trajectory.t.back());
   int good_red = 0;

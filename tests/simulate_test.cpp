@@ -19,10 +19,16 @@ using testing::Vec;
 
 SimulationResult SimulateCase(const Scenario& s, const std::vector<Circumvent>& circumvents,
                      const SimulationOptions& options = {}, const StopCondition& stop = {}) {
-  const auto model = MakeModel(s.model);
-  const AdaptiveFunnel funnel = BuildFunnel(s, circumvents);
-  return Simulate(*model, funnel, s.params.controller.gain, s.starts[0],
-                  s.params.algorithm.horizon, s.target.box, s.obstacles, options, stop);
+  const Problem problem = Problem::Make(s);
+  const AdaptiveFunnel funnel = BuildFunnel(problem, circumvents);
+  return Simulate({.model = problem.model(),
+                   .funnel = funnel,
+                   .gain = s.params.controller.gain,
+                   .x0 = s.starts[0],
+                   .horizon = s.params.algorithm.horizon,
+                   .target = s.target.box,
+                   .obstacles = s.obstacles},
+                  options, stop);
 }
 
 Circumvent Task1LowerBump(const Scenario& s, double t_enter, double t_exit) {
@@ -56,7 +62,7 @@ TEST(SimulateTest, SteepCircumventIsFollowedAndTheBarrierHolds) {
     }
   }
   // The edge forces a large, reported input: a property of the paper's design.
-  EXPECT_GT(ComputeMetrics(s, tr).max_abs_input, 100.0);
+  EXPECT_GT(ComputeMetrics(Problem::Make(s), tr).max_abs_input, 100.0);
 }
 
 TEST(SimulateTest, OptionsAreChecked) {

@@ -36,7 +36,7 @@ TEST(StrategyTest, ProjectionAndSearchClearTask3) {
   for (Strategy strategy : {Strategy::kProjection, Strategy::kSearch}) {
     const RunResult run = Solve(s, strategy);
     EXPECT_EQ(run.status, RunStatus::kSuccess) << ToString(strategy) << ": " << run.reason;
-    EXPECT_TRUE(Verify(s, run).ok()) << ToString(strategy);
+    EXPECT_TRUE(Verify(Problem::Make(s), run).ok()) << ToString(strategy);
     EXPECT_LE(run.iterations, 2) << ToString(strategy);
     ASSERT_TRUE(run.metrics.min_clearance.has_value());
     EXPECT_GT(*run.metrics.min_clearance, 1e-3);
@@ -78,7 +78,7 @@ TEST(StrategyTest, PaperRuleOutcomeOnTask1And3IsReportedPerSeed) {
         ++failures;
         EXPECT_FALSE(run.reason.empty());
       } else {
-        EXPECT_TRUE(Verify(s, run).ok());
+        EXPECT_TRUE(Verify(Problem::Make(s), run).ok());
       }
     }
     EXPECT_GT(failures, 0) << base.name << ": the random rule is not infallible";
@@ -131,7 +131,7 @@ TEST(StrategyTest, RandomArenasVerifiedAndMerged) {
       const RunResult run = Solve(s, strategy);
       if (run.status == RunStatus::kSuccess) {
         ++successes[strategy];
-        EXPECT_TRUE(Verify(s, run).ok()) << ToString(strategy) << " arena " << index;
+        EXPECT_TRUE(Verify(Problem::Make(s), run).ok()) << ToString(strategy) << " arena " << index;
       }
       // Merged circumvents: search always; projection unless its fallback (the paper's rule) ran.
       if (strategy == Strategy::kSearch ||
@@ -189,7 +189,7 @@ TEST(InputLimitTest, Task1IsTunedUnderALimitItsDefaultsExceed) {
   Scenario tuned = s;
   tuned.params.circumvent.smoothness = report.chosen.smoothness;
   tuned.params.circumvent.margin_time = report.chosen.margin_time;
-  EXPECT_TRUE(Verify(tuned, run).ok());
+  EXPECT_TRUE(Verify(Problem::Make(tuned), run).ok());
 }
 
 TEST(InputLimitTest, AnUnreachableLimitFailsSayingTheLowestPeak) {
@@ -228,7 +228,7 @@ TEST(RobotRadiusTest, ClearanceIsAtLeastTheRadius) {
     s.params.algorithm.strategy = strategy;
     const RunResult run = Synthesize(s).runs[0];
     ASSERT_EQ(run.status, RunStatus::kSuccess) << ToString(strategy) << ": " << run.reason;
-    const Verification v = Verify(s, run);
+    const Verification v = Verify(Problem::Make(s), run);
     EXPECT_TRUE(v.ok()) << ToString(strategy) << ": "
                         << (v.violations.empty() ? "" : v.violations.front());
     // min_clearance is the gap between the disc and the obstacle.
@@ -251,7 +251,7 @@ TEST(RobotRadiusTest, APointRobotsControllerIsRejectedForADisc) {
   ASSERT_TRUE(close.metrics.min_clearance.has_value());
   ASSERT_LT(*close.metrics.min_clearance, 0.2);
   s.params.robot.radius = 0.2;
-  const Verification v = Verify(s, close);
+  const Verification v = Verify(Problem::Make(s), close);
   EXPECT_FALSE(v.avoids_obstacles);
   ASSERT_FALSE(v.violations.empty());
   EXPECT_NE(v.violations.front().find("radius"), std::string::npos);

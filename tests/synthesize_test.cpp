@@ -17,7 +17,7 @@ void ExpectAllSucceed(const Scenario& s) {
   for (std::size_t k = 0; k < r.runs.size(); ++k) {
     const RunResult& run = r.runs[k];
     EXPECT_EQ(run.status, RunStatus::kSuccess) << s.name << " run " << k << ": " << run.reason;
-    const Verification v = Verify(s, run);
+    const Verification v = Verify(Problem::Make(s), run);
     EXPECT_TRUE(v.ok()) << s.name << " run " << k << ": "
                         << (v.violations.empty() ? "" : v.violations.front());
     ASSERT_TRUE(run.metrics.min_clearance.has_value());
@@ -47,7 +47,7 @@ TEST(SynthesizeTest, Task3WithSeedOne) {
   const Scenario s = testing::Task3();
   const SynthesisResult r = Synthesize(s);
   EXPECT_EQ(r.runs[0].status, RunStatus::kSuccess) << r.runs[0].reason;
-  EXPECT_TRUE(Verify(s, r.runs[0]).ok());
+  EXPECT_TRUE(Verify(Problem::Make(s), r.runs[0]).ok());
 }
 
 TEST(SynthesizeTest, NoObstacleNeedsNoCircumvent) {
@@ -103,7 +103,8 @@ TEST(SynthesizeTest, IterationCapIsReportedAsFailureWithReason) {
   EXPECT_EQ(run.attempts, 2);
   EXPECT_NE(run.reason.find("iteration cap"), std::string::npos) << run.reason;
   EXPECT_NE(run.reason.find("block"), std::string::npos) << run.reason;
-  EXPECT_FALSE(Verify(s, run).ok());  // the failed trajectory really enters the block
+  // The failed trajectory really enters the block.
+  EXPECT_FALSE(Verify(Problem::Make(s), run).ok());
   ASSERT_TRUE(run.log.front().hit.has_value());
   EXPECT_EQ(run.log.front().hit->obstacle_id, "block");
 }
@@ -113,10 +114,7 @@ TEST(SynthesizeTest, DeadlineStopsAndMarksThePartialResult) {
   std::atomic<bool> cancel{true};
   const SynthesisResult r = Synthesize(s, {}, StopCondition(std::nullopt, &cancel));
   EXPECT_TRUE(r.stopped);
-  for (const auto& run : r.runs) {
-    EXPECT_TRUE(run.stopped);
-    EXPECT_EQ(run.status, RunStatus::kFailed);
-  }
+  for (const auto& run : r.runs) EXPECT_EQ(run.status, RunStatus::kStopped) << run.reason;
   EXPECT_FALSE(r.warnings.empty());
 }
 

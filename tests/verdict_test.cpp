@@ -67,11 +67,16 @@ TEST(VerdictTest, PaperFigT3NowGetsACircumventAndARealClearance) {
   ASSERT_TRUE(t3.metrics.min_clearance.has_value());
   EXPECT_GE(*t3.metrics.min_clearance, Clearance(s));
   // Without the circumvent the verifier sees the graze on the continuous path.
-  const auto model = MakeModel(s.model);
-  const SimulationResult free =
-      Simulate(*model, BuildFunnel(s, {}), s.params.controller.gain, s.starts[2],
-               s.params.algorithm.horizon, s.target.box, Inflated(s).obstacles);
-  const Verification v = Verify(s, {}, free.trajectory);
+  const Problem problem = Problem::Make(s);
+  const AdaptiveFunnel funnel = BuildFunnel(problem, {});
+  const SimulationResult free = Simulate({.model = problem.model(),
+                                          .funnel = funnel,
+                                          .gain = s.params.controller.gain,
+                                          .x0 = s.starts[2],
+                                          .horizon = s.params.algorithm.horizon,
+                                          .target = s.target.box,
+                                          .obstacles = problem.arena().obstacles});
+  const Verification v = Verify(problem, {}, free.trajectory);
   EXPECT_FALSE(v.avoids_obstacles);
   ASSERT_TRUE(v.contact.has_value());
   EXPECT_EQ(v.contact->obstacle_id, "wall-2");
@@ -86,10 +91,10 @@ TEST(VerdictTest, TheVerifierBoundsThePathBetweenSamples) {
   // Both samples are more than 1.1 from the ball; the curve passes through its centre.
   for (const auto& x : arc.x) EXPECT_GT(s.obstacles[0].shape->SignedDistance(x.head(2)), 1.0);
   EXPECT_NEAR(s.obstacles[0].shape->SignedDistance(arc.StateAt(0.5).head(2)), -0.1, 1e-12);
-  const Metrics m = ComputeMetrics(s, arc);
+  const Metrics m = ComputeMetrics(Problem::Make(s), arc);
   ASSERT_TRUE(m.min_clearance.has_value());
   EXPECT_NEAR(*m.min_clearance, -0.1, m.clearance_tolerance);
-  const Verification v = Verify(s, {}, arc);
+  const Verification v = Verify(Problem::Make(s), {}, arc);
   EXPECT_FALSE(v.avoids_obstacles);
   ASSERT_TRUE(v.contact.has_value());
   EXPECT_LT(v.contact->t_enter, 0.5);
@@ -105,11 +110,11 @@ TEST(VerdictTest, APathWhoseCurveOverflowsIsNeverClear) {
   s.obstacles.push_back(testing::BallObstacle("far", Vec({3.0, 3.0}), 0.1));
   Trajectory tr = Arc();
   tr.xdot = {Vec({1e200, 1e200, 0.0}), Vec({-1e200, 1e200, 0.0})};
-  const Metrics m = ComputeMetrics(s, tr);
+  const Metrics m = ComputeMetrics(Problem::Make(s), tr);
   ASSERT_TRUE(m.min_clearance.has_value());
   EXPECT_TRUE(std::isfinite(*m.min_clearance));
   EXPECT_TRUE(std::isinf(m.clearance_tolerance));
-  const Verification v = Verify(s, {}, tr);
+  const Verification v = Verify(Problem::Make(s), {}, tr);
   EXPECT_FALSE(v.avoids_obstacles);
   EXPECT_FALSE(v.stays_in_state_space);
   ASSERT_FALSE(v.violations.empty());
@@ -135,7 +140,7 @@ TEST(VerdictTest, APathAlongAWallAtAConstantGapIsBracketedQuickly) {
     tr.lower.push_back(Vec({0.0, 0.0}));
     tr.upper.push_back(Vec({5.0, 5.0}));
   }
-  const Metrics m = ComputeMetrics(s, tr);
+  const Metrics m = ComputeMetrics(Problem::Make(s), tr);
   ASSERT_TRUE(m.min_clearance.has_value());
   EXPECT_NEAR(*m.min_clearance, 0.1, 1e-6);
   EXPECT_LE(*m.min_clearance, 0.1 + 1e-12);

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "funnelras/synthesize.h"
+
 #include "test_util.h"
 
 namespace funnelras {
@@ -13,11 +15,11 @@ using testing::Vec;
 TEST(VerifyTest, DetectsAnObstacleThatTheRunIgnored) {
   Scenario s = testing::Task1();
   RunResult run = Synthesize(s).runs[0];
-  ASSERT_TRUE(Verify(s, run).ok());
+  ASSERT_TRUE(Verify(Problem::Make(s), run).ok());
   // Place a new obstacle on the trajectory's midpoint: the same run must now fail.
   const Vector mid = run.trajectory.StateAt(0.5 * run.trajectory.t_end()).head(2);
   s.obstacles.push_back(testing::BallObstacle("intruder", mid, 0.05));
-  const Verification v = Verify(s, run);
+  const Verification v = Verify(Problem::Make(s), run);
   EXPECT_FALSE(v.avoids_obstacles);
   ASSERT_FALSE(v.violations.empty());
   EXPECT_NE(v.violations.front().find("intruder"), std::string::npos);
@@ -34,7 +36,7 @@ TEST(VerifyTest, DetectsATamperedFunnel) {
   c = MakeCircumvent(c.obstacle, c.obstacle_id, c.dim,
                      c.side == Side::kLower ? Side::kUpper : Side::kLower, c.t_enter, c.t_exit, lo,
                      hi, s.state_space, s.params.circumvent);
-  const Verification v = Verify(s, run);
+  const Verification v = Verify(Problem::Make(s), run);
   EXPECT_FALSE(v.inside_funnel);
 }
 
@@ -45,7 +47,7 @@ TEST(VerifyTest, DetectsATruncatedRunThatNeverReaches) {
   const std::size_t keep = tr.size() / 10;
   for (auto* column : {&tr.x, &tr.xdot, &tr.u, &tr.alpha, &tr.lower, &tr.upper}) column->resize(keep);
   tr.t.resize(keep);
-  const Verification v = Verify(s, run);
+  const Verification v = Verify(Problem::Make(s), run);
   EXPECT_FALSE(v.reaches_target);
   EXPECT_FALSE(v.ok());
 }
@@ -53,7 +55,7 @@ TEST(VerifyTest, DetectsATruncatedRunThatNeverReaches) {
 TEST(VerifyTest, MetricsAreConsistent) {
   const Scenario s = testing::PaperFig();
   for (const auto& run : Synthesize(s).runs) {
-    const Metrics m = ComputeMetrics(s, run.trajectory);
+    const Metrics m = ComputeMetrics(Problem::Make(s), run.trajectory);
     EXPECT_EQ(m.max_abs_input, run.metrics.max_abs_input);
     EXPECT_GT(m.control_effort, 0.0);
     EXPECT_GE(m.max_abs_input, run.trajectory.u.front().cwiseAbs().maxCoeff());

@@ -352,10 +352,12 @@ struct StepPlan {
 
 }  // namespace internal
 
-SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel& funnel,
-                          double gain, const Vector& x0, double horizon, const Box& target,
-                          const std::vector<Obstacle>& obstacles,
-                          const SimulationOptions& options, const StopCondition& stop) {
+SimulationResult Simulate(const SimulationProblem& closed_loop, const SimulationOptions& options,
+                          const StopCondition& stop) {
+  const ControlAffineModel& model = closed_loop.model;
+  const AdaptiveFunnel& funnel = closed_loop.funnel;
+  const Vector& x0 = closed_loop.x0;
+  const double horizon = closed_loop.horizon;
   namespace odeint = boost::numeric::odeint;
   using State = std::vector<double>;
   if (x0.size() != model.state_size()) {
@@ -381,7 +383,7 @@ SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel&
   }
 
   SimulationResult result;
-  internal::ClosedLoop loop(model, funnel, gain);
+  internal::ClosedLoop loop(model, funnel, closed_loop.gain);
   State y;
   const auto fail = [&](std::string reason) {
     result.status = SimulationStatus::kFailed;
@@ -516,7 +518,7 @@ SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel&
     }
     ++result.steps;
     if (options.stop_when_certified &&
-        Certify(funnel, t1, loop.alpha().data(), target, obstacles)) {
+        Certify(funnel, t1, loop.alpha().data(), closed_loop.target, closed_loop.obstacles)) {
       result.status = SimulationStatus::kCertified;
       break;
     }

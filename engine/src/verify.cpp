@@ -82,17 +82,16 @@ Measured Measure(const Scenario& scenario, const Trajectory& trajectory,
 
 }  // namespace
 
-Metrics ComputeMetrics(const Scenario& scenario, const Trajectory& trajectory) {
-  const auto model = MakeModel(scenario.model);
-  const internal::HermitePath path(trajectory, model->constrained());
-  return Measure(scenario, trajectory, path).metrics;
+Metrics ComputeMetrics(const Problem& problem, const Trajectory& trajectory) {
+  const internal::HermitePath path(trajectory, problem.model().constrained());
+  return Measure(problem.scenario(), trajectory, path).metrics;
 }
 
-Verification Verify(const Scenario& scenario, const RunResult& run) {
-  return Verify(scenario, run.circumvents, run.trajectory);
+Verification Verify(const Problem& problem, const RunResult& run) {
+  return Verify(problem, run.circumvents, run.trajectory);
 }
 
-Verification Verify(const Scenario& scenario, const std::vector<Circumvent>& circumvents,
+Verification Verify(const Problem& problem, const std::vector<Circumvent>& circumvents,
                     const Trajectory& tr) {
   Verification v;
   if (tr.empty()) {
@@ -101,11 +100,11 @@ Verification Verify(const Scenario& scenario, const std::vector<Circumvent>& cir
     v.violations.push_back("the run has no trajectory");
     return v;
   }
-  const auto model = MakeModel(scenario.model);
-  const auto& constrained = model->constrained();
-  const AdaptiveFunnel funnel = BuildFunnel(scenario, circumvents);
+  const Scenario& scenario = problem.scenario();
+  const auto& constrained = problem.model().constrained();
+  const AdaptiveFunnel funnel = BuildFunnel(problem, circumvents);
   const double radius = scenario.params.robot.radius;
-  const double clearance = Clearance(scenario);
+  const double clearance = problem.clearance();
   const internal::HermitePath path(tr, constrained);
   const auto note = [&v](bool* flag, const std::string& what) {
     if (*flag) v.violations.push_back(what);
@@ -190,7 +189,7 @@ Verification Verify(const Scenario& scenario, const std::vector<Circumvent>& cir
     // The recorded α does not fit these circumvents (noted above): nothing to certify with.
     note(&v.stays_in_target, "cannot be certified: its adaptive updates do not fit its funnel");
   } else if (!Certify(funnel, tr.t_end(), tr.alpha.back().data(), scenario.target.box,
-                      Inflated(scenario).obstacles)) {
+                      problem.arena().obstacles)) {
     note(&v.stays_in_target,
          "ends in the target, but the funnel does not lie inside it for good" + At(tr.t_end()));
   }

@@ -134,13 +134,14 @@ std::string RunSummary(std::size_t index, const RunResult& run) {
       break;
     }
     case RunStatus::kFailed:
+    case RunStatus::kStopped:
       line += "failed: " + run.reason;
       break;
     case RunStatus::kRejected:
       line += "rejected: " + (run.pointer.empty() ? "" : run.pointer + ": ") + run.reason;
       break;
   }
-  if (run.stopped) line += " (stopped early)";
+  if (run.status == RunStatus::kStopped) line += " (stopped early)";
   return line;
 }
 
@@ -408,7 +409,7 @@ int RunSnapshot(const SnapshotArgs& args, std::ostream& out, std::ostream& err) 
   try {
     const auto start = std::chrono::steady_clock::now();
     render::Renderer renderer(args.backend);
-    const render::Image image = renderer.Render(scenario, result, args.options);
+    const render::Image image = renderer.Render(Problem::Make(scenario), result, args.options);
     const auto png = render::EncodePng(image);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)

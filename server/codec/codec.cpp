@@ -786,13 +786,13 @@ json EncodeRun(const RunResult& run, const ResultJsonOptions& options,
                const Publishing& publishing) {
   json out;
   out["start"] = EncodeVector(run.start, "start");
-  out["status"] = ToString(run.status);
+  out["status"] = ToString(run.status == RunStatus::kStopped ? RunStatus::kFailed : run.status);
   out["reason"] = run.reason.empty() ? json(nullptr) : json(run.reason);
   if (!run.pointer.empty()) out["pointer"] = run.pointer;
   out["iterations"] = run.iterations;
   out["attempts"] = run.attempts;
   out["end"] = ToString(run.end);
-  out["stopped"] = run.stopped;
+  out["stopped"] = run.status == RunStatus::kStopped;
   json circumvents = json::array();
   for (const auto& c : run.circumvents) circumvents.push_back(EncodeCircumvent(c));
   out["circumvents"] = std::move(circumvents);

@@ -87,7 +87,7 @@ const char* StatusTitle(int status) {
   }
 }
 
-struct Problem {
+struct ProblemDetails {
   int status = 500;
   std::string type;  // slug after kProblemTypePrefix
   std::string title;
@@ -95,7 +95,7 @@ struct Problem {
   std::vector<FieldError> errors;
 };
 
-void SendProblem(httplib::Response& res, const Problem& problem) {
+void SendProblem(httplib::Response& res, const ProblemDetails& problem) {
   Json errors = Json::array();
   for (const auto& error : problem.errors) {
     errors.push_back({{"pointer", error.pointer}, {"message", error.message}});
@@ -212,16 +212,16 @@ constexpr std::size_t kMaxHeaderFields = 100;
 // a length, takes the first of two different lengths, keeps a decoded NUL in the path (the
 // file open stops there: "/index.html%00.png" served index.html as image/png) and keeps any
 // number of header fields.
-std::optional<Problem> RefusedRequest(const httplib::Request& req) {
+std::optional<ProblemDetails> RefusedRequest(const httplib::Request& req) {
   // The server adds REMOTE_ADDR and REMOTE_PORT to the client's fields.
   if (req.headers.size() > kMaxHeaderFields + 2) {
-    return Problem{431, "too-many-headers", "",
+    return ProblemDetails{431, "too-many-headers", "",
                    std::to_string(req.headers.size()) + " header fields: at most " +
                        std::to_string(kMaxHeaderFields) + " per request",
                    {}};
   }
   if (req.has_header("Transfer-Encoding")) {
-    return Problem{411, "length-required", "",
+    return ProblemDetails{411, "length-required", "",
                    "a request body must come with a Content-Length (Transfer-Encoding \"" +
                        Printable(req.get_header_value("Transfer-Encoding")) +
                        "\" is not accepted)",
@@ -234,7 +234,7 @@ std::optional<Problem> RefusedRequest(const httplib::Request& req) {
                         std::all_of(value.begin(), value.end(),
                                     [](unsigned char c) { return std::isdigit(c) != 0; });
     if (!digits || value != lengths.first->second) {
-      return Problem{400, "bad-request", "",
+      return ProblemDetails{400, "bad-request", "",
                      "invalid Content-Length \"" + Printable(value) +
                          "\": one length, in decimal digits",
                      {}};
@@ -242,7 +242,7 @@ std::optional<Problem> RefusedRequest(const httplib::Request& req) {
   }
   if (req.path.find('\0') != std::string::npos) {
     // Like every other path that names nothing: a 404, whatever the bytes around it.
-    return Problem{404, "not-found", "",
+    return ProblemDetails{404, "not-found", "",
                    "no route for " + Printable(req.method) + " " + Printable(req.path) +
                        ": a path holding a NUL byte (%00) names nothing",
                    {}};
@@ -391,7 +391,7 @@ void HttpServer::Impl::ListExamples(httplib::Response& res) const {
 
 void HttpServer::Impl::GetExample(const httplib::Request& req, httplib::Response& res) const {
   const std::string name = req.matches[1].str();
-  const Problem not_found{404, "not-found", "", "no example named \"" + name + "\"", {}};
+  const ProblemDetails not_found{404, "not-found", "", "no example named \"" + name + "\"", {}};
   if (!IsExampleName(name) || server.options_.examples_dir.empty()) {
     SendProblem(res, not_found);
     return;
@@ -613,7 +613,8 @@ void HttpServer::Impl::Snapshot(const httplib::Request& req, httplib::Response& 
   }
   std::vector<std::uint8_t> png;
   try {
-    png = render::EncodePng(renderer->Render(request.scenario, *request.result, request.options));
+    png = render::EncodePng(
+        renderer->Render(Problem::Make(request.scenario), *request.result, request.options));
   } catch (const ScenarioError& e) {
     SendProblem(res, {422, "invalid-options", "", e.what(), e.errors()});
     return;

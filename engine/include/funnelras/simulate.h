@@ -83,12 +83,22 @@ struct SimulationResult {
 bool Certify(const AdaptiveFunnel& funnel, double t, const double* alpha, const Box& target,
              const std::vector<Obstacle>& obstacles);
 
-/// Runs the closed loop from x0 over [0, horizon].
-/// `target` and `obstacles` are only used for the early stop (Certify).
+/// One closed loop to run: the plant, its funnel and gain k̂ (eqn:Control_ras), where it starts
+/// and for how long. `target` and `obstacles` are only used for the early stop (Certify).
+/// Every member refers to values the caller keeps alive for the call.
+struct SimulationProblem {
+  const ControlAffineModel& model;
+  const AdaptiveFunnel& funnel;
+  double gain = 1.0;
+  const Vector& x0;
+  double horizon = 20.0;  // s
+  const Box& target;
+  const std::vector<Obstacle>& obstacles;
+};
+
+/// Runs the closed loop from closed_loop.x0 over [0, closed_loop.horizon].
 /// @throws std::invalid_argument if sizes disagree or an option is not positive (misuse).
-SimulationResult Simulate(const ControlAffineModel& model, const AdaptiveFunnel& funnel,
-                          double gain, const Vector& x0, double horizon, const Box& target,
-                          const std::vector<Obstacle>& obstacles,
+SimulationResult Simulate(const SimulationProblem& closed_loop,
                           const SimulationOptions& options = {}, const StopCondition& stop = {});
 
 }  // namespace funnelras

@@ -2,11 +2,8 @@
 // Algorithm 1 of the paper: add circumvents one obstacle at a time until the closed loop
 // reaches T, avoids U and stays in X (Erratum 6: the paper checks only avoidance).
 
-#include <optional>
-#include <string>
-#include <vector>
-
-#include "funnelras/funnel.h"
+#include "funnelras/problem.h"
+#include "funnelras/run_result.h"
 #include "funnelras/scenario.h"
 #include "funnelras/simulate.h"
 #include "funnelras/stop.h"
@@ -19,85 +16,16 @@ struct SynthesisOptions {
   bool keep_iteration_trajectories = false;
 };
 
-enum class RunStatus { kSuccess, kFailed, kRejected };
-const char* ToString(RunStatus status);
-
-/// The first obstacle a trajectory enters, with [t̲, t̄] (eqn:firstobs, Erratum 4).
-struct Hit {
-  int obstacle = -1;
-  std::string obstacle_id;
-  double t_enter = 0.0;
-  double t_exit = 0.0;
-};
-
-struct Choice {
-  int dim = 0;
-  Side side = Side::kLower;
-  std::string why;
-};
-
-struct IterationRecord {
-  int attempt = 0;    // 0 for the first try, then one per restart
-  int iteration = 0;  // circumvents in place when this trajectory was simulated
-  std::optional<Hit> hit;
-  std::optional<Choice> choice;
-  std::string outcome;  // what this iteration concluded, in words
-  std::optional<Trajectory> trajectory;  // only with keep_iteration_trajectories
-};
-
-/// Figures of merit of one closed-loop run (the result format's "metrics").
-struct Metrics {
-  std::optional<double> reach_time;  // first time from which x stays in T to the end
-  /// Smallest signed distance from the robot to any obstacle over the continuous trajectory
-  /// (none: no obstacles), within clearance_tolerance of the truth.
-  std::optional<double> min_clearance;
-  double clearance_tolerance = 0.0;
-  double max_abs_input = 0.0;        // largest |u_k|
-  double control_effort = 0.0;       // ∫ ‖u‖² dt
-  double min_funnel_margin = 0.0;    // smallest distance from x to a funnel bound
-};
-
-/// How params.controller.input_limit was met (or not) for one run.
-struct InputLimitReport {
-  double limit = 0.0;
-  bool met = false;
-  /// The returned run's largest |u_k|, or the smallest one of any success when none met it.
-  double peak = 0.0;
-  CircumventTuning chosen;  // the (k, δt) of the returned run
-  int tried = 0;            // settings of InputTuningGrid synthesized
-  int succeeded = 0;        // of those, how many reached, avoided and stayed
-};
-
-struct RunResult {
-  Vector start;
-  RunStatus status = RunStatus::kFailed;
-  std::string reason;   // empty on success
-  std::string pointer;  // the field a rejection concerns, e.g. "/starts/1"
-  int iterations = 0;   // circumvents of the returned controller
-  int attempts = 0;     // 1 + restarts used
-  std::vector<Circumvent> circumvents;  // the whole controller, with the scenario
-  Trajectory trajectory;
-  SimulationStatus end = SimulationStatus::kHorizon;
-  Metrics metrics;
-  std::vector<IterationRecord> log;
-  bool stopped = false;  // cut short by the stop condition
-  std::optional<InputLimitReport> input_limit;  // only with params.controller.input_limit
-};
-
-struct SynthesisResult {
-  std::vector<RunResult> runs;
-  std::vector<std::string> warnings;
-  double total_ms = 0.0;
-  bool stopped = false;
-};
-
-/// Runs Algorithm 1 for every start.
-/// @throws ScenarioError when Validate(scenario) finds a problem (misuse); an infeasible arena
-/// is an outcome (status failed with a reason), never an exception.
-SynthesisResult Synthesize(const Scenario& scenario, const SynthesisOptions& options = {},
+/// Runs Algorithm 1 (params.algorithm.strategy) for every accepted start; a rejected start's
+/// run says why (Problem::start_problem). An infeasible arena is an outcome (status failed
+/// with a reason), never an exception. Once `stop` fires, the run in progress and every later
+/// one come back kStopped, and the result is marked stopped.
+SynthesisResult Synthesize(const Problem& problem, const SynthesisOptions& options = {},
                            const StopCondition& stop = {});
 
-/// The adaptive funnel a run's circumvents define (what Simulate and Verify share).
-AdaptiveFunnel BuildFunnel(const Scenario& scenario, std::vector<Circumvent> circumvents);
+/// Synthesize(Problem::Make(scenario), options, stop).
+/// @throws ScenarioError when Validate(scenario) finds a problem (misuse).
+SynthesisResult Synthesize(const Scenario& scenario, const SynthesisOptions& options = {},
+                           const StopCondition& stop = {});
 
 }  // namespace funnelras

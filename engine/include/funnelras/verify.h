@@ -6,7 +6,7 @@
 // circumvents, and re-checks the certificate of stay with the obstacles grown by the
 // clearance.
 //
-// A verdict of ok() means: over [0, t_end] the path keeps at least Clearance(scenario) from
+// A verdict of ok() means: over [0, t_end] the path keeps at least Problem::clearance() from
 // every obstacle (grown by the robot's radius) and from the faces of the state space, lies in
 // its funnel, ends in the target and stays there from the reach time on, and at t_end the
 // funnel lies in the target for good (Certify), so the state stays there forever.
@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "funnelras/scenario.h"
-#include "funnelras/synthesize.h"
+#include "funnelras/problem.h"
+#include "funnelras/run_result.h"
 
 namespace funnelras {
 
@@ -45,14 +45,14 @@ struct Verification {
   }
 };
 
-/// Re-checks a run against its scenario.
-Verification Verify(const Scenario& scenario, const RunResult& run);
-Verification Verify(const Scenario& scenario, const std::vector<Circumvent>& circumvents,
+/// Re-checks a run against its problem (the user's arena, the clearance in force).
+Verification Verify(const Problem& problem, const RunResult& run);
+Verification Verify(const Problem& problem, const std::vector<Circumvent>& circumvents,
                     const Trajectory& trajectory);
 
 /// The metrics of a trajectory, measured on its continuous path: min_clearance is a lower
 /// bound on the smallest gap between the robot and any obstacle, within clearance_tolerance
 /// (ClearanceTolerance) of it; reach_time is the first sample from which the path stays in T.
-Metrics ComputeMetrics(const Scenario& scenario, const Trajectory& trajectory);
+Metrics ComputeMetrics(const Problem& problem, const Trajectory& trajectory);
 
 }  // namespace funnelras

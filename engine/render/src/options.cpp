@@ -88,14 +88,14 @@ std::array<std::uint8_t, 4> Image::Pixel(int x, int y) const {
   return {rgba[at], rgba[at + 1], rgba[at + 2], rgba[at + 3]};
 }
 
-std::array<double, 2> ImagePosition(const Scenario& scenario, const SynthesisResult& result,
+std::array<double, 2> ImagePosition(const Problem& problem, const SynthesisResult& result,
                                     const SnapshotOptions& options, double xi, double xj,
                                     double t) {
-  const auto errors = CheckOptions(options, scenario, result);
+  const auto errors = CheckOptions(options, problem.scenario(), result);
   if (!errors.empty()) throw ScenarioError(errors);
   internal::Frame frame;
   internal::Camera camera;
-  internal::Layout(scenario, result, options, &frame, &camera);
+  internal::Layout(problem, result, options, &frame, &camera);
   const Eigen::Vector2d p = internal::ToPixel(camera, frame.World(xi, xj, t));
   return {p.x(), p.y()};
 }

@@ -349,11 +349,11 @@ const std::string& Renderer::gl_description() const { return impl_->description;
 
 int Renderer::SamplesFor(int width, int height) const { return impl_->Samples(width, height); }
 
-Image Renderer::Render(const Scenario& scenario, const SynthesisResult& result,
+Image Renderer::Render(const Problem& problem, const SynthesisResult& result,
                        const SnapshotOptions& options) {
-  const auto errors = CheckOptions(options, scenario, result);
+  const auto errors = CheckOptions(options, problem.scenario(), result);
   if (!errors.empty()) throw ScenarioError(errors);
-  const internal::SceneGeometry scene = internal::BuildScene(scenario, result, options);
+  const internal::SceneGeometry scene = internal::BuildScene(problem, result, options);
   std::lock_guard<std::mutex> lock(impl_->mutex);
   CurrentScope current(*impl_->context);
   return impl_->Draw(scene, options.width, options.height);

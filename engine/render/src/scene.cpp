@@ -87,13 +87,8 @@ std::vector<std::size_t> DrawnRuns(const SynthesisResult& result, const Snapshot
   return runs;
 }
 
-std::vector<std::string> ComponentNames(const Scenario& scenario, int constrained) {
-  std::vector<int> indices;
-  try {
-    indices = MakeModel(scenario.model)->constrained();
-  } catch (const std::exception&) {
-    // An unknown model can still be drawn; name components by position.
-  }
+std::vector<std::string> ComponentNames(const ControlAffineModel& model, int constrained) {
+  const std::vector<int>& indices = model.constrained();
   std::vector<std::string> names;
   for (int k = 0; k < constrained; ++k) {
     const int index = k < static_cast<int>(indices.size()) ? indices[static_cast<std::size_t>(k)] : k;
@@ -150,7 +145,8 @@ std::vector<LegendEntry> LegendEntries(const Scenario& scenario, const Synthesis
     std::string text = "RUN " + std::to_string(k) + " ";
     switch (run.status) {
       case RunStatus::kSuccess: text += "SUCCESS"; break;
-      case RunStatus::kFailed: text += "FAILED"; break;
+      case RunStatus::kFailed:
+      case RunStatus::kStopped: text += "FAILED"; break;
       case RunStatus::kRejected: text += "REJECTED"; break;
     }
     entries.push_back({LegendEntry::kRun, text, RunColor(k), k, run.status != RunStatus::kSuccess});
@@ -175,12 +171,12 @@ double LegendWidth(const std::vector<LegendEntry>& entries, int glyph) {
 // Everything the builders share.
 class Builder {
  public:
-  Builder(const Scenario& scenario, const SynthesisResult& result, const SnapshotOptions& options)
-      : scenario_(scenario), result_(result), options_(options) {
-    Layout(scenario, result, options, &frame_, &geometry_.camera);
+  Builder(const Problem& problem, const SynthesisResult& result, const SnapshotOptions& options)
+      : scenario_(problem.scenario()), model_(problem.model()), result_(result), options_(options) {
+    Layout(problem, result, options, &frame_, &geometry_.camera);
     metrics_ = SizesFor(options.width, options.height);
     runs_ = DrawnRuns(result, options);
-    names_ = ComponentNames(scenario, scenario.state_space.dimension());
+    names_ = ComponentNames(model_, scenario_.state_space.dimension());
   }
 
   SceneGeometry Build() {
@@ -659,11 +655,8 @@ class Builder {
 
   // The state component of constrained component c (for reading trajectories).
   int StateIndex(int c) const {
-    try {
-      const auto indices = MakeModel(scenario_.model)->constrained();
-      if (c < static_cast<int>(indices.size())) return indices[static_cast<std::size_t>(c)];
-    } catch (const std::exception&) {
-    }
+    const std::vector<int>& indices = model_.constrained();
+    if (c < static_cast<int>(indices.size())) return indices[static_cast<std::size_t>(c)];
     return c;
   }
 
@@ -790,6 +783,7 @@ class Builder {
   }
 
   const Scenario& scenario_;
+  const ControlAffineModel& model_;
   const SynthesisResult& result_;
   const SnapshotOptions& options_;
   Frame frame_;
@@ -818,8 +812,9 @@ Eigen::Vector3d Frame::World(double xi, double xj, double t) const {
   return {(xi - center_i) / scale, (xj - center_j) / scale, kTubeHeight * t / t_top};
 }
 
-void Layout(const Scenario& scenario, const SynthesisResult& result,
+void Layout(const Problem& problem, const SynthesisResult& result,
             const SnapshotOptions& options, Frame* frame, Camera* camera) {
+  const Scenario& scenario = problem.scenario();
   frame->ci = options.components[0];
   frame->cj = options.components[1];
   const Box& x = scenario.state_space;
@@ -909,10 +904,10 @@ Eigen::Vector2d ToPixel(const Camera& camera, const Eigen::Vector3d& world) {
           (1.0 - clip.y() / clip.w()) * 0.5 * camera.height};
 }
 
-SceneGeometry BuildScene(const Scenario& scenario, const SynthesisResult& result,
+SceneGeometry BuildScene(const Problem& problem, const SynthesisResult& result,
                          const SnapshotOptions& options) {
-  Builder builder(scenario, result, options);
-  builder.set_legend_width(LegendWidthFor(scenario, result, options));
+  Builder builder(problem, result, options);
+  builder.set_legend_width(LegendWidthFor(problem.scenario(), result, options));
   return builder.Build();
 }
 

@@ -51,12 +51,13 @@ struct SceneGeometry {
   std::array<float, 4> background = {1.0F, 1.0F, 1.0F, 1.0F};
 };
 
-/// Lays out and builds the scene. @pre CheckOptions(options, scenario, result) is empty.
-SceneGeometry BuildScene(const Scenario& scenario, const SynthesisResult& result,
+/// Lays out and builds the scene. @pre CheckOptions(options, problem.scenario(), result) is
+/// empty.
+SceneGeometry BuildScene(const Problem& problem, const SynthesisResult& result,
                          const SnapshotOptions& options);
 
 /// The frame and camera alone (what BuildScene uses), for image positions.
-void Layout(const Scenario& scenario, const SynthesisResult& result,
+void Layout(const Problem& problem, const SynthesisResult& result,
             const SnapshotOptions& options, Frame* frame, Camera* camera);
 
 /// Pixel position (column, row from the top) of a world point.

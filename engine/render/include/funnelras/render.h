@@ -16,8 +16,9 @@
 #include <vector>
 
 #include "funnelras/error.h"
+#include "funnelras/problem.h"
+#include "funnelras/run_result.h"
 #include "funnelras/scenario.h"
-#include "funnelras/synthesize.h"
 
 namespace funnelras::render {
 
@@ -61,7 +62,7 @@ std::vector<FieldError> CheckOptions(const SnapshotOptions& options, const Scena
 /// Where the point (x_i, x_j, t) lands in a snapshot taken with `options`: pixel column and
 /// row from the top-left corner (the centre of pixel (c, r) is (c + 0.5, r + 0.5)).
 /// @throws ScenarioError with CheckOptions' errors.
-std::array<double, 2> ImagePosition(const Scenario& scenario, const SynthesisResult& result,
+std::array<double, 2> ImagePosition(const Problem& problem, const SynthesisResult& result,
                                     const SnapshotOptions& options, double xi, double xj,
                                     double t);
 
@@ -101,11 +102,11 @@ class Renderer {
   /// Samples per pixel of the multisample framebuffer (lower for very large images).
   int SamplesFor(int width, int height) const;
 
-  /// Draws `result` over `scenario`'s arena. Runs with an empty trajectory are listed in the
-  /// legend but not drawn.
+  /// Draws `result` over the problem's arena (the user's scenario). Runs with an empty
+  /// trajectory are listed in the legend but not drawn.
   /// @throws ScenarioError with CheckOptions' errors when the options do not fit;
   /// RenderError when GL fails (e.g. out of memory).
-  Image Render(const Scenario& scenario, const SynthesisResult& result,
+  Image Render(const Problem& problem, const SynthesisResult& result,
                const SnapshotOptions& options);
 
  private:

@@ -1,0 +1,18 @@
+#pragma once
+// The paper's rule for the next circumvent (eqn:firstdim).
+
+#include "iterate.h"
+
+namespace funnelras::internal {
+
+/// i^ĵ = argmin_i t_i^ĵ (eqn:firstdim), random among ties; the side forced for a wall that
+/// touches a face of X, random otherwise; the window is [t̲, t̄]. Components in which the
+/// obstacle spans all of X cannot be circumvented and are skipped. Circumvents stack.
+class PaperRule final : public CircumventRule {
+ public:
+  std::optional<Candidate> Choose(RunContext& context, const Evaluation& e,
+                                  std::vector<Circumvent>* next) override;
+  bool merges() const override { return false; }
+};
+
+}  // namespace funnelras::internal

@@ -22,8 +22,8 @@ endfunction()
 funnelras_add_test(engine_tests
   SOURCES geometry_test.cpp model_test.cpp funnel_test.cpp controller_test.cpp
           simulate_test.cpp synthesize_test.cpp verify_test.cpp scenario_test.cpp
-          errata_test.cpp property_test.cpp strategy_test.cpp verdict_test.cpp arenas.cpp
-          test_util.cpp
+          problem_test.cpp errata_test.cpp property_test.cpp strategy_test.cpp verdict_test.cpp
+          arenas.cpp test_util.cpp
   LIBS funnelras::engine)
 
 if(FUNNELRAS_BUILD_SERVER)

@@ -663,6 +663,25 @@ RunResult FakeRun(std::size_t n, std::size_t spike) {
 
 Scenario Task1() { return ScenarioFromJson(BaseScenario()); }
 
+// The format has no "stopped" status: a stopped run is written as it always was, failed and
+// marked stopped; a failed one is not marked.
+TEST(ResultToJson, AStoppedRunIsWrittenFailedAndMarkedStopped) {
+  SynthesisResult result;
+  result.runs.push_back(FakeRun(50, 10));
+  result.runs.push_back(FakeRun(50, 10));
+  result.runs[0].status = RunStatus::kStopped;
+  result.runs[0].reason = "stopped before a controller was found";
+  result.runs[1].status = RunStatus::kFailed;
+  result.runs[1].reason = "no controller found";
+  result.stopped = true;
+  const json out = ResultToJson(Task1(), result);
+  EXPECT_EQ(out["stopped"], true);
+  EXPECT_EQ(out["runs"][0]["status"], "failed");
+  EXPECT_EQ(out["runs"][0]["stopped"], true);
+  EXPECT_EQ(out["runs"][1]["status"], "failed");
+  EXPECT_EQ(out["runs"][1]["stopped"], false);
+}
+
 TEST(ResultToJson, EncodesTheResultFormat) {
   SynthesisResult result;
   result.runs.push_back(FakeRun(50, 10));

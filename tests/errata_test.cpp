@@ -44,9 +44,15 @@ TEST(ErrataTest, Erratum1HoldsInTheSimulatedClosedLoop) {
   s.model.kind = "single_integrator";
   s.model.dimension = 2;
   ASSERT_TRUE(Validate(s).empty());
-  const auto model = MakeModel(s.model);
-  const SimulationResult sim = Simulate(*model, BuildFunnel(s, {}), s.params.controller.gain,
-                                        s.starts[0], 10.0, s.target.box, s.obstacles);
+  const Problem problem = Problem::Make(s);
+  const AdaptiveFunnel funnel = BuildFunnel(problem, {});
+  const SimulationResult sim = Simulate({.model = problem.model(),
+                                         .funnel = funnel,
+                                         .gain = s.params.controller.gain,
+                                         .x0 = s.starts[0],
+                                         .horizon = 10.0,
+                                         .target = s.target.box,
+                                         .obstacles = s.obstacles});
   const Trajectory& tr = sim.trajectory;
 
   // vᵢ = k̂ ξ̂ᵢ ε̂ᵢ − ½ γ̇_d,i êᵢ with ξ̂ = 4 / (5 (1 − 0.8²)), ε̂ = ln(1.8 / 0.2) = ln 9,
@@ -106,9 +112,16 @@ TEST(ErrataTest, Erratum3PrintedMuIsInfeasible) {
   const SynthesisResult solved = Synthesize(good);
   ASSERT_EQ(solved.runs[0].status, RunStatus::kSuccess);
   const auto model = MakeModel(bad.model);
-  const AdaptiveFunnel funnel = BuildFunnel(bad, solved.runs[0].circumvents);
-  const SimulationResult sim = Simulate(*model, funnel, 1.0, bad.starts[0], 20.0,
-                                        bad.target.box, bad.obstacles);
+  const AdaptiveFunnel funnel(ReachFunnel(bad.state_space, bad.eta(), bad.params.funnel),
+                              solved.runs[0].circumvents, bad.params.adaptation,
+                              bad.params.smooth_max);
+  const SimulationResult sim = Simulate({.model = *model,
+                                         .funnel = funnel,
+                                         .gain = 1.0,
+                                         .x0 = bad.starts[0],
+                                         .horizon = 20.0,
+                                         .target = bad.target.box,
+                                         .obstacles = bad.obstacles});
   EXPECT_EQ(sim.status, SimulationStatus::kFailed);
   EXPECT_NE(sim.reason.find("singular"), std::string::npos) << sim.reason;
 }
@@ -275,7 +288,7 @@ TEST(ErrataTest, Erratum6DefaultSharpnessIs20) {
   EXPECT_EQ(Scenario{}.params.adaptation.sign_sharpness, 20.0);
   // θ = θ_o (1 − tanh(20 ψ)) in the funnel a default scenario builds, by hand at a few ψ.
   const Scenario s = SmallArena(std::nullopt);
-  const AdaptiveFunnel funnel = BuildFunnel(s, {});
+  const AdaptiveFunnel funnel = BuildFunnel(Problem::Make(s), {});
   const double theta0 = s.params.adaptation.theta0;
   EXPECT_NEAR(funnel.Theta(0.05), theta0 * (1.0 - std::tanh(1.0)), 1e-12);
   EXPECT_NEAR(funnel.Theta(0.2), theta0 * (1.0 - std::tanh(4.0)), 1e-12);
@@ -302,7 +315,7 @@ TEST(ErrataTest, Erratum6SignNeedsASharpnessAndSuccessNeedsReach) {
   const SynthesisResult r20 = Synthesize(sharp);
   const RunResult& run20 = r20.runs[0];
   ASSERT_EQ(run20.status, RunStatus::kSuccess) << run20.reason;
-  EXPECT_TRUE(Verify(sharp, run20).ok());
+  EXPECT_TRUE(Verify(Problem::Make(sharp), run20).ok());
   const oracle::OracleReport report =
       oracle::Replay(sharp, run20.circumvents, run20.start, run20.trajectory.t_end());
   ASSERT_TRUE(report.ok) << report.failure;

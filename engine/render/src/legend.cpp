@@ -34,7 +34,8 @@ std::vector<LegendEntry> LegendEntries(const Scenario& scenario, const Synthesis
     std::string text = "RUN " + std::to_string(k) + " ";
     switch (run.status) {
       case RunStatus::kSuccess: text += "SUCCESS"; break;
-      case RunStatus::kFailed: text += "FAILED"; break;
+      case RunStatus::kFailed:
+      case RunStatus::kStopped: text += "FAILED"; break;
       case RunStatus::kRejected: text += "REJECTED"; break;
     }
     entries.push_back({LegendEntry::kRun, text, RunColor(k), k, run.status != RunStatus::kSuccess});

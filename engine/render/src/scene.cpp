@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <exception>
 #include <string>
 #include <utility>
 
@@ -25,13 +24,8 @@ std::vector<std::size_t> DrawnRuns(const SynthesisResult& result, const Snapshot
   return runs;
 }
 
-std::vector<std::string> ComponentNames(const Scenario& scenario, int constrained) {
-  std::vector<int> indices;
-  try {
-    indices = MakeModel(scenario.model)->constrained();
-  } catch (const std::exception&) {
-    // An unknown model can still be drawn; name components by position.
-  }
+std::vector<std::string> ComponentNames(const ControlAffineModel& model, int constrained) {
+  const std::vector<int>& indices = model.constrained();
   std::vector<std::string> names;
   for (int k = 0; k < constrained; ++k) {
     const int index = k < static_cast<int>(indices.size()) ? indices[static_cast<std::size_t>(k)] : k;
@@ -43,19 +37,17 @@ std::vector<std::string> ComponentNames(const Scenario& scenario, int constraine
 }
 
 // The state component of constrained component c (for reading trajectories).
-int StateIndex(const Scenario& scenario, int c) {
-  try {
-    const auto indices = MakeModel(scenario.model)->constrained();
-    if (c < static_cast<int>(indices.size())) return indices[static_cast<std::size_t>(c)];
-  } catch (const std::exception&) {
-  }
+int StateIndex(const ControlAffineModel& model, int c) {
+  const std::vector<int>& indices = model.constrained();
+  if (c < static_cast<int>(indices.size())) return indices[static_cast<std::size_t>(c)];
   return c;
 }
 
 }  // namespace
 
-void Layout(const Scenario& scenario, const SynthesisResult& result,
+void Layout(const Problem& problem, const SynthesisResult& result,
             const SnapshotOptions& options, Frame* frame, Camera* camera) {
+  const Scenario& scenario = problem.scenario();
   const std::vector<std::size_t> runs = DrawnRuns(result, options);
   double t_end = 0.0;
   for (std::size_t k : runs) {
@@ -69,17 +61,18 @@ void Layout(const Scenario& scenario, const SynthesisResult& result,
                       SizesFor(options.width, options.height).margin);
 }
 
-SceneGeometry BuildScene(const Scenario& scenario, const SynthesisResult& result,
+SceneGeometry BuildScene(const Problem& problem, const SynthesisResult& result,
                          const SnapshotOptions& options) {
+  const Scenario& scenario = problem.scenario();
   SceneGeometry geometry;
   Frame frame;
-  Layout(scenario, result, options, &frame, &geometry.camera);
+  Layout(problem, result, options, &frame, &geometry.camera);
   const std::vector<std::size_t> runs = DrawnRuns(result, options);
   const Pen pen(geometry.camera, SizesFor(options.width, options.height));
   DrawArena(scenario, frame, pen, &geometry);
-  const int xi = StateIndex(scenario, frame.ci), xj = StateIndex(scenario, frame.cj);
+  const int xi = StateIndex(problem.model(), frame.ci), xj = StateIndex(problem.model(), frame.cj);
   for (std::size_t k : runs) DrawRun(result.runs[k], k, xi, xj, frame, pen, &geometry);
-  DrawAxes(frame, ComponentNames(scenario, scenario.state_space.dimension()), pen, &geometry);
+  DrawAxes(frame, ComponentNames(problem.model(), scenario.state_space.dimension()), pen, &geometry);
   DrawLegend(scenario, result, runs, options, LegendWidthFor(scenario, result, runs, options),
              pen, &geometry);
   return geometry;

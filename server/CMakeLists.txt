@@ -4,6 +4,15 @@
 #   http/      the HTTP server (cpp-httplib): routes, OpenAPI document, problem+json errors
 #   cli/       the funnelras executable: synthesize | serve | snapshot
 # Each library's public headers are in its include/; everything else is private to it.
+
+# funnelras/version.h, generated from project(VERSION): the one version string of the front
+# doors (health, OpenAPI, --version).
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/funnelras/version.h @ONLY)
+add_library(funnelras_version INTERFACE)
+add_library(funnelras::version ALIAS funnelras_version)
+target_include_directories(funnelras_version INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+
 add_subdirectory(codec)
 if(TARGET funnelras_render)
   add_subdirectory(snapshot)

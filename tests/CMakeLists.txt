@@ -30,7 +30,8 @@ if(FUNNELRAS_BUILD_SERVER)
   funnelras_add_test(codec_tests
     SOURCES codec_test.cpp examples_test.cpp test_util.cpp
     LIBS funnelras::codec)
-  target_compile_definitions(codec_tests PRIVATE FUNNELRAS_CLI="$<TARGET_FILE:funnelras>")
+  target_compile_definitions(codec_tests PRIVATE FUNNELRAS_CLI="$<TARGET_FILE:funnelras>"
+                             FUNNELRAS_PROJECT_VERSION="${PROJECT_VERSION}")
   add_dependencies(codec_tests funnelras)
   if(TARGET funnelras_snapshot)
     # The CLI's snapshot subcommand is built: test it rather than its "not built" message.

@@ -219,6 +219,15 @@ TEST(Cli, UsageErrors) {
             2);
 }
 
+// The version has one source, project(VERSION) in CMake; the executable reports that.
+TEST(Cli, VersionIsTheProjectVersion) {
+  const std::string out_path = ::testing::TempDir() + "funnelras-version.txt";
+  const Outcome outcome = RunCli("--version > " + Quote(out_path), "version");
+  EXPECT_EQ(outcome.status, 0) << outcome.err;
+  EXPECT_EQ(ReadFile(out_path), std::string("funnelras ") + FUNNELRAS_PROJECT_VERSION + "\n");
+  std::remove(out_path.c_str());
+}
+
 #ifndef FUNNELRAS_HAVE_RENDER
 
 TEST(Cli, HelpVersionAndSnapshot) {

@@ -5,11 +5,11 @@ add_library(funnelras_cli STATIC
   serve_command.cpp
 )
 add_library(funnelras::cli ALIAS funnelras_cli)
-target_link_libraries(funnelras_cli PUBLIC funnelras::codec funnelras::http PRIVATE funnelras_warnings)
-target_compile_definitions(funnelras_cli PRIVATE FUNNELRAS_VERSION="${PROJECT_VERSION}")
+target_link_libraries(funnelras_cli PUBLIC funnelras::codec funnelras::http
+                      PRIVATE funnelras::version funnelras_warnings)
 if(TARGET funnelras_snapshot)
   target_link_libraries(funnelras_cli PUBLIC funnelras::snapshot)
 endif()
 
 add_executable(funnelras main.cpp)
-target_link_libraries(funnelras PRIVATE funnelras::cli funnelras_warnings)
+target_link_libraries(funnelras PRIVATE funnelras::cli funnelras::version funnelras_warnings)

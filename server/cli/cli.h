@@ -16,12 +16,6 @@
 
 namespace funnelras::cli {
 
-#ifdef FUNNELRAS_VERSION
-inline constexpr const char* kVersion = FUNNELRAS_VERSION;
-#else
-inline constexpr const char* kVersion = "0.1.0";  // keep equal to project(VERSION) in CMake
-#endif
-
 /// Exit codes shared by every subcommand.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitRunFailed = 1;  // synthesis ran, some run failed or was rejected

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli.h"
+#include "funnelras/version.h"
 #include "serve_command.h"
 
 int main(int argc, char** argv) {
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
       return cli::kExitOk;
     }
     if (command == "--version") {
-      std::cout << "funnelras " << cli::kVersion << "\n";
+      std::cout << "funnelras " << funnelras::kVersion << "\n";
       return cli::kExitOk;
     }
     std::cerr << "funnelras: unknown command \"" << command << "\"\n";

@@ -13,11 +13,10 @@ add_library(funnelras_http
 add_library(funnelras::http ALIAS funnelras_http)
 target_include_directories(funnelras_http PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(funnelras_http SYSTEM PUBLIC ${HTTPLIB_INCLUDE_DIR})
-target_link_libraries(funnelras_http PUBLIC funnelras::codec Threads::Threads PRIVATE funnelras_warnings)
+target_link_libraries(funnelras_http PUBLIC funnelras::codec Threads::Threads
+                      PRIVATE funnelras::version funnelras_warnings)
 target_link_libraries(funnelras_http PUBLIC PkgConfig::CPP_HTTPLIB)
-target_compile_definitions(funnelras_http PUBLIC
-  FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  PRIVATE FUNNELRAS_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(funnelras_http PUBLIC FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET funnelras_snapshot)
   target_link_libraries(funnelras_http PUBLIC funnelras::snapshot)
 endif()

@@ -22,6 +22,7 @@
 #include "funnelras/scenario.h"
 #include "funnelras/stop.h"
 #include "funnelras/synthesize.h"
+#include "funnelras/version.h"
 #ifdef FUNNELRAS_HAVE_RENDER
 #include "funnelras/render.h"
 #include "funnelras/snapshot.h"
@@ -30,10 +31,6 @@
 // After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would
 // rewrite a parameter name inside Eigen's headers.
 #include <httplib.h>
-
-#ifndef FUNNELRAS_VERSION
-#define FUNNELRAS_VERSION "0.0.0"
-#endif
 
 namespace funnelras {
 namespace {
@@ -342,7 +339,7 @@ void HttpServer::Impl::Health(httplib::Response& res) const {
   SendJson(res, {
                     {"status", "ok"},
                     {"service", "funnelras"},
-                    {"version", FUNNELRAS_VERSION},
+                    {"version", kVersion},
                     {"formats",
                      {{"scenario", codec::kScenarioFormat}, {"result", codec::kResultFormat}}},
                     {"threads", server.threads_},

@@ -9,10 +9,7 @@
 #include "funnelras/codec.h"
 #include "funnelras/http_server.h"
 #include "funnelras/model.h"
-
-#ifndef FUNNELRAS_VERSION
-#define FUNNELRAS_VERSION "0.0.0"
-#endif
+#include "funnelras/version.h"
 
 namespace funnelras {
 namespace {
@@ -509,7 +506,7 @@ Json ModelSchema() {
 
 nlohmann::json BuildOpenApi(const ServerLimits& limits) {
   Json doc = Json::parse(kDocument);
-  doc["info"]["version"] = FUNNELRAS_VERSION;
+  doc["info"]["version"] = kVersion;
   Json& schemas = doc["components"]["schemas"];
   schemas["Model"] = ModelSchema();
   schemas["Scenario"]["properties"]["format"]["const"] = codec::kScenarioFormat;

@@ -1,4 +1,5 @@
 # HTTP server (cpp-httplib): routes, OpenAPI document, problem+json errors, static web/.
+# One concept a file; the headers beside the sources are private to this library.
 find_package(Threads REQUIRED)
 # Debian ships cpp-httplib split: httplib.h declares, libcpp-httplib.so implements, and the
 # library was built with OpenSSL, zlib and Brotli on. Its pkg-config file carries the matching
@@ -7,8 +8,21 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_path(HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
 add_library(funnelras_http
+  api_handlers.cpp
+  error_answers.cpp
+  example_store.cpp
   http_server.cpp
+  httplib_workarounds.cpp
+  json_body.cpp
   openapi.cpp
+  printable.cpp
+  problem_details.cpp
+  request_guard.cpp
+  request_limits.cpp
+  request_log.cpp
+  route_table.cpp
+  snapshot_route.cpp
+  static_files.cpp
 )
 add_library(funnelras::http ALIAS funnelras_http)
 target_include_directories(funnelras_http PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -1,0 +1,107 @@
+#include "api_handlers.h"
+
+#include <exception>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "funnelras/codec.h"
+#include "funnelras/error.h"
+#include "funnelras/scenario.h"
+#include "funnelras/synthesize.h"
+#include "funnelras/version.h"
+#include "json_body.h"
+#include "problem_details.h"
+#include "request_limits.h"
+
+// After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would
+// rewrite a parameter name inside Eigen's headers.
+#include <httplib.h>
+
+namespace funnelras::http {
+
+using Json = nlohmann::json;
+
+ApiHandlers::ApiHandlers(const ServerOptions& options, int threads,
+                         const std::atomic<bool>& stopping)
+    : options_(options), threads_(threads), stopping_(stopping), examples_(options.examples_dir) {}
+
+void ApiHandlers::Root(httplib::Response& res) const {
+  const std::filesystem::path& web = options_.web_dir;
+  SendProblem(res, {404,
+                    "not-found",
+                    "",
+                    web.empty() ? std::string("no front-end: no web directory (--web DIR)")
+                                : "no front-end: " + (web / "index.html").string() +
+                                      " not found (--web DIR)",
+                    {}});
+}
+
+void ApiHandlers::Health(httplib::Response& res) const {
+  SendJson(res, {
+                    {"status", "ok"},
+                    {"service", "funnelras"},
+                    {"version", kVersion},
+                    {"formats",
+                     {{"scenario", codec::kScenarioFormat}, {"result", codec::kResultFormat}}},
+                    {"threads", threads_},
+#ifdef FUNNELRAS_HAVE_RENDER
+                    {"renderer", true},
+#else
+                    {"renderer", false},
+#endif
+                    {"limits", LimitsToJson(options_.limits)},
+                });
+}
+
+void ApiHandlers::ListExamples(httplib::Response& res) const { SendJson(res, examples_.List()); }
+
+void ApiHandlers::GetExample(const httplib::Request& req, httplib::Response& res) const {
+  const std::string name = req.matches[1].str();
+  const auto text = examples_.Find(name);
+  if (!text) {
+    SendProblem(res, {404, "not-found", "", "no example named \"" + name + "\"", {}});
+    return;
+  }
+  try {
+    (void)codec::ParseJson(*text);
+  } catch (const ScenarioError& e) {
+    SendProblem(res, {500, "internal-error", "",
+                      "example \"" + name + "\" is not JSON: " + e.what(), e.errors()});
+    return;
+  }
+  res.status = 200;
+  res.set_content(*text, kJson);
+}
+
+void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res) const {
+  const std::optional<Json> body = ReadJsonBody(req, res, "/api/v1/synthesize");
+  if (!body) return;
+  const Json& doc = *body;
+  if (auto errors = SizeErrors(doc, options_.limits); !errors.empty()) {
+    SendProblem(res, {422, "limit-exceeded", "", errors.front().message, std::move(errors)});
+    return;
+  }
+  Scenario scenario;
+  try {
+    scenario = codec::ScenarioFromJson(doc);
+  } catch (...) {
+    SendProblem(res, UndecodableBody(std::current_exception()));
+    return;
+  }
+  std::optional<SynthesisResult> result =
+      SynthesizeWithinLimits(scenario, options_.limits, stopping_, "", res);
+  if (!result) return;
+  if (result->stopped) {
+    result->warnings.push_back(
+        stopping_.load()
+            ? std::string("stopped early: the server is shutting down; runs marked stopped are "
+                          "partial")
+            : "stopped after the wall-clock budget of " +
+                  std::to_string(options_.limits.budget.count()) +
+                  " ms per request (--budget-ms); runs marked stopped are partial");
+  }
+  SendJson(res, codec::ResultToJson(scenario, *result));
+}
+
+}  // namespace funnelras::http

@@ -1,0 +1,36 @@
+#pragma once
+// The handlers of API v1's JSON routes over one server's options (the snapshot route is
+// snapshot_route.h's). They hold no state of their own, so any number run at once.
+
+#include <atomic>
+
+#include "example_store.h"
+#include "funnelras/http_server.h"
+#include "httplib_fwd.h"
+
+namespace funnelras::http {
+
+class ApiHandlers {
+ public:
+  /// `options` and `stopping` (raised by Stop()) must outlive the handlers.
+  ApiHandlers(const ServerOptions& options, int threads, const std::atomic<bool>& stopping);
+
+  /// GET /: reached only when the static mount found no index.html; a 404 that says so.
+  void Root(httplib::Response& res) const;
+  /// GET /api/v1/health: version, formats, threads, whether a renderer is built, limits.
+  void Health(httplib::Response& res) const;
+  /// GET /api/v1/examples.
+  void ListExamples(httplib::Response& res) const;
+  /// GET /api/v1/examples/{name}: the file as it is, a 500 if it is not JSON.
+  void GetExample(const httplib::Request& req, httplib::Response& res) const;
+  /// POST /api/v1/synthesize: scenario -> result, within the limits.
+  void Synthesize(const httplib::Request& req, httplib::Response& res) const;
+
+ private:
+  const ServerOptions& options_;
+  int threads_;
+  const std::atomic<bool>& stopping_;
+  ExampleStore examples_;
+};
+
+}  // namespace funnelras::http

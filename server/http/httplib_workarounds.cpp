@@ -1,0 +1,37 @@
+#include "httplib_workarounds.h"
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <utility>
+
+#include <httplib.h>
+
+namespace funnelras::http {
+
+void EndConnectionAfter(httplib::Response& res) {
+  if (res.body.empty()) return;
+  auto body = std::make_shared<const std::string>(std::move(res.body));
+  res.body.clear();
+  const std::string type = res.get_header_value("Content-Type");
+  res.headers.erase("Content-Type");
+  res.set_header("Connection", "close");
+  res.set_content_provider(
+      body->size(), type.c_str(),
+      [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+        sink.write(body->data() + offset, length);
+        return false;
+      });
+}
+
+void RefuseBrotli(httplib::Request& req) {
+  const auto range = req.headers.equal_range("Accept-Encoding");
+  for (auto it = range.first; it != range.second; ++it) {
+    std::string& value = it->second;
+    for (auto pos = value.find("br"); pos != std::string::npos; pos = value.find("br", pos)) {
+      value.replace(pos, 2, "xx");
+    }
+  }
+}
+
+}  // namespace funnelras::http

@@ -1,0 +1,21 @@
+#pragma once
+// Where Debian's cpp-httplib (0.11.4) does not do what the server needs, and what it does
+// instead.
+
+#include "httplib_fwd.h"
+
+namespace funnelras::http {
+
+/// Sends what `res` holds, then ends the connection. cpp-httplib decides before routing
+/// whether a connection carries another request, and a "Connection: close" header does not
+/// change its mind: the bytes after a refused head (an unread body) would be read as the next
+/// request. A content provider that reports failure once it has written the whole body does.
+void EndConnectionAfter(httplib::Response& res);
+
+/// Hides "br" in every Accept-Encoding of `req`, so such clients get gzip. Debian's
+/// libcpp-httplib compresses with Brotli at quality 11 whenever a client accepts "br":
+/// ~0.75 s for one paper-fig result (510 kB) and ~2.8 s for three.js, on every request a
+/// browser makes; gzip takes ~30 ms for the same result.
+void RefuseBrotli(httplib::Request& req);
+
+}  // namespace funnelras::http

@@ -1,0 +1,108 @@
+#include "request_limits.h"
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+#include <utility>
+
+#include "funnelras/stop.h"
+#include "problem_details.h"
+
+// After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would
+// rewrite a parameter name inside Eigen's headers.
+#include <httplib.h>
+
+namespace funnelras::http {
+namespace {
+
+std::string FormatNumber(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
+}
+
+// The horizon, iterations and restarts over the limits.
+std::vector<FieldError> WorkErrors(const AlgorithmParams& algorithm, const ServerLimits& limits) {
+  std::vector<FieldError> errors;
+  if (algorithm.horizon > limits.max_horizon) {
+    errors.push_back({"/params/algorithm/horizon",
+                      "horizon " + FormatNumber(algorithm.horizon) + " s: at most " +
+                          FormatNumber(limits.max_horizon) + " s per request (--max-horizon)"});
+  }
+  if (algorithm.max_iterations > limits.max_iterations) {
+    errors.push_back({"/params/algorithm/max_iterations",
+                      std::to_string(algorithm.max_iterations) + " iterations: at most " +
+                          std::to_string(limits.max_iterations) +
+                          " iterations per request (--max-iterations)"});
+  }
+  if (algorithm.restarts > limits.max_restarts) {
+    errors.push_back({"/params/algorithm/restarts", std::to_string(algorithm.restarts) +
+                                                        " restarts: at most " +
+                                                        std::to_string(limits.max_restarts) +
+                                                        " restarts per request (--max-restarts)"});
+  }
+  return errors;
+}
+
+}  // namespace
+
+void CheckLimits(const ServerLimits& limits) {
+  if (limits.max_body_bytes == 0 || limits.max_obstacles == 0 || limits.max_starts == 0 ||
+      !(limits.max_horizon > 0.0) || limits.max_iterations <= 0 || limits.max_restarts < 0 ||
+      limits.budget.count() <= 0) {
+    throw std::invalid_argument("HttpServer: every limit must be positive (restarts may be 0)");
+  }
+}
+
+nlohmann::json LimitsToJson(const ServerLimits& limits) {
+  return {
+      {"max_body_bytes", limits.max_body_bytes}, {"max_obstacles", limits.max_obstacles},
+      {"max_starts", limits.max_starts},         {"max_horizon", limits.max_horizon},
+      {"max_iterations", limits.max_iterations}, {"max_restarts", limits.max_restarts},
+      {"budget_ms", limits.budget.count()},
+  };
+}
+
+std::vector<FieldError> SizeErrors(const nlohmann::json& scenario, const ServerLimits& limits) {
+  std::vector<FieldError> errors;
+  if (!scenario.is_object()) return errors;
+  const auto check = [&](const char* key, std::size_t limit, const char* flag) {
+    const auto it = scenario.find(key);
+    const std::size_t count = it != scenario.end() && it->is_array() ? it->size() : 0;
+    if (count <= limit) return;
+    errors.push_back({std::string("/") + key, std::to_string(count) + " " + key + ": at most " +
+                                                  std::to_string(limit) + " " + key +
+                                                  " per request (" + flag + ")"});
+  };
+  check("obstacles", limits.max_obstacles, "--max-obstacles");
+  check("starts", limits.max_starts, "--max-starts");
+  return errors;
+}
+
+std::optional<SynthesisResult> SynthesizeWithinLimits(const Scenario& scenario,
+                                                      const ServerLimits& limits,
+                                                      const std::atomic<bool>& stopping,
+                                                      const std::string& at,
+                                                      httplib::Response& res) {
+  if (auto errors = WorkErrors(scenario.params.algorithm, limits); !errors.empty()) {
+    SendProblem(res, {422, "limit-exceeded", "", errors.front().message,
+                      Prefixed(at, std::move(errors))});
+    return std::nullopt;
+  }
+  // The cancel flag is the server's own: Stop() ends a running synthesis early instead of
+  // waiting out its budget, and the request still gets its partial answer.
+  const StopCondition stop(StopCondition::Clock::now() + limits.budget, &stopping);
+  try {
+    return funnelras::Synthesize(scenario, SynthesisOptions{}, stop);
+  } catch (const ScenarioError& e) {
+    SendProblem(res, {422, "invalid-scenario", "", e.what(), Prefixed(at, e.errors())});
+    return std::nullopt;
+  }
+}
+
+std::vector<FieldError> Prefixed(const std::string& at, std::vector<FieldError> errors) {
+  for (auto& error : errors) error.pointer = at + error.pointer;
+  return errors;
+}
+
+}  // namespace funnelras::http

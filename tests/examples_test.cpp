@@ -219,6 +219,23 @@ TEST(Cli, UsageErrors) {
             2);
 }
 
+// A flag whose value is unusable is a usage error that names the flag and the value.
+TEST(Cli, BadFlagValueNamesTheFlag) {
+  const Outcome samples = RunCli(
+      "synthesize --max-samples 2 " + Quote(Example("task1").string()), "bad-samples");
+  EXPECT_EQ(samples.status, 2);
+  EXPECT_NE(samples.err.find("--max-samples: "), std::string::npos) << samples.err;
+  EXPECT_NE(samples.err.find("\"2\""), std::string::npos) << samples.err;
+  const Outcome port = RunCli("serve --port 70000", "bad-port");
+  EXPECT_EQ(port.status, 2);
+  EXPECT_NE(port.err.find("--port: "), std::string::npos) << port.err;
+  EXPECT_NE(port.err.find("65535"), std::string::npos) << port.err;
+  const Outcome unknown = RunCli("synthesize --colour " + Quote(Example("task1").string()),
+                                 "unknown-flag");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.err.find("unknown flag \"--colour\""), std::string::npos) << unknown.err;
+}
+
 // The version has one source, project(VERSION) in CMake; the executable reports that.
 TEST(Cli, VersionIsTheProjectVersion) {
   const std::string out_path = ::testing::TempDir() + "funnelras-version.txt";
@@ -245,7 +262,7 @@ TEST(Cli, HelpVersionAndSnapshotUsage) {
   EXPECT_EQ(RunCli("--version > /dev/null", "version").status, 0);
   const Outcome bare = RunCli("snapshot", "snapshot");
   EXPECT_EQ(bare.status, 2);
-  EXPECT_NE(bare.err.find("missing the scenario file"), std::string::npos) << bare.err;
+  EXPECT_NE(bare.err.find("SCENARIO is required"), std::string::npos) << bare.err;
   const std::string paper = Quote(Example("paper-fig").string());
   const Outcome no_output = RunCli("snapshot " + paper, "snapshot-no-output");
   EXPECT_EQ(no_output.status, 2);

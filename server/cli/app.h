@@ -1,0 +1,14 @@
+#pragma once
+// The command line of `funnelras`: one CLI11 parser with the subcommands synthesize, serve and
+// snapshot, --help and --version. Parsing is apart from running, so the tests drive both in
+// process.
+
+namespace funnelras::cli {
+
+/// Parses `argv` (argv[0] the program) and runs the subcommand it names. No exception leaves:
+/// a failure is a message on standard error and an exit status (exit_codes.h). Bad flags and
+/// unknown words are 2 with a message naming them; --help and --version are 0; no
+/// subcommand prints the usage to standard error, 2.
+int Main(int argc, const char* const* argv);
+
+}  // namespace funnelras::cli

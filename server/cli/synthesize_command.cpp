@@ -1,0 +1,89 @@
+#include "synthesize_command.h"
+
+#include <cerrno>
+#include <fstream>
+#include <limits>
+#include <ostream>
+#include <system_error>
+
+#include "exit_codes.h"
+#include "funnelras/codec.h"
+#include "funnelras/error.h"
+#include "funnelras/synthesize.h"
+#include "input.h"
+#include "run_summary.h"
+#include "validators.h"
+
+namespace funnelras::cli {
+
+CLI::App& AddSynthesizeCommand(CLI::App& app, SynthesizeArgs* args) {
+  CLI::App& command = *app.add_subcommand(
+      "synthesize",
+      "Run Algorithm 1 for every start of a scenario.");
+  command.add_option("SCENARIO", args->scenario_path,
+                     "the scenario (funnel-ras/1); - reads standard input")
+      ->type_name("FILE")
+      ->required();
+  command.add_option("-o,--output", args->output_path, "write the result here")
+      ->type_name("RESULT.json");
+  command.add_option("--max-samples", args->max_samples, "samples kept per trajectory, at least 3")
+      ->type_name("N")
+      ->check(WholeNumber(3, std::numeric_limits<int>::max()))
+      ->capture_default_str();
+  command.add_flag("-q,--quiet", args->quiet, "no summary on standard error");
+  command.footer(
+      "The result (funnel-ras-result/1) goes to RESULT.json or standard output, one summary\n"
+      "line per run to standard error.\n"
+      "Exit status: 0 every run succeeded, 1 some run failed or was rejected, 2 unusable input.\n");
+  return command;
+}
+
+int RunSynthesize(const SynthesizeArgs& args, std::ostream& out, std::ostream& err) {
+  const std::optional<Scenario> read = ReadScenario(args.scenario_path, err);
+  if (!read) return kExitUsage;
+  const Scenario& scenario = *read;
+  SynthesisResult result;
+  try {
+    result = Synthesize(scenario);
+  } catch (const ScenarioError& e) {
+    PrintErrors(err, SourceName(args.scenario_path), e.errors());
+    return kExitUsage;
+  }
+
+  codec::ResultJsonOptions options;
+  options.max_samples = args.max_samples;
+  // Strings from the engine are meant to be UTF-8; replace rather than throw if one is not.
+  const std::string body = codec::ResultToJson(scenario, result, options)
+                               .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                           "\n";
+  if (args.output_path) {
+    std::ofstream file(*args.output_path, std::ios::binary | std::ios::trunc);
+    if (!file) {
+      err << "funnelras: cannot write " << *args.output_path << ": "
+          << std::generic_category().message(errno) << "\n";
+      return kExitUsage;
+    }
+    file << body;
+    file.close();
+    if (!file) {
+      err << "funnelras: cannot write " << *args.output_path << "\n";
+      return kExitUsage;
+    }
+  } else {
+    out << body;
+    out.flush();
+  }
+
+  bool all_succeeded = true;
+  for (std::size_t k = 0; k < result.runs.size(); ++k) {
+    const RunResult& run = result.runs[k];
+    if (run.status != RunStatus::kSuccess) all_succeeded = false;
+    if (!args.quiet) err << RunSummary(k, run) << "\n";
+  }
+  if (!args.quiet) {
+    for (const auto& warning : result.warnings) err << "warning: " << warning << "\n";
+  }
+  return all_succeeded ? kExitOk : kExitRunFailed;
+}
+
+}  // namespace funnelras::cli

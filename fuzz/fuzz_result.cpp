@@ -78,7 +78,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   if (!request.result) return 0;
-  const Problem problem = Problem::Make(request.scenario);
+  const Problem& problem = *request.problem;
   const Scenario& scenario = problem.scenario();
   const SynthesisResult& decoded = *request.result;
   fuzz::CheckSizes(problem, decoded);

@@ -242,10 +242,8 @@ Obstacle DecodeObstacle(Decoder& d, const json& value, std::size_t index, const 
   return obstacle;
 }
 
-}  // namespace
-
-Scenario ScenarioFromJson(const nlohmann::json& json_value) {
-  const json& j = json_value;
+/// Types, sizes, unknown and missing fields: everything but the engine's Validate().
+Scenario Decode(const json& j) {
   Decoder d;
   Scenario scenario;
   if (!d.Object(j, "",
@@ -330,9 +328,18 @@ Scenario ScenarioFromJson(const nlohmann::json& json_value) {
   }
 
   if (!d.ok()) throw ScenarioError(d.TakeErrors());
+  return scenario;
+}
+
+}  // namespace
+
+Scenario ScenarioFromJson(const nlohmann::json& json) {
+  Scenario scenario = Decode(json);
   auto problems = Validate(scenario);
   if (!problems.empty()) throw ScenarioError(std::move(problems));
   return scenario;
 }
+
+Problem ProblemFromJson(const nlohmann::json& json) { return Problem::Make(Decode(json)); }
 
 }  // namespace funnelras::codec

@@ -1,4 +1,5 @@
 # HTTP server (cpp-httplib): routes, OpenAPI document, problem+json errors, static web/.
+# One concept a file; the headers beside the sources are private to this library.
 find_package(Threads REQUIRED)
 # Debian ships cpp-httplib split: httplib.h declares, libcpp-httplib.so implements, and the
 # library was built with OpenSSL, zlib and Brotli on. Its pkg-config file carries the matching
@@ -7,17 +8,29 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_path(HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
 add_library(funnelras_http
+  api_handlers.cpp
+  error_answers.cpp
+  example_store.cpp
   http_server.cpp
+  httplib_workarounds.cpp
+  json_body.cpp
   openapi.cpp
+  printable.cpp
+  problem_details.cpp
+  request_guard.cpp
+  request_limits.cpp
+  request_log.cpp
+  route_table.cpp
+  snapshot_route.cpp
+  static_files.cpp
 )
 add_library(funnelras::http ALIAS funnelras_http)
 target_include_directories(funnelras_http PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(funnelras_http SYSTEM PUBLIC ${HTTPLIB_INCLUDE_DIR})
-target_link_libraries(funnelras_http PUBLIC funnelras::codec Threads::Threads PRIVATE funnelras_warnings)
+target_link_libraries(funnelras_http PUBLIC funnelras::codec Threads::Threads
+                      PRIVATE funnelras::version funnelras_warnings)
 target_link_libraries(funnelras_http PUBLIC PkgConfig::CPP_HTTPLIB)
-target_compile_definitions(funnelras_http PUBLIC
-  FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  PRIVATE FUNNELRAS_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(funnelras_http PUBLIC FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET funnelras_snapshot)
   target_link_libraries(funnelras_http PUBLIC funnelras::snapshot)
 endif()

@@ -180,7 +180,7 @@ Request DecodeRequest(const nlohmann::json& body) {
   }
   bool have_scenario = false;
   try {
-    request.scenario = codec::ScenarioFromJson(scenario_json);
+    request.problem.emplace(codec::ProblemFromJson(scenario_json));
     have_scenario = true;
   } catch (const ScenarioError& e) {
     for (const auto& error : e.errors()) errors.push_back({scenario_at + error.pointer, error.message});
@@ -194,7 +194,7 @@ Request DecodeRequest(const nlohmann::json& body) {
   }
   if (have_scenario && wrapped && body.contains("result") && !body["result"].is_null()) {
     try {
-      request.result = ResultFromJson(body["result"], request.scenario, "/result");
+      request.result = ResultFromJson(body["result"], request.problem->scenario(), "/result");
     } catch (const ScenarioError& e) {
       collect(e);
     }
@@ -204,10 +204,10 @@ Request DecodeRequest(const nlohmann::json& body) {
   // (one run per start).
   SynthesisResult runs_only;
   if (request.result) {
-    CheckOptionsOrThrow(request.options, request.scenario, *request.result, "/options");
+    CheckOptionsOrThrow(request.options, request.problem->scenario(), *request.result, "/options");
   } else {
-    runs_only.runs.resize(request.scenario.starts.size());
-    CheckOptionsOrThrow(request.options, request.scenario, runs_only, "/options");
+    runs_only.runs.resize(request.problem->scenario().starts.size());
+    CheckOptionsOrThrow(request.options, request.problem->scenario(), runs_only, "/options");
   }
   return request;
 }

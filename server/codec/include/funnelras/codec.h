@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "funnelras/error.h"
+#include "funnelras/problem.h"
 #include "funnelras/scenario.h"
 #include "funnelras/synthesize.h"
 #include "funnelras/verify.h"
@@ -30,6 +31,10 @@ nlohmann::json ParseJson(std::string_view text);
 /// scenario.h), the model's catalogue parameters (defaults of ModelCatalog(), all of them
 /// written into ModelSpec::parameters). Counts accept 3.0 as 3 but not 2.5.
 Scenario ScenarioFromJson(const nlohmann::json& json);
+
+/// Decodes a scenario as ScenarioFromJson does and makes its Problem, checking it once (by
+/// Problem::Make) instead of once here and again in Synthesize. @throws ScenarioError.
+Problem ProblemFromJson(const nlohmann::json& json);
 
 /// Encodes a scenario with every parameter written out (defaults included).
 nlohmann::json ScenarioToJson(const Scenario& scenario);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "funnelras/problem.h"
 #include "funnelras/render.h"
 #include "funnelras/scenario.h"
 #include "funnelras/synthesize.h"
@@ -27,7 +28,7 @@ SynthesisResult ResultFromJson(const nlohmann::json& json, const Scenario& scena
 render::SnapshotOptions OptionsFromJson(const nlohmann::json& json, const std::string& pointer);
 
 struct Request {
-  Scenario scenario;
+  std::optional<Problem> problem;  // the scenario, checked once; set when DecodeRequest returns
   std::optional<SynthesisResult> result;  // absent: synthesize first
   render::SnapshotOptions options;
 };

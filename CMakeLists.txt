@@ -88,3 +88,13 @@ endif()
 if(FUNNELRAS_BUILD_FUZZ OR (FUNNELRAS_BUILD_TESTS AND FUNNELRAS_BUILD_SERVER))
   add_subdirectory(fuzz)
 endif()
+
+# What scripts/test.sh builds in Release: the programs, the benchmarks and the suites that run
+# there only (the oracle over 1000 arenas, the browser tests, the soak). Every other suite runs
+# once, in the one sanitizer build (the `asan` preset).
+add_custom_target(release_checks)
+foreach(target funnelras oracle_tests engine_bench strategy_report render_bench soak)
+  if(TARGET ${target})
+    add_dependencies(release_checks ${target})
+  endif()
+endforeach()

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Every test: installs what is missing, then
-#   1. the Release build with tests and benchmarks, and the whole CTest suite (browser tests
-#      and the oracle over 1000 arenas included);
+#   1. the Release build of the programs, the benchmarks and the suites that run in Release
+#      only (CMake target release_checks): the oracle over 1000 arenas (label `oracle`), the
+#      browser tests (`browser`) and the soak (`soak`);
 #   2. the one sanitizer build (the `asan` preset: clang, AddressSanitizer +
 #      UndefinedBehaviorSanitizer and libFuzzer coverage on every target; no browser tests or
-#      benchmarks) and the same suite on it but the oracle (label `oracle`, run once in
-#      Release), any report fatal;
+#      benchmarks) and every other suite on it, any report fatal;
 #   3. each libFuzzer target of that build for FUZZ_SECONDS (default 60), side by side, from
 #      the checked-in corpus, with the seed FUZZ_SEED (default 1) so every machine explores the
 #      same inputs.
@@ -36,8 +36,10 @@ if stage release; then
   fi
   (cd web && npm ci --no-audit --no-fund)
   echo "test.sh: [release] build and test (at ${SECONDS} s)"
-  scripts/build.sh -DFUNNELRAS_BUILD_TESTS=ON -DFUNNELRAS_BUILD_BENCH=ON
-  ctest --test-dir build --output-on-failure -j"$jobs"
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFUNNELRAS_BUILD_TESTS=ON -DFUNNELRAS_BUILD_BENCH=ON
+  cmake --build build -j"$jobs" --target release_checks
+  ctest --test-dir build --output-on-failure -j"$jobs" -L '^(oracle|browser|soak)$'
+
 fi
 
 if stage asan; then

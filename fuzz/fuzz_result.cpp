@@ -79,7 +79,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (!request.result) return 0;
   const Problem& problem = *request.problem;
-  const Scenario& scenario = problem.scenario();
   const SynthesisResult& decoded = *request.result;
   fuzz::CheckSizes(problem, decoded);
 
@@ -89,7 +88,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::CheckResultNumbers(first);
   SynthesisResult again;
   try {
-    again = snapshot::ResultFromJson(codec::ParseJson(first.dump()), scenario);
+    again = snapshot::ResultFromJson(codec::ParseJson(first.dump()), problem);
   } catch (const ScenarioError& e) {
     Fail("ResultFromJson rejects what ResultToJson wrote: " + e.errors().front().pointer + ": " +
          e.errors().front().message);

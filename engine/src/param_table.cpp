@@ -7,6 +7,9 @@
 #include "text.h"
 
 namespace funnelras {
+
+using internal::Short;
+
 namespace {
 
 // The field's member of Params, read and written as a ParamValue.
@@ -235,8 +238,6 @@ std::vector<ParamField> MakeTable() {
 }
 #pragma GCC diagnostic pop
 
-std::string Str(double value) { return internal::Short(value); }
-
 double AsNumber(const ParamValue& value) {
   return std::visit(
       [](const auto& v) -> double {
@@ -289,16 +290,16 @@ std::string RangeRule(const ParamField& field) {
   std::string rule;
   if (has_lower && has_upper) {
     rule = std::string("must be in ") + (field.lower.inclusive ? "[" : "(") +
-           Str(field.lower.value) + ", " + Str(field.upper.value) +
+           Short(field.lower.value) + ", " + Short(field.upper.value) +
            (field.upper.inclusive ? "]" : ")");
   } else if (has_lower && field.lower.value == 0.0) {
     rule = field.lower.inclusive ? "must not be negative" : "must be positive";
   } else if (has_lower) {
     rule = (field.lower.inclusive ? "must be at least " : "must be greater than ") +
-           Str(field.lower.value);
+           Short(field.lower.value);
   } else if (has_upper) {
     rule = (field.upper.inclusive ? "must be at most " : "must be less than ") +
-           Str(field.upper.value);
+           Short(field.upper.value);
   } else if (!field.choices.empty()) {
     rule = "must be one of:";
     for (std::size_t k = 0; k < field.choices.size(); ++k) {
@@ -325,7 +326,7 @@ std::optional<std::string> RangeProblem(const ParamField& field, const ParamValu
   const bool below =
       field.upper.inclusive ? number <= field.upper.value : number < field.upper.value;
   if (above && below) return std::nullopt;
-  return RangeRule(field) + " (got " + Str(number) + ")";
+  return RangeRule(field) + " (got " + Short(number) + ")";
 }
 
 std::optional<std::string> RangeProblem(const Params& params, std::string_view pointer) {

@@ -11,9 +11,10 @@
 #include "text.h"
 
 namespace funnelras {
-namespace {
 
-std::string Str(double value) { return internal::Short(value); }
+using internal::Short;
+
+namespace {
 
 bool CheckFinite(FieldErrors& check, const std::string& pointer, const Vector& v) {
   for (Eigen::Index i = 0; i < v.size(); ++i) {
@@ -46,7 +47,7 @@ bool CheckBox(FieldErrors& check, const std::string& pointer, const Box& box, in
   for (int i = 0; i < n; ++i) {
     if (!(box.lower[i] < box.upper[i])) {
       check.Add(JsonPointerAppend(pointer + "/upper", static_cast<std::size_t>(i)),
-                "must be above lower (" + Str(box.lower[i]) + "): the box has no interior");
+                "must be above lower (" + Short(box.lower[i]) + "): the box has no interior");
       return false;
     }
   }
@@ -194,7 +195,7 @@ std::vector<FieldError> Validate(const Scenario& scenario) {
     const Box& x = scenario.state_space;
     if (x.lower.size() == x.upper.size() && x.lower.size() > 0 &&
         !((x.upper - x.lower).array() > 2.0 * radius).all()) {
-      return {{"/params/robot/radius", "a robot of radius " + Str(radius) +
+      return {{"/params/robot/radius", "a robot of radius " + Short(radius) +
                                            " does not fit in the state space"}};
     }
   }
@@ -215,7 +216,7 @@ std::vector<FieldError> Validate(const Scenario& scenario) {
       (void)Grown(*scenario.obstacles[j].shape, grow);
     } catch (const std::invalid_argument& e) {
       return {{JsonPointerAppend("/obstacles", j),
-               "grown by " + grown + " (" + Str(grow) + ") it is no longer a valid shape (" +
+               "grown by " + grown + " (" + Short(grow) + ") it is no longer a valid shape (" +
                    e.what() + ")"}};
     }
   }
@@ -225,7 +226,7 @@ std::vector<FieldError> Validate(const Scenario& scenario) {
   if (!errors.empty() && clearance && *clearance > 0.0) {
     // The user's own clearance made the arena unusable: say so where it was set, too.
     errors.push_back({"/params/verify/clearance",
-                      "a clearance of " + Str(*clearance) +
+                      "a clearance of " + Short(*clearance) +
                           " grows the obstacles until the arena no longer works: " +
                           errors.front().pointer + " " + errors.front().message});
   }
@@ -301,9 +302,9 @@ std::vector<FieldError> ValidateArena(const Scenario& scenario) {
       const double bound = RhoInfBound(scenario, i);
       if (!(p.funnel.rho_inf > 0.0 && p.funnel.rho_inf < bound)) {
         check.Add("/params/funnel/rho_inf",
-                  "must be in (0, " + Str(bound) + ") for component " + std::to_string(i) +
+                  "must be in (0, " + Short(bound) + ") for component " + std::to_string(i) +
                       " (eqn:perform: min(ρ0, |T_i − η_i| / max(c̲_i, c̄_i))), got " +
-                      Str(p.funnel.rho_inf));
+                      Short(p.funnel.rho_inf));
         break;
       }
     }
@@ -316,10 +317,10 @@ std::vector<FieldError> ValidateArena(const Scenario& scenario) {
           RoomBeside(*obstacle.shape, scenario.state_space, p.circumvent.margin_height);
       if (p.adaptation.mu >= room) {
         check.Add("/params/adaptation/mu",
-                  "μ = " + Str(p.adaptation.mu) + " cannot work here: the widest gap beside "
-                  "obstacle \"" + obstacle.id + "\" is " + Str(room) +
+                  "μ = " + Short(p.adaptation.mu) + " cannot work here: the widest gap beside "
+                  "obstacle \"" + obstacle.id + "\" is " + Short(room) +
                   ", and the adaptive funnel must open by μ beyond the obstacle inside the "
-                  "state space (MATH.md Erratum 3); use μ < " + Str(room));
+                  "state space (MATH.md Erratum 3); use μ < " + Short(room));
         break;
       }
     }

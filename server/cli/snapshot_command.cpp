@@ -107,7 +107,7 @@ int RunSnapshot(const SnapshotArgs& args, std::ostream& out, std::ostream& err) 
       return kExitUsage;
     }
     try {
-      result = snapshot::ResultFromJson(codec::ParseJson(*result_text), scenario);
+      result = snapshot::ResultFromJson(codec::ParseJson(*result_text), problem);
     } catch (const ScenarioError& e) {
       PrintErrors(err, *args.result_path, e.errors());
       return kExitUsage;

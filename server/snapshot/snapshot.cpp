@@ -73,13 +73,13 @@ std::optional<T> Whole(const json& value, const std::string& pointer, FieldError
 
 }  // namespace
 
-SynthesisResult ResultFromJson(const nlohmann::json& document, const Scenario& scenario,
+SynthesisResult ResultFromJson(const nlohmann::json& document, const Problem& problem,
                                const std::string& pointer) {
+  const Scenario& scenario = problem.scenario();
   SynthesisResult result = codec::ResultFromJson(document, scenario, pointer);
   FieldErrors errors(kMaxErrors);
-  const auto model = MakeModel(scenario.model);
   for (std::size_t k = 0; k < result.runs.size(); ++k) {
-    CheckDrawable(result.runs[k], scenario.state_space, model->constrained(),
+    CheckDrawable(result.runs[k], scenario.state_space, problem.model().constrained(),
                   JsonPointerAppend(JsonPointerAppend(pointer, "runs"), k), &errors);
   }
   errors.ThrowIfAny();
@@ -194,7 +194,7 @@ Request DecodeRequest(const nlohmann::json& body) {
   }
   if (have_scenario && wrapped && body.contains("result") && !body["result"].is_null()) {
     try {
-      request.result = ResultFromJson(body["result"], request.problem->scenario(), "/result");
+      request.result = ResultFromJson(body["result"], *request.problem, "/result");
     } catch (const ScenarioError& e) {
       collect(e);
     }

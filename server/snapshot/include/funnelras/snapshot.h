@@ -15,11 +15,11 @@
 namespace funnelras::snapshot {
 
 /// Decodes, from a result document (funnel-ras-result/1), what a snapshot draws: the codec's
-/// ResultFromJson (status, reason, trajectory and funnel, sizes checked against the scenario),
-/// and then that every sample can be drawn (within 1000 state-space widths of the arena).
-/// `pointer` prefixes every error's pointer ("/result" in a request body).
+/// ResultFromJson (status, reason, trajectory and funnel, sizes checked against the problem's
+/// scenario), and then that every sample can be drawn (within 1000 state-space widths of the
+/// arena). `pointer` prefixes every error's pointer ("/result" in a request body).
 /// @throws ScenarioError with every problem found (at most 50).
-SynthesisResult ResultFromJson(const nlohmann::json& json, const Scenario& scenario,
+SynthesisResult ResultFromJson(const nlohmann::json& json, const Problem& problem,
                                const std::string& pointer = "");
 
 /// Decodes {"width", "height", "view", "azimuth", "elevation", "run", "components"}, every

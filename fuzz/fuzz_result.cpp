@@ -97,11 +97,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   // The options were checked against this result, and the decoder refuses samples more than
   // 1000 widths outside the state space (a state at -1.8e308 once mapped to an infinite
-  // pixel): every sample it accepts has a finite pixel position.
+  // pixel) and times before 0 (t = -1e308 once put a sample at an infinite height): every
+  // sample of a drawn run has a finite pixel position.
   const auto& constrained = problem.model().constrained();
   const int i = constrained[static_cast<std::size_t>(request.options.components[0])];
   const int j = constrained[static_cast<std::size_t>(request.options.components[1])];
-  for (const RunResult& run : decoded.runs) {
+  for (std::size_t r = 0; r < decoded.runs.size(); ++r) {
+    // The frame fits the runs drawn: another run's samples have no place in this picture.
+    if (request.options.run && static_cast<std::size_t>(*request.options.run) != r) continue;
+    const RunResult& run = decoded.runs[r];
     if (run.trajectory.empty()) continue;
     for (std::size_t k : {std::size_t{0}, run.trajectory.size() - 1}) {
       const Vector& x = run.trajectory.x[k];

@@ -2,7 +2,6 @@
 // trajectory and funnel, each checked against the scenario's sizes.
 
 #include <cmath>
-#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -75,11 +74,14 @@ std::vector<double> Times(const json& object, const std::string& pointer, FieldE
     errors->Add(here, "expected an array of times");
     return times;
   }
-  double previous = -std::numeric_limits<double>::infinity();
+  // A run starts at t = 0, so no time comes before it (a time of -1e308 once put a sample
+  // of a drawn run at an infinite height in the snapshot's tube, found by fuzzing).
+  double previous = 0.0;
   for (std::size_t k = 0; k < object["t"].size(); ++k) {
     const json& item = object["t"][k];
     if (!item.is_number() || !std::isfinite(item.get<double>()) || item.get<double>() < previous) {
-      errors->Add(At(here, k), "expected a finite time, not before the one before it");
+      errors->Add(At(here, k), k == 0 ? "expected a finite time of 0 s or later"
+                                      : "expected a finite time, not before the one before it");
       if (errors->full()) break;
       continue;
     }

@@ -327,6 +327,7 @@ constexpr const char* kDocument = R"json({
         }
       },
       "Numbers": { "type": "array", "items": { "type": "number" } },
+      "Times": { "type": "array", "items": { "type": "number", "minimum": 0 }, "description": "seconds from the run's start, in order" },
       "Box": {
         "type": "object",
         "additionalProperties": false,
@@ -410,14 +411,14 @@ constexpr const char* kDocument = R"json({
           "circumvents": { "type": "array", "items": { "$ref": "#/components/schemas/Circumvent" } },
           "trajectory": {
             "type": "object", "required": ["t", "x", "u"],
-            "properties": { "t": { "$ref": "#/components/schemas/Numbers" },
+            "properties": { "t": { "$ref": "#/components/schemas/Times" },
                             "x": { "type": "array", "items": { "$ref": "#/components/schemas/Numbers" } },
                             "u": { "type": "array", "items": { "$ref": "#/components/schemas/Numbers" } },
                             "tolerance": { "type": "number", "description": "the polyline through these samples lies within this distance of the continuous path, and the path within it of the polyline" } }
           },
           "funnel": {
             "type": "object", "required": ["t", "lower", "upper"],
-            "properties": { "t": { "$ref": "#/components/schemas/Numbers" },
+            "properties": { "t": { "$ref": "#/components/schemas/Times" },
                             "lower": { "type": "array", "items": { "$ref": "#/components/schemas/Numbers" } },
                             "upper": { "type": "array", "items": { "$ref": "#/components/schemas/Numbers" } } }
           },

@@ -21,11 +21,12 @@ constexpr std::size_t kMaxErrors = 50;
 
 // The arena is drawn to scale, so a sample far outside it has no pixel (a state at -1.8e308
 // maps to an infinite one, found by fuzzing). Samples of the constrained components and funnel
-// bounds must lie within kDrawableWidths widths of the state space.
+// bounds must lie within kDrawableWidths widths of the state space, times within
+// kDrawableWidths horizons of the start (t = 1.8e308 once overflowed the tube's height).
 constexpr double kDrawableWidths = 1000.0;
 
 void CheckDrawable(const RunResult& run, const Box& space, const std::vector<int>& constrained,
-                   const std::string& pointer, FieldErrors* errors) {
+                   double horizon, const std::string& pointer, FieldErrors* errors) {
   const auto check = [&](double v, Eigen::Index c, const std::string& at) {
     const double width = space.upper[c] - space.lower[c];
     if (v < space.lower[c] - kDrawableWidths * width ||
@@ -37,6 +38,15 @@ void CheckDrawable(const RunResult& run, const Box& space, const std::vector<int
     return true;
   };
   const Trajectory& tr = run.trajectory;
+  // Time is drawn to scale too: up the tube, which is as tall as the longest run.
+  for (std::size_t k = 0; k < tr.t.size(); ++k) {
+    if (tr.t[k] > kDrawableWidths * horizon) {
+      errors->Add(pointer + JsonPointer({"trajectory", "t", std::to_string(k)}),
+                  "lies more than 1000 horizons past the start (got " + json(tr.t[k]).dump() +
+                      " s, the horizon is " + json(horizon).dump() + " s): it cannot be drawn");
+      return;
+    }
+  }
   for (std::size_t k = 0; k < tr.x.size(); ++k) {
     for (std::size_t c = 0; c < constrained.size(); ++c) {
       const auto ci = static_cast<Eigen::Index>(c);
@@ -80,7 +90,7 @@ SynthesisResult ResultFromJson(const nlohmann::json& document, const Problem& pr
   FieldErrors errors(kMaxErrors);
   for (std::size_t k = 0; k < result.runs.size(); ++k) {
     CheckDrawable(result.runs[k], scenario.state_space, problem.model().constrained(),
-                  JsonPointerAppend(JsonPointerAppend(pointer, "runs"), k), &errors);
+                  scenario.params.algorithm.horizon, JsonPointerAppend(JsonPointerAppend(pointer, "runs"), k), &errors);
   }
   errors.ThrowIfAny();
   return result;

@@ -18,7 +18,8 @@ double Radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
 }  // namespace
 
 Eigen::Vector3d Frame::World(double xi, double xj, double t) const {
-  return {(xi - center_i) / scale, (xj - center_j) / scale, kTubeHeight * t / t_top};
+  // t / t_top first: kTubeHeight · t overflows for t near the largest double.
+  return {(xi - center_i) / scale, (xj - center_j) / scale, kTubeHeight * (t / t_top)};
 }
 
 Frame FrameFor(const Box& state_space, int ci, int cj, double t_end) {

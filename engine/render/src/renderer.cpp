@@ -2,6 +2,8 @@
 // framebuffer object resolved into a single-sample one with glBlitFramebuffer, then
 // glReadPixels and a row flip into PNG order.
 
+#include <malloc.h>
+
 #include <cstddef>
 #include <cstring>
 #include <mutex>
@@ -52,6 +54,10 @@ void main() { fragment = shade; }
 // Pixel samples above this many use two samples per pixel rather than four: a 4096 × 4096
 // snapshot then needs about 270 MB of multisample buffers instead of 540.
 constexpr long kFourSampleLimit = 4096L * 2048L;
+
+// Framebuffers up to this many pixels (full HD) are kept for the next snapshot of that size;
+// larger ones are freed after their snapshot.
+constexpr long kKeptPixels = 1920L * 1080L;
 
 // Makes the context current for a scope and releases it after, so any thread may render.
 class CurrentScope {
@@ -222,6 +228,21 @@ struct Renderer::Impl {
     fbo_samples = samples;
   }
 
+  // Gives back what a large snapshot took: its framebuffers (270 MB for 4096 × 4096), the
+  // vertex storage, and the heap pages the GL library freed (glibc keeps freed memory in
+  // its arenas until trimmed: one 4096² snapshot left the server at 710 MB).
+  void Shrink() {
+    DeleteFramebuffers();
+    gl.BindBuffer(GL_ARRAY_BUFFER, buffer);
+    gl.BufferData(GL_ARRAY_BUFFER, 0, nullptr, GL_STREAM_DRAW);
+    // The rasterizer holds the last framebuffer's storage until it draws into another: a
+    // clear of the context's own 1-pixel buffer lets go of it.
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    gl.Finish();
+    malloc_trim(0);
+  }
+
   Image Draw(const internal::SceneGeometry& scene, int width, int height) {
     Framebuffers(width, height);
     // One buffer for every pass, each pass a range of it.
@@ -356,7 +377,9 @@ Image Renderer::Render(const Problem& problem, const SynthesisResult& result,
   const internal::SceneGeometry scene = internal::BuildScene(problem, result, options);
   std::lock_guard<std::mutex> lock(impl_->mutex);
   CurrentScope current(*impl_->context);
-  return impl_->Draw(scene, options.width, options.height);
+  Image image = impl_->Draw(scene, options.width, options.height);
+  if (static_cast<long>(options.width) * options.height > kKeptPixels) impl_->Shrink();
+  return image;
 }
 
 }  // namespace funnelras::render

@@ -325,6 +325,12 @@ std::vector<Hostile> Catalogue() {
                Post(paper, "application/json",
                     {std::string("Content-Length: ").append(std::to_string(paper.size() + 100))}),
                -1, "", std::nullopt, "", Delivery::kWholeHalfClose});
+  // A whole request, then the client shuts its write side (as `curl --no-keepalive` may, or
+  // a script that is done sending): cpp-httplib 0.11.4 checks that the socket is alive
+  // before it writes, by a peek that reads the half-close as a close, and drops the answer
+  // (its log still says 200). A library limit, pinned here: clients must keep both ways open.
+  c.push_back({"Content-Length", "whole request, then the client half-closes", Post(paper), -1,
+               "", std::nullopt, "", Delivery::kWholeHalfClose});
   c.push_back({"Content-Length", "Content-Length longer, client waits",
                Post(paper, "application/json",
                     {std::string("Content-Length: ").append(std::to_string(paper.size() + 100))}),
@@ -356,22 +362,22 @@ std::vector<Hostile> Catalogue() {
   bad_http("not HTTP", "GARBAGE\r\n\r\n");
   bad_http("method only", "GET\r\n\r\n");
   bad_http("no version", "GET /api/v1/health\r\n\r\n");
-  bad_http("HTTP/9.9", "GET /api/v1/health HTTP/9.9\r\nHost: x\r\n\r\n");
-  bad_http("lowercase method", "get /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n");
-  bad_http("unknown method", "BREW /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n");
+  bad_http("HTTP/9.9", "GET /api/v1/health HTTP/9.9\r\nHost: localhost\r\n\r\n");
+  bad_http("lowercase method", "get /api/v1/health HTTP/1.1\r\nHost: localhost\r\n\r\n");
+  bad_http("unknown method", "BREW /api/v1/health HTTP/1.1\r\nHost: localhost\r\n\r\n");
   bad_http("NUL in the target",
-           std::string("GET /api/v1/he\0alth HTTP/1.1\r\nHost: x\r\n\r\n", 42));
+           std::string("GET /api/v1/he\0alth HTTP/1.1\r\nHost: localhost\r\n\r\n", 49));
   // cpp-httplib skips a header line it cannot parse and answers the rest; the line never
   // reaches another field. (RFC 9112 would have a 400; a library limit, not ours to patch.)
   const std::string close = "Connection: close\r\n";
   c.push_back({"request line/headers", "header without a colon (skipped)",
-               "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n" + close + "NoColonHere\r\n\r\n", 200,
+               "GET /api/v1/health HTTP/1.1\r\nHost: localhost\r\n" + close + "NoColonHere\r\n\r\n", 200,
                "", std::nullopt});
   c.push_back({"request line/headers", "space in a header name (skipped)",
-               "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n" + close + "Bad Name: y\r\n\r\n", 200,
+               "GET /api/v1/health HTTP/1.1\r\nHost: localhost\r\n" + close + "Bad Name: y\r\n\r\n", 200,
                "", std::nullopt});
   c.push_back({"request line/headers", "folded header (skipped)",
-               "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n" + close + "X-A: a\r\n  folded\r\n\r\n",
+               "GET /api/v1/health HTTP/1.1\r\nHost: localhost\r\n" + close + "X-A: a\r\n  folded\r\n\r\n",
                200, "", std::nullopt});
   bad_http("binary junk", [] {
     std::mt19937 random(7);

@@ -767,7 +767,7 @@ TEST_F(ServerTest, BadRequestsGetProblemsWithPointers) {
 TEST_F(ServerTest, MissingContentTypeIs415) {
   const std::string body = PaperFig().dump();
   const std::string response = RawExchange(running_.port(),
-                                           "POST /api/v1/synthesize HTTP/1.1\r\nHost: x\r\n"
+                                           "POST /api/v1/synthesize HTTP/1.1\r\nHost: localhost\r\n"
                                            "Connection: close\r\nContent-Length: " +
                                                std::to_string(body.size()) + "\r\n\r\n" + body);
   EXPECT_EQ(RawStatus(response), 415) << response;
@@ -855,7 +855,7 @@ TEST_F(ServerTest, StaticFilesCannotEscapeTheWebDirectory) {
     EXPECT_EQ(result->body.find(kSentinel), std::string::npos);
     // ...and byte for byte, with nothing normalized on the way.
     const std::string raw = RawExchange(
-        running_.port(), "GET " + path + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+        running_.port(), "GET " + path + " HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n");
     EXPECT_NE(RawStatus(raw), 200) << raw;
     EXPECT_EQ(raw.find(kSentinel), std::string::npos) << raw;
   }
@@ -934,7 +934,7 @@ TEST_F(ServerTest, ASlowRequestDoesNotBlockOthers) {
   address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   ASSERT_EQ(connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
   const std::string head =
-      "POST /api/v1/synthesize HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+      "POST /api/v1/synthesize HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n"
       "Content-Length: 1000\r\n\r\n{";
   ASSERT_EQ(send(fd, head.data(), head.size(), MSG_NOSIGNAL), static_cast<ssize_t>(head.size()));
   for (int k = 0; k < 3; ++k) {

@@ -60,8 +60,9 @@ int Run(int argc, const char* const* argv) {
   app.footer(
       "funnelras SUBCOMMAND --help lists the subcommand's flags.\n"
       "Exit status: 0 done; 1 a run failed or was rejected (synthesize), the server could not\n"
-      "start (serve); 2 bad arguments or unusable input; 3 not in this build; 4 no GL context\n"
-      "or drawing failed (snapshot).\n");
+      "start (serve); 2 bad arguments or unusable input; 3 not in this build, or the port is\n"
+      "taken (serve); 4 no GL context"
+      " or drawing failed (snapshot).\n");
 
   try {
     app.parse(argc, argv);

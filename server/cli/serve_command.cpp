@@ -86,10 +86,6 @@ CLI::App& AddServeCommand(CLI::App& app, ServeArgs* args) {
   command.add_option("--examples", o.examples_dir, "example scenarios (default: <source>/examples, else ./examples)")
       ->type_name("DIR")
       ->capture_default_str();
-  // One thread would let a single slow synthesis block every other request.
-  command.add_option("--threads", o.threads, "worker threads, at least 2 (default: hardware concurrency)")
-      ->type_name("N")
-      ->check(WholeNumber(2, kMaxInt));
   command.add_option("--max-body", limits.max_body_bytes, "largest request body; K and M are KiB, MiB")
       ->type_name("BYTES")
       ->transform(CLI::Validator(CLI::AsSizeValue(false)).description(""))
@@ -120,6 +116,25 @@ CLI::App& AddServeCommand(CLI::App& app, ServeArgs* args) {
   AddMilliseconds(command, "--budget-ms", &limits.budget,
                   "wall-clock budget per synthesis; past it the partial result is returned "
                   "marked stopped");
+  command.add_option("--threads", o.threads, "syntheses and renders at once, at least 2 (default: the cores)")
+      ->type_name("N")
+      ->check(WholeNumber(2, kMaxInt));
+  AddMilliseconds(command, "--queue-wait-ms", &o.queue_wait,
+                  "a synthesis or render waits this long for a free slot, then gets 503");
+  command.add_option("--io-threads", o.io_threads,
+                     "connections served at once; past them the idlest is closed")
+      ->type_name("N")
+      ->check(WholeNumber(2, 100000))
+      ->capture_default_str();
+  AddMilliseconds(command, "--request-timeout-ms", &o.request_timeout,
+                  "a request's head and body must arrive, and its answer be taken, within this");
+  AddMilliseconds(command, "--grace-ms", &o.grace,
+                  "on SIGINT or SIGTERM, requests in hand get this long before every "
+                  "connection is closed");
+  command.add_option("--allow-host", o.allowed_hosts,
+                     "a Host name to answer besides localhost, IP addresses and --host "
+                     "(repeatable); others get 421")
+      ->type_name("NAME");
   AddMilliseconds(command, "--read-timeout-ms", &o.read_timeout,
                   "a client silent this long mid-request is disconnected");
   AddMilliseconds(command, "--write-timeout-ms", &o.write_timeout,
@@ -128,7 +143,8 @@ CLI::App& AddServeCommand(CLI::App& app, ServeArgs* args) {
   command.footer(
       "API v1 is described by GET /api/v1/openapi.json. Stops cleanly on SIGINT or SIGTERM.\n"
       "Each request is logged to stderr as: METHOD PATH STATUS DURATION ms.\n"
-      "Exit status: 0 after a clean stop, 1 the server cannot start, 2 bad flags.\n");
+      "Exit status: 0 after a clean stop, 1 the server cannot start, 2 bad flags, 3 the port is\n"
+      "taken (or not this user's to bind).\n");
   return command;
 }
 
@@ -192,6 +208,9 @@ int RunServe(const ServeArgs& args) {
     }
     std::cerr << "stopped\n";
     return kExitOk;
+  } catch (const BindError& e) {
+    std::cerr << "funnelras serve: " << e.what() << "\n";
+    return kExitCannotBind;
   } catch (const std::exception& e) {
     std::cerr << "funnelras serve: " << e.what() << "\n";
     return kExitRunFailed;

@@ -1,6 +1,7 @@
 # HTTP server (cpp-httplib): routes, OpenAPI document, problem+json errors, static web/.
 # One concept a file; the headers beside the sources are private to this library.
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 for the page's CSP hash
 # Debian ships cpp-httplib split: httplib.h declares, libcpp-httplib.so implements, and the
 # library was built with OpenSSL, zlib and Brotli on. Its pkg-config file carries the matching
 # -D flags; without them httplib::Request has a different layout than the library's (ODR).
@@ -9,6 +10,8 @@ pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_path(HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
 add_library(funnelras_http
   api_handlers.cpp
+  connection_pool.cpp
+  cpu_slots.cpp
   error_answers.cpp
   example_store.cpp
   http_server.cpp
@@ -28,7 +31,7 @@ add_library(funnelras::http ALIAS funnelras_http)
 target_include_directories(funnelras_http PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(funnelras_http SYSTEM PUBLIC ${HTTPLIB_INCLUDE_DIR})
 target_link_libraries(funnelras_http PUBLIC funnelras::codec Threads::Threads
-                      PRIVATE funnelras::version funnelras_warnings)
+                      PRIVATE funnelras::version funnelras_warnings OpenSSL::Crypto)
 target_link_libraries(funnelras_http PUBLIC PkgConfig::CPP_HTTPLIB)
 target_compile_definitions(funnelras_http PUBLIC FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET funnelras_snapshot)

@@ -37,7 +37,7 @@ void ApiHandlers::Root(httplib::Response& res) const {
                     {}});
 }
 
-void ApiHandlers::Health(httplib::Response& res) const {
+void ApiHandlers::Health(httplib::Response& res, const Json& load) const {
   SendJson(res, {
                     {"status", "ok"},
                     {"service", "funnelras"},
@@ -51,6 +51,7 @@ void ApiHandlers::Health(httplib::Response& res) const {
                     {"renderer", false},
 #endif
                     {"limits", LimitsToJson(options_.limits)},
+                    {"load", load},
                 });
 }
 
@@ -65,9 +66,11 @@ void ApiHandlers::GetExample(const httplib::Request& req, httplib::Response& res
   }
   try {
     (void)codec::ParseJson(*text);
-  } catch (const ScenarioError& e) {
+  } catch (const ScenarioError&) {
+    // Not its text: the parser's message quotes the bytes it stopped at.
     SendProblem(res, {500, "internal-error", "",
-                      "example \"" + name + "\" is not JSON: " + e.what(), e.errors()});
+                      "example \"" + name + "\" cannot be served: its file is not valid JSON",
+                      {}});
     return;
   }
   res.status = 200;

@@ -4,6 +4,8 @@
 
 #include <atomic>
 
+#include <nlohmann/json.hpp>
+
 #include "example_store.h"
 #include "funnelras/http_server.h"
 #include "httplib_fwd.h"
@@ -17,8 +19,9 @@ class ApiHandlers {
 
   /// GET /: reached only when the static mount found no index.html; a 404 that says so.
   void Root(httplib::Response& res) const;
-  /// GET /api/v1/health: version, formats, threads, whether a renderer is built, limits.
-  void Health(httplib::Response& res) const;
+  /// GET /api/v1/health: version, formats, threads, whether a renderer is built, limits and
+  /// `load` (what the connections and the CPU slots carry now).
+  void Health(httplib::Response& res, const nlohmann::json& load) const;
   /// GET /api/v1/examples.
   void ListExamples(httplib::Response& res) const;
   /// GET /api/v1/examples/{name}: the file as it is, a 500 if it is not JSON.

@@ -8,6 +8,7 @@
 #include "httplib_workarounds.h"
 #include "json_body.h"
 #include "printable.h"
+#include "request_guard.h"
 #include "problem_details.h"
 #include "route_table.h"
 
@@ -52,9 +53,7 @@ bool RestateAsProblem(const httplib::Request& req, httplib::Response& res,
       SendProblem(res, {404, "not-found", "", "no route for " + Printable(where), {}});
       break;
     case 413: {
-      const std::string message = "the request body exceeds the limit of " +
-                                  std::to_string(max_body_bytes) + " bytes (--max-body)";
-      SendProblem(res, {413, "body-too-large", "", message, {{"", message}}});
+      SendProblem(res, BodyTooLarge(max_body_bytes));
       // The rest of the body was never read; the connection cannot carry another request.
       EndConnectionAfter(res);
       break;

@@ -21,6 +21,16 @@ bool IsExampleName(const std::string& name) {
                      [](unsigned char c) { return std::isalnum(c) != 0 || c == '-' || c == '_'; });
 }
 
+// Whether `file`, links resolved, lies inside the directory `dir` (canonical): a link in the
+// examples folder to a file elsewhere is not an example.
+bool Inside(const fs::path& dir, const fs::path& file) {
+  std::error_code ec;
+  const fs::path real = fs::canonical(file, ec);
+  if (ec) return false;
+  const auto [end, _] = std::mismatch(dir.begin(), dir.end(), real.begin(), real.end());
+  return end == dir.end();
+}
+
 std::optional<std::string> ReadFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
@@ -34,11 +44,12 @@ std::optional<std::string> ReadFile(const fs::path& path) {
 nlohmann::json ExampleStore::List() const {
   std::vector<fs::path> files;
   std::error_code ec;
-  if (!dir_.empty() && fs::is_directory(dir_, ec)) {
-    for (const auto& entry : fs::directory_iterator(dir_, ec)) {
+  const fs::path dir = dir_.empty() ? fs::path() : fs::canonical(dir_, ec);
+  if (!dir.empty() && fs::is_directory(dir, ec)) {
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
       const fs::path& file = entry.path();
       if (entry.is_regular_file(ec) && file.extension() == ".json" &&
-          IsExampleName(file.stem().string())) {
+          IsExampleName(file.stem().string()) && Inside(dir, file)) {
         files.push_back(file);
       }
     }
@@ -65,7 +76,11 @@ nlohmann::json ExampleStore::List() const {
 
 std::optional<std::string> ExampleStore::Find(const std::string& name) const {
   if (!IsExampleName(name) || dir_.empty()) return std::nullopt;
-  return ReadFile(dir_ / (name + ".json"));
+  std::error_code ec;
+  const fs::path dir = fs::canonical(dir_, ec);
+  const fs::path file = dir / (name + ".json");
+  if (ec || !Inside(dir, file)) return std::nullopt;
+  return ReadFile(file);
 }
 
 }  // namespace funnelras::http

@@ -20,7 +20,8 @@ class ExampleStore {
   nlohmann::json List() const;
 
   /// The text of the example `name`, or nothing when there is none. Only a file stem
-  /// (letters, digits, '-', '_') names an example, so no name reaches outside the directory.
+  /// (letters, digits, '-', '_') names an example, so no name reaches outside the directory,
+  /// and a file that is a link to one outside it is no example.
   std::optional<std::string> Find(const std::string& name) const;
 
  private:

@@ -34,4 +34,11 @@ void RefuseBrotli(httplib::Request& req) {
   }
 }
 
+void LimitRanges(httplib::Request& req) {
+  if (req.ranges.size() <= 1 && req.path.rfind("/api/", 0) != 0) return;
+  // Both: the file handler answers 206 whenever the header is there.
+  req.ranges.clear();
+  req.headers.erase("Range");
+}
+
 }  // namespace funnelras::http

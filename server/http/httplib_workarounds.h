@@ -17,5 +17,10 @@ void EndConnectionAfter(httplib::Response& res);
 /// ~0.75 s for one paper-fig result (510 kB) and ~2.8 s for three.js, on every request a
 /// browser makes; gzip takes ~30 ms for the same result.
 void RefuseBrotli(httplib::Request& req);
+/// Drops the ranges of `req` where the server answers whole: on the API (a range of a
+/// computed answer means nothing, and cpp-httplib wrote 400 ranges of a 286 kB result as a
+/// 114 MB multipart answer) and on files asked for more than one range (1500 ranges of
+/// index.html came back as 9.4 MB). One range of a file is served as asked.
+void LimitRanges(httplib::Request& req);
 
 }  // namespace funnelras::http

@@ -22,7 +22,7 @@ constexpr const char* kDocument = R"json({
   "info": {
     "title": "FunnelRAS API",
     "summary": "Funnel-based reach-avoid-stay controller synthesis over HTTP.",
-    "description": "Send a scenario (arena, model, starts, gains); get back, per start, the closed-form controller Algorithm 1 found (its circumvents), the closed-loop trajectory, the input and the funnel bounds. Every error is application/problem+json (RFC 9457) whose errors list names the JSON pointer of each bad field. Each request is bounded (body size, obstacles, starts, horizon, iterations, restarts, wall-clock budget); a bound hit is a 4xx naming the bound and the flag that sets it.",
+    "description": "Send a scenario (arena, model, starts, gains); get back, per start, the closed-form controller Algorithm 1 found (its circumvents), the closed-loop trajectory, the input and the funnel bounds. Every error is application/problem+json (RFC 9457) whose errors list names the JSON pointer of each bad field. Each request is bounded (body size, obstacles, starts, horizon, iterations, restarts, wall-clock budget); a bound hit is a 4xx naming the bound and the flag that sets it. A request whose Host is not a name this server answers to gets 421 (and one without Host, in HTTP/1.1, 400): a page on a name rebound to this machine cannot reach it. Syntheses and renders run in a few CPU slots; a request that finds them busy past --queue-wait-ms gets 503 with Retry-After. API answers carry Cache-Control: no-store and ignore Range.",
     "license": { "name": "see the project's README" }
   },
   "servers": [ { "url": "http://127.0.0.1:8080", "description": "funnelras serve (defaults)" } ],
@@ -139,6 +139,7 @@ constexpr const char* kDocument = R"json({
           "431": { "$ref": "#/components/responses/Problem" },
           "422": { "$ref": "#/components/responses/Problem" },
           "500": { "$ref": "#/components/responses/Problem" },
+          "503": { "$ref": "#/components/responses/Problem" },
           "default": { "$ref": "#/components/responses/Problem" }
         }
       }
@@ -230,7 +231,12 @@ constexpr const char* kDocument = R"json({
           },
           "threads": { "type": "integer", "minimum": 2 },
           "renderer": { "type": "boolean" },
-          "limits": { "$ref": "#/components/schemas/Limits" }
+          "limits": { "$ref": "#/components/schemas/Limits" },
+          "load": {
+            "type": "object", "required": ["connections", "cpu"],
+            "description": "what the server carries now: its connections (I/O threads busy, queued, closed when idlest for a new one (evicted), past their deadline (timed_out)) and its CPU slots for syntheses and renders (busy, waiting, refused with 503)",
+            "properties": { "connections": { "type": ["object", "null"] }, "cpu": { "type": "object" } }
+          }
         }
       },
       "Limits": {

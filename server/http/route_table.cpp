@@ -8,6 +8,8 @@
 
 #include <httplib.h>
 
+#include "connection_pool.h"
+
 namespace funnelras::http {
 namespace {
 
@@ -25,11 +27,13 @@ RouteInfo RouteTable::Add(httplib::Server& server, const std::string& method,
   // (The server's exception handler is a second net for anything thrown outside handlers.)
   auto guarded = [handler = std::move(handler)](const httplib::Request& req,
                                                 httplib::Response& res) {
+    ConnectionPool::RequestInHand();
     try {
       handler(req, res);
     } catch (...) {
       SendInternalError(res, std::current_exception());
     }
+    ConnectionPool::Answering();
   };
   const std::string pattern = PatternOf(path);
   if (method == "GET") {

@@ -2,9 +2,9 @@
 // The HTTP front door (API v1): the engine for the browser and for scripts.
 //
 // Routes, problem+json errors (RFC 9457), the bounds on each request and the static
-// front-end live here; the engine and the codec do the work. Every handler runs on a bounded
-// pool of worker threads, so one slow synthesis never blocks the others, and every synthesis
-// runs under a wall-clock budget, so no request holds a worker for longer than that.
+// front-end live here; the engine and the codec do the work. Connections are served by a pool
+// of I/O threads with a deadline per request; syntheses and renders run in a few CPU slots
+// (the cores) under a wall-clock budget, so cheap requests never wait behind them.
 
 #include <atomic>
 #include <chrono>
@@ -13,6 +13,7 @@
 #include <iosfwd>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,8 +43,25 @@ struct ServerOptions {
   int port = 8080;                     // 0: any free port (see port())
   std::filesystem::path web_dir;       // the static front-end; empty: none
   std::filesystem::path examples_dir;  // scenarios served under /api/v1/examples
+  /// Host names requests may carry besides localhost, *.localhost, IP literals and `host`
+  /// (--allow-host); any other gets 421, so a page on a name rebound to this machine cannot
+  /// reach the API.
+  std::vector<std::string> allowed_hosts;
   ServerLimits limits;
-  int threads = 0;              // worker threads; 0: hardware concurrency, at least 2
+  /// Syntheses and renders at once (--threads); 0: hardware concurrency, at least 2. A
+  /// request that finds them all busy waits up to queue_wait, then gets 503.
+  int threads = 0;
+  std::chrono::milliseconds queue_wait{10000};  // --queue-wait-ms
+  /// Connections served at once (--io-threads): each open connection holds one of these
+  /// while it sends its request or takes its answer; past them, the connection idle the
+  /// longest is closed for a new one.
+  int io_threads = 64;
+  /// A request's head and body must be in, and an answer taken, within this long
+  /// (--request-timeout-ms): a client trickling bytes is disconnected however it paces them.
+  std::chrono::milliseconds request_timeout{10000};
+  /// On Stop(), requests in hand get this long to finish before every connection is closed
+  /// (--grace-ms).
+  std::chrono::milliseconds grace{5000};
   std::ostream* log = nullptr;  // one line per request; nullptr: no request log
   /// A client that sends nothing for this long while the server waits for its request line,
   /// headers or body loses its connection, so a stalled client frees its worker
@@ -60,6 +78,12 @@ struct RouteInfo {
   std::string path;
 };
 
+/// The address cannot be bound: the port is taken (by another server, say) or not ours to use.
+class BindError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class HttpServer {
  public:
   /// @throws std::invalid_argument if a limit is not positive or threads is negative.
@@ -69,10 +93,10 @@ class HttpServer {
   HttpServer& operator=(const HttpServer&) = delete;
 
   /// Binds options.host:options.port (0: any free port). Returns the bound port.
-  /// @throws std::runtime_error if the address cannot be bound.
+  /// @throws BindError if the address cannot be bound.
   int Bind();
   /// Binds options.host on a free port, whatever options.port says. Returns the port.
-  /// @throws std::runtime_error if no port can be bound.
+  /// @throws BindError if no port can be bound.
   int BindToAnyPort();
   /// Serves until Stop(), on the calling thread. Binds first if not bound yet.
   /// Returns false if serving failed; true after a Stop().
@@ -86,7 +110,7 @@ class HttpServer {
 
   /// The bound port, or 0 before binding.
   int port() const { return port_; }
-  /// Number of worker threads requests run on.
+  /// Syntheses and renders that run at once.
   int threads() const { return threads_; }
   const ServerOptions& options() const { return options_; }
   /// Every route with its method, for the test that keeps the OpenAPI document true.

@@ -49,11 +49,12 @@ std::string InlineScriptHashes(const fs::path& index) {
 StaticFiles::StaticFiles(const fs::path& web_dir) {
   std::error_code ec;
   if (!web_dir.empty() && fs::is_directory(web_dir, ec)) root_ = fs::canonical(web_dir, ec);
-  // Styles may be inline: the plotting library sets them on its own elements.
+  // Styles may be inline: the plotting library sets them on its own elements. data: and
+  // blob: URLs are the page's own exports (a canvas read back for a PNG download).
   policy_ = "default-src 'self'; script-src 'self'" +
             (root_.empty() ? std::string() : InlineScriptHashes(root_ / "index.html")) +
             "; style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; "
-            "connect-src 'self'; object-src 'none'; base-uri 'none'; form-action 'none'; "
+            "connect-src 'self' data: blob:; object-src 'none'; base-uri 'none'; form-action 'none'; "
             "frame-ancestors 'none'";
 }
 

@@ -4,6 +4,13 @@ target_include_directories(engine_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(engine_bench PRIVATE funnelras::engine benchmark::benchmark
                       funnelras_warnings)
 
+# The codec: ParseJson on 1 MiB hostile bodies, `build/bench/codec_bench`.
+if(TARGET funnelras_codec)
+  add_executable(codec_bench codec_bench.cpp)
+  target_link_libraries(codec_bench PRIVATE funnelras::codec benchmark::benchmark
+                        funnelras_warnings)
+endif()
+
 # Strategies compared on seeded arena families: `build/bench/strategy_report [ARENAS_PER_FAMILY]`.
 add_executable(strategy_report strategy_report.cpp ${PROJECT_SOURCE_DIR}/tests/arenas.cpp
                ${PROJECT_SOURCE_DIR}/tests/test_util.cpp)

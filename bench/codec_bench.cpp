@@ -1,0 +1,102 @@
+// Codec figures: ParseJson on hostile request bodies of 1 MiB (the server's default --max-body:
+// it bounds a body's size, not its shape), each built to stress one part of the parser.
+//   build/bench/codec_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "funnelras/codec.h"
+
+namespace funnelras::codec {
+namespace {
+
+constexpr std::size_t kBodyBytes = std::size_t{1} << 20;
+
+enum class Body {
+  kEmptyObjects,    // {"extra":{"k0":{},"k1":{},…}}
+  kEmptyArrays,     // {"extra":{"k0":[],"k1":[],…}}
+  kSmallNumbers,    // [0,1,…,999,0,1,…]
+  kDeepNesting,     // [{"a":[{"a":[…60 levels…]}]},…]
+  kEscapedStrings,  // ["\"\\\n\u00e9…",…], strings of 4 KiB
+  kManyKeys,        // {"k0":0,"k1":1,…}
+};
+
+// `open`, then `part(k)` for k = 0, 1, … (comma separated) until the body reaches kBodyBytes,
+// then `close`. Returns the body; `count` is how many parts it holds.
+template <typename Part>
+std::string Repeat(const std::string& open, Part part, const std::string& close,
+                   std::size_t& count) {
+  std::string body = open;
+  for (count = 0; body.size() + close.size() < kBodyBytes; ++count) {
+    if (count > 0) body += ',';
+    body += part(count);
+  }
+  return body + close;
+}
+
+std::string MakeBody(Body kind, std::size_t& count) {
+  switch (kind) {
+    case Body::kEmptyObjects:
+      return Repeat(R"({"extra":{)",
+                    [](std::size_t k) { return "\"k" + std::to_string(k) + "\":{}"; }, "}}", count);
+    case Body::kEmptyArrays:
+      return Repeat(R"({"extra":{)",
+                    [](std::size_t k) { return "\"k" + std::to_string(k) + "\":[]"; }, "}}", count);
+    case Body::kSmallNumbers:
+      return Repeat(
+          "[", [](std::size_t k) { return std::to_string(k % 1000); }, "]", count);
+    case Body::kDeepNesting: {
+      // 30 object-in-array pairs: 61 levels with the outer array, just under the limit of 64.
+      std::string deep;
+      for (int level = 0; level < 30; ++level) deep += R"({"a":[)";
+      deep += "1";
+      for (int level = 0; level < 30; ++level) deep += "]}";
+      return Repeat(
+          "[", [&deep](std::size_t) { return deep; }, "]", count);
+    }
+    case Body::kEscapedStrings: {
+      std::string text = "\"";
+      while (text.size() < 4096) text += R"(\"\\\n\t\u00e9\ud83d\ude00)";
+      text += '"';
+      return Repeat(
+          "[", [&text](std::size_t) { return text; }, "]", count);
+    }
+    case Body::kManyKeys:
+      return Repeat(
+          "{",
+          [](std::size_t k) {
+            return "\"k" + std::to_string(k) + "\":" + std::to_string(k % 1000);
+          },
+          "}", count);
+  }
+  return "";
+}
+
+void BM_ParseHostileBody(benchmark::State& state, Body kind) {
+  std::size_t count = 0;
+  const std::string body = MakeBody(kind, count);
+  for (auto _ : state) {
+    nlohmann::json parsed = ParseJson(body);
+    benchmark::DoNotOptimize(parsed);
+  }
+  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(body.size()));
+  state.counters["parts"] = static_cast<double>(count);
+}
+BENCHMARK_CAPTURE(BM_ParseHostileBody, empty_objects, Body::kEmptyObjects)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ParseHostileBody, empty_arrays, Body::kEmptyArrays)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ParseHostileBody, small_numbers, Body::kSmallNumbers)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ParseHostileBody, deep_nesting, Body::kDeepNesting)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ParseHostileBody, escaped_strings, Body::kEscapedStrings)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ParseHostileBody, many_keys, Body::kManyKeys)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace funnelras::codec
+
+BENCHMARK_MAIN();

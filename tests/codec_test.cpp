@@ -849,6 +849,62 @@ TEST(ParseJson, RejectsDeepNesting) {
   EXPECT_EQ(ParseErrors(std::string(65, '[') + std::string(65, ']')).size(), 1u);
 }
 
+TEST(ParseJson, DepthLimitIsSixtyFourLevelsOfAnyKind) {
+  // 64 levels, objects and arrays alternating: {"a":[{"a":[…]}]}.
+  auto nested = [](int levels) {
+    std::string open, close;
+    for (int level = 0; level < levels; ++level) {
+      open += level % 2 == 0 ? R"({"a":)" : "[";
+      close = (level % 2 == 0 ? "}" : "]") + close;
+    }
+    return open + "1" + close;
+  };
+  const json accepted = ParseJson(nested(64));
+  EXPECT_EQ(accepted.at(json::json_pointer("/a/0/a/0/a")).size(), 1u);
+
+  // The 65th level is refused with the pointer of the value that opens it: /a/0 repeated 32
+  // times, the array of the 64th level holding it at index 0.
+  const auto errors = ParseErrors(nested(65));
+  ASSERT_EQ(errors.size(), 1u);
+  std::string expected;
+  for (int pair = 0; pair < 32; ++pair) expected += "/a/0";
+  EXPECT_EQ(errors[0].pointer, expected);
+  EXPECT_EQ(errors[0].message, "nesting deeper than 64 levels is not accepted");
+}
+
+TEST(ParseJson, DuplicateKeyInANestedArrayElement) {
+  const auto errors = ParseErrors(R"({"a": [{}, [], 7, {"b": 1, "c": {"b": 2}, "b": 3}]})");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].pointer, "/a/3/b");
+  EXPECT_EQ(errors[0].message, R"(duplicate key "b")");
+  // The pointer escapes the key (RFC 6901).
+  EXPECT_EQ(ParseErrors(R"({"x": [{"a/b~": 1, "a/b~": 2}]})").at(0).pointer, "/x/0/a~1b~0");
+}
+
+// Bodies of about 1 MB made of many small containers: every one is kept (the parser stays
+// linear in their number; codec_bench times it).
+TEST(ParseJson, KeepsEightyFiveThousandSiblingContainers) {
+  constexpr int kCount = 85000;
+  std::string objects = R"({"name": "x", "extra": {)";
+  for (int k = 0; k < kCount; ++k) {
+    objects += (k > 0 ? ",\"k" : "\"k") + std::to_string(k) + "\":{}";
+  }
+  objects += "}}";
+  EXPECT_GT(objects.size(), 1000000u);
+  const json parsed_objects = ParseJson(objects);
+  ASSERT_EQ(parsed_objects.at("extra").size(), static_cast<std::size_t>(kCount));
+  EXPECT_EQ(parsed_objects.at("extra").at("k84999"), json::object());
+  EXPECT_EQ(parsed_objects.at("name"), "x");
+
+  std::string arrays = "[";
+  for (int k = 0; k < kCount; ++k) arrays += k > 0 ? ",[]" : "[]";
+  arrays += ",[1]]";
+  const json parsed_arrays = ParseJson(arrays);
+  ASSERT_EQ(parsed_arrays.size(), static_cast<std::size_t>(kCount) + 1);
+  EXPECT_EQ(parsed_arrays.at(kCount - 1), json::array());
+  EXPECT_EQ(parsed_arrays.at(kCount), json::array({1}));
+}
+
 TEST(ParseJson, DuplicateKeyInAScenarioFile) {
   std::ifstream in(std::string(FUNNELRAS_EXAMPLES_DIR) + "/task1.json");
   ASSERT_TRUE(in);

@@ -19,6 +19,8 @@ inline constexpr const char* kResultFormat = "funnel-ras-result/1";
 
 /// Parses JSON text. Duplicate keys in an object and nesting deeper than 64 levels are
 /// refused (with the pointer of the key or of the container that goes too deep).
+/// Takes time linear in the text's length, but for a factor log n on each key of an object of
+/// n keys.
 /// @throws ScenarioError with pointer "" and the byte position for a syntax error.
 nlohmann::json ParseJson(std::string_view text);
 

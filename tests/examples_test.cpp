@@ -2,6 +2,7 @@
 // synthesizes, and encodes; and the `funnelras` executable does the same from the shell.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -145,9 +146,12 @@ std::string Quote(const std::string& text) {
   return out + "'";
 }
 
-// Runs `funnelras ARGS` through the shell, standard error captured.
+// Runs `funnelras ARGS` through the shell, standard error captured (in a file of this process's
+// own: CTest runs the tests of one binary as processes side by side, and two that shared
+// "funnelras-version.err" once removed each other's).
 Outcome RunCli(const std::string& args, const std::string& tag) {
-  const std::string err_path = ::testing::TempDir() + "funnelras-" + tag + ".err";
+  const std::string err_path = ::testing::TempDir() + "funnelras-" + tag + "-" +
+                               std::to_string(getpid()) + ".err";
   const std::string command =
       Quote(FUNNELRAS_CLI) + " " + args + " 2> " + Quote(err_path) + " < /dev/null";
   const int raw = std::system(command.c_str());

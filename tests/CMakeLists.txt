@@ -77,6 +77,8 @@ if(FUNNELRAS_BUILD_RENDER)
   funnelras_add_test(render_tests
     SOURCES render_test.cpp test_util.cpp
     LIBS funnelras::render)
+  # The backend test reaches the context factories (a library that cannot be loaded).
+  target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/render/src)
 endif()
 
 # The independent oracle (tests/oracle/) the engine is checked against, with the seeded arena

@@ -19,6 +19,7 @@
 
 #include "funnelras/render.h"
 #include "funnelras/synthesize.h"
+#include "gl_context.h"
 #include "test_util.h"
 
 namespace funnelras {
@@ -373,6 +374,25 @@ TEST(RenderBackendTest, AutoPicksAWorkingBackendOrSaysWhyNone) {
     const std::string what = e.what();
     EXPECT_NE(what.find("OSMesa"), std::string::npos) << what;
     EXPECT_NE(what.find("EGL"), std::string::npos) << what;
+  }
+}
+
+// A backend whose library is not there (as on a machine without Mesa's OSMesa or EGL) says
+// so, naming the library and dlopen's reason, instead of crashing or throwing.
+TEST(RenderBackendTest, ABackendWhoseLibraryCannotBeLoadedSaysWhy) {
+  struct Backend {
+    const char* name;
+    std::unique_ptr<render::internal::GlContext> (*create)(std::string*, const char*);
+  };
+  for (const Backend& backend : {Backend{"OSMesa", &render::internal::CreateOsMesaContext},
+                                 Backend{"EGL", &render::internal::CreateEglContext}}) {
+    const char* missing = "libfunnelras-no-such-gl.so.1";
+    std::string why;
+    EXPECT_EQ(backend.create(&why, missing), nullptr) << backend.name;
+    if (why.find("not in this build") != std::string::npos) continue;
+    const std::string expected = std::string(backend.name) + ": cannot load " + missing + ": ";
+    EXPECT_EQ(why.rfind(expected, 0), 0u) << why;                   // starts with it
+    EXPECT_NE(why.find("No such file"), std::string::npos) << why;  // dlerror()'s reason
   }
 }
 

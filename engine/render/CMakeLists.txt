@@ -1,7 +1,9 @@
-# Off-screen renderer: the only target that links GL. Two context backends, chosen at run time:
+# Off-screen renderer: the only target that uses GL. Two context backends, chosen at run time:
 # OSMesa (libosmesa6-dev; gone from Mesa >= 25.1) and EGL on Mesa's surfaceless platform
-# (libegl-dev). Either may be missing at build time, not both. GL entry points are loaded from
-# the backend (OSMesaGetProcAddress, eglGetProcAddress), so libGL itself is never linked.
+# (libegl-dev). Either may be missing at build time, not both. Neither library is linked: the
+# backend opens it with dlopen on first use (gl_library.h), so a program that draws nothing
+# never loads Mesa, LLVM and the rest; their headers give only the types. GL entry points come
+# from the backend (OSMesaGetProcAddress, eglGetProcAddress), so libGL is never linked either.
 add_library(funnelras_render
   src/font.cpp
   src/ticks.cpp
@@ -14,6 +16,7 @@ add_library(funnelras_render
   src/options.cpp
   src/png.cpp
   src/gl_functions.cpp
+  src/gl_library.cpp
   src/gl_osmesa.cpp
   src/gl_egl.cpp
   src/renderer.cpp
@@ -24,13 +27,14 @@ target_include_directories(funnelras_render
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(funnelras_render SYSTEM PRIVATE ${FUNNELRAS_GLCOREARB_DIR})
 target_compile_features(funnelras_render PUBLIC cxx_std_20)
-target_link_libraries(funnelras_render PUBLIC funnelras::engine PRIVATE PNG::PNG funnelras_warnings)
-if(FUNNELRAS_OSMESA_FOUND)
-  target_link_libraries(funnelras_render PRIVATE PkgConfig::FUNNELRAS_OSMESA)
-  target_compile_definitions(funnelras_render PRIVATE FUNNELRAS_RENDER_HAVE_OSMESA)
-endif()
-if(FUNNELRAS_EGL_FOUND)
-  target_link_libraries(funnelras_render PRIVATE PkgConfig::FUNNELRAS_EGL)
-  target_compile_definitions(funnelras_render PRIVATE FUNNELRAS_RENDER_HAVE_EGL)
-endif()
+target_link_libraries(funnelras_render PUBLIC funnelras::engine
+                      PRIVATE PNG::PNG ${CMAKE_DL_LIBS} funnelras_warnings)
+foreach(backend OSMESA EGL)
+  if(FUNNELRAS_${backend}_FOUND)
+    target_include_directories(funnelras_render SYSTEM PRIVATE
+                               ${FUNNELRAS_${backend}_INCLUDE_DIRS})
+    target_compile_options(funnelras_render PRIVATE ${FUNNELRAS_${backend}_CFLAGS_OTHER})
+    target_compile_definitions(funnelras_render PRIVATE FUNNELRAS_RENDER_HAVE_${backend})
+  endif()
+endforeach()
 set_target_properties(funnelras_render PROPERTIES POSITION_INDEPENDENT_CODE ON)

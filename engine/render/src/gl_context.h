@@ -21,8 +21,15 @@ class GlContext {
   virtual GlProc GetProc(const char* name) = 0;
 };
 
-/// Each returns nullptr and says why in `*why` when the backend cannot start here.
-std::unique_ptr<GlContext> CreateOsMesaContext(std::string* why);
-std::unique_ptr<GlContext> CreateEglContext(std::string* why);
+/// The sonames each backend opens on first use (gl_library.h), as a linked program would.
+inline constexpr const char* kOsMesaLibrary = "libOSMesa.so.8";
+inline constexpr const char* kEglLibrary = "libEGL.so.1";
+
+/// Each returns nullptr and says why in `*why` when the backend cannot start here, its
+/// library cannot be loaded included. The default library is opened once per process and kept;
+/// another `library` (tests: one that is missing) is opened anew on each call.
+std::unique_ptr<GlContext> CreateOsMesaContext(std::string* why,
+                                               const char* library = kOsMesaLibrary);
+std::unique_ptr<GlContext> CreateEglContext(std::string* why, const char* library = kEglLibrary);
 
 }  // namespace funnelras::render::internal

@@ -11,9 +11,11 @@
 
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string>
 
 #include "funnelras/render.h"
+#include "gl_library.h"
 
 namespace funnelras::render::internal {
 namespace {
@@ -35,12 +37,42 @@ bool HasExtension(const char* list, const char* name) {
   return false;
 }
 
+// The EGL functions used, from the library opened at run time; the header gives the types.
+struct EglApi {
+  static constexpr const char* kLibrary = kEglLibrary;
+  decltype(&::eglGetProcAddress) GetProcAddress = nullptr;
+  decltype(&::eglQueryString) QueryString = nullptr;
+  decltype(&::eglInitialize) Initialize = nullptr;
+  decltype(&::eglBindAPI) BindAPI = nullptr;
+  decltype(&::eglCreateContext) CreateContext = nullptr;
+  decltype(&::eglMakeCurrent) MakeCurrent = nullptr;
+  decltype(&::eglDestroyContext) DestroyContext = nullptr;
+  decltype(&::eglGetError) GetError = nullptr;
+
+  static std::optional<EglApi> Load(const char* soname, std::string* why) {
+    const auto library = GlLibrary::Open(soname, why);
+    EglApi api;
+    if (!library || !library->Find("eglGetProcAddress", &api.GetProcAddress, why) ||
+        !library->Find("eglQueryString", &api.QueryString, why) ||
+        !library->Find("eglInitialize", &api.Initialize, why) ||
+        !library->Find("eglBindAPI", &api.BindAPI, why) ||
+        !library->Find("eglCreateContext", &api.CreateContext, why) ||
+        !library->Find("eglMakeCurrent", &api.MakeCurrent, why) ||
+        !library->Find("eglDestroyContext", &api.DestroyContext, why) ||
+        !library->Find("eglGetError", &api.GetError, why)) {
+      return std::nullopt;
+    }
+    return api;
+  }
+};
+
 class EglContext final : public GlContext {
  public:
-  EglContext(EGLDisplay display, EGLContext context) : display_(display), context_(context) {}
+  EglContext(const EglApi& api, EGLDisplay display, EGLContext context)
+      : api_(api), display_(display), context_(context) {}
   ~EglContext() override {
-    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    eglDestroyContext(display_, context_);
+    api_.MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    api_.DestroyContext(display_, context_);
     // The display is shared by every EGL user of the process; terminating it here would pull
     // it from under another renderer, so it stays initialised.
   }
@@ -48,34 +80,40 @@ class EglContext final : public GlContext {
   EglContext& operator=(const EglContext&) = delete;
 
   void MakeCurrent() override {
-    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
-      throw RenderError("EGL: eglMakeCurrent failed: " + EglErrorText(eglGetError()));
+    if (!api_.MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
+      throw RenderError("EGL: eglMakeCurrent failed: " + EglErrorText(api_.GetError()));
     }
   }
   void Release() override {
-    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    api_.MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   }
   GlProc GetProc(const char* name) override {
     // EGL_KHR_get_all_proc_addresses: core functions too.
-    return reinterpret_cast<GlProc>(eglGetProcAddress(name));
+    return reinterpret_cast<GlProc>(api_.GetProcAddress(name));
   }
 
  private:
+  EglApi api_;
   EGLDisplay display_;
   EGLContext context_;
 };
 
 }  // namespace
 
-std::unique_ptr<GlContext> CreateEglContext(std::string* why) {
-  const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+std::unique_ptr<GlContext> CreateEglContext(std::string* why, const char* library) {
+  const std::optional<EglApi> api = LoadApi<EglApi>(library, why);
+  if (!api) {
+    *why = "EGL: " + *why;
+    return nullptr;
+  }
+  const char* client = api->QueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   if (!HasExtension(client, "EGL_MESA_platform_surfaceless")) {
     *why = "EGL: the EGL library offers no EGL_MESA_platform_surfaceless (is Mesa's EGL, "
            "libegl-mesa0, installed?)";
     return nullptr;
   }
   auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
-      eglGetProcAddress("eglGetPlatformDisplayEXT"));
+      api->GetProcAddress("eglGetPlatformDisplayEXT"));
   if (get_platform_display == nullptr) {
     *why = "EGL: eglGetPlatformDisplayEXT is missing";
     return nullptr;
@@ -83,19 +121,19 @@ std::unique_ptr<GlContext> CreateEglContext(std::string* why) {
   EGLDisplay display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY,
                                             nullptr);
   EGLint major = 0, minor = 0;
-  if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) {
-    *why = "EGL: cannot initialise the surfaceless display: " + EglErrorText(eglGetError()) +
+  if (display == EGL_NO_DISPLAY || !api->Initialize(display, &major, &minor)) {
+    *why = "EGL: cannot initialise the surfaceless display: " + EglErrorText(api->GetError()) +
            " (is libgl1-mesa-dri, Mesa's software driver, installed?)";
     return nullptr;
   }
-  const char* extensions = eglQueryString(display, EGL_EXTENSIONS);
+  const char* extensions = api->QueryString(display, EGL_EXTENSIONS);
   if (!HasExtension(extensions, "EGL_KHR_surfaceless_context") ||
       !HasExtension(extensions, "EGL_KHR_no_config_context")) {
     *why = "EGL: the display lacks EGL_KHR_surfaceless_context or EGL_KHR_no_config_context";
     return nullptr;
   }
-  if (!eglBindAPI(EGL_OPENGL_API)) {
-    *why = "EGL: desktop OpenGL is not available: " + EglErrorText(eglGetError());
+  if (!api->BindAPI(EGL_OPENGL_API)) {
+    *why = "EGL: desktop OpenGL is not available: " + EglErrorText(api->GetError());
     return nullptr;
   }
   const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3,
@@ -103,12 +141,12 @@ std::unique_ptr<GlContext> CreateEglContext(std::string* why) {
                                EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                EGL_NONE};
-  EGLContext context = eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
+  EGLContext context = api->CreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
   if (context == EGL_NO_CONTEXT) {
-    *why = "EGL: no OpenGL 3.3 core context: " + EglErrorText(eglGetError());
+    *why = "EGL: no OpenGL 3.3 core context: " + EglErrorText(api->GetError());
     return nullptr;
   }
-  return std::make_unique<EglContext>(display, context);
+  return std::make_unique<EglContext>(*api, display, context);
 }
 
 }  // namespace funnelras::render::internal
@@ -117,7 +155,7 @@ std::unique_ptr<GlContext> CreateEglContext(std::string* why) {
 
 namespace funnelras::render::internal {
 
-std::unique_ptr<GlContext> CreateEglContext(std::string* why) {
+std::unique_ptr<GlContext> CreateEglContext(std::string* why, const char* /*library*/) {
   *why = "EGL: not in this build (no egl found by pkg-config)";
   return nullptr;
 }

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <string>
+
 #include "funnelras/verify.h"
 #include "test_util.h"
 
@@ -116,6 +119,30 @@ TEST(SynthesizeTest, DeadlineStopsAndMarksThePartialResult) {
   EXPECT_TRUE(r.stopped);
   for (const auto& run : r.runs) EXPECT_EQ(run.status, RunStatus::kStopped) << run.reason;
   EXPECT_FALSE(r.warnings.empty());
+}
+
+// A deadline already past: every strategy, with and without input-limit tuning, stops in its
+// first simulation's first poll (one log entry, the start sample alone) and reports stopped
+// with a reason, never success. Promptness is counted in work, not timed.
+TEST(SynthesizeTest, AnExpiredDeadlineStopsEveryStrategyAtOnceAndNeverSucceeds) {
+  const StopCondition expired(StopCondition::Clock::now() - std::chrono::seconds(1), nullptr);
+  for (Strategy strategy : {Strategy::kPaper, Strategy::kProjection, Strategy::kSearch}) {
+    for (double input_limit : {0.0, 50.0}) {
+      Scenario s = testing::PaperFig();
+      s.params.algorithm.strategy = strategy;
+      s.params.controller.input_limit = input_limit;
+      SCOPED_TRACE(std::string(ToString(strategy)) + ", input limit " + std::to_string(input_limit));
+      const SynthesisResult r = Synthesize(s, {}, expired);
+      EXPECT_TRUE(r.stopped);
+      ASSERT_EQ(r.runs.size(), s.starts.size());
+      for (const auto& run : r.runs) {
+        EXPECT_EQ(run.status, RunStatus::kStopped) << run.reason;
+        EXPECT_NE(run.reason.find("stopped"), std::string::npos) << run.reason;
+        EXPECT_LE(run.log.size(), 1u);
+        EXPECT_LE(run.trajectory.size(), 1u);
+      }
+    }
+  }
 }
 
 TEST(SynthesizeTest, InvalidScenarioThrowsWithPointers) {

@@ -32,6 +32,31 @@ TEST(VerifyTest, DetectsAnObstacleThatTheRunIgnored) {
   EXPECT_LT(*v.metrics.min_clearance, 0.0);
 }
 
+// A verification cut short verifies nothing: never ok, marked stopped, and the metrics say
+// their distance bound was not established instead of stating one.
+TEST(VerifyTest, AVerificationTheDeadlineCutsShortIsNeverOk) {
+  const Scenario s = testing::PaperFig();
+  const Problem problem = Problem::Make(s);
+  const RunResult run = Synthesize(problem).runs[0];
+  ASSERT_EQ(run.status, RunStatus::kSuccess) << run.reason;
+  ASSERT_GT(run.trajectory.size(), 64u);  // more samples than one poll's worth
+  ASSERT_TRUE(Verify(problem, run).ok());
+  const StopCondition expired(StopCondition::Clock::now() - std::chrono::seconds(1), nullptr);
+  const Verification v = Verify(problem, run, expired);
+  EXPECT_FALSE(v.ok());
+  EXPECT_TRUE(v.stopped);
+  ASSERT_FALSE(v.violations.empty());
+  EXPECT_NE(v.violations.back().find("not fully verified"), std::string::npos);
+  const Metrics full = ComputeMetrics(problem, run.trajectory);
+  const Metrics cut = ComputeMetrics(problem, run.trajectory, expired);
+  EXPECT_TRUE(std::isfinite(full.clearance_tolerance));
+  EXPECT_FALSE(std::isfinite(cut.clearance_tolerance));
+  // What it does state is still true: the gap at the samples it measured.
+  ASSERT_TRUE(cut.min_clearance && full.min_clearance);
+  EXPECT_GE(*cut.min_clearance, *full.min_clearance);
+  EXPECT_EQ(cut.max_abs_input, full.max_abs_input);
+}
+
 TEST(VerifyTest, DetectsATamperedFunnel) {
   const Scenario s = testing::Task1();
   RunResult run = Synthesize(s).runs[0];

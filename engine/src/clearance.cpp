@@ -200,12 +200,20 @@ constexpr int kMostSplits = 200000;
 
 std::optional<DistanceBracket> MinimumDistance(const HermitePath& path,
                                                const std::vector<const Shape*>& shapes,
-                                               double offset, double tolerance) {
+                                               double offset, double tolerance,
+                                               const StopCondition& stop) {
   if (shapes.empty() || path.samples() == 0) return std::nullopt;
   DistanceBracket best;
   best.upper = kInfinity;
+  // Cut short before every piece has a bound: the samples seen give the upper bound only.
+  const auto unbounded = [&best] {
+    best.lower = -kInfinity;
+    best.stopped = true;
+    return best;
+  };
   // The samples themselves: the upper bound to prune with.
   for (std::size_t k = 0; k < path.samples(); ++k) {
+    if ((k & 63) == 63 && stop.ShouldStop()) return unbounded();
     for (std::size_t j = 0; j < shapes.size(); ++j) {
       const double d = shapes[j]->SignedDistance(path.sample(k)) - offset;
       if (d < best.upper) {
@@ -247,6 +255,7 @@ std::optional<DistanceBracket> MinimumDistance(const HermitePath& path,
   for (const Shape* shape : shapes) bounds.push_back(shape->BoundingBox());
   const int n = path.dimension();
   for (std::size_t k = 0; k < path.segments(); ++k) {
+    if ((k & 63) == 63 && stop.ShouldStop()) return unbounded();
     const double bulge = 0.125 * path.CurvatureBound(k, 0.0, 1.0);
     const auto p0 = path.sample(k);
     const auto p1 = path.sample(k + 1);
@@ -268,6 +277,11 @@ std::optional<DistanceBracket> MinimumDistance(const HermitePath& path,
   for (int splits = 0; !queue.empty() && splits < kMostSplits; ++splits) {
     const Piece piece = queue.top();
     if (piece.lower >= best.upper - tolerance) break;
+    // Every piece left keeps its bound: cut short, the bracket is only wider.
+    if ((splits & 255) == 255 && stop.ShouldStop()) {
+      best.stopped = true;
+      break;
+    }
     queue.pop();
     const Shape& shape = *shapes[static_cast<std::size_t>(piece.shape)];
     const double mid = 0.5 * (piece.s0 + piece.s1);
@@ -290,28 +304,34 @@ namespace {
 
 /// The first (or last) s in [s0, s1] of segment k where the curve comes closer than the
 /// threshold, depth first from the near end. `budget` counts the pieces it may still look at;
-/// when it runs out the piece at hand counts as closer (as a lower bound under the threshold
-/// says it may be).
+/// when it runs out, or `stop` fires (polled every 256 pieces; it then empties the budget),
+/// the piece at hand counts as closer (as a lower bound under the threshold says it may be).
 std::optional<double> Extreme(Bounder& bounder, const Shape& shape, std::size_t k, double s0,
-                              double s1, double offset, double threshold, bool first, int* budget) {
+                              double s1, double offset, double threshold, bool first, int* budget,
+                              const StopCondition& stop) {
   if (bounder.Lower(shape, k, s0, s1) - offset >= threshold) return std::nullopt;
   const double end = first ? s0 : s1;
   if (bounder.At(shape, k, end) - offset < threshold) return end;
   if (s1 - s0 <= kShortestPiece || --*budget <= 0) return end;
+  if ((*budget & 255) == 0 && stop.ShouldStop()) {
+    *budget = 0;
+    return end;
+  }
   if (bounder.TightLower(shape, k, s0, s1) - offset >= threshold) return std::nullopt;
   const double mid = 0.5 * (s0 + s1);
   const double near0 = first ? s0 : mid, near1 = first ? mid : s1;
   const double far0 = first ? mid : s0, far1 = first ? s1 : mid;
-  if (auto s = Extreme(bounder, shape, k, near0, near1, offset, threshold, first, budget)) {
+  if (auto s = Extreme(bounder, shape, k, near0, near1, offset, threshold, first, budget, stop)) {
     return s;
   }
-  return Extreme(bounder, shape, k, far0, far1, offset, threshold, first, budget);
+  return Extreme(bounder, shape, k, far0, far1, offset, threshold, first, budget, stop);
 }
 
 }  // namespace
 
 std::optional<std::pair<double, double>> CloserThan(const HermitePath& path, const Shape& shape,
-                                                    double offset, double threshold) {
+                                                    double offset, double threshold,
+                                                    const StopCondition& stop) {
   if (path.samples() == 0) return std::nullopt;
   if (path.segments() == 0) {
     if (shape.SignedDistance(path.sample(0)) - offset < threshold) {
@@ -323,13 +343,13 @@ std::optional<std::pair<double, double>> CloserThan(const HermitePath& path, con
   std::optional<double> enter, exit;
   int budget = kMostSplits;
   for (std::size_t k = 0; k < path.segments() && !enter; ++k) {
-    if (auto s = Extreme(bounder, shape, k, 0.0, 1.0, offset, threshold, true, &budget)) {
+    if (auto s = Extreme(bounder, shape, k, 0.0, 1.0, offset, threshold, true, &budget, stop)) {
       enter = path.time(k, *s);
     }
   }
   if (!enter) return std::nullopt;
   for (std::size_t k = path.segments(); k-- > 0 && !exit;) {
-    if (auto s = Extreme(bounder, shape, k, 0.0, 1.0, offset, threshold, false, &budget)) {
+    if (auto s = Extreme(bounder, shape, k, 0.0, 1.0, offset, threshold, false, &budget, stop)) {
       exit = path.time(k, *s);
     }
   }

@@ -17,6 +17,7 @@
 
 #include "funnelras/geometry.h"
 #include "funnelras/simulate.h"
+#include "funnelras/stop.h"
 
 namespace funnelras::internal {
 
@@ -57,21 +58,28 @@ struct DistanceBracket {
   double upper = 0.0;
   double t = 0.0;
   int shape = -1;
+  /// The stop condition fired first: the bracket still holds, but is wider than asked, and
+  /// `lower` is −∞ when it fired before every piece of the path had a bound.
+  bool stopped = false;
 };
 
 /// min over the path and the shapes of SignedDistance − offset, bracketed to `tolerance`
-/// (wider only if a bound on the work, 200,000 splits, runs out first: upper − lower says how
-/// wide). Nothing when there are no shapes.
+/// (wider only if a bound on the work, 200,000 splits, or `stop` comes first: upper − lower
+/// says how wide). `stop` is polled every 64 samples, 64 segments and 256 splits. Nothing
+/// when there are no shapes.
 std::optional<DistanceBracket> MinimumDistance(const HermitePath& path,
                                                const std::vector<const Shape*>& shapes,
-                                               double offset, double tolerance);
+                                               double offset, double tolerance,
+                                               const StopCondition& stop = {});
 
 /// The first and the last time the path comes closer than `threshold` to `shape`
 /// (SignedDistance − offset < threshold), or nothing. A piece whose lower bound stays under
 /// the threshold when it is too short to split counts as closer, as MinimumDistance's lower
-/// bound does.
+/// bound does, and so does every such piece once the work bound or `stop` (polled every 256
+/// pieces) runs out: the window is then never narrower than the truth.
 std::optional<std::pair<double, double>> CloserThan(const HermitePath& path, const Shape& shape,
-                                                    double offset, double threshold);
+                                                    double offset, double threshold,
+                                                    const StopCondition& stop = {});
 
 /// The smallest distance of the path to the faces of `box`, over the whole path (exact on
 /// the cubic), and when it occurs. Negative when the path leaves the box.

@@ -79,9 +79,15 @@ Evaluation RunContext::Evaluate(std::vector<Circumvent> circumvents) {
   if (!e.hit && e.problem.empty()) {
     // Every would-be success goes through the independent verifier, on the continuous path
     // and against the user's arena. A path that comes closer than the clearance to an
-    // obstacle between the samples the hit test saw is a hit like any other.
-    const Verification v = Verify(problem_, e.circumvents, e.sim.trajectory);
+    // obstacle between the samples the hit test saw is a hit like any other. A verification
+    // the deadline cut short is no success: the run is stopped.
+    const Verification v = Verify(problem_, e.circumvents, e.sim.trajectory, stop_);
     e.metrics = v.metrics;
+    if (v.stopped) {
+      e.sim.status = SimulationStatus::kStopped;
+      e.sim.reason = "stopped by the caller's deadline while verifying the trajectory";
+      return e;
+    }
     if (v.contact) {
       e.hit =
           Hit{v.contact->obstacle, v.contact->obstacle_id, v.contact->t_enter, v.contact->t_exit};
@@ -126,7 +132,8 @@ RunResult RunContext::Finish(RunResult run) {
   if (adopted_metrics_) {
     run.metrics = *adopted_metrics_;
   } else if (!run.trajectory.empty()) {
-    run.metrics = ComputeMetrics(problem_, run.trajectory);
+    // Also after the deadline (a stopped run's trajectory): bounded by the stop condition.
+    run.metrics = ComputeMetrics(problem_, run.trajectory, stop_);
   }
   return run;
 }
@@ -148,7 +155,7 @@ std::optional<Hit> RunContext::FirstHit(const Trajectory& trajectory,
   const auto& obstacles = arena().obstacles;
   std::optional<Hit> first;
   for (std::size_t j = 0; j < obstacles.size(); ++j) {
-    if ((j & 63) == 63 && stop_.ShouldStop()) {
+    if ((j & 15) == 15 && stop_.ShouldStop()) {
       *stopped = true;
       return std::nullopt;
     }

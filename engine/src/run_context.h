@@ -77,7 +77,9 @@ class RunContext {
   const Vector& start() const { return start_; }
   Rng& rng() { return rng_; }
 
-  /// Simulates the controller these circumvents define and judges its trajectory.
+  /// Simulates the controller these circumvents define and judges its trajectory. Cut short
+  /// by the stop condition (in the simulation, the hit test or the verifier), the evaluation's
+  /// simulation status is kStopped and it is never a success.
   Evaluation Evaluate(std::vector<Circumvent> circumvents);
   /// What an evaluation concluded, in words, for the iteration log.
   static std::string Outcome(const Evaluation& e);
@@ -85,7 +87,8 @@ class RunContext {
 
   /// Moves an evaluation into the run as its controller and trajectory.
   void Adopt(Evaluation&& e, RunResult* run);
-  /// The run's metrics: the verifier's, when it measured the adopted trajectory.
+  /// The run's metrics: the verifier's, when it measured the adopted trajectory; else measured
+  /// here, under the stop condition (ComputeMetrics).
   RunResult Finish(RunResult run);
   /// The run cut short by the stop condition, `why` in its reason.
   RunResult Stopped(RunResult run, const std::string& why);
@@ -104,7 +107,7 @@ class RunContext {
 
  private:
   /// ĵ = argmin_j t̲^j (eqn:firstobs with Erratum 4). Sets *stopped, and gives up, when the
-  /// stop condition fires (checked every 64 obstacles).
+  /// stop condition fires (checked every 16 obstacles).
   std::optional<Hit> FirstHit(const Trajectory& trajectory, const Eigen::MatrixXd& positions,
                               bool* stopped) const;
 

@@ -424,12 +424,21 @@ SimulationResult Simulate(const SimulationProblem& closed_loop, const Simulation
       options.chord_tolerance * (space.upper - space.lower).maxCoeff();
   Vector midpoint(model.state_size());
   std::vector<double> targets;
+  // The stop condition is polled every 32 steps, and every 256 halvings within a step: on
+  // a steep circumvent edge one step can take many.
+  bool stopped = false;
+  long halvings = 0;
   // Records samples from the last one up to `goal`, halving each gap until the Hermite
-  // midpoint agrees with the dense output. Returns why it could not, or empty.
+  // midpoint agrees with the dense output. Returns why it could not, or empty (also when
+  // the stop condition fired: `stopped` says so, the samples so far kept).
   const auto record_agreeing = [&](double goal) -> std::string {
     const double shortest = 1e-3 * (goal - tr.t.back());
     targets.assign(1, goal);
     while (!targets.empty()) {
+      if ((++halvings & 255) == 0 && stop.ShouldStop()) {
+        stopped = true;
+        return {};
+      }
       const double tb = targets.back();
       const double ta = tr.t.back();
       const double tm = 0.5 * (ta + tb);
@@ -512,9 +521,14 @@ SimulationResult Simulate(const SimulationProblem& closed_loop, const Simulation
     const double t1 = std::min(span.second, horizon);
     const int pieces =
         std::max(1, static_cast<int>(std::ceil((t1 - span.first) / options.sample_step - 1e-9)));
-    for (int p = 1; p <= pieces; ++p) {
+    for (int p = 1; p <= pieces && !stopped; ++p) {
       const double tp = p == pieces ? t1 : span.first + (t1 - span.first) * p / pieces;
       if (std::string problem = record_agreeing(tp); !problem.empty()) return fail(problem);
+    }
+    if (stopped) {
+      result.status = SimulationStatus::kStopped;
+      result.reason = describe("stopped by the caller's deadline", tr.t.back());
+      break;
     }
     ++result.steps;
     if (options.stop_when_certified &&

@@ -29,7 +29,7 @@ struct Measured {
 };
 
 Measured Measure(const Scenario& scenario, const Trajectory& trajectory,
-                 const internal::HermitePath& path) {
+                 const internal::HermitePath& path, const StopCondition& stop) {
   Measured out;
   Metrics& m = out.metrics;
   m.clearance_tolerance = ClearanceTolerance(scenario);
@@ -52,15 +52,16 @@ Measured Measure(const Scenario& scenario, const Trajectory& trajectory,
   }
 
   out.obstacles = internal::MinimumDistance(path, Shapes(scenario), scenario.params.robot.radius,
-                                            BracketTolerance(scenario));
+                                            BracketTolerance(scenario), stop);
   if (out.obstacles && std::isfinite(out.obstacles->lower)) {
     m.min_clearance = out.obstacles->lower;
-    // A bracket left wider than its own tolerance (the work bound ran out) widens the stated one.
+    // A bracket left wider than its own tolerance (the work bound ran out, or the stop
+    // condition fired) widens the stated one.
     m.clearance_tolerance +=
         std::max(0.0, out.obstacles->upper - out.obstacles->lower - BracketTolerance(scenario));
   } else if (out.obstacles) {
-    // The curve cannot be bounded (its derivatives overflow): the smallest gap seen at the
-    // samples, with no tolerance to state.
+    // The curve cannot be bounded (its derivatives overflow), or the stop condition fired
+    // before it was: the smallest gap seen at the samples, with no tolerance to state.
     if (std::isfinite(out.obstacles->upper)) m.min_clearance = out.obstacles->upper;
     m.clearance_tolerance = std::numeric_limits<double>::infinity();
   }
@@ -82,17 +83,18 @@ Measured Measure(const Scenario& scenario, const Trajectory& trajectory,
 
 }  // namespace
 
-Metrics ComputeMetrics(const Problem& problem, const Trajectory& trajectory) {
+Metrics ComputeMetrics(const Problem& problem, const Trajectory& trajectory,
+                       const StopCondition& stop) {
   const internal::HermitePath path(trajectory, problem.model().constrained());
-  return Measure(problem.scenario(), trajectory, path).metrics;
+  return Measure(problem.scenario(), trajectory, path, stop).metrics;
 }
 
-Verification Verify(const Problem& problem, const RunResult& run) {
-  return Verify(problem, run.circumvents, run.trajectory);
+Verification Verify(const Problem& problem, const RunResult& run, const StopCondition& stop) {
+  return Verify(problem, run.circumvents, run.trajectory, stop);
 }
 
 Verification Verify(const Problem& problem, const std::vector<Circumvent>& circumvents,
-                    const Trajectory& tr) {
+                    const Trajectory& tr, const StopCondition& stop) {
   Verification v;
   if (tr.empty()) {
     v.avoids_obstacles = v.stays_in_state_space = v.reaches_target = v.stays_in_target =
@@ -110,15 +112,23 @@ Verification Verify(const Problem& problem, const std::vector<Circumvent>& circu
     if (*flag) v.violations.push_back(what);
     *flag = false;
   };
-  Measured measured = Measure(scenario, tr, path);
+  // Cut short, nothing is verified: the checks not run are not failures either.
+  const auto stopped = [&v] {
+    v.stopped = true;
+    v.violations.push_back("was not fully verified: the stop condition fired first");
+    return v;
+  };
+  Measured measured = Measure(scenario, tr, path, stop);
   v.metrics = measured.metrics;
+  if (measured.obstacles && measured.obstacles->stopped) return stopped();
 
   // Avoid: the continuous gap to every obstacle, at least the clearance. The first obstacle
   // in time that the path comes closer to is the contact.
   if (measured.obstacles && measured.obstacles->lower < clearance) {
     for (std::size_t j = 0; j < scenario.obstacles.size(); ++j) {
+      if (stop.ShouldStop()) return stopped();
       const Obstacle& obstacle = scenario.obstacles[j];
-      const auto window = internal::CloserThan(path, *obstacle.shape, radius, clearance);
+      const auto window = internal::CloserThan(path, *obstacle.shape, radius, clearance, stop);
       if (!window || (v.contact && v.contact->t_enter <= window->first)) continue;
       v.contact =
           ObstacleContact{static_cast<int>(j), obstacle.id, window->first, window->second, 0.0};
@@ -131,7 +141,9 @@ Verification Verify(const Problem& problem, const std::vector<Circumvent>& circu
     }
     const auto one = internal::MinimumDistance(
         path, {scenario.obstacles[static_cast<std::size_t>(v.contact->obstacle)].shape.get()},
-        radius, BracketTolerance(scenario));
+        radius, BracketTolerance(scenario), stop);
+    // CloserThan gives up on `stop` too (its window then too wide): checked here for both.
+    if ((one && one->stopped) || stop.ShouldStop()) return stopped();
     v.contact->clearance = one ? one->lower : measured.obstacles->lower;
     if (!std::isfinite(v.contact->clearance)) {
       v.contact->clearance = -std::numeric_limits<double>::infinity();
@@ -165,6 +177,8 @@ Verification Verify(const Problem& problem, const std::vector<Circumvent>& circu
   FunnelPoint point;
   std::vector<double> zeros(static_cast<std::size_t>(funnel.alpha_size()), 0.0);
   for (std::size_t s = 0; s < tr.size() && v.inside_funnel; ++s) {
+    // Each sample re-evaluates every circumvent: a long path of many is slow.
+    if ((s & 255) == 255 && stop.ShouldStop()) return stopped();
     if (tr.alpha[s].size() != funnel.alpha_size()) {
       note(&v.inside_funnel, "records " + std::to_string(tr.alpha[s].size()) +
                                  " adaptive updates, its circumvents define " +

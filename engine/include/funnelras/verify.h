@@ -17,6 +17,7 @@
 
 #include "funnelras/problem.h"
 #include "funnelras/run_result.h"
+#include "funnelras/stop.h"
 
 namespace funnelras {
 
@@ -35,24 +36,33 @@ struct Verification {
   bool reaches_target = true;
   bool stays_in_target = true;  // from the reach time to the end, and for good (Certify)
   bool inside_funnel = true;
+  /// The stop condition fired before every check ran: nothing is verified (ok() is false),
+  /// and the flags above say only what the checks that ran found.
+  bool stopped = false;
   std::optional<ObstacleContact> contact;  // set when avoids_obstacles is false
   std::vector<std::string> violations;     // human sentences, one per failed check
   Metrics metrics;
 
   bool ok() const {
-    return avoids_obstacles && stays_in_state_space && reaches_target && stays_in_target &&
-           inside_funnel;
+    return !stopped && avoids_obstacles && stays_in_state_space && reaches_target &&
+           stays_in_target && inside_funnel;
   }
 };
 
-/// Re-checks a run against its problem (the user's arena, the clearance in force).
-Verification Verify(const Problem& problem, const RunResult& run);
+/// Re-checks a run against its problem (the user's arena, the clearance in force). Once
+/// `stop` fires (polled every few hundred samples and pieces of the distance bounds) it
+/// returns what it has, marked stopped.
+Verification Verify(const Problem& problem, const RunResult& run, const StopCondition& stop = {});
 Verification Verify(const Problem& problem, const std::vector<Circumvent>& circumvents,
-                    const Trajectory& trajectory);
+                    const Trajectory& trajectory, const StopCondition& stop = {});
 
 /// The metrics of a trajectory, measured on its continuous path: min_clearance is a lower
 /// bound on the smallest gap between the robot and any obstacle, within clearance_tolerance
 /// (ClearanceTolerance) of it; reach_time is the first sample from which the path stays in T.
-Metrics ComputeMetrics(const Problem& problem, const Trajectory& trajectory);
+/// Once `stop` fires the distance bound is left as wide as it is, and clearance_tolerance says
+/// so (infinite when it fired before every piece of the path had a bound: min_clearance is
+/// then the smallest gap at the samples measured).
+Metrics ComputeMetrics(const Problem& problem, const Trajectory& trajectory,
+                       const StopCondition& stop = {});
 
 }  // namespace funnelras

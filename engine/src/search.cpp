@@ -47,6 +47,17 @@ RunResult SearchStrategy::Run(RunContext& context) {
     }
     return k.str();
   };
+  // Only the best node so far (the first of the lowest score) can become the run, and a node
+  // that is not the best never becomes it: the others keep of their trajectory only what
+  // expanding them reads (the times and the positions). A long search then neither holds every
+  // trajectory it made nor frees them all at its end, past the deadline.
+  std::size_t leader = 0;
+  const auto slim = [](Evaluation& e) {
+    Trajectory& tr = e.sim.trajectory;
+    for (auto* column : {&tr.x, &tr.xdot, &tr.u, &tr.alpha, &tr.lower, &tr.upper}) {
+      std::vector<Vector>().swap(*column);
+    }
+  };
   const auto add = [&](Evaluation e, int d, const std::optional<Candidate>& choice) {
     IterationRecord record = context.Record(e, static_cast<int>(nodes.size()), d);
     if (choice) record.choice = Choice{choice->dim, choice->side, choice->why};
@@ -54,15 +65,19 @@ RunResult SearchStrategy::Run(RunContext& context) {
     nodes.push_back(std::move(e));
     depth.push_back(d);
     expanded.push_back(false);
+    if (nodes.size() == 1) return;
+    if (Score(nodes.back()) < Score(nodes[leader])) {
+      slim(nodes[leader]);
+      leader = nodes.size() - 1;
+    } else {
+      slim(nodes.back());
+    }
   };
   add(context.Evaluate({}), 0, std::nullopt);
   seen.insert(key({}));
   while (true) {
     // The best node found so far; a verified success ends the search.
-    std::size_t best = 0;
-    for (std::size_t n = 1; n < nodes.size(); ++n) {
-      if (Score(nodes[n]) < Score(nodes[best])) best = n;
-    }
+    const std::size_t best = leader;
     if (nodes[best].success()) {
       context.Adopt(std::move(nodes[best]), &run);
       run.status = RunStatus::kSuccess;

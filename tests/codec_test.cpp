@@ -1019,6 +1019,60 @@ TEST(ResultToJson, ThinningKeepsTheInputPeak) {
   EXPECT_TRUE(found) << "the sample with the largest |u| was thinned away";
 }
 
+// The numbers a result document's runs write: per kept sample its state, input and bounds.
+std::size_t ResponseNumbers(const json& doc) {
+  std::size_t numbers = 0;
+  for (const auto& run : doc["runs"]) {
+    for (std::size_t k = 0; k < run["trajectory"]["t"].size(); ++k) {
+      numbers += run["trajectory"]["x"][k].size() + run["trajectory"]["u"][k].size() +
+                 run["funnel"]["lower"][k].size() + run["funnel"]["upper"][k].size();
+    }
+  }
+  return numbers;
+}
+
+// A cap the answer is over thins every run to the largest common count that fits, keeps each
+// run's ends, states the larger deviation, and names the cap; one it is within changes nothing.
+TEST(ResultToJson, TheResponseCapThinsToTheLargestCountThatFitsAndSaysSo) {
+  const Scenario fig = funnelras::testing::PaperFig();
+  const SynthesisResult result = Synthesize(fig);
+  const json full = ResultToJson(fig, result);
+  const std::size_t numbers = ResponseNumbers(full);
+  ASSERT_GT(numbers, 20000u);
+  ResultJsonOptions options;
+  options.max_numbers = numbers;
+  options.max_numbers_source = "--cap-flag";
+  EXPECT_EQ(ResultToJson(fig, result, options), full);
+
+  options.max_numbers = 10000;
+  const json capped = ResultToJson(fig, result, options);
+  ASSERT_TRUE(capped.contains("thinned"));
+  const std::size_t n = capped["thinned"]["max_samples"].get<std::size_t>();
+  EXPECT_EQ(capped["thinned"]["max_numbers"], 10000);
+  const std::string reason = capped["thinned"]["reason"].get<std::string>();
+  EXPECT_NE(reason.find("at most 10000 numbers (--cap-flag)"), std::string::npos) << reason;
+  EXPECT_NE(reason.find(std::to_string(numbers)), std::string::npos) << reason;
+  EXPECT_NE(capped["warnings"].back().get<std::string>().find("--cap-flag"), std::string::npos);
+  EXPECT_LE(ResponseNumbers(capped), 10000u);
+  std::size_t one_more = 0;  // n + 1 samples a run would not fit
+  for (std::size_t r = 0; r < full["runs"].size(); ++r) {
+    const json& run = capped["runs"][r];
+    const json& whole = full["runs"][r];
+    const std::size_t kept = run["trajectory"]["t"].size();
+    EXPECT_LE(kept, n);
+    EXPECT_EQ(run["funnel"]["upper"].size(), kept);
+    EXPECT_EQ(run["trajectory"]["t"].front(), whole["trajectory"]["t"].front());
+    EXPECT_EQ(run["trajectory"]["t"].back(), whole["trajectory"]["t"].back());
+    EXPECT_GT(run["trajectory"]["tolerance"].get<double>(),
+              whole["trajectory"]["tolerance"].get<double>());
+    const std::size_t per_sample = whole["trajectory"]["x"][0].size() +
+                                   whole["trajectory"]["u"][0].size() +
+                                   2 * whole["funnel"]["lower"][0].size();
+    one_more += std::min(whole["trajectory"]["t"].size(), n + 1) * per_sample;
+  }
+  EXPECT_GT(one_more, 10000u);
+}
+
 TEST(ResultToJson, ShortTrajectoriesAreNotThinned) {
   SynthesisResult result;
   result.runs.push_back(FakeRun(2000, 7));

@@ -210,6 +210,15 @@ TEST(VerdictTest, ThePublishedPathStaysWithinItsToleranceAndClearOfObstacles) {
       EXPECT_TRUE(std::binary_search(merged.keep.begin(), merged.keep.end(), k));
     }
     EXPECT_LE(WorstOffPolyline(tr, merged.keep), merged.deviation * (1.0 + 1e-9) + 1e-12);
+    // Capped at half the samples (the response cap): no more are kept, the ends are, and the
+    // deviation it states, over the tolerance now, still bounds the coarser polyline.
+    const std::size_t cap = std::max<std::size_t>(2, thin.keep.size() / 2);
+    const ThinnedPath capped = ThinPath(tr, {0, 1}, tolerance, {}, cap);
+    EXPECT_EQ(capped.keep.size(), cap);
+    EXPECT_EQ(capped.keep.front(), 0u);
+    EXPECT_EQ(capped.keep.back(), tr.size() - 1);
+    EXPECT_GT(capped.deviation, tolerance);
+    EXPECT_LE(WorstOffPolyline(tr, capped.keep), capped.deviation * (1.0 + 1e-9) + 1e-12);
   }
 }
 

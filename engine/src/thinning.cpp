@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <queue>
 #include <utility>
 
 #include "clearance.h"
@@ -21,7 +22,8 @@ double ToSegment(const Eigen::Ref<const Vector>& p, const Eigen::Ref<const Vecto
 }  // namespace
 
 ThinnedPath ThinPath(const Trajectory& trajectory, const std::vector<int>& constrained,
-                     double tolerance, const std::vector<std::size_t>& also_keep) {
+                     double tolerance, const std::vector<std::size_t>& also_keep,
+                     std::size_t max_keep) {
   ThinnedPath out;
   const std::size_t n = trajectory.size();
   if (n == 0) return out;
@@ -54,25 +56,38 @@ ThinnedPath ThinPath(const Trajectory& trajectory, const std::vector<int>& const
   for (std::size_t k : also_keep) {
     if (k < n) kept[k] = true;
   }
-  std::vector<std::pair<std::size_t, std::size_t>> ranges;
-  for (std::size_t a = 0, b = 1; b < n; ++b) {
-    if (!kept[b]) continue;
-    ranges.emplace_back(a, b);
-    a = b;
-  }
-  while (!ranges.empty()) {
-    const auto [a, b] = ranges.back();
-    ranges.pop_back();
+  std::size_t count = static_cast<std::size_t>(std::count(kept.begin(), kept.end(), true));
+  // The chords still to split, the one farthest from the path first. Without a cap every one
+  // is split until it is within the tolerance, in whatever order: the same samples.
+  struct Range {
+    double worst;
+    std::size_t a, b, farthest;
+    bool operator<(const Range& other) const { return worst < other.worst; }
+  };
+  std::priority_queue<Range> open;
+  const auto offer = [&](std::size_t a, std::size_t b) {
     std::size_t farthest = a;
     const double worst = error(a, b, &farthest);
     if (worst <= tolerance || b == a + 1) {
       out.deviation = std::max(out.deviation, worst);
-      continue;
+    } else {
+      open.push({worst, a, b, farthest});
     }
-    kept[farthest] = true;
-    ranges.emplace_back(farthest, b);
-    ranges.emplace_back(a, farthest);
+  };
+  for (std::size_t a = 0, b = 1; b < n; ++b) {
+    if (!kept[b]) continue;
+    offer(a, b);
+    a = b;
   }
+  while (!open.empty() && count < max_keep) {
+    const Range range = open.top();
+    open.pop();
+    kept[range.farthest] = true;
+    ++count;
+    offer(range.a, range.farthest);
+    offer(range.farthest, range.b);
+  }
+  if (!open.empty()) out.deviation = std::max(out.deviation, open.top().worst);  // capped
   for (std::size_t k = 0; k < n; ++k) {
     if (kept[k]) out.keep.push_back(k);
   }

@@ -162,22 +162,33 @@ struct Published {
   std::optional<double> deviation;  // the drawn path's bound, when it is known
 };
 
-// The samples to write: the input plots' buckets, and what the error-bounded thinning adds
-// to them so the polyline through all of them stays within the tolerance of the path.
-Published PublishedSamples(const Trajectory& trajectory, const ResultJsonOptions& options,
-                           const Publishing& publishing) {
-  Published out;
-  out.keep = ThinnedIndices(trajectory, options.max_samples);
-  if (publishing.constrained.empty() || trajectory.empty()) return out;
+constexpr std::size_t kNoCap = std::numeric_limits<std::size_t>::max();
+
+// Whether the error-bounded thinning can read the trajectory's path.
+bool Thinnable(const Trajectory& trajectory, const Publishing& publishing) {
+  if (publishing.constrained.empty() || trajectory.empty()) return false;
   const int highest =
       *std::max_element(publishing.constrained.begin(), publishing.constrained.end());
-  const bool sized = trajectory.xdot.size() == trajectory.size() &&
-                     std::all_of(trajectory.x.begin(), trajectory.x.end(),
-                                 [highest](const Vector& x) { return x.size() > highest; }) &&
-                     std::all_of(trajectory.xdot.begin(), trajectory.xdot.end(),
-                                 [highest](const Vector& x) { return x.size() > highest; });
-  if (!sized) return out;
-  ThinnedPath path = ThinPath(trajectory, publishing.constrained, publishing.tolerance, out.keep);
+  return trajectory.xdot.size() == trajectory.size() &&
+         std::all_of(trajectory.x.begin(), trajectory.x.end(),
+                     [highest](const Vector& x) { return x.size() > highest; }) &&
+         std::all_of(trajectory.xdot.begin(), trajectory.xdot.end(),
+                     [highest](const Vector& x) { return x.size() > highest; });
+}
+
+// The samples to write: the input plots' buckets, and what the error-bounded thinning adds
+// to them so the polyline through all of them stays within the tolerance of the path. Under
+// a cap of `cap` samples the buckets take half of it and the thinning the rest.
+Published PublishedSamples(const Trajectory& trajectory, const ResultJsonOptions& options,
+                           const Publishing& publishing, std::size_t cap = kNoCap) {
+  Published out;
+  const bool thins = Thinnable(trajectory, publishing);
+  out.keep = ThinnedIndices(trajectory, cap == kNoCap ? options.max_samples
+                                        : thins       ? std::max<std::size_t>(3, cap / 2)
+                                                      : cap);
+  if (!thins) return out;
+  ThinnedPath path =
+      ThinPath(trajectory, publishing.constrained, publishing.tolerance, out.keep, cap);
   out.keep = std::move(path.keep);
   // Rounding each coordinate to kSampleDigits moves a point by at most this much more.
   double largest = 0.0;
@@ -217,8 +228,44 @@ json EncodeLogEntry(const IterationRecord& record, const ResultJsonOptions& opti
   return out;
 }
 
+// Every column of a run's trajectory has a sample per time.
+void CheckSizes(const Trajectory& trajectory) {
+  const std::size_t n = trajectory.size();
+  CheckSize(trajectory.x, n, "states");
+  CheckSize(trajectory.u, n, "inputs");
+  CheckSize(trajectory.lower, n, "lower funnel bounds");
+  CheckSize(trajectory.upper, n, "upper funnel bounds");
+}
+
+// The numbers one kept sample of a run writes: its state, its input, both funnel bounds.
+std::size_t NumbersPerSample(const Trajectory& trajectory) {
+  if (trajectory.empty()) return 0;
+  return static_cast<std::size_t>(trajectory.x[0].size() + trajectory.u[0].size() +
+                                  trajectory.lower[0].size() + trajectory.upper[0].size());
+}
+
+// The samples per run that keep the runs' numbers within `max_numbers` (the largest count N
+// with Σ min(kept, N) · numbers per sample within it, at least 3), or nothing when they fit.
+std::optional<std::size_t> SamplesCap(const std::vector<std::size_t>& kept,
+                                      const std::vector<std::size_t>& per_sample,
+                                      std::size_t max_numbers, std::size_t* total) {
+  const auto numbers = [&](std::size_t cap) {
+    std::size_t sum = 0;
+    for (std::size_t k = 0; k < kept.size(); ++k) sum += std::min(kept[k], cap) * per_sample[k];
+    return sum;
+  };
+  *total = numbers(kNoCap);
+  if (max_numbers == 0 || *total <= max_numbers) return std::nullopt;
+  std::size_t fits = 3, over = *std::max_element(kept.begin(), kept.end());
+  while (over > fits + 1) {
+    const std::size_t mid = fits + (over - fits) / 2;
+    (numbers(mid) <= max_numbers ? fits : over) = mid;
+  }
+  return fits;
+}
+
 json EncodeRun(const RunResult& run, const ResultJsonOptions& options,
-               const Publishing& publishing) {
+               const Publishing& publishing, const Published& published) {
   json out;
   out["start"] = EncodeVector(run.start, "start");
   // The format has no status of its own for a stopped run: it failed, and says it was stopped.
@@ -234,12 +281,6 @@ json EncodeRun(const RunResult& run, const ResultJsonOptions& options,
   out["circumvents"] = std::move(circumvents);
 
   const Trajectory& trajectory = run.trajectory;
-  const std::size_t n = trajectory.size();
-  CheckSize(trajectory.x, n, "states");
-  CheckSize(trajectory.u, n, "inputs");
-  CheckSize(trajectory.lower, n, "lower funnel bounds");
-  CheckSize(trajectory.upper, n, "upper funnel bounds");
-  const Published published = PublishedSamples(trajectory, options, publishing);
   const auto& keep = published.keep;
   json times = EncodeTimes(trajectory.t, keep);
   out["trajectory"] = {{"t", times},
@@ -287,17 +328,48 @@ json EncodeRun(const RunResult& run, const ResultJsonOptions& options,
 
 nlohmann::json ResultToJson(const Scenario& scenario, const SynthesisResult& result,
                             const ResultJsonOptions& options) {
-  json runs = json::array();
   const Publishing publishing = PublishingFor(scenario, options);
-  for (const auto& run : result.runs) runs.push_back(EncodeRun(run, options, publishing));
+  std::vector<Published> published;
+  std::vector<std::size_t> kept, per_sample;
+  for (const auto& run : result.runs) {
+    CheckSizes(run.trajectory);
+    published.push_back(PublishedSamples(run.trajectory, options, publishing));
+    kept.push_back(published.back().keep.size());
+    per_sample.push_back(NumbersPerSample(run.trajectory));
+  }
+  std::size_t total = 0;
+  const std::optional<std::size_t> cap = SamplesCap(kept, per_sample, options.max_numbers, &total);
   json warnings = json::array();
   for (const auto& warning : result.warnings) warnings.push_back(warning);
-  return {{"format", kResultFormat},
-          {"name", scenario.name},
-          {"runs", std::move(runs)},
-          {"warnings", std::move(warnings)},
-          {"timing", {{"total_ms", Finite(result.total_ms, "total_ms")}}},
-          {"stopped", result.stopped}};
+  json out = {{"format", kResultFormat},
+              {"name", scenario.name},
+              {"timing", {{"total_ms", Finite(result.total_ms, "total_ms")}}},
+              {"stopped", result.stopped}};
+  if (cap) {
+    for (std::size_t k = 0; k < result.runs.size(); ++k) {
+      if (kept[k] > *cap) {
+        published[k] = PublishedSamples(result.runs[k].trajectory, options, publishing, *cap);
+      }
+    }
+    const std::string source =
+        options.max_numbers_source.empty() ? "" : " (" + options.max_numbers_source + ")";
+    out["thinned"] = {{"max_samples", *cap},
+                      {"max_numbers", options.max_numbers},
+                      {"reason", "response cap: at most " + std::to_string(options.max_numbers) +
+                                     " numbers" + source + " in the trajectories and funnels, " +
+                                     "which would hold " + std::to_string(total)}};
+    warnings.push_back("the response cap binds: every trajectory is thinned to at most " +
+                       std::to_string(*cap) + " samples (at most " +
+                       std::to_string(options.max_numbers) + " numbers" + source +
+                       "); trajectory.tolerance says how far each drawn path may stray");
+  }
+  json runs = json::array();
+  for (std::size_t k = 0; k < result.runs.size(); ++k) {
+    runs.push_back(EncodeRun(result.runs[k], options, publishing, published[k]));
+  }
+  out["runs"] = std::move(runs);
+  out["warnings"] = std::move(warnings);
+  return out;
 }
 
 }  // namespace funnelras::codec

@@ -50,6 +50,17 @@ struct ResultJsonOptions {
   /// the default clearance, so the drawing never crosses an obstacle the path clears.
   double path_tolerance = 2.5e-4;
   bool include_iteration_trajectories = false;
+  /// A cap on the answer's size, 0 for none: at most this many numbers in the runs'
+  /// trajectories and funnels together, a kept sample writing its state, its input and both
+  /// funnel bounds (the times, the log and the iteration trajectories are not counted). When
+  /// the samples kept above would exceed it, every run over a common count N is thinned to N
+  /// samples (the largest N that fits, at least 3), shared by the input plots' buckets and the
+  /// error-bounded thinning, its chords farthest from the path split first; its
+  /// trajectory.tolerance states the larger deviation. The result then says so: "thinned"
+  /// {max_samples: N, max_numbers, reason} and a warning.
+  std::size_t max_numbers = 0;
+  /// What sets max_numbers, named in the answer when it binds (the server's flag).
+  std::string max_numbers_source;
 };
 
 /// Encodes a synthesis result. No NaN or infinity is ever written: a missing number is null

@@ -437,6 +437,7 @@ TEST_F(ServerTest, HealthReportsTheLimits) {
   EXPECT_EQ(health["limits"]["max_body_bytes"], kTestMaxBody);
   EXPECT_EQ(health["limits"]["max_obstacles"], 256);
   EXPECT_EQ(health["limits"]["budget_ms"], 10000);
+  EXPECT_EQ(health["limits"]["max_response_numbers"], 250000);
   EXPECT_EQ(health["threads"], 4);
   EXPECT_EQ(health["formats"]["scenario"], codec::kScenarioFormat);
   EXPECT_FALSE(result->has_header("Access-Control-Allow-Origin"));
@@ -463,6 +464,24 @@ TEST_F(ServerTest, SynthesizeMatchesTheEngineInProcess) {
   const Scenario decoded = codec::ScenarioFromJson(scenario);
   const Json direct = codec::ResultToJson(decoded, funnelras::Synthesize(decoded));
   EXPECT_EQ(WithoutTiming(body), WithoutTiming(direct));
+}
+
+// The default response cap (--max-response-numbers) is far above what the paper's examples
+// write: their answers are the engine's, unthinned.
+TEST_F(ServerTest, TheExamplesAreUntouchedByTheResponseCap) {
+  for (const char* name : {"paper-fig", "task1", "task2", "task3"}) {
+    SCOPED_TRACE(name);
+    const Json scenario =
+        Json::parse(ReadText(fs::path(FUNNELRAS_EXAMPLES_DIR) / (std::string(name) + ".json")));
+    const auto result = Synthesize(scenario);
+    ASSERT_TRUE(result);
+    ASSERT_EQ(result->status, 200) << result->body.substr(0, 400);
+    const Json body = Json::parse(result->body);
+    EXPECT_FALSE(body.contains("thinned"));
+    const Scenario decoded = codec::ScenarioFromJson(scenario);
+    EXPECT_EQ(WithoutTiming(body), WithoutTiming(codec::ResultToJson(
+                                       decoded, funnelras::Synthesize(decoded))));
+  }
 }
 
 TEST_F(ServerTest, JsonWithCharsetIsJson) {
@@ -889,6 +908,56 @@ TEST(ServerBudgetTest, DeadlineExceededReturnsThePartialResultMarkedStopped) {
   EXPECT_LT(seconds, 5.0);
 }
 
+// Sixteen starts of dimension 64: each kept sample writes 256 numbers, over the default cap.
+// The answer is thinned to a per-run count that fits, says so naming the flag, and still
+// validates against the documented Result.
+TEST(ServerBudgetTest, TheResponseCapBindsAndIsNamedOnAWideScenario) {
+  ServerOptions options;
+  options.examples_dir = FUNNELRAS_EXAMPLES_DIR;
+  RunningServer running(options);
+  constexpr int kDimension = 64;
+  Json starts = Json::array();
+  for (int k = 0; k < 16; ++k) starts.push_back(std::vector<double>(kDimension, 0.5 + 0.01 * k));
+  const Json scenario = {
+      {"model", {{"kind", "single_integrator"}, {"dimension", kDimension}}},
+      {"state_space", {{"lower", std::vector<double>(kDimension, 0.0)},
+                       {"upper", std::vector<double>(kDimension, 4.0)}}},
+      {"target", {{"lower", std::vector<double>(kDimension, 3.0)},
+                  {"upper", std::vector<double>(kDimension, 3.6)}}},
+      {"obstacles", {{{"shape", "ball"}, {"center", std::vector<double>(kDimension, 2.0)},
+                      {"radius", 0.4}}}},
+      {"starts", starts}};
+  auto client = running.Client();
+  const auto result = client.Post("/api/v1/synthesize", scenario.dump(), "application/json");
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200) << result->body.substr(0, 400);
+  const Json body = Json::parse(result->body);
+  ASSERT_TRUE(body.contains("thinned")) << result->body.size() << " bytes";
+  const std::size_t cap = ServerLimits{}.max_response_numbers;
+  EXPECT_EQ(body["thinned"]["max_numbers"], cap);
+  const std::size_t samples = body["thinned"]["max_samples"].get<std::size_t>();
+  EXPECT_NE(body["thinned"]["reason"].get<std::string>().find("--max-response-numbers"),
+            std::string::npos);
+  std::size_t numbers = 0;
+  for (const auto& run : body["runs"]) {
+    const std::size_t kept = run["trajectory"]["t"].size();
+    EXPECT_LE(kept, samples);
+    for (std::size_t k = 0; k < kept; ++k) {
+      numbers += run["trajectory"]["x"][k].size() + run["trajectory"]["u"][k].size() +
+                 run["funnel"]["lower"][k].size() + run["funnel"]["upper"][k].size();
+    }
+  }
+  EXPECT_LE(numbers, cap);
+  bool warned = false;
+  for (const auto& warning : body["warnings"]) {
+    warned = warned || warning.get<std::string>().find("--max-response-numbers") != std::string::npos;
+  }
+  EXPECT_TRUE(warned) << body["warnings"].dump();
+  const auto problems =
+      SchemaProblems("/components/schemas/Result", body, running.server().openapi());
+  EXPECT_TRUE(problems.empty()) << Join(problems);
+}
+
 // ---- Concurrency ----
 
 TEST_F(ServerTest, ConcurrentRequestsGetIndependentAnswers) {
@@ -1009,6 +1078,7 @@ TEST(ServeCommandTest, FlagsAreChecked) {
   EXPECT_EQ(Serve({"serve", "--max-body", "12X"}), 2);
   EXPECT_EQ(Serve({"serve", "--max-horizon", "-1"}), 2);
   EXPECT_EQ(Serve({"serve", "--budget-ms=0"}), 2);
+  EXPECT_EQ(Serve({"serve", "--max-response-numbers", "0"}), 2);
   EXPECT_EQ(Serve({"serve", "--read-timeout-ms", "0"}), 2);
   EXPECT_EQ(Serve({"serve", "--write-timeout-ms=x"}), 2);
   const std::string errors = testing::internal::GetCapturedStderr();

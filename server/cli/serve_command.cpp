@@ -118,8 +118,14 @@ CLI::App& AddServeCommand(CLI::App& app, ServeArgs* args) {
       ->check(WholeNumber(0, kMaxInt))
       ->capture_default_str();
   AddMilliseconds(command, "--budget-ms", &limits.budget,
-                  "wall-clock budget per synthesis; past it the partial result is returned "
-                  "marked stopped");
+                  "wall-clock budget per request, encoding and drawing included; past it the "
+                  "partial result is returned marked stopped");
+  command.add_option("--max-response-numbers", limits.max_response_numbers,
+                     "numbers in one answer's trajectories and funnels; past it the runs are "
+                     "thinned to fewer samples (at least 3) and the answer says so")
+      ->type_name("N")
+      ->check(WholeNumber(1, std::numeric_limits<std::int64_t>::max()))
+      ->capture_default_str();
   AddMilliseconds(command, "--read-timeout-ms", &o.read_timeout,
                   "a client silent this long mid-request is disconnected");
   AddMilliseconds(command, "--write-timeout-ms", &o.write_timeout,

@@ -75,6 +75,8 @@ void ApiHandlers::GetExample(const httplib::Request& req, httplib::Response& res
 }
 
 void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res) const {
+  // The budget covers the whole answer: parsing, synthesis and encoding.
+  const RequestBudget budget(options_.limits, stopping_);
   const std::optional<Json> body = ReadJsonBody(req, res, "/api/v1/synthesize");
   if (!body) return;
   const Json& doc = *body;
@@ -89,8 +91,8 @@ void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res
     SendProblem(res, UndecodableBody(std::current_exception()));
     return;
   }
-  std::optional<SynthesisResult> result =
-      SynthesizeWithinLimits(*problem, options_.limits, stopping_, "", res);
+  std::optional<SynthesisResult> result = SynthesizeWithinLimits(
+      *problem, options_.limits, budget.Leaving(EncodingReserve(options_.limits)), "", res);
   if (!result) return;
   if (result->stopped) {
     result->warnings.push_back(
@@ -101,7 +103,7 @@ void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res
                   std::to_string(options_.limits.budget.count()) +
                   " ms per request (--budget-ms); runs marked stopped are partial");
   }
-  SendJson(res, codec::ResultToJson(problem->scenario(), *result));
+  SendJson(res, codec::ResultToJson(problem->scenario(), *result, AnswerOptions(options_.limits)));
 }
 
 }  // namespace funnelras::http

@@ -122,7 +122,7 @@ constexpr const char* kDocument = R"json({
       "post": {
         "operationId": "synthesize",
         "summary": "Run Algorithm 1 for every start of a scenario",
-        "description": "A start that cannot be used (outside X, inside an obstacle) does not fail the request: its run comes back with status rejected and the pointer of the start. A synthesis that exceeds the wall-clock budget returns 200 with the partial result, stopped true and a warning.",
+        "description": "A start that cannot be used (outside X, inside an obstacle) does not fail the request: its run comes back with status rejected and the pointer of the start. The wall-clock budget (--budget-ms) covers the whole answer, counted from when the request's handler begins: synthesis is stopped in time to leave a tenth of it (at most 200 ms) for encoding, and a synthesis cut short returns 200 with the partial result, stopped true and a warning. An answer whose trajectories and funnels would hold more numbers than --max-response-numbers has its runs thinned to fewer samples, and says so in thinned and a warning.",
         "requestBody": {
           "required": true,
           "content": { "application/json": {
@@ -236,7 +236,7 @@ constexpr const char* kDocument = R"json({
       "Limits": {
         "type": "object",
         "required": ["max_body_bytes", "max_obstacles", "max_starts", "max_horizon",
-                     "max_iterations", "max_restarts", "budget_ms"],
+                     "max_iterations", "max_restarts", "budget_ms", "max_response_numbers"],
         "properties": {
           "max_body_bytes": { "type": "integer", "description": "--max-body" },
           "max_obstacles": { "type": "integer", "description": "--max-obstacles" },
@@ -244,7 +244,8 @@ constexpr const char* kDocument = R"json({
           "max_horizon": { "type": "number", "description": "s, --max-horizon" },
           "max_iterations": { "type": "integer", "description": "--max-iterations" },
           "max_restarts": { "type": "integer", "description": "--max-restarts" },
-          "budget_ms": { "type": "integer", "description": "wall-clock budget of one synthesis, --budget-ms" }
+          "budget_ms": { "type": "integer", "description": "wall-clock budget of one request, encoding or drawing its answer included, --budget-ms" },
+          "max_response_numbers": { "type": "integer", "description": "numbers in one answer's trajectories and funnels at most, --max-response-numbers" }
         }
       },
       "OpenApiDocument": {
@@ -392,7 +393,13 @@ constexpr const char* kDocument = R"json({
           "warnings": { "type": "array", "items": { "type": "string" } },
           "timing": { "type": "object", "required": ["total_ms"],
                       "properties": { "total_ms": { "type": "number" } } },
-          "stopped": { "type": "boolean", "description": "cut short by the wall-clock budget (--budget-ms); runs marked stopped are partial" }
+          "stopped": { "type": "boolean", "description": "cut short by the wall-clock budget (--budget-ms); runs marked stopped are partial" },
+          "thinned": {
+            "type": "object", "required": ["max_samples", "max_numbers", "reason"],
+            "description": "present only when the response cap bound: the runs' trajectories and funnels would hold more numbers (a kept sample writes its state, its input and both funnel bounds) than the cap, so every run is thinned to at most max_samples samples (at least 3), shared by the input plots' buckets and the error-bounded thinning; each run's trajectory.tolerance states its larger deviation",
+            "properties": { "max_samples": { "type": "integer", "minimum": 3 },
+                            "max_numbers": { "type": "integer", "minimum": 1, "description": "the cap, --max-response-numbers" },
+                            "reason": { "type": "string" } } }
         }
       },
       "Run": {
@@ -428,7 +435,7 @@ constexpr const char* kDocument = R"json({
                          "control_effort", "min_funnel_margin"],
             "properties": { "reach_time": { "type": ["number", "null"] },
                             "min_clearance": { "type": ["number", "null"], "description": "a lower bound on the smallest gap between the robot and any obstacle over the continuous trajectory; null without obstacles" },
-                            "clearance_tolerance": { "type": ["number", "null"], "description": "min_clearance lies within this of the continuous trajectory's true minimum; null when the path cannot be bounded (its derivatives overflow), min_clearance then being the smallest gap at the samples" },
+                            "clearance_tolerance": { "type": ["number", "null"], "description": "min_clearance lies within this of the continuous trajectory's true minimum; null when the path cannot be bounded (its derivatives overflow) or, in a run stopped by the budget, when measuring was cut short before it was, min_clearance then being the smallest gap at the samples measured" },
                             "max_abs_input": { "type": "number" },
                             "control_effort": { "type": "number" },
                             "min_funnel_margin": { "type": "number" } }
@@ -527,8 +534,10 @@ nlohmann::json BuildOpenApi(const ServerLimits& limits) {
   algorithm["max_iterations"]["maximum"] = limits.max_iterations;
   algorithm["restarts"]["maximum"] = limits.max_restarts;
   doc["paths"]["/api/v1/synthesize"]["post"]["requestBody"]["description"] =
-      "At most " + std::to_string(limits.max_body_bytes) + " bytes (--max-body); synthesis " +
-      "stops after " + std::to_string(limits.budget.count()) + " ms (--budget-ms).";
+      "At most " + std::to_string(limits.max_body_bytes) + " bytes (--max-body); the answer " +
+      "is due within " + std::to_string(limits.budget.count()) + " ms (--budget-ms) and " +
+      "holds at most " + std::to_string(limits.max_response_numbers) +
+      " numbers in its trajectories and funnels (--max-response-numbers).";
   return doc;
 }
 

@@ -1,5 +1,6 @@
 #include "request_limits.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
@@ -49,7 +50,7 @@ std::vector<FieldError> WorkErrors(const AlgorithmParams& algorithm, const Serve
 void CheckLimits(const ServerLimits& limits) {
   if (limits.max_body_bytes == 0 || limits.max_obstacles == 0 || limits.max_starts == 0 ||
       !(limits.max_horizon > 0.0) || limits.max_iterations <= 0 || limits.max_restarts < 0 ||
-      limits.budget.count() <= 0) {
+      limits.budget.count() <= 0 || limits.max_response_numbers == 0) {
     throw std::invalid_argument("HttpServer: every limit must be positive (restarts may be 0)");
   }
 }
@@ -60,6 +61,7 @@ nlohmann::json LimitsToJson(const ServerLimits& limits) {
       {"max_starts", limits.max_starts},         {"max_horizon", limits.max_horizon},
       {"max_iterations", limits.max_iterations}, {"max_restarts", limits.max_restarts},
       {"budget_ms", limits.budget.count()},
+      {"max_response_numbers", limits.max_response_numbers},
   };
 }
 
@@ -79,9 +81,36 @@ std::vector<FieldError> SizeErrors(const nlohmann::json& scenario, const ServerL
   return errors;
 }
 
+RequestBudget::RequestBudget(const ServerLimits& limits, const std::atomic<bool>& stopping)
+    : deadline_(StopCondition::Clock::now() + limits.budget),
+      total_(limits.budget),
+      stopping_(stopping) {}
+
+StopCondition RequestBudget::Leaving(std::chrono::milliseconds reserve) const {
+  // The cancel flag is the server's own: Stop() ends a running synthesis early instead of
+  // waiting out its budget, and the request still gets its partial answer.
+  return StopCondition(deadline_ - reserve, &stopping_);
+}
+
+std::chrono::milliseconds RequestBudget::left() const {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(deadline_ -
+                                                               StopCondition::Clock::now());
+}
+
+std::chrono::milliseconds EncodingReserve(const ServerLimits& limits) {
+  return std::min(limits.budget / 10, std::chrono::milliseconds(200));
+}
+
+codec::ResultJsonOptions AnswerOptions(const ServerLimits& limits) {
+  codec::ResultJsonOptions options;
+  options.max_numbers = limits.max_response_numbers;
+  options.max_numbers_source = "--max-response-numbers";
+  return options;
+}
+
 std::optional<SynthesisResult> SynthesizeWithinLimits(const Problem& problem,
                                                       const ServerLimits& limits,
-                                                      const std::atomic<bool>& stopping,
+                                                      const StopCondition& stop,
                                                       const std::string& at,
                                                       httplib::Response& res) {
   if (auto errors = WorkErrors(problem.scenario().params.algorithm, limits); !errors.empty()) {
@@ -89,9 +118,6 @@ std::optional<SynthesisResult> SynthesizeWithinLimits(const Problem& problem,
                       Prefixed(at, std::move(errors))});
     return std::nullopt;
   }
-  // The cancel flag is the server's own: Stop() ends a running synthesis early instead of
-  // waiting out its budget, and the request still gets its partial answer.
-  const StopCondition stop(StopCondition::Clock::now() + limits.budget, &stopping);
   return funnelras::Synthesize(problem, SynthesisOptions{}, stop);
 }
 

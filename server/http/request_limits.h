@@ -1,17 +1,20 @@
 #pragma once
 // The bounds on one request (ServerLimits), checked and enforced: what a request may ask for,
-// and the wall-clock budget its synthesis runs under. A bound hit is a 422 "limit-exceeded"
-// whose errors name the field and the flag that sets the bound.
+// the wall-clock budget its whole answer is due in, and the size of that answer. A bound hit
+// is a 422 "limit-exceeded" whose errors name the field and the flag that sets the bound.
 
 #include <atomic>
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "funnelras/codec.h"
 #include "funnelras/error.h"
 #include "funnelras/http_server.h"
 #include "funnelras/scenario.h"
+#include "funnelras/stop.h"
 #include "funnelras/synthesize.h"
 #include "httplib_fwd.h"
 
@@ -28,14 +31,40 @@ nlohmann::json LimitsToJson(const ServerLimits& limits);
 /// decoding says what is wrong with it).
 std::vector<FieldError> SizeErrors(const nlohmann::json& scenario, const ServerLimits& limits);
 
+/// The wall-clock budget of one request (--budget-ms), from when its handler began: its whole
+/// answer (parsing, synthesis, then encoding or drawing) is due by the deadline. A stop
+/// condition made here also fires once the server is stopping.
+class RequestBudget {
+ public:
+  RequestBudget(const ServerLimits& limits, const std::atomic<bool>& stopping);
+  /// Fires `reserve` before the deadline: the time kept for the work that follows.
+  StopCondition Leaving(std::chrono::milliseconds reserve) const;
+  /// What is left of the budget (negative once past the deadline).
+  std::chrono::milliseconds left() const;
+  std::chrono::milliseconds total() const { return total_; }
+
+ private:
+  StopCondition::Clock::time_point deadline_;
+  std::chrono::milliseconds total_;
+  const std::atomic<bool>& stopping_;
+};
+
+/// What synthesis leaves of the budget for encoding its answer: a tenth, at most 200 ms (an
+/// answer within --max-response-numbers encodes in a few tens of ms).
+std::chrono::milliseconds EncodingReserve(const ServerLimits& limits);
+
+/// How answers are encoded here: the codec's defaults, with the response cap
+/// (--max-response-numbers).
+codec::ResultJsonOptions AnswerOptions(const ServerLimits& limits);
+
 /// Synthesizes `scenario` within `limits`, stopping early (the partial result, marked
-/// stopped) past the budget or once `stopping` turns true. Nothing, after answering 422, when
-/// the work asked for is over the limits (checked on the decoded scenario, so a default the
+/// stopped) once `stop` fires (a RequestBudget's). Nothing, after answering 422, when the
+/// work asked for is over the limits (checked on the decoded scenario, so a default the
 /// request left out counts as well) or when the engine refuses the scenario. `at` prefixes
 /// the problem's pointers ("/scenario" in a snapshot body).
 std::optional<SynthesisResult> SynthesizeWithinLimits(const Problem& problem,
                                                       const ServerLimits& limits,
-                                                      const std::atomic<bool>& stopping,
+                                                      const StopCondition& stop,
                                                       const std::string& at,
                                                       httplib::Response& res);
 

@@ -1,6 +1,7 @@
 #include "snapshot_route.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <exception>
 #include <optional>
@@ -43,6 +44,7 @@ render::Renderer* SnapshotRoute::SharedRenderer(std::string* why) const {
 }
 
 void SnapshotRoute::Answer(const httplib::Request& req, httplib::Response& res) const {
+  const RequestBudget budget(limits_, stopping_);
   const std::optional<nlohmann::json> body = ReadJsonBody(req, res, "/api/v1/snapshot");
   if (!body) return;
   const nlohmann::json& doc = *body;
@@ -68,7 +70,9 @@ void SnapshotRoute::Answer(const httplib::Request& req, httplib::Response& res) 
     return;
   }
   if (!request.result) {
-    request.result = SynthesizeWithinLimits(*request.problem, limits_, stopping_, scenario_at, res);
+    request.result = SynthesizeWithinLimits(*request.problem, limits_,
+                                            budget.Leaving(std::chrono::milliseconds(0)),
+                                            scenario_at, res);
     if (!request.result) return;
   }
   std::string why;

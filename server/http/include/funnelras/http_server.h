@@ -32,9 +32,13 @@ struct ServerLimits {
   double max_horizon = 120.0;                         // s, --max-horizon
   int max_iterations = 200;                           // --max-iterations
   int max_restarts = 50;                              // --max-restarts
-  /// Wall-clock budget of one synthesis; past it the engine stops cooperatively and the
-  /// partial result is returned marked stopped (--budget-ms).
+  /// Wall-clock budget of one request, encoding or drawing its answer included; past it the
+  /// engine stops cooperatively and the partial result is returned marked stopped
+  /// (--budget-ms).
   std::chrono::milliseconds budget{10000};
+  /// Numbers in one answer's trajectories and funnels, at most: past it every run is thinned
+  /// to fewer samples and the answer says so in "thinned" (--max-response-numbers).
+  std::size_t max_response_numbers = 250000;
 };
 
 struct ServerOptions {

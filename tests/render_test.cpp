@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <iterator>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -307,6 +309,24 @@ TEST_P(RenderTest, TheContextMovesBetweenThreads) {
   std::thread worker([&] { there = Render(PaperFig(), PaperFigResult(), options); });
   worker.join();
   EXPECT_EQ(here.rgba, there.rgba);
+}
+
+// A stop condition that has fired draws nothing, whether it is polled before the first run's
+// geometry or after waiting for the context; one that never fires draws as Render() does. The
+// expected duration grows with the size.
+TEST_P(RenderTest, AStopThatHasFiredDrawsNothing) {
+  SnapshotOptions options;
+  options.width = 160;
+  options.height = 120;
+  const Problem problem = Problem::Make(PaperFig());
+  const StopCondition expired(StopCondition::Clock::now() - std::chrono::seconds(1), nullptr);
+  EXPECT_FALSE(renderer_->Render(problem, PaperFigResult(), options, expired).has_value());
+  const std::optional<Image> drawn =
+      renderer_->Render(problem, PaperFigResult(), options, StopCondition{});
+  ASSERT_TRUE(drawn.has_value());
+  EXPECT_EQ(drawn->rgba, Render(PaperFig(), PaperFigResult(), options).rgba);
+  EXPECT_GT(renderer_->ExpectedDuration(160, 120).count(), 0);
+  EXPECT_LT(renderer_->ExpectedDuration(160, 120), renderer_->ExpectedDuration(4096, 4096));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, RenderTest,

@@ -634,6 +634,27 @@ TEST_F(SnapshotRouteTest, WrongMediaTypeAndBadJsonAreProblems) {
   ExpectProblem(PostJson("/api/v1/snapshot", "{\"scenario\": "), 400);
 }
 
+// A budget shorter than any drawing: refused up front, before synthesis, naming the flag.
+TEST(SnapshotBudgetTest, APictureThatCannotBeDrawnInTheBudgetIs503NamingTheFlag) {
+  if (SnapshotStatus() != 200) GTEST_SKIP() << "no off-screen GL context on this machine";
+  ServerOptions options;
+  options.limits.budget = std::chrono::milliseconds(1);
+  RunningServer running(options);
+  auto client = running.Client();
+  const auto result = client.Post("/api/v1/snapshot", PaperFig().dump(), "application/json");
+  ASSERT_TRUE(result);
+  EXPECT_EQ(result->status, 503) << result->body.substr(0, 400);
+  EXPECT_EQ(result->get_header_value("Content-Type"), "application/problem+json");
+  const Json problem = Json::parse(result->body);
+  EXPECT_EQ(problem["type"], "urn:funnelras:problem:budget-exceeded");
+  const std::string detail = problem["detail"].get<std::string>();
+  EXPECT_NE(detail.find("--budget-ms"), std::string::npos) << detail;
+  EXPECT_NE(detail.find("takes about"), std::string::npos) << detail;  // before synthesis
+  const auto problems =
+      SchemaProblems("/components/schemas/Problem", problem, running.server().openapi());
+  EXPECT_TRUE(problems.empty()) << Join(problems);
+}
+
 TEST_F(SnapshotRouteTest, ConcurrentSnapshotsEachGetTheirOwnPicture) {
   // One GL context serves every worker; each answer must still be its own size.
   std::vector<std::future<std::pair<int, int>>> answers;

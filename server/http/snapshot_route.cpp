@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <exception>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -43,7 +44,21 @@ render::Renderer* SnapshotRoute::SharedRenderer(std::string* why) const {
   return renderer_.get();
 }
 
+namespace {
+
+// A 503 naming the budget: the picture cannot be drawn within it.
+void SendOverBudget(httplib::Response& res, const RequestBudget& budget, const std::string& why) {
+  SendProblem(res, {503, "budget-exceeded", "",
+                    "the snapshot cannot be drawn within the wall-clock budget of " +
+                        std::to_string(budget.total().count()) +
+                        " ms per request (--budget-ms): " + why,
+                    {}});
+}
+
+}  // namespace
+
 void SnapshotRoute::Answer(const httplib::Request& req, httplib::Response& res) const {
+  // The budget covers the whole answer: parsing, synthesis, drawing and the PNG.
   const RequestBudget budget(limits_, stopping_);
   const std::optional<nlohmann::json> body = ReadJsonBody(req, res, "/api/v1/snapshot");
   if (!body) return;
@@ -69,12 +84,6 @@ void SnapshotRoute::Answer(const httplib::Request& req, httplib::Response& res) 
     SendProblem(res, problem);
     return;
   }
-  if (!request.result) {
-    request.result = SynthesizeWithinLimits(*request.problem, limits_,
-                                            budget.Leaving(std::chrono::milliseconds(0)),
-                                            scenario_at, res);
-    if (!request.result) return;
-  }
   std::string why;
   render::Renderer* renderer = SharedRenderer(&why);
   if (renderer == nullptr) {
@@ -82,9 +91,35 @@ void SnapshotRoute::Answer(const httplib::Request& req, httplib::Response& res) 
                       "this server cannot create an off-screen OpenGL context: " + why, {}});
     return;
   }
+  // Kept from the budget for the drawing and its PNG (about a tenth of the drawing), from
+  // what this renderer's draws have taken; the drawing, once begun, cannot be cut short.
+  const int width = request.options.width, height = request.options.height;
+  const std::chrono::milliseconds drawing = renderer->ExpectedDuration(width, height) * 9 / 8;
+  const std::string size = std::to_string(width) + " × " + std::to_string(height);
+  if (budget.left() < drawing) {
+    SendOverBudget(res, budget,
+                   "drawing " + size + " pixels takes about " + std::to_string(drawing.count()) +
+                       " ms here and " + std::to_string(std::max<long>(0, budget.left().count())) +
+                       " ms are left; ask for a smaller image");
+    return;
+  }
+  if (!request.result) {
+    request.result = SynthesizeWithinLimits(*request.problem, limits_, budget.Leaving(drawing),
+                                            scenario_at, res);
+    if (!request.result) return;
+  }
   std::vector<std::uint8_t> png;
   try {
-    png = render::EncodePng(renderer->Render(*request.problem, *request.result, request.options));
+    // The drawing begins only while three quarters of its expected time are left (synthesis
+    // may end a little past its own deadline).
+    std::optional<render::Image> image = renderer->Render(
+        *request.problem, *request.result, request.options, budget.Leaving(drawing * 3 / 4));
+    if (!image) {
+      SendOverBudget(res, budget,
+                     "the budget ran out before the drawing of " + size + " pixels could begin");
+      return;
+    }
+    png = render::EncodePng(*image);
   } catch (const ScenarioError& e) {
     SendProblem(res, {422, "invalid-options", "", e.what(), e.errors()});
     return;

@@ -2,6 +2,10 @@
 // framebuffer object resolved into a single-sample one with glBlitFramebuffer, then
 // glReadPixels and a row flip into PNG order.
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <mutex>
@@ -53,6 +57,11 @@ void main() { fragment = shade; }
 // snapshot then needs about 270 MB of multisample buffers instead of 540.
 constexpr long kFourSampleLimit = 4096L * 2048L;
 
+// ExpectedDuration: a fixed part, and the time per pixel before the first draw (llvmpipe on
+// two busy cores draws 1024 × 768 in 0.25 to 0.65 s).
+constexpr double kFixedMs = 20.0;
+constexpr double kFirstNanosecondsPerPixel = 800.0;
+
 // Makes the context current for a scope and releases it after, so any thread may render.
 class CurrentScope {
  public:
@@ -81,7 +90,15 @@ struct Renderer::Impl {
   GLuint multisample_fbo = 0, resolve_fbo = 0;
   GLuint color_ms = 0, depth_ms = 0, color_resolved = 0;
   int fbo_width = 0, fbo_height = 0, fbo_samples = -1;
-  std::mutex mutex;
+  std::timed_mutex mutex;
+  std::atomic<double> nanoseconds_per_pixel{kFirstNanosecondsPerPixel};
+
+  // Learns from a draw of `pixels` that took `ms`: up at once, down by a quarter of the gap.
+  void Learn(double ms, double pixels) {
+    const double observed = std::max(0.0, ms - kFixedMs) * 1e6 / std::max(1.0, pixels);
+    const double now = nanoseconds_per_pixel.load();
+    nanoseconds_per_pixel.store(observed > now ? observed : now + 0.25 * (observed - now));
+  }
 
   // The context owns every buffer, program and framebuffer made in it (none is shared), so
   // destroying it frees them all; making it current again here would be wasted work.
@@ -351,12 +368,39 @@ int Renderer::SamplesFor(int width, int height) const { return impl_->Samples(wi
 
 Image Renderer::Render(const Problem& problem, const SynthesisResult& result,
                        const SnapshotOptions& options) {
+  return *Render(problem, result, options, StopCondition{});
+}
+
+std::optional<Image> Renderer::Render(const Problem& problem, const SynthesisResult& result,
+                                      const SnapshotOptions& options, const StopCondition& stop) {
+  using Clock = std::chrono::steady_clock;
   const auto errors = CheckOptions(options, problem.scenario(), result);
   if (!errors.empty()) throw ScenarioError(errors);
-  const internal::SceneGeometry scene = internal::BuildScene(problem, result, options);
-  std::lock_guard<std::mutex> lock(impl_->mutex);
+  const auto building = Clock::now();
+  const std::optional<internal::SceneGeometry> scene =
+      internal::BuildScene(problem, result, options, stop);
+  if (!scene) return std::nullopt;
+  const auto built = Clock::now();
+  // Another thread's draw may hold the context for seconds.
+  std::unique_lock<std::timed_mutex> lock(impl_->mutex, std::defer_lock);
+  while (!lock.try_lock_for(std::chrono::milliseconds(2))) {
+    if (stop.ShouldStop()) return std::nullopt;
+  }
+  if (stop.ShouldStop()) return std::nullopt;
   CurrentScope current(*impl_->context);
-  return impl_->Draw(scene, options.width, options.height);
+  const auto drawing = Clock::now();
+  Image image = impl_->Draw(*scene, options.width, options.height);
+  // The time of the work, the wait for the context left out.
+  impl_->Learn(std::chrono::duration<double, std::milli>(built - building + Clock::now() - drawing)
+                   .count(),
+               static_cast<double>(options.width) * options.height);
+  return image;
+}
+
+std::chrono::milliseconds Renderer::ExpectedDuration(int width, int height) const {
+  const double pixels = static_cast<double>(std::max(width, 0)) * std::max(height, 0);
+  return std::chrono::milliseconds(static_cast<long>(
+      std::ceil(kFixedMs + impl_->nanoseconds_per_pixel.load() * pixels * 1e-6)));
 }
 
 }  // namespace funnelras::render

@@ -61,8 +61,9 @@ void Layout(const Problem& problem, const SynthesisResult& result,
                       SizesFor(options.width, options.height).margin);
 }
 
-SceneGeometry BuildScene(const Problem& problem, const SynthesisResult& result,
-                         const SnapshotOptions& options) {
+std::optional<SceneGeometry> BuildScene(const Problem& problem, const SynthesisResult& result,
+                                        const SnapshotOptions& options,
+                                        const StopCondition& stop) {
   const Scenario& scenario = problem.scenario();
   SceneGeometry geometry;
   Frame frame;
@@ -71,7 +72,10 @@ SceneGeometry BuildScene(const Problem& problem, const SynthesisResult& result,
   const Pen pen(geometry.camera, SizesFor(options.width, options.height));
   DrawArena(scenario, frame, pen, &geometry);
   const int xi = StateIndex(problem.model(), frame.ci), xj = StateIndex(problem.model(), frame.cj);
-  for (std::size_t k : runs) DrawRun(result.runs[k], k, xi, xj, frame, pen, &geometry);
+  for (std::size_t k : runs) {
+    if (stop.ShouldStop()) return std::nullopt;  // a run's tube is as long as its trajectory
+    DrawRun(result.runs[k], k, xi, xj, frame, pen, &geometry);
+  }
   DrawAxes(frame, ComponentNames(problem.model(), scenario.state_space.dimension()), pen, &geometry);
   DrawLegend(scenario, result, runs, options, LegendWidthFor(scenario, result, runs, options),
              pen, &geometry);

@@ -4,6 +4,7 @@
 // legend) already in clip coordinates. The world frame is camera.h's.
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "camera.h"
@@ -22,10 +23,11 @@ struct SceneGeometry {
   std::array<float, 4> background = {1.0F, 1.0F, 1.0F, 1.0F};
 };
 
-/// Lays out and builds the scene. @pre CheckOptions(options, problem.scenario(), result) is
-/// empty.
-SceneGeometry BuildScene(const Problem& problem, const SynthesisResult& result,
-                         const SnapshotOptions& options);
+/// Lays out and builds the scene, or nothing once `stop` fires (polled before each run's
+/// geometry). @pre CheckOptions(options, problem.scenario(), result) is empty.
+std::optional<SceneGeometry> BuildScene(const Problem& problem, const SynthesisResult& result,
+                                        const SnapshotOptions& options,
+                                        const StopCondition& stop = {});
 
 /// The frame and camera alone (what BuildScene uses), for image positions.
 void Layout(const Problem& problem, const SynthesisResult& result,

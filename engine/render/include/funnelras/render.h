@@ -7,6 +7,7 @@
 // engine.
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -19,6 +20,7 @@
 #include "funnelras/problem.h"
 #include "funnelras/run_result.h"
 #include "funnelras/scenario.h"
+#include "funnelras/stop.h"
 
 namespace funnelras::render {
 
@@ -108,6 +110,17 @@ class Renderer {
   /// RenderError when GL fails (e.g. out of memory).
   Image Render(const Problem& problem, const SynthesisResult& result,
                const SnapshotOptions& options);
+  /// Render() under a stop condition, polled before each run's geometry, while waiting for
+  /// another thread's render and before drawing (which, once begun, runs to its end):
+  /// nothing when it fired first. Throws as Render() does.
+  std::optional<Image> Render(const Problem& problem, const SynthesisResult& result,
+                              const SnapshotOptions& options, const StopCondition& stop);
+
+  /// About how long Render() takes here for a width × height snapshot: a fixed part and a
+  /// time per pixel learnt from this renderer's draws (a slower draw raises it at once, a
+  /// faster one lowers it gradually), a cautious guess before the first. The scene and the
+  /// machine's load move the truth: a figure to budget with, not a bound.
+  std::chrono::milliseconds ExpectedDuration(int width, int height) const;
 
  private:
   struct Impl;

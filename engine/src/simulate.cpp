@@ -385,11 +385,13 @@ SimulationResult Simulate(const SimulationProblem& closed_loop, const Simulation
   SimulationResult result;
   internal::ClosedLoop loop(model, funnel, closed_loop.gain);
   State y;
+  // Moved out, not copied: a run that fails late has a long trajectory, and copying it took
+  // up to 0.1 s, the stop condition unpolled.
   const auto fail = [&](std::string reason) {
     result.status = SimulationStatus::kFailed;
     result.reason = std::move(reason);
     result.rhs_evaluations = loop.evaluations();
-    return result;
+    return std::move(result);
   };
   if (std::string problem = loop.Initial(x0, &y); !problem.empty()) return fail(problem);
   Trajectory& tr = result.trajectory;

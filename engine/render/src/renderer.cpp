@@ -57,8 +57,8 @@ void main() { fragment = shade; }
 // snapshot then needs about 270 MB of multisample buffers instead of 540.
 constexpr long kFourSampleLimit = 4096L * 2048L;
 
-// ExpectedDuration: a fixed part, and the time per pixel before the first draw (llvmpipe on
-// two busy cores draws 1024 × 768 in 0.25 to 0.65 s).
+// ExpectedDuration: a fixed part, and a cautious time per pixel before the first draw (with
+// llvmpipe on two busy cores a first 1024 × 768 draw of a long result took up to 0.65 s).
 constexpr double kFixedMs = 20.0;
 constexpr double kFirstNanosecondsPerPixel = 800.0;
 

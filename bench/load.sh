@@ -32,16 +32,7 @@ if ! command -v wrk > /dev/null; then
   fi
 fi
 
-tmp="$(mktemp -d)"
-server_pid=""
-cleanup() {
-  if [[ -n "$server_pid" ]] && kill -0 "$server_pid" 2> /dev/null; then
-    kill -TERM "$server_pid"
-    wait "$server_pid" || true
-  fi
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
+make_scratch
 
 # wrk sends the scenario as the body of every request.
 cat > "$tmp/post.lua" << EOF

@@ -37,3 +37,19 @@ start_server() {
     exit 1
   fi
 }
+
+# stop_server: stops the server start_server started (SIGTERM, then waits for it), if it runs.
+stop_server() {
+  if [[ -n "${server_pid:-}" ]] && kill -0 "$server_pid" 2> /dev/null; then
+    kill -TERM "$server_pid"
+    wait "$server_pid" || true
+  fi
+  server_pid=""
+}
+
+# make_scratch: a temporary directory in $tmp; on exit the server is stopped and it is removed.
+make_scratch() {
+  tmp="$(mktemp -d)"
+  server_pid=""
+  trap 'stop_server; rm -rf "$tmp"' EXIT
+}

@@ -114,8 +114,14 @@ CLI::App& AddServeCommand(CLI::App& app, ServeArgs* args) {
       ->check(WholeNumber(0, kMaxInt))
       ->capture_default_str();
   AddMilliseconds(command, "--budget-ms", &limits.budget,
-                  "wall-clock budget per synthesis; past it the partial result is returned "
-                  "marked stopped");
+                  "wall-clock budget per request, encoding and drawing included; past it the "
+                  "partial result is returned marked stopped");
+  command.add_option("--max-response-numbers", limits.max_response_numbers,
+                     "numbers in one answer's trajectories and funnels; past it the runs are "
+                     "thinned to fewer samples (at least 3) and the answer says so")
+      ->type_name("N")
+      ->check(WholeNumber(1, std::numeric_limits<std::int64_t>::max()))
+      ->capture_default_str();
   command.add_option("--threads", o.threads, "syntheses and renders at once, at least 2 (default: the cores)")
       ->type_name("N")
       ->check(WholeNumber(2, kMaxInt));

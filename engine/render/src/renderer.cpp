@@ -409,16 +409,13 @@ std::optional<Image> Renderer::Render(const Problem& problem, const SynthesisRes
   }
   if (stop.ShouldStop()) return std::nullopt;
   CurrentScope current(*impl_->context);
-  Image image = impl_->Draw(scene, options.width, options.height);
-  if (static_cast<long>(options.width) * options.height > kKeptPixels) impl_->Shrink();
-  return image;
-
   const auto drawing = Clock::now();
   Image image = impl_->Draw(*scene, options.width, options.height);
   // The time of the work, the wait for the context left out.
   impl_->Learn(std::chrono::duration<double, std::milli>(built - building + Clock::now() - drawing)
                    .count(),
                static_cast<double>(options.width) * options.height);
+  if (static_cast<long>(options.width) * options.height > kKeptPixels) impl_->Shrink();
   return image;
 }
 

@@ -243,6 +243,9 @@ int Usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A connection the server ends while a request is still being written is a transport error
+  // to count, not a signal that kills the client.
+  signal(SIGPIPE, SIG_IGN);
   Flags flags;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];

@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <dirent.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 
 #include <algorithm>
@@ -234,6 +235,20 @@ void ConnectionPool::shutdown() {
 }
 
 ConnectionPool* ConnectionPool::Current() { return t_pool; }
+
+void ConnectionPool::LingeringClose(std::chrono::milliseconds wait) {
+  if (t_current == nullptr) return;
+  const int fd = t_current->fd;
+  ::shutdown(fd, SHUT_WR);
+  const auto until = Clock::now() + wait;
+  char sink[16384];
+  for (auto now = Clock::now(); now < until; now = Clock::now()) {
+    pollfd ready{fd, POLLIN, 0};
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - now);
+    if (poll(&ready, 1, static_cast<int>(left.count()) + 1) <= 0) break;
+    if (recv(fd, sink, sizeof sink, 0) <= 0) break;  // the client's end, or its reset
+  }
+}
 
 void ConnectionPool::RequestInHand() {
   if (t_pool == nullptr || t_current == nullptr) return;

@@ -66,6 +66,13 @@ class ConnectionPool final : public httplib::TaskQueue {
   /// The answer is written: the connection waits for its next request.
   static void Answered();
 
+  /// Ends the answer written so far on this I/O thread's connection the way RFC 9112 asks of
+  /// a server that closes with a request body unread: the write side is shut (the client reads
+  /// the whole answer, then the end) and what the client still sends is read and dropped for
+  /// at most `wait`. Closing at once resets the connection, and a client still sending the
+  /// body of a refused request lost the answer (413) to the reset.
+  static void LingeringClose(std::chrono::milliseconds wait);
+
   /// Counters for /api/v1/health.
   nlohmann::json Stats() const;
 

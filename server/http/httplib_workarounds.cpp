@@ -1,5 +1,6 @@
 #include "httplib_workarounds.h"
 
+#include <chrono>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -7,7 +8,15 @@
 
 #include <httplib.h>
 
+#include "connection_pool.h"
+
 namespace funnelras::http {
+namespace {
+
+// How long a refused request's unread body is read and dropped before the connection closes.
+constexpr std::chrono::milliseconds kLinger{2000};
+
+}  // namespace
 
 void EndConnectionAfter(httplib::Response& res) {
   if (res.body.empty()) return;
@@ -20,6 +29,7 @@ void EndConnectionAfter(httplib::Response& res) {
       body->size(), type.c_str(),
       [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
         sink.write(body->data() + offset, length);
+        ConnectionPool::LingeringClose(kLinger);
         return false;
       });
 }

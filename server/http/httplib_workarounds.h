@@ -9,7 +9,9 @@ namespace funnelras::http {
 /// Sends what `res` holds, then ends the connection. cpp-httplib decides before routing
 /// whether a connection carries another request, and a "Connection: close" header does not
 /// change its mind: the bytes after a refused head (an unread body) would be read as the next
-/// request. A content provider that reports failure once it has written the whole body does.
+/// request. A content provider that reports failure once it has written the whole body does;
+/// it closes lingering (ConnectionPool::LingeringClose), so a client still sending the unread
+/// body reads the answer instead of a reset.
 void EndConnectionAfter(httplib::Response& res);
 
 /// Hides "br" in every Accept-Encoding of `req`, so such clients get gzip. Debian's

@@ -653,6 +653,14 @@ TEST(SnapshotBudgetTest, APictureThatCannotBeDrawnInTheBudgetIs503NamingTheFlag)
   const auto problems =
       SchemaProblems("/components/schemas/Problem", problem, running.server().openapi());
   EXPECT_TRUE(problems.empty()) << Join(problems);
+
+  // Work over the limits is that request's problem, before whether it can be drawn in time.
+  Json over = PaperFig();
+  over["params"]["algorithm"]["horizon"] = 1000.0;
+  const auto refused = client.Post("/api/v1/snapshot", over.dump(), "application/json");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 422) << refused->body.substr(0, 400);
+  EXPECT_NE(refused->body.find("/params/algorithm/horizon"), std::string::npos) << refused->body;
 }
 
 TEST_F(SnapshotRouteTest, ConcurrentSnapshotsEachGetTheirOwnPicture) {

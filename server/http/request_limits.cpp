@@ -113,12 +113,17 @@ std::optional<SynthesisResult> SynthesizeWithinLimits(const Problem& problem,
                                                       const StopCondition& stop,
                                                       const std::string& at,
                                                       httplib::Response& res) {
-  if (auto errors = WorkErrors(problem.scenario().params.algorithm, limits); !errors.empty()) {
-    SendProblem(res, {422, "limit-exceeded", "", errors.front().message,
-                      Prefixed(at, std::move(errors))});
-    return std::nullopt;
-  }
+  if (RefusedOverWorkLimits(problem, limits, at, res)) return std::nullopt;
   return funnelras::Synthesize(problem, SynthesisOptions{}, stop);
+}
+
+bool RefusedOverWorkLimits(const Problem& problem, const ServerLimits& limits,
+                           const std::string& at, httplib::Response& res) {
+  auto errors = WorkErrors(problem.scenario().params.algorithm, limits);
+  if (errors.empty()) return false;
+  SendProblem(res, {422, "limit-exceeded", "", errors.front().message,
+                    Prefixed(at, std::move(errors))});
+  return true;
 }
 
 std::vector<FieldError> Prefixed(const std::string& at, std::vector<FieldError> errors) {

@@ -57,6 +57,12 @@ std::chrono::milliseconds EncodingReserve(const ServerLimits& limits);
 /// (--max-response-numbers).
 codec::ResultJsonOptions AnswerOptions(const ServerLimits& limits);
 
+/// Answers 422 and returns true when the work `problem` asks for (horizon, iterations,
+/// restarts, on the decoded scenario, so a default the request left out counts as well) is
+/// over `limits`. `at` prefixes the problem's pointers ("/scenario" in a snapshot body).
+bool RefusedOverWorkLimits(const Problem& problem, const ServerLimits& limits,
+                           const std::string& at, httplib::Response& res);
+
 /// Synthesizes `scenario` within `limits`, stopping early (the partial result, marked
 /// stopped) once `stop` fires (a RequestBudget's). Nothing, after answering 422, when the
 /// work asked for is over the limits (checked on the decoded scenario, so a default the

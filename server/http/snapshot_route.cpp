@@ -84,6 +84,8 @@ void SnapshotRoute::Answer(const httplib::Request& req, httplib::Response& res) 
     SendProblem(res, problem);
     return;
   }
+  // A request over the work limits is refused as such, whether or not this server can draw.
+  if (!request.result && RefusedOverWorkLimits(*request.problem, limits_, scenario_at, res)) return;
   std::string why;
   render::Renderer* renderer = SharedRenderer(&why);
   if (renderer == nullptr) {

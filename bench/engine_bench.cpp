@@ -15,6 +15,7 @@ using testing::Vec;
 void ReportSimulation(benchmark::State& state, const SimulationResult& sim) {
   state.counters["steps"] = sim.steps;
   state.counters["rhs_evals"] = static_cast<double>(sim.rhs_evaluations);
+  state.counters["evals"] = static_cast<double>(sim.evaluations);
 }
 
 // Algorithm 1 on the paper's figure: three starts, every iteration, every simulation.

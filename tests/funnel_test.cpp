@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "test_util.h"
@@ -133,6 +135,30 @@ TEST(SmoothMaxTest, ValuesAndStability) {
   const SmoothValue n = SmoothMin(big, rates, 2, 1e4);
   EXPECT_NEAR(n.value, 799.0, 1e-12);
   EXPECT_NEAR(n.derivative, -1.0, 1e-12);
+}
+
+// The terms whose exponential underflows are skipped: the result must be the naive formula's,
+// bit for bit, both for terms far below (skipped) and for terms just within reach (kept).
+TEST(SmoothMaxTest, SkippedTermsChangeNothing) {
+  const double nu = 100.0;
+  const auto naive = [nu](const std::vector<double>& a, const std::vector<double>& da) {
+    const double top = *std::max_element(a.begin(), a.end());
+    double sum = 0.0, weighted = 0.0;
+    for (std::size_t j = 0; j < a.size(); ++j) {
+      const double w = std::exp(nu * (a[j] - top));
+      sum += w;
+      weighted += w * da[j];
+    }
+    return SmoothValue{top + std::log(sum) / nu, weighted / sum};
+  };
+  for (const double below : {7.0, 7.45, 7.47, 100.0}) {  // ν·gap = 700, 745, 747, 10⁴
+    const std::vector<double> a = {1.0, 1.0 - below, 0.99};
+    const std::vector<double> da = {0.5, 1e9, -2.0};
+    const SmoothValue fast = SmoothMax(a.data(), da.data(), 3, nu);
+    const SmoothValue slow = naive(a, da);
+    EXPECT_EQ(fast.value, slow.value) << "gap " << below;
+    EXPECT_EQ(fast.derivative, slow.derivative) << "gap " << below;
+  }
 }
 
 AdaptiveFunnel FunnelWith(std::vector<Circumvent> circumvents) {

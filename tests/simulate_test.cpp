@@ -132,6 +132,70 @@ TEST(SimulateTest, LawIsRobustToDrift) {
   EXPECT_TRUE(s.target.box.Contains(r.trajectory.x.back().head(2)));
 }
 
+// The same plant once declared driftless and once not: skipping f ≡ 0 changes nothing, and
+// a driftless model's Drift is never called.
+TEST(SimulateTest, ADriftlessModelSkipsItsDriftAndKeepsItsTrajectory) {
+  class Plant : public ControlAffineModel {
+   public:
+    explicit Plant(bool driftless) : driftless_(driftless) {}
+    std::string kind() const override { return "test_plant"; }
+    int state_size() const override { return 3; }
+    int input_size() const override { return 3; }
+    const std::vector<int>& constrained() const override { return constrained_; }
+    bool driftless() const override { return driftless_; }
+    mutable long drift_calls = 0;
+
+   protected:
+    void DoDrift(const Eigen::Ref<const Eigen::VectorXd>&,
+                 Eigen::Ref<Eigen::VectorXd> f) const override {
+      ++drift_calls;
+      f.setZero();
+    }
+    void DoInputMatrix(const Eigen::Ref<const Eigen::VectorXd>&,
+                       Eigen::Ref<Eigen::MatrixXd> g) const override {
+      g.setIdentity();
+    }
+
+   private:
+    bool driftless_;
+    std::vector<int> constrained_{0, 1};
+  };
+  const Scenario s = testing::Task1();
+  const Problem problem = Problem::Make(s);
+  const AdaptiveFunnel funnel = BuildFunnel(problem, {Task1LowerBump(s, 0.5, 1.5)});
+  std::vector<SimulationResult> runs;
+  std::vector<long> calls;
+  for (const bool driftless : {false, true}) {
+    const Plant plant(driftless);
+    runs.push_back(Simulate({.model = plant, .funnel = funnel, .gain = s.params.controller.gain,
+                             .x0 = s.starts[0], .horizon = s.params.algorithm.horizon,
+                             .target = s.target.box, .obstacles = s.obstacles}));
+    calls.push_back(plant.drift_calls);
+  }
+  EXPECT_GT(calls[0], 100);
+  EXPECT_EQ(calls[1], 0);
+  ASSERT_EQ(runs[0].trajectory.size(), runs[1].trajectory.size());
+  for (std::size_t k = 0; k < runs[0].trajectory.size(); ++k) {
+    ASSERT_EQ(runs[0].trajectory.t[k], runs[1].trajectory.t[k]);
+    ASSERT_EQ(runs[0].trajectory.x[k], runs[1].trajectory.x[k]) << "sample " << k;
+    ASSERT_EQ(runs[0].trajectory.u[k], runs[1].trajectory.u[k]) << "sample " << k;
+  }
+}
+
+// Each recorded sample at a step's end is the stepper's own last evaluation there (the FSAL
+// stage), not a second one: beyond the stepper's evaluations, about one per sample remains
+// (the midpoint check) and a few for the gaps halved on the edges (1.5 per sample here).
+// Evaluating every sample afresh, as before, cost over two per sample.
+TEST(SimulateTest, SamplesReuseTheStepperEvaluationAtTheStepEnd) {
+  const Scenario s = testing::Task1();
+  const SimulationResult r = SimulateCase(s, {Task1LowerBump(s, 0.5, 1.5)});
+  ASSERT_NE(r.status, SimulationStatus::kFailed) << r.reason;
+  const long extra = r.evaluations - r.rhs_evaluations;
+  const auto samples = static_cast<long>(r.trajectory.size());
+  EXPECT_GT(extra, samples / 2);  // the midpoint checks ran
+  EXPECT_LT(extra, samples * 7 / 4) << extra << " evaluations for " << samples << " samples";
+}
+
 TEST(SimulateTest, HermiteDenseOutputInterpolatesSamples) {
   const Scenario s = testing::Task1();
   const SimulationResult r = SimulateCase(s, {Task1LowerBump(s, 0.5, 1.5)});

@@ -37,7 +37,11 @@ SmoothValue SmoothMax(const double* values, const double* derivatives, int count
   double sum = 0.0;
   double weighted = 0.0;
   for (int j = 0; j < count; ++j) {
-    const double w = std::exp(nu * (values[j] - top));
+    // exp of the largest term is 1, and below −746 exp is exactly 0 in double: neither needs
+    // the call (an inactive circumvent sits at X's face, far below ρ, on every evaluation).
+    const double exponent = nu * (values[j] - top);
+    if (exponent < -746.0) continue;
+    const double w = exponent == 0.0 ? 1.0 : std::exp(exponent);
     sum += w;
     weighted += w * derivatives[j];
   }

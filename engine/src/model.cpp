@@ -25,6 +25,9 @@ class Omnidirectional : public ControlAffineModel {
   int state_size() const override { return 3; }
   int input_size() const override { return 3; }
   const std::vector<int>& constrained() const override { return constrained_; }
+  bool driftless() const override {
+    return cx_ == 0.0 && cy_ == 0.0 && shear_ == 0.0 && swirl_ == 0.0;
+  }
 
  protected:
   void DoDrift(const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -65,6 +68,7 @@ class SingleIntegrator : public ControlAffineModel {
   int state_size() const override { return n_; }
   int input_size() const override { return n_; }
   const std::vector<int>& constrained() const override { return constrained_; }
+  bool driftless() const override { return true; }
 
  protected:
   void DoDrift(const Eigen::Ref<const Eigen::VectorXd>&,

@@ -60,8 +60,16 @@ bool Certify(const AdaptiveFunnel& funnel, double t, const double* alpha, const 
   const ReachFunnel& reach = funnel.reach();
   const int n = funnel.dimension();
   const AdaptationParams& adaptation = funnel.adaptation();
-  Vector widen_lower = Vector::Zero(n);
-  Vector widen_upper = Vector::Zero(n);
+  // Called on every step once the last window has closed: its bounds live on the stack for the
+  // common sizes, on the heap only beyond them.
+  constexpr int kOnStack = 32;
+  double stack[4 * kOnStack];
+  std::vector<double> heap(n > kOnStack ? static_cast<std::size_t>(4 * n) : 0);
+  double* const widen_lower = n > kOnStack ? heap.data() : stack;
+  double* const widen_upper = widen_lower + n;
+  double* const lower = widen_upper + n;
+  double* const upper = lower + n;
+  std::fill(widen_lower, widen_lower + 2 * n, 0.0);
   for (int k = 0; k < funnel.alpha_size(); ++k) {
     const AlphaSlot& slot = funnel.alpha_slots()[static_cast<std::size_t>(k)];
     const int i = slot.dim;
@@ -76,24 +84,32 @@ bool Certify(const AdaptiveFunnel& funnel, double t, const double* alpha, const 
     const double bound = std::max({alpha[k], equilibrium, 0.0});
     (slot.bound == Side::kUpper ? widen_upper : widen_lower)[i] = bound;
   }
-  Box box{Vector(n), Vector(n)};
   for (int i = 0; i < n; ++i) {
     double rl, ru, rl_dot, ru_dot;
     reach.Bounds(i, t, &rl, &ru, &rl_dot, &ru_dot);
-    box.lower[i] = rl - widen_lower[i];
-    box.upper[i] = ru + widen_upper[i];
+    lower[i] = rl - widen_lower[i];
+    upper[i] = ru + widen_upper[i];
+    // Both corners strictly inside T.
+    if (!(lower[i] > target.lower[i] && lower[i] < target.upper[i] && upper[i] > target.lower[i] &&
+          upper[i] < target.upper[i])) {
+      return false;
+    }
   }
-  if (!target.ContainsStrictly(box.lower) || !target.ContainsStrictly(box.upper)) return false;
   for (const auto& obstacle : obstacles) {
     const Box b = obstacle.shape->BoundingBox();
-    const bool apart = ((b.upper.array() < box.lower.array()) ||
-                        (b.lower.array() > box.upper.array())).any();
+    bool apart = false;
+    for (int i = 0; i < n && !apart; ++i) apart = b.upper[i] < lower[i] || b.lower[i] > upper[i];
     if (!apart) return false;
   }
   return true;
 }
 
 namespace internal {
+
+/// One recorded sample, kept aside while the next is checked against it.
+struct SampleBuffers {
+  Vector x, xdot, u, alpha, lower, upper;
+};
 
 /// The closed loop in integration coordinates y = [ε (constrained), x (free), α].
 class ClosedLoop {
@@ -104,7 +120,8 @@ class ClosedLoop {
         controller_(model, gain),
         n_(model.state_size()),
         nc_(model.constrained_size()),
-        na_(funnel.alpha_size()) {
+        na_(funnel.alpha_size()),
+        driftless_(model.driftless()) {
     std::vector<bool> is_constrained(static_cast<std::size_t>(n_), false);
     for (int i : model.constrained()) is_constrained[static_cast<std::size_t>(i)] = true;
     for (int i = 0; i < n_; ++i) {
@@ -167,6 +184,8 @@ class ClosedLoop {
   /// Evaluates the closed loop at (y, t): fills x_, u_, xdot_, alpha_, point_. Returns an
   /// empty string, or why the state is outside the domain of the law.
   const char* Evaluate(const double* y, double t) {
+    ++all_evaluations_;
+    evaluated_ = false;
     funnel_.Prepare(t, &snapshot_);
     for (int k = 0; k < na_; ++k) {
       const auto uk = static_cast<std::size_t>(k);
@@ -195,22 +214,27 @@ class ClosedLoop {
     }
     for (std::size_t j = 0; j < free_.size(); ++j) x_[free_[j]] = y[static_cast<std::size_t>(nc_) + j];
     controller_.VirtualInput(point_, e_hat_, eps_, xi_, v_);
-    model_.Drift(x_, f_);
     // g û = −g gᵀ (g gᵀ)⁻¹ v = −v exactly (Assumption 1), so ẋ = f − v needs no g here.
-    xdot_ = f_ - v_;
+    if (driftless_) {
+      xdot_ = -v_;
+    } else {
+      model_.Drift(x_, f_);
+      xdot_ = f_ - v_;
+    }
     return nullptr;
   }
 
-  /// dy/dt at (y, t). Outside the law's domain (ψ + α <= 0, a closed funnel) it returns a
-  /// huge finite rate: Dormand-Prince evaluates the rate at the step's end point for its error
-  /// estimate, so such a step is always rejected and never accepted as NaN.
-  void Rhs(const double* y, double* dy, double t) {
+  /// dy/dt at (y, t). Returns false outside the law's domain (ψ + α <= 0, a closed funnel),
+  /// last_problem() says why; the stepper then rejects its step.
+  bool Rhs(const double* y, double* dy, double t) {
     ++evaluations_;
     if (const char* problem = Evaluate(y, t); problem != nullptr) {
       last_problem_ = problem;
-      std::fill(dy, dy + size(), 1e30);
-      return;
+      evaluated_ = false;
+      return false;
     }
+    evaluated_ = true;
+    evaluated_time_ = t;
     for (int k = 0; k < nc_; ++k) {
       const auto ik = static_cast<Eigen::Index>(k);
       const double xi = xi_[ik];
@@ -224,39 +248,51 @@ class ClosedLoop {
     for (int k = 0; k < na_; ++k) {
       dy[OffsetA() + static_cast<std::size_t>(k)] = alpha_dot_[static_cast<std::size_t>(k)];
     }
+    return true;
   }
 
   /// Evaluates the physical sample at (y, t) into the loop's buffers. Returns why it could
   /// not, or nullptr.
   const char* Sample(const double* y, double t) {
     if (const char* problem = Evaluate(y, t); problem != nullptr) return problem;
+    return FinishSample();
+  }
+
+  /// Completes the sample at the point last evaluated (Evaluate or Rhs) with its input.
+  const char* FinishSample() {
     model_.ApplyInverse(x_, v_, u_);
     if (!x_.allFinite() || !u_.allFinite()) return "the state or input became non-finite";
     return nullptr;
   }
 
-  /// Appends the sample last computed by Sample.
-  void Append(double t, Trajectory* out) const {
-    out->t.push_back(t);
-    out->x.push_back(x_);
-    out->xdot.push_back(xdot_);
-    out->u.push_back(u_);
-    out->alpha.push_back(Eigen::Map<const Vector>(alpha_.data(), na_));
-    out->lower.push_back(point_.lower);
-    out->upper.push_back(point_.upper);
+  /// Copies the sample last computed by Sample or FinishSample (no allocation once sized).
+  void Capture(SampleBuffers* out) const {
+    out->x = x_;
+    out->xdot = xdot_;
+    out->u = u_;
+    out->alpha = Eigen::Map<const Vector>(alpha_.data(), na_);
+    out->lower = point_.lower;
+    out->upper = point_.upper;
   }
 
-  /// Appends the physical sample at (y, t). Returns why it could not, or nullptr.
-  const char* Record(const double* y, double t, Trajectory* out) {
-    if (const char* problem = Sample(y, t); problem != nullptr) return problem;
-    Append(t, out);
-    return nullptr;
+  static void Append(double t, const SampleBuffers& sample, Trajectory* out) {
+    out->t.push_back(t);
+    out->x.push_back(sample.x);
+    out->xdot.push_back(sample.xdot);
+    out->u.push_back(sample.u);
+    out->alpha.push_back(sample.alpha);
+    out->lower.push_back(sample.lower);
+    out->upper.push_back(sample.upper);
   }
+
+  /// Whether the buffers hold a successful Rhs evaluation at time t (nothing evaluated since).
+  bool evaluated_at(double t) const { return evaluated_ && evaluated_time_ == t; }
 
   const Vector& x() const { return x_; }
   const Vector& xdot() const { return xdot_; }
 
   long evaluations() const { return evaluations_; }
+  long all_evaluations() const { return all_evaluations_; }
   const std::string& last_problem() const { return last_problem_; }
   const std::vector<double>& alpha() const { return alpha_; }
 
@@ -267,12 +303,16 @@ class ClosedLoop {
   const AdaptiveFunnel& funnel_;
   FunnelController controller_;
   int n_, nc_, na_;
+  bool driftless_;
   std::vector<int> free_;
   FunnelSnapshot snapshot_;
   FunnelPoint point_;
   Vector x_, v_, f_, u_, xdot_, e_hat_, eps_, xi_;
   std::vector<double> psi_, psi_dot_, alpha_, alpha_dot_;
   long evaluations_ = 0;
+  long all_evaluations_ = 0;
+  bool evaluated_ = false;  // the buffers hold Rhs's evaluation at evaluated_time_
+  double evaluated_time_ = 0.0;
   std::string last_problem_;
 };
 
@@ -350,65 +390,88 @@ struct StepPlan {
   }
 };
 
+/// Boost.Odeint's Dormand-Prince 5(4) with dense output. Outside the law's domain the loop is
+/// given a huge finite rate: the stepper evaluates the rate at the step's end for its error
+/// estimate, so such a step is always rejected, never accepted as NaN. The last evaluation of
+/// an accepted step is at its end (the FSAL stage), which the recorder reuses as its sample.
+class DormandPrince {
+ public:
+  using State = std::vector<double>;
+  DormandPrince(double abs_tol, double rel_tol, double max_step)
+      : stepper_(boost::numeric::odeint::make_dense_output(
+            abs_tol, rel_tol, max_step, boost::numeric::odeint::runge_kutta_dopri5<State>())) {}
+
+  void Initialize(const State& y0, double t0, double h0) {
+    stepper_.initialize(y0, t0, h0);
+    between_.resize(y0.size());
+  }
+
+  enum class Outcome { kAccepted, kRejectedTooOften };
+  Outcome Step(ClosedLoop& loop, double limit) {
+    if (stepper_.current_time_step() > limit) {
+      stepper_.initialize(stepper_.current_state(), stepper_.current_time(), limit);
+    }
+    auto system = [&loop, this](const State& y, State& rate, double t) {
+      if (!loop.Rhs(y.data(), rate.data(), t)) std::fill(rate.begin(), rate.end(), 1e30);
+    };
+    try {
+      stepper_.do_step(system);
+    } catch (const std::runtime_error&) {
+      return Outcome::kRejectedTooOften;
+    }
+    return Outcome::kAccepted;
+  }
+
+  double time() const { return stepper_.current_time(); }
+  double previous_time() const { return stepper_.previous_time(); }
+  void DenseState(double t, double* out) {
+    stepper_.calc_state(t, between_);
+    std::copy(between_.begin(), between_.end(), out);
+  }
+
+ private:
+  decltype(boost::numeric::odeint::make_dense_output(
+      1.0, 1.0, 1.0, boost::numeric::odeint::runge_kutta_dopri5<State>())) stepper_;
+  State between_;
+};
+
 }  // namespace internal
 
-SimulationResult Simulate(const SimulationProblem& closed_loop, const SimulationOptions& options,
-                          const StopCondition& stop) {
+namespace {
+
+/// Does the simulation's work once Simulate has checked its arguments.
+SimulationResult Run(const SimulationProblem& closed_loop, const SimulationOptions& options,
+                     const StopCondition& stop) {
   const ControlAffineModel& model = closed_loop.model;
   const AdaptiveFunnel& funnel = closed_loop.funnel;
-  const Vector& x0 = closed_loop.x0;
   const double horizon = closed_loop.horizon;
-  namespace odeint = boost::numeric::odeint;
-  using State = std::vector<double>;
-  if (x0.size() != model.state_size()) {
-    throw std::invalid_argument("Simulate: start has size " + std::to_string(x0.size()) +
-                                ", the model's state has size " +
-                                std::to_string(model.state_size()));
-  }
-  if (funnel.dimension() != model.constrained_size()) {
-    throw std::invalid_argument("Simulate: funnel and model disagree on the constrained size");
-  }
-  for (const auto& [name, value] :
-       {std::pair{"rel_tol", options.rel_tol}, std::pair{"abs_tol", options.abs_tol},
-        std::pair{"max_step", options.max_step}, std::pair{"sample_step", options.sample_step},
-        std::pair{"dense_tolerance", options.dense_tolerance},
-        std::pair{"chord_tolerance", options.chord_tolerance}}) {
-    if (!(value > 0.0) || !std::isfinite(value)) {
-      throw std::invalid_argument(std::string("Simulate: SimulationOptions::") + name +
-                                  " must be a positive finite number");
-    }
-  }
-  if (options.max_steps < 1) {
-    throw std::invalid_argument("Simulate: SimulationOptions::max_steps must be at least 1");
-  }
-
   SimulationResult result;
   internal::ClosedLoop loop(model, funnel, closed_loop.gain);
-  State y;
+  std::vector<double> y;
   // Moved out, not copied: a run that fails late has a long trajectory, and copying it took
   // up to 0.1 s, the stop condition unpolled.
   const auto fail = [&](std::string reason) {
     result.status = SimulationStatus::kFailed;
     result.reason = std::move(reason);
     result.rhs_evaluations = loop.evaluations();
+    result.evaluations = loop.all_evaluations();
     return std::move(result);
   };
-  if (std::string problem = loop.Initial(x0, &y); !problem.empty()) return fail(problem);
+  if (std::string problem = loop.Initial(closed_loop.x0, &y); !problem.empty()) return fail(problem);
   Trajectory& tr = result.trajectory;
-  for (auto* column : {&tr.x, &tr.xdot, &tr.u, &tr.alpha, &tr.lower, &tr.upper}) column->reserve(1024);
-  tr.t.reserve(1024);
-  if (const char* problem = loop.Record(y.data(), 0.0, &result.trajectory)) {
+  for (auto* column : {&tr.x, &tr.xdot, &tr.u, &tr.alpha, &tr.lower, &tr.upper}) column->reserve(256);
+  tr.t.reserve(256);
+  internal::SampleBuffers sample, end;
+  if (const char* problem = loop.Sample(y.data(), 0.0)) {
     return fail(std::string(problem) + " at t = 0");
   }
+  loop.Capture(&sample);
+  internal::ClosedLoop::Append(0.0, sample, &tr);
 
   const internal::StepPlan plan(funnel, horizon);
-  auto stepper = odeint::make_dense_output(options.abs_tol, options.rel_tol, options.max_step,
-                                           odeint::runge_kutta_dopri5<State>());
-  auto system = [&loop](const State& state, State& rate, double t) {
-    loop.Rhs(state.data(), rate.data(), t);
-  };
-  stepper.initialize(y, 0.0, std::min(1e-4, plan.CapAt(0.0, options.max_step)));
-  State between(y.size());
+  internal::DormandPrince stepper(options.abs_tol, options.rel_tol, options.max_step);
+  stepper.Initialize(y, 0.0, std::min(1e-4, plan.CapAt(0.0, options.max_step)));
+  std::vector<double> between(y.size());
   const auto describe = [&](const std::string& what, double t) {
     std::ostringstream why;
     why << what << " at t = " << t << " s";
@@ -431,9 +494,10 @@ SimulationResult Simulate(const SimulationProblem& closed_loop, const Simulation
   bool stopped = false;
   long halvings = 0;
   // Records samples from the last one up to `goal`, halving each gap until the Hermite
-  // midpoint agrees with the dense output. Returns why it could not, or empty (also when
-  // the stop condition fired: `stopped` says so, the samples so far kept).
-  const auto record_agreeing = [&](double goal) -> std::string {
+  // midpoint agrees with the stepper's dense output. `end` holds the sample at `goal` when
+  // `have_end`. Returns why it could not, or empty (also when the stop condition fired:
+  // `stopped` says so, the samples so far kept).
+  const auto record_agreeing = [&](double goal, bool have_end) -> std::string {
     const double shortest = 1e-3 * (goal - tr.t.back());
     targets.assign(1, goal);
     while (!targets.empty()) {
@@ -443,24 +507,26 @@ SimulationResult Simulate(const SimulationProblem& closed_loop, const Simulation
       }
       const double tb = targets.back();
       const double ta = tr.t.back();
-      const double tm = 0.5 * (ta + tb);
-      const bool check = tb - ta > shortest;
-      if (check) {
+      const bool reuse = have_end && tb == goal;
+      if (!reuse) {
+        stepper.DenseState(tb, between.data());
+        if (const char* problem = loop.Sample(between.data(), tb)) return explain(problem, tb);
+        loop.Capture(&sample);
+      }
+      const internal::SampleBuffers& next = reuse ? end : sample;
+      if (tb - ta > shortest) {
         // Only the state is compared here: the closed loop without the input's g inverse.
-        stepper.calc_state(tm, between);
+        const double tm = 0.5 * (ta + tb);
+        stepper.DenseState(tm, between.data());
         if (const char* problem = loop.Evaluate(between.data(), tm)) return explain(problem, tm);
         midpoint = loop.x();
-      }
-      stepper.calc_state(tb, between);
-      if (const char* problem = loop.Sample(between.data(), tb)) return explain(problem, tb);
-      if (check) {
         // H(½) = (x_a + x_b)/2 + h (ẋ_a − ẋ_b)/8: it must agree with the dense output, and
         // bulge little from the chord, which the hit test and the published path follow.
         const double h = tb - ta;
         double worst = 0.0, bulge = 0.0;
         for (int i : model.constrained()) {
-          const double off_chord = 0.125 * h * (tr.xdot.back()[i] - loop.xdot()[i]);
-          const double hermite = 0.5 * (tr.x.back()[i] + loop.x()[i]) + off_chord;
+          const double off_chord = 0.125 * h * (tr.xdot.back()[i] - next.xdot[i]);
+          const double hermite = 0.5 * (tr.x.back()[i] + next.x[i]) + off_chord;
           worst = std::max(worst, std::abs(hermite - midpoint[i]));
           bulge = std::max(bulge, std::abs(off_chord));
         }
@@ -469,14 +535,14 @@ SimulationResult Simulate(const SimulationProblem& closed_loop, const Simulation
           continue;
         }
       }
-      loop.Append(tb, &tr);
+      internal::ClosedLoop::Append(tb, next, &tr);
       targets.pop_back();
     }
     return {};
   };
 
   while (true) {
-    const double t = stepper.current_time();
+    const double t = stepper.time();
     if (t >= horizon - 1e-12) break;
     if ((result.steps & 31) == 0 && stop.ShouldStop()) {
       result.status = SimulationStatus::kStopped;
@@ -489,23 +555,18 @@ SimulationResult Simulate(const SimulationProblem& closed_loop, const Simulation
                            t));
     }
     const double limit = std::min(plan.CapAt(t, options.max_step), plan.NextBreakpoint(t) - t);
-    if (stepper.current_time_step() > limit) {
-      stepper.initialize(stepper.current_state(), t, limit);
-    }
-    std::pair<double, double> span;
-    try {
-      span = stepper.do_step(system);
-    } catch (const std::runtime_error&) {
+    if (stepper.Step(loop, limit) != internal::DormandPrince::Outcome::kAccepted) {
       const std::string what = loop.last_problem().empty()
                                    ? std::string("the integrator could not meet its tolerance")
                                    : loop.last_problem();
       return fail(explain(what + ", the step size adjustment failed", t));
     }
-    if (span.second - span.first < 1e-13 * std::max(1.0, span.second)) {
+    const double t0 = stepper.previous_time();
+    if (stepper.time() - t0 < 1e-13 * std::max(1.0, stepper.time())) {
       std::string what = "the step size underflowed";
-      if (std::string squeeze = internal::Squeeze(funnel, span.first); !squeeze.empty()) {
+      if (std::string squeeze = internal::Squeeze(funnel, t0); !squeeze.empty()) {
         what = squeeze + " (" + what + ")";
-      } else if (const auto* edge = plan.EdgeNear(span.first, 1e-6 * std::max(1.0, span.first))) {
+      } else if (const auto* edge = plan.EdgeNear(t0, 1e-6 * std::max(1.0, t0))) {
         std::ostringstream why;
         why << " on the edge of a circumvent with smoothness k = " << edge->smoothness
             << " (its funnel bound moves faster than the closed loop can follow; a larger "
@@ -514,18 +575,27 @@ SimulationResult Simulate(const SimulationProblem& closed_loop, const Simulation
       } else if (!loop.last_problem().empty()) {
         what += " (" + loop.last_problem() + ")";
       }
-      return fail(describe(what, span.first));
+      return fail(describe(what, t0));
+    }
+    const double t1 = std::min(stepper.time(), horizon);
+    // The stepper's last evaluation, at the step's end, is the sample there: no second one.
+    bool have_end = false;
+    if (loop.evaluated_at(stepper.time()) && t1 == stepper.time()) {
+      if (const char* problem = loop.FinishSample()) return fail(explain(problem, t1));
+      loop.Capture(&end);
+      have_end = true;
     }
     // Samples at most sample_step apart, and close enough that the cubic Hermite through them
-    // (Trajectory::StateAt, the path the verifier bounds) agrees with the integrator's own
+    // (Trajectory::StateAt, the path the verifier bounds) agrees with the stepper's own
     // dense output at each midpoint within the dense tolerance: where it does not (on the
     // steep edge of a circumvent), the gap is halved.
-    const double t1 = std::min(span.second, horizon);
     const int pieces =
-        std::max(1, static_cast<int>(std::ceil((t1 - span.first) / options.sample_step - 1e-9)));
+        std::max(1, static_cast<int>(std::ceil((t1 - t0) / options.sample_step - 1e-9)));
     for (int p = 1; p <= pieces && !stopped; ++p) {
-      const double tp = p == pieces ? t1 : span.first + (t1 - span.first) * p / pieces;
-      if (std::string problem = record_agreeing(tp); !problem.empty()) return fail(problem);
+      const double tp = p == pieces ? t1 : t0 + (t1 - t0) * p / pieces;
+      if (std::string problem = record_agreeing(tp, have_end && p == pieces); !problem.empty()) {
+        return fail(problem);
+      }
     }
     if (stopped) {
       result.status = SimulationStatus::kStopped;
@@ -538,10 +608,41 @@ SimulationResult Simulate(const SimulationProblem& closed_loop, const Simulation
       result.status = SimulationStatus::kCertified;
       break;
     }
-    if (span.second >= horizon) break;
+    if (stepper.time() >= horizon) break;
   }
   result.rhs_evaluations = loop.evaluations();
+  result.evaluations = loop.all_evaluations();
   return result;
+}
+
+}  // namespace
+
+SimulationResult Simulate(const SimulationProblem& closed_loop, const SimulationOptions& options,
+                          const StopCondition& stop) {
+  const ControlAffineModel& model = closed_loop.model;
+  const AdaptiveFunnel& funnel = closed_loop.funnel;
+  if (closed_loop.x0.size() != model.state_size()) {
+    throw std::invalid_argument("Simulate: start has size " + std::to_string(closed_loop.x0.size()) +
+                                ", the model's state has size " +
+                                std::to_string(model.state_size()));
+  }
+  if (funnel.dimension() != model.constrained_size()) {
+    throw std::invalid_argument("Simulate: funnel and model disagree on the constrained size");
+  }
+  for (const auto& [name, value] :
+       {std::pair{"rel_tol", options.rel_tol}, std::pair{"abs_tol", options.abs_tol},
+        std::pair{"max_step", options.max_step}, std::pair{"sample_step", options.sample_step},
+        std::pair{"dense_tolerance", options.dense_tolerance},
+        std::pair{"chord_tolerance", options.chord_tolerance}}) {
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      throw std::invalid_argument(std::string("Simulate: SimulationOptions::") + name +
+                                  " must be a positive finite number");
+    }
+  }
+  if (options.max_steps < 1) {
+    throw std::invalid_argument("Simulate: SimulationOptions::max_steps must be at least 1");
+  }
+  return Run(closed_loop, options, stop);
 }
 
 }  // namespace funnelras

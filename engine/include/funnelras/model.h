@@ -50,6 +50,8 @@ class ControlAffineModel {
   virtual const std::vector<int>& constrained() const = 0;
   int constrained_size() const { return static_cast<int>(constrained().size()); }
 
+  /// Whether f ≡ 0, so callers may skip Drift (the closed loop evaluates it on every step).
+  virtual bool driftless() const { return false; }
   /// f(x). @pre x.size() == state_size(), f sized n.
   void Drift(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const;
   /// g(x), n × m; g gᵀ must be positive definite (Assumption 1).

@@ -72,7 +72,8 @@ struct SimulationResult {
   std::string reason;
   Trajectory trajectory;
   int steps = 0;           // accepted steps
-  long rhs_evaluations = 0;
+  long rhs_evaluations = 0;  // by the stepper
+  long evaluations = 0;      // of the closed loop in all, the recorded samples' included
 };
 
 /// What must hold for the state to stay in T forever after `t`: no circumvent active after t,

@@ -172,6 +172,41 @@ TEST(Admission, BusySlotsAnswer503WithRetryAfter) {
   EXPECT_GE(Health(running)["load"]["cpu"]["refused"].get<int>(), 1);
 }
 
+// A page that aborts a stale request closes its connection: the synthesis it asked for stops
+// (within the watchdog's 100 ms and the engine's next poll) instead of holding its CPU slot.
+// The costly scenario's three starts, each taken four times, fail after ≈ 13 s each here,
+// so the synthesis alone would hold the slot for minutes, far beyond the 20 s waited.
+TEST(Admission, AClientThatGoesAwayStopsItsSynthesis) {
+  ServerOptions options = Options();
+  options.threads = 1;
+  options.limits.budget = milliseconds(600000);
+  RunningServer running(options);
+  Json many = Json::parse(CostlyScenario());
+  const Json starts = many["starts"];
+  for (int copy = 0; copy < 3; ++copy) {
+    for (const auto& start : starts) many["starts"].push_back(start);
+  }
+  const std::string costly = many.dump();
+  const int fd = ConnectLoopback(running.port());
+  ASSERT_GE(fd, 0);
+  const std::string request = "POST /api/v1/synthesize HTTP/1.1\r\nHost: localhost\r\n"
+                              "Content-Type: application/json\r\nContent-Length: " +
+                              std::to_string(costly.size()) + "\r\n\r\n" + costly;
+  ASSERT_EQ(send(fd, request.data(), request.size(), MSG_NOSIGNAL),
+            static_cast<ssize_t>(request.size()));
+  ASSERT_TRUE(WaitFor([&] { return Health(running)["load"]["cpu"]["busy"] == 1; }))
+      << Health(running)["load"];
+  close(fd);
+  EXPECT_TRUE(WaitFor([&] { return Health(running)["load"]["cpu"]["busy"] == 0; }, milliseconds(20000)))
+      << "the synthesis went on for a client that had gone: " << Health(running)["load"];
+  EXPECT_GE(Health(running)["load"]["connections"]["abandoned"].get<int>(), 1);
+  // The slot serves the next client.
+  auto client = running.Client();
+  const auto answer = client.Post("/api/v1/synthesize", PaperFig().dump(), "application/json");
+  ASSERT_TRUE(answer);
+  EXPECT_EQ(answer->status, 200);
+}
+
 TEST(Admission, StopClosesTricklingClientsAfterTheGrace) {
   ServerOptions options = Options();
   options.grace = milliseconds(200);

@@ -7,6 +7,7 @@
 #include <sys/socket.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <string>
 #include <utility>
@@ -199,6 +200,16 @@ void ConnectionPool::Watch() {
         CloseLocked(*c);
         ++timed_out_;
       }
+      // The request's body is read, so a read that would see the end of the stream (or a
+      // reset) means the client has gone: nobody will read the answer.
+      if (c->started && !c->closed_by_pool && c->phase == Phase::kInHand && !c->gone.load()) {
+        char byte = 0;
+        const ssize_t got = recv(c->fd, &byte, 1, MSG_PEEK | MSG_DONTWAIT);
+        if (got == 0 || (got < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
+          c->gone.store(true);
+          ++abandoned_;
+        }
+      }
     }
     MakeRoomLocked();
   }
@@ -254,6 +265,11 @@ void ConnectionPool::RequestInHand() {
   if (t_pool == nullptr || t_current == nullptr) return;
   std::lock_guard<std::mutex> lock(t_pool->mutex_);
   t_current->phase = Phase::kInHand;
+  t_current->gone.store(false);
+}
+
+const std::atomic<bool>* ConnectionPool::ClientGone() {
+  return t_pool == nullptr || t_current == nullptr ? nullptr : &t_current->gone;
 }
 
 void ConnectionPool::Answering() {
@@ -274,7 +290,8 @@ nlohmann::json ConnectionPool::Stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return {{"io_threads", threads_.size()}, {"open", open_.size()},   {"busy", busy_},
           {"queued", queue_.size()},      {"accepted", accepted_}, {"evicted", evicted_},
-          {"timed_out", timed_out_},      {"refused", refused_},   {"untracked", unknown_}};
+          {"timed_out", timed_out_},      {"refused", refused_},   {"untracked", unknown_},
+          {"abandoned", abandoned_}};
 }
 
 }  // namespace funnelras::http

@@ -11,6 +11,9 @@
 //   connections that have waited longest for their next request (idle keep-alive or a
 //   trickling head) are closed, so new clients are served at once instead of queueing
 //   behind slow ones;
+// - a client that goes away while its request is handled (it closed its end: a page aborting
+//   a stale request does) is noticed by the watchdog within 100 ms, and ClientGone() turns
+//   true, so the work done for nobody stops;
 // - a graceful stop: on shutdown, connections with no request in hand are closed at once and
 //   requests in hand get a grace period, then every client socket is closed.
 //
@@ -18,6 +21,7 @@
 // learns the socket from the process's open descriptors (the one connected socket on the
 // server's port it does not know yet), right after the accept, on the accepting thread.
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
@@ -61,6 +65,9 @@ class ConnectionPool final : public httplib::TaskQueue {
   // What the connection on the calling I/O thread is doing; called from the server's hooks.
   /// A request's head is in and it has no body to read: no deadline while it is handled.
   static void RequestInHand();
+  /// Turns true once the client of the request in hand on this I/O thread has closed its end
+  /// of the connection; nullptr on other threads. Valid while the request is handled.
+  static const std::atomic<bool>* ClientGone();
   /// A handler returned: its answer must be taken within the request timeout.
   static void Answering();
   /// The answer is written: the connection waits for its next request.
@@ -86,6 +93,7 @@ class ConnectionPool final : public httplib::TaskQueue {
     std::chrono::steady_clock::time_point started_at;
     bool started = false;  // an I/O thread runs it
     bool closed_by_pool = false;
+    std::atomic<bool> gone{false};  // its client closed while a request was in hand
   };
   struct Task {
     std::shared_ptr<Connection> connection;  // nullptr: the socket was not found
@@ -115,7 +123,8 @@ class ConnectionPool final : public httplib::TaskQueue {
   bool stopping_ = false;
   bool shut_down_ = false;
   // Counters since start.
-  std::size_t accepted_ = 0, evicted_ = 0, timed_out_ = 0, refused_ = 0, unknown_ = 0;
+  std::size_t accepted_ = 0, evicted_ = 0, timed_out_ = 0, refused_ = 0, unknown_ = 0,
+              abandoned_ = 0;
   std::vector<std::thread> threads_;
   std::thread watchdog_;
 };

@@ -13,6 +13,8 @@
 // rewrite a parameter name inside Eigen's headers.
 #include <httplib.h>
 
+#include "connection_pool.h"
+
 namespace funnelras::http {
 namespace {
 
@@ -84,12 +86,14 @@ std::vector<FieldError> SizeErrors(const nlohmann::json& scenario, const ServerL
 RequestBudget::RequestBudget(const ServerLimits& limits, const std::atomic<bool>& stopping)
     : deadline_(StopCondition::Clock::now() + limits.budget),
       total_(limits.budget),
-      stopping_(stopping) {}
+      stopping_(stopping),
+      client_gone_(ConnectionPool::ClientGone()) {}
 
 StopCondition RequestBudget::Leaving(std::chrono::milliseconds reserve) const {
   // The cancel flag is the server's own: Stop() ends a running synthesis early instead of
-  // waiting out its budget, and the request still gets its partial answer.
-  return StopCondition(deadline_ - reserve, &stopping_);
+  // waiting out its budget, and the request still gets its partial answer. A client that
+  // has gone (a page that aborted a stale request) gets nothing: its work stops.
+  return StopCondition(deadline_ - reserve, &stopping_, client_gone_);
 }
 
 std::chrono::milliseconds RequestBudget::left() const {

@@ -33,7 +33,8 @@ std::vector<FieldError> SizeErrors(const nlohmann::json& scenario, const ServerL
 
 /// The wall-clock budget of one request (--budget-ms), from when its handler began: its whole
 /// answer (parsing, synthesis, then encoding or drawing) is due by the deadline. A stop
-/// condition made here also fires once the server is stopping.
+/// condition made here also fires once the server is stopping, and once the client has gone
+/// (when made on an I/O thread of the connection pool).
 class RequestBudget {
  public:
   RequestBudget(const ServerLimits& limits, const std::atomic<bool>& stopping);
@@ -47,6 +48,7 @@ class RequestBudget {
   StopCondition::Clock::time_point deadline_;
   std::chrono::milliseconds total_;
   const std::atomic<bool>& stopping_;
+  const std::atomic<bool>* client_gone_;  // see ConnectionPool::ClientGone
 };
 
 /// What synthesis leaves of the budget for encoding its answer: a tenth, at most 200 ms (an

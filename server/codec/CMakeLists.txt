@@ -8,6 +8,7 @@ add_library(funnelras_codec
   params.cpp
   result_decode.cpp
   result_encode.cpp
+  result_parts.cpp
   scenario_decode.cpp
   scenario_encode.cpp
 )

@@ -6,11 +6,8 @@
 
 namespace funnelras::codec::internal {
 
-double Finite(double value, const char* what) {
-  if (!std::isfinite(value)) {
-    throw std::logic_error(std::string("codec: refusing to encode a non-finite ") + what);
-  }
-  return value;
+void ThrowNonFinite(const char* what) {
+  throw std::logic_error(std::string("codec: refusing to encode a non-finite ") + what);
 }
 
 nlohmann::json EncodeVector(const Vector& vector, const char* what) {

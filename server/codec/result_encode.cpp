@@ -1,284 +1,35 @@
-// Synthesis results to result documents (funnel-ras-result/1), trajectories thinned for
-// display with a stated bound.
+// Synthesis results to result documents (funnel-ras-result/1) as nlohmann trees. The server and
+// the command line write the same document as text with WriteResultJson (result_write.cpp),
+// which a test holds to this one.
 
-#include <algorithm>
-#include <array>
-#include <cmath>
-#include <limits>
-#include <optional>
-#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "encode.h"
 #include "funnelras/codec.h"
-#include "funnelras/model.h"
-#include "funnelras/thinning.h"
+#include "result_parts.h"
 
 namespace funnelras::codec {
 namespace {
 
-using internal::EncodeVector;
+using internal::EncodeSamples;
+using internal::EncodeTimes;
 using internal::Finite;
 using nlohmann::json;
 
-double MaxAbs(const Vector& vector) {
-  return vector.size() == 0 ? 0.0 : vector.cwiseAbs().maxCoeff();
-}
-
-// Samples kept for the input plots when a trajectory is thinned to at most `max_samples`: the
-// time range is split into equal buckets; each bucket keeps its first sample and the one with the
-// largest max|u_k|, so the input peaks of steep circumvent edges survive; the last sample is always
-// kept.
-std::vector<std::size_t> ThinnedIndices(const Trajectory& trajectory, std::size_t max_samples) {
-  const std::size_t n = trajectory.size();
-  // First, peak and last need three samples at least.
-  const std::size_t limit = std::max<std::size_t>(max_samples, 3);
-  std::vector<std::size_t> keep;
-  if (n <= limit) {
-    keep.resize(n);
-    for (std::size_t k = 0; k < n; ++k) keep[k] = k;
-    return keep;
-  }
-  // Two samples per bucket plus the last one must fit in max_samples.
-  const std::size_t buckets = (limit - 1) / 2;
-  const double t0 = trajectory.t.front();
-  const double span = trajectory.t.back() - t0;
-  const bool have_u = trajectory.u.size() == n;
-  std::size_t current = std::numeric_limits<std::size_t>::max();
-  std::size_t first = 0;
-  std::size_t peak = 0;
-  double peak_value = -1.0;
-  auto flush = [&]() {
-    if (current == std::numeric_limits<std::size_t>::max()) return;
-    keep.push_back(first);
-    if (peak != first) keep.push_back(peak);
-  };
-  for (std::size_t k = 0; k < n; ++k) {
-    std::size_t bucket = 0;
-    if (span > 0.0) {
-      const double position = (trajectory.t[k] - t0) / span * static_cast<double>(buckets);
-      bucket = position <= 0.0 ? 0 : std::min(buckets - 1, static_cast<std::size_t>(position));
-    }
-    const double magnitude = have_u ? MaxAbs(trajectory.u[k]) : 0.0;
-    if (bucket != current) {
-      flush();
-      current = bucket;
-      first = k;
-      peak = k;
-      peak_value = magnitude;
-    } else if (magnitude > peak_value) {
-      peak = k;
-      peak_value = magnitude;
-    }
-  }
-  flush();
-  if (keep.back() != n - 1) keep.push_back(n - 1);
-  return keep;
-}
-
-// Trajectory and funnel samples are for display: `digits` significant digits are plenty, and
-// the shortest round-trip form of a rounded double is short, which halves the size and the
-// time to write a result. The circumvents and metrics keep every digit.
-double Rounded(double value, int digits) {
-  static const auto kPowers = [] {
-    std::array<double, 64> powers{};
-    for (int i = 0; i < 64; ++i) powers[static_cast<std::size_t>(i)] = std::pow(10.0, i - 32);
-    return powers;
-  }();
-  if (value == 0.0 || !std::isfinite(value)) return value;
-  const int exponent = static_cast<int>(std::floor(std::log10(std::abs(value))));
-  const int index = digits - 1 - exponent + 32;
-  if (index < 0 || index >= 64) return value;
-  const double scale = kPowers[static_cast<std::size_t>(index)];
-  return std::round(value * scale) / scale;
-}
-
-constexpr int kSampleDigits = 7;
-constexpr int kTimeDigits = 9;
-
-json EncodeSamples(const std::vector<Vector>& samples, const std::vector<std::size_t>& keep,
-                   const char* what) {
-  json out = json::array();
-  for (std::size_t k : keep) {
-    json row = json::array();
-    for (Eigen::Index i = 0; i < samples[k].size(); ++i) {
-      row.push_back(Rounded(Finite(samples[k][i], what), kSampleDigits));
-    }
-    out.push_back(std::move(row));
-  }
-  return out;
-}
-
-json EncodeTimes(const std::vector<double>& t, const std::vector<std::size_t>& keep) {
-  json out = json::array();
-  for (std::size_t k : keep) out.push_back(Rounded(Finite(t[k], "time"), kTimeDigits));
-  return out;
-}
-
-void CheckSize(const std::vector<Vector>& samples, std::size_t n, const char* what) {
-  if (samples.size() != n) {
-    throw std::logic_error("codec: trajectory has " + std::to_string(n) + " times but " +
-                           std::to_string(samples.size()) + " " + what);
-  }
-}
-
-json EncodeCircumvent(const Circumvent& c) {
-  return {{"obstacle", c.obstacle_id},
-          {"obstacle_index", c.obstacle},
-          {"dim", c.dim},
-          {"side", ToString(c.side)},
-          {"t_enter", Finite(c.t_enter, "circumvent t_enter")},
-          {"t_exit", Finite(c.t_exit, "circumvent t_exit")},
-          {"center", Finite(c.center, "circumvent center")},
-          {"radius", Finite(c.radius, "circumvent radius")},
-          {"height", Finite(c.height, "circumvent height")},
-          {"base", Finite(c.base, "circumvent base")},
-          {"smoothness", Finite(c.smoothness, "circumvent smoothness")}};
-}
-
-// What the thinning of one scenario's trajectories needs.
-struct Publishing {
-  std::vector<int> constrained;  // empty: the model could not be built; buckets only
-  double tolerance = 0.0;        // absolute, in state units
-};
-
-Publishing PublishingFor(const Scenario& scenario, const ResultJsonOptions& options) {
-  Publishing out;
-  try {
-    out.constrained = MakeModel(scenario.model)->constrained();
-  } catch (const std::invalid_argument&) {
-    return out;
-  }
-  const Box& x = scenario.state_space;
-  if (x.lower.size() > 0 && x.lower.size() == x.upper.size()) {
-    out.tolerance = options.path_tolerance * (x.upper - x.lower).maxCoeff();
-  }
-  return out;
-}
-
-struct Published {
-  std::vector<std::size_t> keep;
-  std::optional<double> deviation;  // the drawn path's bound, when it is known
-};
-
-constexpr std::size_t kNoCap = std::numeric_limits<std::size_t>::max();
-
-// Whether the error-bounded thinning can read the trajectory's path.
-bool Thinnable(const Trajectory& trajectory, const Publishing& publishing) {
-  if (publishing.constrained.empty() || trajectory.empty()) return false;
-  const int highest =
-      *std::max_element(publishing.constrained.begin(), publishing.constrained.end());
-  return trajectory.xdot.size() == trajectory.size() &&
-         std::all_of(trajectory.x.begin(), trajectory.x.end(),
-                     [highest](const Vector& x) { return x.size() > highest; }) &&
-         std::all_of(trajectory.xdot.begin(), trajectory.xdot.end(),
-                     [highest](const Vector& x) { return x.size() > highest; });
-}
-
-// The samples to write: the input plots' buckets, and what the error-bounded thinning adds
-// to them so the polyline through all of them stays within the tolerance of the path. Under
-// a cap of `cap` samples the buckets take half of it and the thinning the rest.
-Published PublishedSamples(const Trajectory& trajectory, const ResultJsonOptions& options,
-                           const Publishing& publishing, std::size_t cap = kNoCap) {
-  Published out;
-  const bool thins = Thinnable(trajectory, publishing);
-  out.keep = ThinnedIndices(trajectory, cap == kNoCap ? options.max_samples
-                                        : thins       ? std::max<std::size_t>(3, cap / 2)
-                                                      : cap);
-  if (!thins) return out;
-  ThinnedPath path =
-      ThinPath(trajectory, publishing.constrained, publishing.tolerance, out.keep, cap);
-  out.keep = std::move(path.keep);
-  // Rounding each coordinate to kSampleDigits moves a point by at most this much more.
-  double largest = 0.0;
-  for (std::size_t k : out.keep) {
-    for (int i : publishing.constrained) largest = std::max(largest, std::abs(trajectory.x[k][i]));
-  }
-  out.deviation = path.deviation +
-                  0.5e-6 * largest * std::sqrt(static_cast<double>(publishing.constrained.size()));
-  return out;
-}
-
-json EncodeLogEntry(const IterationRecord& record, const ResultJsonOptions& options,
-                    const Publishing& publishing) {
-  json out = {{"attempt", record.attempt}, {"iteration", record.iteration}};
-  if (record.hit) {
-    out["hit"] = {{"obstacle", record.hit->obstacle_id},
-                  {"t_enter", Finite(record.hit->t_enter, "hit t_enter")},
-                  {"t_exit", Finite(record.hit->t_exit, "hit t_exit")}};
-  } else {
-    out["hit"] = nullptr;
-  }
-  if (record.choice) {
-    out["choice"] = {{"dim", record.choice->dim},
-                     {"side", ToString(record.choice->side)},
-                     {"why", record.choice->why}};
-  } else {
-    out["choice"] = nullptr;
-  }
-  out["outcome"] = record.outcome;
-  if (options.include_iteration_trajectories && record.trajectory) {
-    const Trajectory& trajectory = *record.trajectory;
-    CheckSize(trajectory.x, trajectory.size(), "states");
-    const auto keep = PublishedSamples(trajectory, options, publishing).keep;
-    out["trajectory"] = {{"t", EncodeTimes(trajectory.t, keep)},
-                         {"x", EncodeSamples(trajectory.x, keep, "state")}};
-  }
-  return out;
-}
-
-// Every column of a run's trajectory has a sample per time.
-void CheckSizes(const Trajectory& trajectory) {
-  const std::size_t n = trajectory.size();
-  CheckSize(trajectory.x, n, "states");
-  CheckSize(trajectory.u, n, "inputs");
-  CheckSize(trajectory.lower, n, "lower funnel bounds");
-  CheckSize(trajectory.upper, n, "upper funnel bounds");
-}
-
-// The numbers one kept sample of a run writes: its state, its input, both funnel bounds.
-std::size_t NumbersPerSample(const Trajectory& trajectory) {
-  if (trajectory.empty()) return 0;
-  return static_cast<std::size_t>(trajectory.x[0].size() + trajectory.u[0].size() +
-                                  trajectory.lower[0].size() + trajectory.upper[0].size());
-}
-
-// The samples per run that keep the runs' numbers within `max_numbers` (the largest count N
-// with Σ min(kept, N) · numbers per sample within it, at least 3), or nothing when they fit.
-std::optional<std::size_t> SamplesCap(const std::vector<std::size_t>& kept,
-                                      const std::vector<std::size_t>& per_sample,
-                                      std::size_t max_numbers, std::size_t* total) {
-  const auto numbers = [&](std::size_t cap) {
-    std::size_t sum = 0;
-    for (std::size_t k = 0; k < kept.size(); ++k) sum += std::min(kept[k], cap) * per_sample[k];
-    return sum;
-  };
-  *total = numbers(kNoCap);
-  if (max_numbers == 0 || *total <= max_numbers) return std::nullopt;
-  std::size_t fits = 3, over = *std::max_element(kept.begin(), kept.end());
-  while (over > fits + 1) {
-    const std::size_t mid = fits + (over - fits) / 2;
-    (numbers(mid) <= max_numbers ? fits : over) = mid;
-  }
-  return fits;
-}
-
 json EncodeRun(const RunResult& run, const ResultJsonOptions& options,
-               const Publishing& publishing, const Published& published) {
+               const internal::Publishing& publishing, const internal::Published& published) {
   json out;
-  out["start"] = EncodeVector(run.start, "start");
-  // The format has no status of its own for a stopped run: it failed, and says it was stopped.
-  out["status"] = ToString(run.status == RunStatus::kStopped ? RunStatus::kFailed : run.status);
+  out["start"] = internal::EncodeVector(run.start, "start");
+  out["status"] = internal::StatusName(run);
   out["reason"] = run.reason.empty() ? json(nullptr) : json(run.reason);
   if (!run.pointer.empty()) out["pointer"] = run.pointer;
   out["iterations"] = run.iterations;
   out["attempts"] = run.attempts;
   out["end"] = ToString(run.end);
   out["stopped"] = run.status == RunStatus::kStopped;
-  json circumvents = json::array();
-  for (const auto& c : run.circumvents) circumvents.push_back(EncodeCircumvent(c));
-  out["circumvents"] = std::move(circumvents);
+  out["circumvents"] = internal::EncodeCircumvents(run.circumvents);
 
   const Trajectory& trajectory = run.trajectory;
   const auto& keep = published.keep;
@@ -292,35 +43,9 @@ json EncodeRun(const RunResult& run, const ResultJsonOptions& options,
   out["funnel"] = {{"t", std::move(times)},
                    {"lower", EncodeSamples(trajectory.lower, keep, "funnel bound")},
                    {"upper", EncodeSamples(trajectory.upper, keep, "funnel bound")}};
-
-  const Metrics& m = run.metrics;
-  out["metrics"] = {
-      {"reach_time",
-       m.reach_time && std::isfinite(*m.reach_time) ? json(*m.reach_time) : json(nullptr)},
-      // Absent when the arena has no obstacles: there is nothing to be clear of.
-      {"min_clearance",
-       m.min_clearance ? json(Finite(*m.min_clearance, "min_clearance")) : json(nullptr)},
-      // Null when the path's curve cannot be bounded (its derivatives overflow a double).
-      {"clearance_tolerance",
-       std::isfinite(m.clearance_tolerance) ? json(m.clearance_tolerance) : json(nullptr)},
-      {"max_abs_input", Finite(m.max_abs_input, "max_abs_input")},
-      {"control_effort", Finite(m.control_effort, "control_effort")},
-      {"min_funnel_margin", Finite(m.min_funnel_margin, "min_funnel_margin")}};
-
-  if (run.input_limit) {
-    const InputLimitReport& r = *run.input_limit;
-    out["input_limit"] = {{"limit", Finite(r.limit, "input limit")},
-                          {"met", r.met},
-                          {"peak", Finite(r.peak, "input peak")},
-                          {"smoothness", Finite(r.chosen.smoothness, "tuned smoothness")},
-                          {"margin_time", Finite(r.chosen.margin_time, "tuned margin_time")},
-                          {"tried", r.tried},
-                          {"succeeded", r.succeeded}};
-  }
-
-  json log = json::array();
-  for (const auto& record : run.log) log.push_back(EncodeLogEntry(record, options, publishing));
-  out["log"] = std::move(log);
+  out["metrics"] = internal::EncodeMetrics(run.metrics);
+  if (run.input_limit) out["input_limit"] = internal::EncodeInputLimit(*run.input_limit);
+  out["log"] = internal::EncodeLog(run.log, options, publishing);
   return out;
 }
 
@@ -328,44 +53,20 @@ json EncodeRun(const RunResult& run, const ResultJsonOptions& options,
 
 nlohmann::json ResultToJson(const Scenario& scenario, const SynthesisResult& result,
                             const ResultJsonOptions& options) {
-  const Publishing publishing = PublishingFor(scenario, options);
-  std::vector<Published> published;
-  std::vector<std::size_t> kept, per_sample;
-  for (const auto& run : result.runs) {
-    CheckSizes(run.trajectory);
-    published.push_back(PublishedSamples(run.trajectory, options, publishing));
-    kept.push_back(published.back().keep.size());
-    per_sample.push_back(NumbersPerSample(run.trajectory));
-  }
-  std::size_t total = 0;
-  const std::optional<std::size_t> cap = SamplesCap(kept, per_sample, options.max_numbers, &total);
+  const internal::ResultPlan plan = internal::PlanResult(scenario, result, options);
   json warnings = json::array();
   for (const auto& warning : result.warnings) warnings.push_back(warning);
   json out = {{"format", kResultFormat},
               {"name", scenario.name},
               {"timing", {{"total_ms", Finite(result.total_ms, "total_ms")}}},
               {"stopped", result.stopped}};
-  if (cap) {
-    for (std::size_t k = 0; k < result.runs.size(); ++k) {
-      if (kept[k] > *cap) {
-        published[k] = PublishedSamples(result.runs[k].trajectory, options, publishing, *cap);
-      }
-    }
-    const std::string source =
-        options.max_numbers_source.empty() ? "" : " (" + options.max_numbers_source + ")";
-    out["thinned"] = {{"max_samples", *cap},
-                      {"max_numbers", options.max_numbers},
-                      {"reason", "response cap: at most " + std::to_string(options.max_numbers) +
-                                     " numbers" + source + " in the trajectories and funnels, " +
-                                     "which would hold " + std::to_string(total)}};
-    warnings.push_back("the response cap binds: every trajectory is thinned to at most " +
-                       std::to_string(*cap) + " samples (at most " +
-                       std::to_string(options.max_numbers) + " numbers" + source +
-                       "); trajectory.tolerance says how far each drawn path may stray");
+  if (plan.thinned) {
+    out["thinned"] = *plan.thinned;
+    warnings.push_back(*plan.thinned_warning);
   }
   json runs = json::array();
   for (std::size_t k = 0; k < result.runs.size(); ++k) {
-    runs.push_back(EncodeRun(result.runs[k], options, publishing, published[k]));
+    runs.push_back(EncodeRun(result.runs[k], options, plan.publishing, plan.runs[k]));
   }
   out["runs"] = std::move(runs);
   out["warnings"] = std::move(warnings);

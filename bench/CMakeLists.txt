@@ -4,11 +4,14 @@ target_include_directories(engine_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(engine_bench PRIVATE funnelras::engine benchmark::benchmark
                       funnelras_warnings)
 
-# The codec: ParseJson on 1 MiB hostile bodies, `build/bench/codec_bench`.
+# The codec: ParseJson on 1 MiB hostile bodies and the encoding of paper-fig's result,
+# `build/bench/codec_bench`.
 if(TARGET funnelras_codec)
   add_executable(codec_bench codec_bench.cpp)
   target_link_libraries(codec_bench PRIVATE funnelras::codec benchmark::benchmark
                         funnelras_warnings)
+  target_compile_definitions(codec_bench PRIVATE
+    FUNNELRAS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 endif()
 
 # Strategies compared on seeded arena families: `build/bench/strategy_report [ARENAS_PER_FAMILY]`.

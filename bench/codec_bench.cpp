@@ -1,13 +1,17 @@
 // Codec figures: ParseJson on hostile request bodies of 1 MiB (the server's default --max-body:
-// it bounds a body's size, not its shape), each built to stress one part of the parser.
-//   build/bench/codec_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// it bounds a body's size, not its shape), each built to stress one part of the parser; and
+// the encoding of paper-fig's result, the tree and its dump against the streaming writer.
+//   build/bench/codec_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <cstddef>
 #include <cstdint>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "funnelras/codec.h"
+#include "funnelras/synthesize.h"
 
 namespace funnelras::codec {
 namespace {
@@ -95,6 +99,53 @@ BENCHMARK_CAPTURE(BM_ParseHostileBody, deep_nesting, Body::kDeepNesting)
 BENCHMARK_CAPTURE(BM_ParseHostileBody, escaped_strings, Body::kEscapedStrings)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ParseHostileBody, many_keys, Body::kManyKeys)->Unit(benchmark::kMillisecond);
+
+// examples/paper-fig.json and its result, synthesized once.
+struct PaperFigResult {
+  Problem problem;
+  SynthesisResult result;
+};
+
+const PaperFigResult& PaperFig() {
+  static const PaperFigResult* fig = [] {
+    std::ifstream file(FUNNELRAS_EXAMPLES_DIR "/paper-fig.json");
+    std::stringstream text;
+    text << file.rdbuf();
+    Problem problem = ProblemFromJson(ParseJson(text.str()));
+    SynthesisResult result = Synthesize(problem);
+    return new PaperFigResult{std::move(problem), std::move(result)};
+  }();
+  return *fig;
+}
+
+// `indent` as the answers use it: -1 for the server's, 2 for `funnelras synthesize -o`.
+void BM_EncodePaperFigTree(benchmark::State& state, int indent) {
+  const PaperFigResult& fig = PaperFig();
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string text =
+        ResultToJson(fig.problem.scenario(), fig.result)
+            .dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+    bytes = text.size();
+    benchmark::DoNotOptimize(text.data());
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+}
+
+void BM_EncodePaperFigWriter(benchmark::State& state, int indent) {
+  const PaperFigResult& fig = PaperFig();
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string text = WriteResultJson(fig.problem.scenario(), fig.result, {}, indent);
+    bytes = text.size();
+    benchmark::DoNotOptimize(text.data());
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK_CAPTURE(BM_EncodePaperFigTree, compact, -1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EncodePaperFigWriter, compact, -1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EncodePaperFigTree, indent2, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EncodePaperFigWriter, indent2, 2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace funnelras::codec

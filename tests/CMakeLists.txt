@@ -28,7 +28,7 @@ funnelras_add_test(engine_tests
 
 if(FUNNELRAS_BUILD_SERVER)
   funnelras_add_test(codec_tests
-    SOURCES codec_test.cpp examples_test.cpp test_util.cpp
+    SOURCES codec_test.cpp examples_test.cpp result_write_test.cpp test_util.cpp
     LIBS funnelras::codec funnelras::http)
   target_compile_definitions(codec_tests PRIVATE FUNNELRAS_CLI="$<TARGET_FILE:funnelras>"
                              FUNNELRAS_PROJECT_VERSION="${PROJECT_VERSION}")

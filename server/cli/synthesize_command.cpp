@@ -47,10 +47,8 @@ int RunSynthesize(const SynthesizeArgs& args, std::ostream& out, std::ostream& e
 
   codec::ResultJsonOptions options;
   options.max_samples = args.max_samples;
-  // Strings from the engine are meant to be UTF-8; replace rather than throw if one is not.
-  const std::string body = codec::ResultToJson(scenario, result, options)
-                               .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
-                           "\n";
+  // Strings from the engine are meant to be UTF-8; the writer replaces what is not.
+  const std::string body = codec::WriteResultJson(scenario, result, options, /*indent=*/2) + "\n";
   if (args.output_path) {
     std::ofstream file(*args.output_path, std::ios::binary | std::ios::trunc);
     if (!file) {

@@ -4,11 +4,13 @@ add_library(funnelras_codec
   encode.cpp
   errors.cpp
   json_text.cpp
+  json_writer.cpp
   models.cpp
   params.cpp
   result_decode.cpp
   result_encode.cpp
   result_parts.cpp
+  result_write.cpp
   scenario_decode.cpp
   scenario_encode.cpp
 )

@@ -106,7 +106,8 @@ void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res
                   std::to_string(options_.limits.budget.count()) +
                   " ms per request (--budget-ms); runs marked stopped are partial");
   }
-  SendJson(res, codec::ResultToJson(problem->scenario(), *result, AnswerOptions(options_.limits)));
+  SendJsonText(res, codec::WriteResultJson(problem->scenario(), *result,
+                                           AnswerOptions(options_.limits)));
 }
 
 }  // namespace funnelras::http

@@ -71,4 +71,9 @@ void SendJson(httplib::Response& res, const Json& body) {
   res.set_content(body.dump(-1, ' ', false, Json::error_handler_t::replace), kJson);
 }
 
+void SendJsonText(httplib::Response& res, const std::string& text) {
+  res.status = 200;
+  res.set_content(text, kJson);
+}
+
 }  // namespace funnelras::http

@@ -29,5 +29,7 @@ ProblemDetails UndecodableBody(std::exception_ptr error);
 
 /// Answers 200 with `body`.
 void SendJson(httplib::Response& res, const nlohmann::json& body);
+/// Answers 200 with `text`, JSON already written (WriteResultJson).
+void SendJsonText(httplib::Response& res, const std::string& text);
 
 }  // namespace funnelras::http

@@ -72,6 +72,16 @@ struct ResultJsonOptions {
 nlohmann::json ResultToJson(const Scenario& scenario, const SynthesisResult& result,
                             const ResultJsonOptions& options = {});
 
+/// The document ResultToJson makes, as JSON text written straight from the result, with no
+/// tree for the samples (what the command line and the server answer with; README, "Figures").
+/// `indent` is dump's (< 0 compact); strings that are not UTF-8 get U+FFFD, as dump's
+/// error_handler_t::replace gives. The text parses to ResultToJson's document exactly, and is
+/// its dump byte for byte but where a number's shortest form (std::to_chars) is shorter than
+/// what nlohmann's Grisu2 writes (0.7719221 for its 0.7719221000000001: the same double).
+/// @throws std::logic_error as ResultToJson does.
+std::string WriteResultJson(const Scenario& scenario, const SynthesisResult& result,
+                            const ResultJsonOptions& options = {}, int indent = -1);
+
 /// Decodes, from a result document (funnel-ras-result/1), what a result's runs draw: per run
 /// the status, the reason, trajectory.t and trajectory.x, funnel.lower and funnel.upper (on
 /// the trajectory's times). Other fields are not read. Checks sizes against the scenario's

@@ -115,7 +115,8 @@ TEST(WriteResultJson, WritesWhatResultToJsonBuildsForEveryExample) {
     } catch (const ScenarioError&) {
       continue;
     }
-    // The budget keeps a hard example (maze-15) short; a stopped run is written all the same.
+    // A budget, so that a hard example added later stays short; a stopped run is written all
+    // the same.
     const SynthesisResult result =
         Synthesize(*problem, {}, StopCondition::After(std::chrono::milliseconds(3000)));
     ExpectSameDocument(problem->scenario(), result, {}, name);

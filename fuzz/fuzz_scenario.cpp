@@ -127,8 +127,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Fail(std::string("ResultToJson refused the result: ") + e.what());
   }
   fuzz::CheckResultNumbers(out);
-  // The text a client reads: NaN would have become null there.
-  fuzz::CheckResultNumbers(nlohmann::json::parse(out.dump()));
+  // The text a client reads, which the server and the command line write with WriteResultJson:
+  // NaN would have become null there, and it must be ResultToJson's document.
+  const nlohmann::json read = nlohmann::json::parse(codec::WriteResultJson(scenario, result));
+  if (read != nlohmann::json::parse(out.dump())) {
+    Fail("WriteResultJson disagrees with ResultToJson");
+  }
+  fuzz::CheckResultNumbers(read);
   fuzz::CheckMetrics(scenario, out);
   return 0;
 }

@@ -208,7 +208,8 @@ TEST(WriteResultJson, WritesNumbersAndStringsAsDumpDoes) {
   run.trajectory.x[1][1] = -0.0;
   run.trajectory.u[1][0] = 2.5e22;
   result.total_ms = 1e-9;
-  run.reason = "a \"quote\", a back\\slash, a\nnew line, \t\x01\x1f, é, ∑, 😀 and bytes \xff\xfe\xc3";
+  run.reason =
+      "a \"quote\", a back\\slash, a\nnew line, \t\x01\x1f, é, ∑, 😀 and bytes \xff\xfe\xc3";
   run.pointer = "/starts/0~1x";
   result.warnings = {"plain", "with \"quotes\"", std::string("nul \0 inside", 12), "\xe2\x82"};
   ExpectSameDocument(task1.scenario(), result, {}, "edge values");

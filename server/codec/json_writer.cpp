@@ -166,9 +166,9 @@ void JsonWriter::Number(double value) {
   }
   // The shortest digits and the exponent, as d.ddde±XX.
   char scientific[32];
-  const char* end =
-      std::to_chars(scientific, scientific + sizeof scientific, value, std::chars_format::scientific)
-          .ptr;
+  const char* end = std::to_chars(scientific, scientific + sizeof scientific, value,
+                                  std::chars_format::scientific)
+                        .ptr;
   const char* e = static_cast<const char*>(
       std::memchr(scientific, 'e', static_cast<std::size_t>(end - scientific)));
   char digits[20];

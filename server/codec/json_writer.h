@@ -57,7 +57,10 @@ class JsonWriter {
     if (kChunk - used_ < bytes) Flush();
     return chunk_.get() + used_;
   }
-  void Put(char c) { *Room(1) = c; ++used_; }
+  void Put(char c) {
+    *Room(1) = c;
+    ++used_;
+  }
   void Put(std::string_view text);
   void Flush();
 

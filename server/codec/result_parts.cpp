@@ -289,18 +289,17 @@ json EncodeCircumvents(const std::vector<Circumvent>& circumvents) {
 }
 
 json EncodeMetrics(const Metrics& m) {
-  return {
-      {"reach_time",
-       m.reach_time && std::isfinite(*m.reach_time) ? json(*m.reach_time) : json(nullptr)},
-      // Absent when the arena has no obstacles: there is nothing to be clear of.
-      {"min_clearance",
-       m.min_clearance ? json(Finite(*m.min_clearance, "min_clearance")) : json(nullptr)},
-      // Null when the path's curve cannot be bounded (its derivatives overflow a double).
-      {"clearance_tolerance",
-       std::isfinite(m.clearance_tolerance) ? json(m.clearance_tolerance) : json(nullptr)},
-      {"max_abs_input", Finite(m.max_abs_input, "max_abs_input")},
-      {"control_effort", Finite(m.control_effort, "control_effort")},
-      {"min_funnel_margin", Finite(m.min_funnel_margin, "min_funnel_margin")}};
+  return {{"reach_time",
+           m.reach_time && std::isfinite(*m.reach_time) ? json(*m.reach_time) : json(nullptr)},
+          // Absent when the arena has no obstacles: there is nothing to be clear of.
+          {"min_clearance",
+           m.min_clearance ? json(Finite(*m.min_clearance, "min_clearance")) : json(nullptr)},
+          // Null when the path's curve cannot be bounded (its derivatives overflow a double).
+          {"clearance_tolerance",
+           std::isfinite(m.clearance_tolerance) ? json(m.clearance_tolerance) : json(nullptr)},
+          {"max_abs_input", Finite(m.max_abs_input, "max_abs_input")},
+          {"control_effort", Finite(m.control_effort, "control_effort")},
+          {"min_funnel_margin", Finite(m.min_funnel_margin, "min_funnel_margin")}};
 }
 
 json EncodeInputLimit(const InputLimitReport& r) {

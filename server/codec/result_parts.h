@@ -58,7 +58,7 @@ inline int DecimalExponent(double magnitude) {
     return static_cast<int>(std::floor(std::log10(magnitude)));  // subnormal or off the table
   }
   return magnitude >= kPowers[static_cast<std::size_t>(estimate + 1 + 32)] ? estimate + 1
-                                                                            : estimate;
+                                                                           : estimate;
 }
 
 /// `value` rounded to `digits` significant digits. Inline: it runs for every sample written.

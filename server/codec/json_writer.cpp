@@ -16,21 +16,24 @@ namespace {
 constexpr int kMinExponent = -4;
 constexpr int kMaxExponent = 15;
 
-// Byte loops rather than std::memcpy and std::memset: the pieces are a few bytes long, and a
-// call apiece cost more than the copying.
-char* Copy(char* out, const char* from, int count) {
-  for (int i = 0; i < count; ++i) *out++ = from[i];
-  return out;
-}
+// Pieces of at most 16 bytes, copied 16 bytes at a time (one move each; a call to std::memcpy
+// apiece cost more than the copying): the caller's output has room for 40 bytes and its
+// digits are followed by 16 readable bytes.
+constexpr int kPiece = 16;
+constexpr char kZeros[kPiece + 1] = "0000000000000000";
 
-char* Zeros(char* out, int count) {
-  for (int i = 0; i < count; ++i) *out++ = '0';
-  return out;
+char* Copy(char* out, const char* from, int count) {
+  if (count > kPiece) {
+    std::memcpy(out, from, static_cast<std::size_t>(count));
+    return out + count;
+  }
+  std::memcpy(out, from, kPiece);
+  return out + count;
 }
 
 char* LayOut(char* out, const char* digits, int k, int n) {
   if (k <= n && n <= kMaxExponent) {
-    out = Zeros(Copy(out, digits, k), n - k);
+    out = Copy(Copy(out, digits, k), kZeros, n - k);
     *out++ = '.';
     *out++ = '0';
     return out;
@@ -43,7 +46,7 @@ char* LayOut(char* out, const char* digits, int k, int n) {
   if (kMinExponent < n && n <= 0) {
     *out++ = '0';
     *out++ = '.';
-    return Copy(Zeros(out, -n), digits, k);
+    return Copy(Copy(out, kZeros, -n), digits, k);
   }
   *out++ = digits[0];
   if (k > 1) {
@@ -88,6 +91,16 @@ void JsonWriter::Put(std::string_view text) {
 void JsonWriter::Flush() {
   out_.append(chunk_.get(), used_);
   used_ = 0;
+}
+
+std::string JsonWriter::TextSince(std::size_t position) {
+  Flush();
+  return out_.substr(position);
+}
+
+void JsonWriter::Raw(std::string_view text) {
+  Separate();
+  Put(text);
 }
 
 std::string JsonWriter::Take() {
@@ -171,7 +184,7 @@ void JsonWriter::Number(double value) {
                         .ptr;
   const char* e = static_cast<const char*>(
       std::memchr(scientific, 'e', static_cast<std::size_t>(end - scientific)));
-  char digits[20];
+  char digits[20 + kPiece] = {};  // zeroed: LayOut reads past the digits
   int k = 0;
   for (const char* p = scientific; p < e; ++p) {
     if (*p != '.') digits[k++] = *p;
@@ -191,15 +204,30 @@ void JsonWriter::Decimal(std::int64_t mantissa, int power) {
     *out++ = '-';
     mantissa = -mantissa;
   }
-  char digits[24];
-  const char* end = std::to_chars(digits, digits + sizeof digits, mantissa).ptr;
-  int k = static_cast<int>(end - digits);
+  // The digits without the trailing zeros, two at a time from the right: std::to_chars first
+  // counts them, and its zeros were stripped after.
+  auto digits = static_cast<std::uint64_t>(mantissa);
   int zeros = 0;
-  while (digits[k - 1] == '0') {
-    --k;
-    ++zeros;
+  for (; digits % 10 == 0; digits /= 10) ++zeros;
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  char text[24 + kPiece] = {};   // zeroed: LayOut reads past the digits
+  char* const last = text + 24;  // the digits end here, kPiece readable bytes after them
+  char* first = last;
+  for (; digits >= 100; digits /= 100) {
+    first -= 2;
+    std::memcpy(first, kPairs + 2 * (digits % 100), 2);
   }
-  out = LayOut(out, digits, k, k + zeros - power);
+  if (digits >= 10) {
+    first -= 2;
+    std::memcpy(first, kPairs + 2 * digits, 2);
+  } else {
+    *--first = static_cast<char>('0' + digits);
+  }
+  const int k = static_cast<int>(last - first);
+  out = LayOut(out, first, k, k + zeros - power);
   used_ += static_cast<std::size_t>(out - buffer);
 }
 

@@ -46,6 +46,13 @@ class JsonWriter {
   /// A small tree, as dump writes it at this depth.
   void Value(const nlohmann::json& value);
 
+  /// Where the text has got to, and what it holds from there: a value's text, which Raw writes
+  /// again elsewhere at the same depth.
+  std::size_t Position() const { return out_.size() + used_; }
+  std::string TextSince(std::size_t position);
+  /// A value's text as TextSince gave it.
+  void Raw(std::string_view text);
+
   /// The text written. @pre every object and array was ended.
   std::string Take();
 

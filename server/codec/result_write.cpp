@@ -64,7 +64,10 @@ void WriteRun(JsonWriter& w, const RunResult& run, const ResultJsonOptions& opti
   w.Key("lower");
   WriteSamples(w, trajectory.lower, keep, "funnel bound");
   w.Key("t");
+  // trajectory.t is the same array at the same depth: its text is written once.
+  const std::size_t times_begin = w.Position();
   WriteTimes(w, trajectory.t, keep);
+  const std::string times = w.TextSince(times_begin);
   w.Key("upper");
   WriteSamples(w, trajectory.upper, keep, "funnel bound");
   w.EndObject();
@@ -99,7 +102,7 @@ void WriteRun(JsonWriter& w, const RunResult& run, const ResultJsonOptions& opti
   w.Key("trajectory");
   w.BeginObject();
   w.Key("t");
-  WriteTimes(w, trajectory.t, keep);
+  w.Raw(times);
   if (published.deviation) {
     w.Key("tolerance");
     w.Number(Finite(*published.deviation, "trajectory tolerance"));

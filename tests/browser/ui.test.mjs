@@ -1,103 +1,13 @@
 // Real-browser tests of the front-end: Debian's chromium driven by playwright-core against the
-// real `funnelras serve` on an ephemeral port. Run: FUNNELRAS_BIN=build/server/funnelras node --test tests/browser/
-import { test, before, after } from 'node:test';
+// real `funnelras serve` on an ephemeral port (harness.mjs). Run: FUNNELRAS_BIN=build/server/funnelras node --test tests/browser/
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
-import { createRequire } from 'node:module';
 import fs from 'node:fs';
-import os from 'node:os';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { OUT, base, centerOf, consoleErrors, drag, openPage, pickExample, scenario, settled, useServerAndBrowser } from './harness.mjs';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const root = path.resolve(here, '..', '..');
-// playwright-core is a devDependency of web/ (one `npm ci` installs the page and the tests).
-const { chromium } = createRequire(path.join(root, 'web', 'package.json'))('playwright-core');
-
-const BIN = process.env.FUNNELRAS_BIN || path.join(root, 'build', 'server', 'funnelras');
-const OUT = process.env.FUNNELRAS_BROWSER_OUT || path.join(path.dirname(path.dirname(path.resolve(BIN))), 'browser');
-const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
-fs.mkdirSync(OUT, { recursive: true });
-
-let server, base, context, profile;
-const consoleErrors = [];
-
-function startServer() {
-  return new Promise((resolve, reject) => {
-    const p = spawn(BIN, ['serve', '--host', '127.0.0.1', '--port', '0', '--examples', path.join(root, 'examples'),
-      '--web', path.join(root, 'web')], { stdio: ['ignore', 'ignore', 'pipe'] });
-    let err = '';
-    const timer = setTimeout(() => reject(new Error('server did not report its port: ' + err)), 15000);
-    p.stderr.setEncoding('utf8');
-    p.stderr.on('data', (d) => {
-      err += d;
-      const m = err.match(/listening on (http:\/\/[0-9.]+:\d+)/);
-      if (m && !base) { clearTimeout(timer); base = m[1]; resolve(p); }
-    });
-    p.on('exit', (code) => { if (!base) { clearTimeout(timer); reject(new Error(`server exited ${code}: ${err}`)); } });
-  });
-}
-
-before(async () => {
-  server = await startServer();
-  profile = fs.mkdtempSync(path.join(os.tmpdir(), 'funnelras-chromium-'));
-  context = await chromium.launchPersistentContext(profile, {
-    executablePath: CHROMIUM,
-    headless: true,
-    acceptDownloads: true,
-    viewport: { width: 1280, height: 800 },
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync',
-      '--enable-unsafe-swiftshader'],
-  });
-});
-
-after(async () => {
-  if (context) await context.close();
-  if (server) server.kill('SIGTERM');
-  if (profile) fs.rmSync(profile, { recursive: true, force: true });
-});
-
-async function openPage(url = base + '/') {
-  const page = await context.newPage();
-  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(`${m.text()} (${page.url().slice(0, 60)})`); });
-  page.on('pageerror', (e) => consoleErrors.push(String(e)));
-  page.on('requestfailed', (r) => { if (!/^blob:|^data:/.test(r.url())) consoleErrors.push(`request failed: ${r.url()}`); });
-  page.on('request', (r) => { const u = r.url(); if (!u.startsWith(base) && !/^(blob|data):/.test(u)) consoleErrors.push(`external request: ${u}`); });
-  await page.goto(url);
-  await settled(page);
-  return page;
-}
-
-// Waits until the newest edit has been synthesized and drawn.
-async function settled(page) {
-  await page.waitForFunction(() => {
-    const p = window.__funnelras;
-    return p && !p.inFlight && p.drawnVersion === p.version && p.version > 0;
-  }, null, { timeout: 30000 });
-}
-const scenario = (page) => page.evaluate(() => window.__funnelras.getScenario());
-
-// Loads an example through the picker and waits until it is drawn.
-async function pickExample(page, name) {
-  const v = await page.evaluate(() => window.__funnelras.version);
-  await page.selectOption('#example-picker', name);
-  await page.waitForFunction((old) => window.__funnelras.version > old, v);
-  await settled(page);
-}
+useServerAndBrowser();
 const freshPaperFig = (page) => pickExample(page, 'paper-fig');
-
-async function centerOf(page, testid) {
-  const b = await page.getByTestId(testid).boundingBox();
-  return { x: b.x + b.width / 2, y: b.y + b.height / 2 };
-}
-
-async function drag(page, from, to, steps = 8) {
-  await page.mouse.move(from.x, from.y);
-  await page.mouse.down();
-  await page.mouse.move(to.x, to.y, { steps });
-  await page.mouse.up();
-}
 
 test('the page loads paper-fig synthesized, with no console errors', async () => {
   const page = await openPage();

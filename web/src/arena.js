@@ -106,7 +106,7 @@ export class Arena {
 
     // trajectories with circumvent windows as ticks, markers at the scrubber time
     const runs = this.result ? this.result.runs : [];
-    const tg = el('g', { opacity: this.stale ? 0.35 : 1 }, g);
+    const tg = el('g', { class: 'a-runs' }, g);
     runs.forEach((run, k) => {
       const col = COLORS[k % COLORS.length];
       const tj = run.trajectory;

@@ -4,7 +4,8 @@ import { state, probe } from './state.js';
 import { $, clone } from './util.js';
 import { arena } from './views.js';
 import { persist } from './persistence.js';
-import { scheduleSynthesis } from './scheduler.js';
+import { editEnded, scheduleSynthesis } from './scheduler.js';
+import { clearResult } from './results.js';
 import { renderSelection, validateSelection } from './panels/selection.js';
 import { renderParams } from './panels/parameters.js';
 
@@ -28,6 +29,7 @@ export function endEdit() {
   if (JSON.stringify(state.editBase) !== JSON.stringify(state.scenario)) { state.undo.push(state.editBase); state.redo = []; }
   state.editBase = null;
   updateHistoryButtons(); renderParams();
+  editEnded();
 }
 export function afterChange() {
   document.title = `${(state.scenario && state.scenario.name) || 'untitled'} · FunnelRAS studio`;
@@ -58,6 +60,7 @@ export function loadScenario(sc, { undoable = true } = {}) {
   if (undoable && state.scenario) { state.undo.push(clone(state.scenario)); state.redo = []; }
   state.scenario = sc;
   state.selection = null; state.run = 0; state.iter = 0;
-  state.result = null;
+  state.loadVersion = state.version + 1;  // afterChange's markEdit makes it
+  clearResult();
   afterChange();
 }

@@ -1,4 +1,6 @@
-// A synthesis answer shown: a result in every view, or the server's problem next to its fields.
+// A synthesis answer shown: a result in every view, or the server's problem next to its fields;
+// a result drawn for an older version shown as pending or stale (faded), never another
+// scenario's result.
 import { state, probe, tMax } from './state.js';
 import { $ } from './util.js';
 import { arena, plots, updateTube } from './views.js';
@@ -8,15 +10,19 @@ import { renderRuns } from './panels/runs.js';
 import { renderIterations } from './panels/iterations.js';
 import { setTime } from './playback.js';
 
+// Answers to requests sent before the last load are another scenario's: not drawn.
+const fromAnotherScenario = (version) => version < state.loadVersion;
+
 export function onResult(result, version, rtt) {
+  if (fromAnotherScenario(version)) return;
   state.result = result; state.resultVersion = version;
-  state.stale = false;
+  markStale(false);
   showErrors([]);
   const runs = result.runs;
   const ok = runs.filter((r) => r.status === 'success').length;
   const ms = result.timing && typeof result.timing.total_ms === 'number' ? result.timing.total_ms : rtt;
-  setStatus(`last synthesis took ${ms.toFixed(1)} ms, ${ok}/${runs.length} runs succeeded` +
-    (result.warnings && result.warnings.length ? ` · ${result.warnings.length} warning(s): ${result.warnings.join('; ')}` : ''));
+  answerStatus(`last synthesis took ${ms.toFixed(1)} ms, ${ok}/${runs.length} runs succeeded` +
+    (result.warnings && result.warnings.length ? ` · ${result.warnings.length} warning(s): ${result.warnings.join('; ')}` : ''), false, version);
   // highlight rejected starts where the run names a pointer
   for (const r of runs) if (r.pointer) markPointer(r.pointer);
   if (state.run >= runs.length) state.run = 0;
@@ -37,18 +43,18 @@ export function onResult(result, version, rtt) {
 }
 
 export function onProblem(json, status, text, version) {
-  state.stale = true;
+  if (fromAnotherScenario(version)) return;
+  markStale(true);
   const errors = json && Array.isArray(json.errors) && json.errors.length ? json.errors
     : [{ pointer: '', message: (json && (json.detail || json.title)) || text || `HTTP ${status}` }];
   showErrors(errors);
-  setStatus(`the server rejected the scenario (${status}): ${errors.map((e) => (e.pointer ? e.pointer + ': ' : '') + e.message).join('; ')}`, true);
-  arena.stale = true;
-  arena.render();
+  answerStatus(`the server rejected the scenario (${status}): ${errors.map((e) => (e.pointer ? e.pointer + ': ' : '') + e.message).join('; ')}`, true, version);
+  if (state.result) arena.render(); else redrawResult();  // a loaded scenario rejected: the empty views say so
   probe.draws++; probe.drawnVersion = version;
 }
 
 export function redrawResult() {
-  arena.result = state.result; arena.stale = false;
+  arena.result = state.result;
   const tm = tMax();
   const slider = $('time');
   slider.max = String(tm || 1);
@@ -61,4 +67,28 @@ export function redrawResult() {
   plots.update(state.result, state.run, tm);
   updateTube(tm);
   setTime(state.time);
+}
+
+// A new scenario (a load): nothing of the previous one's result stays drawn.
+export function clearResult() {
+  state.result = null; state.resultVersion = -1;
+  markStale(false);
+  showErrors([]);
+  redrawResult();
+}
+
+// The drawn result is for an older version: pending (a request out for a while) or stale (the
+// newest version was rejected). Both fade the runs in the arena, the plots, the tube and the
+// runs table (style.css).
+function markStale(on) { state.stale = on; document.body.classList.toggle('result-stale', on); }
+export function setPending(on) {
+  probe.pending = on;
+  document.body.classList.toggle('result-pending', on);
+  $('spinner').hidden = !on;
+  if (on) setStatus('synthesizing…');
+}
+// An answer to an older version while the newest is pending does not claim the status line.
+function answerStatus(text, error, version) {
+  if (probe.pending && version !== state.version) setStatus('synthesizing…');
+  else setStatus(text, error);
 }

@@ -7,6 +7,7 @@ export const state = {
   result: null,          // last successful result
   resultVersion: -1,
   version: 0,            // bumps on every change of the scenario
+  loadVersion: 0,        // the version the last load (example, import, link) made
   undo: [], redo: [],
   editBase: null,        // scenario before a continuous edit (drag, slider)
   selection: null,
@@ -21,6 +22,8 @@ export const probe = window.__funnelras = {
   requests: 0, draws: 0, drawnVersion: -1, lastLatencyMs: null, latencies: [],
   editAt: new Map(), getScenario: () => clone(state.scenario), getResult: () => state.result,
   get version() { return state.version; }, inFlight: false, maxInFlight: 0, openRequests: 0,
+  aborted: 0,            // requests aborted because a newer edit superseded them
+  pending: false,        // the drawn result is shown as pending (faded, "synthesizing…")
 };
 
 // The last time of the result's longest run, 0 without a result.

@@ -16,7 +16,10 @@ export function renderRuns() {
   const res = state.result;
   const picker = $('run-picker');
   picker.innerHTML = '';
-  if (!res) { box.innerHTML = '<p class="hint">no result yet</p>'; return; }
+  if (!res) {
+    box.innerHTML = state.stale ? '<p class="hint">no result: the server rejected the scenario (see the errors)</p>' : '<p class="hint">no result yet</p>';
+    return;
+  }
   const t = document.createElement('table');
   t.className = 'runs';
   t.innerHTML = '<thead><tr><th>run</th><th>status</th><th title="iterations of Algorithm 1 (attempts)">iter.</th><th title="reach time [s]">reach</th><th title="smallest signed distance to an obstacle">clearance</th><th title="largest |u_k|">max |u|</th></tr></thead>';

@@ -104,11 +104,19 @@ export class Arena {
       el('text', { class: 'a-label', x: this.X(c[0]), y: this.Y(c[1]) + 4, 'text-anchor': 'middle' }, g).textContent = o.id || '';
     });
 
-    // trajectories with circumvent windows as ticks, markers at the scrubber time
+    // trajectories with circumvent windows as ticks, markers at the scrubber time; a run that
+    // failed: a red ring at its start with the reason on hover, its partial path dashed red
     const runs = this.result ? this.result.runs : [];
     const tg = el('g', { class: 'a-runs' }, g);
     runs.forEach((run, k) => {
       const col = COLORS[k % COLORS.length];
+      const failed = run.status !== 'success';
+      if (failed && run.start && run.start.length >= 2) {
+        const ring = el('circle', { class: 'a-fail-ring', cx: this.X(run.start[0]), cy: this.Y(run.start[1]), r: 12,
+          'data-testid': `fail-ring-${k}` }, tg);
+        if (sameStart(run, (sc.starts || [])[k])) { ring.setAttribute('data-kind', 'start'); ring.setAttribute('data-index', k); }
+        el('title', {}, ring).textContent = runSummary(run, k);
+      }
       const tj = run.trajectory;
       if (!tj || !tj.t || tj.t.length < 2) return;
       const pts = [];
@@ -116,7 +124,7 @@ export class Arena {
       for (let j = 0; j < tj.t.length; j += stride) pts.push(`${this.X(tj.x[j][0]).toFixed(1)},${this.Y(tj.x[j][1]).toFixed(1)}`);
       const last = tj.x[tj.t.length - 1];
       pts.push(`${this.X(last[0]).toFixed(1)},${this.Y(last[1]).toFixed(1)}`);
-      el('polyline', { class: 'a-traj' + (run.status !== 'success' ? ' failed' : ''), stroke: col, points: pts.join(' '),
+      el('polyline', { class: 'a-traj' + (failed ? ' failed' : ''), stroke: failed ? FAILED : col, points: pts.join(' '),
         'data-testid': `traj-${k}` }, tg);
       for (const c of run.circumvents || []) {
         const a = c.center - c.radius, b = c.center + c.radius;
@@ -134,8 +142,9 @@ export class Arena {
       const isSel = sel && sel.kind === 'start' && sel.index === i;
       const c = el('circle', { class: 'a-start' + (isSel ? ' a-sel' : ''), cx: this.X(s[0]), cy: this.Y(s[1]), r: 7, fill: col,
         'data-kind': 'start', 'data-index': i, 'data-testid': `start-${i}` }, g);
-      if (this.highlight.starts.has(i)) { c.style.stroke = '#c62828'; c.style.strokeWidth = '3px'; }
-      el('title', {}, c).textContent = `start T${i + 1}`;
+      if (this.highlight.starts.has(i)) { c.style.stroke = FAILED; c.style.strokeWidth = '3px'; }
+      const run = runs[i];
+      el('title', {}, c).textContent = run && run.status !== 'success' && sameStart(run, s) ? runSummary(run, i) : `start T${i + 1}`;
       el('text', { class: 'a-label', x: this.X(s[0]) + 9, y: this.Y(s[1]) - 8 }, g).textContent = `T${i + 1}`;
     });
 
@@ -242,6 +251,12 @@ export class Arena {
     if (d.moved) this.h.endEdit();
   }
 }
+
+const FAILED = '#c62828';
+// "T2 failed: the reason" (or the status alone when the run gives no reason).
+function runSummary(run, k) { return `T${k + 1} ${run.status}${run.reason ? ': ' + run.reason : ''}`; }
+// The run was synthesized from this start (a result drawn for an older version may not be).
+const sameStart = (run, s) => Boolean(s && run.start && run.start[0] === s[0] && run.start[1] === s[1]);
 
 export function centerOf(o) {
   if (o.center) return o.center;

@@ -8,7 +8,7 @@ import { createViews, presetTube, tubePng, tubeReady } from './views.js';
 import { setStatus } from './status.js';
 import { redrawResult } from './results.js';
 import { afterChange, beginEdit, commit, endEdit, liveEdit, loadScenario, redo, undo } from './history.js';
-import { followFragment, fromFragment, fromStorage, share } from './persistence.js';
+import { followFragment, fromFragment, fromStorage, share, warnDamagedLink } from './persistence.js';
 import { select } from './panels/selection.js';
 import { buildParams } from './panels/parameters.js';
 import { togglePlay, setTime } from './playback.js';
@@ -52,6 +52,7 @@ $('example-picker').addEventListener('change', async (e) => {
   e.target.value = '';  // a load action: picking the same example again reloads it
 });
 window.addEventListener('hashchange', followFragment);
+$('link-warning').querySelector('button').addEventListener('click', () => { $('link-warning').hidden = true; });
 
 async function start() {
   buildParams();
@@ -61,11 +62,16 @@ async function start() {
     p.innerHTML = '<option value="">choose…</option>';
     for (const x of ex) { const o = document.createElement('option'); o.value = x.name; o.textContent = x.name; o.title = x.description || ''; p.appendChild(o); }
   }).catch(() => {});
-  let sc = fromFragment();
+  // a share link, else the last design, else paper-fig; a damaged link opens the one it would
+  // replace and says so
+  const link = fromFragment();
+  let sc = link && link.scenario, kept = 'your saved design was kept';
   if (!sc) sc = fromStorage();
   if (!sc) {
+    kept = 'no design was saved here, so the paper-fig example was opened';
     try { const r = await fetch('/api/v1/examples/paper-fig'); if (r.ok) sc = await r.json(); } catch { /* below */ }
   }
+  if (link && link.damaged) warnDamagedLink(link.damaged, kept);
   if (!sc) { setStatus('could not load the paper-fig example', true); return; }
   state.scenario = sc;
   afterChange();

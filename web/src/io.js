@@ -1,7 +1,7 @@
 // Import and export: the scenario and result as JSON, trajectories as CSV, the arena and the
 // current tab as PNG; a scenario file imported as an undoable load.
 import { state } from './state.js';
-import { $, download } from './util.js';
+import { $, download, notAScenario } from './util.js';
 import { plots, tubePng, tubeReady } from './views.js';
 import { loadScenario } from './history.js';
 import { setStatus } from './status.js';
@@ -56,7 +56,8 @@ export async function doExport(kind) {
 export async function importFile(file) {
   try {
     const sc = JSON.parse(await file.text());
-    if (!sc || typeof sc !== 'object' || !sc.state_space) throw new Error('not a funnel-ras/1 scenario (no state_space)');
+    const why = notAScenario(sc);
+    if (why) throw new Error(why);
     loadScenario(sc);
     setStatus(`imported ${file.name}`);
   } catch (e) { setStatus(`import failed: ${e.message}`, true); }

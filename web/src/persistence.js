@@ -1,7 +1,7 @@
 // Persistence: the design in localStorage (the next page opens it) and in the URL fragment
 // #s=… (a share link).
 import { state } from './state.js';
-import { $, b64encode, b64decode } from './util.js';
+import { $, b64encode, b64decode, notAScenario } from './util.js';
 import { loadScenario } from './history.js';
 
 const STORE_KEY = 'funnelras.scenario.v1';
@@ -13,19 +13,35 @@ export function persist() {
   try { localStorage.setItem(STORE_KEY, text); } catch { /* storage full or disabled */ }
   writeFragment(text);
 }
+// The design the share link in the address bar carries: null without one, else { scenario }, or
+// { damaged: why } for a link cut short, mistyped or not holding a scenario.
 export function fromFragment() {
-  const m = location.hash.match(/[#&]s=([A-Za-z0-9_-]+)/);
+  const m = location.hash.match(/[#&]s=([^&]*)/);
   if (!m) return null;
-  try { return JSON.parse(b64decode(m[1])); } catch { return null; }
+  if (!/^[A-Za-z0-9_-]+$/.test(m[1])) return { damaged: 'it is not base64url text' };
+  let text, sc;
+  try { text = b64decode(m[1]); } catch { return { damaged: 'its text does not decode (cut short?)' }; }
+  try { sc = JSON.parse(text); } catch { return { damaged: 'it does not hold JSON (cut short?)' }; }
+  const why = notAScenario(sc);
+  return why ? { damaged: why } : { scenario: sc };
 }
 export function fromStorage() {
-  try { const t = localStorage.getItem(STORE_KEY); if (t) return JSON.parse(t); } catch { /* below */ }
+  try { const t = localStorage.getItem(STORE_KEY); const sc = t && JSON.parse(t); if (sc && !notAScenario(sc)) return sc; } catch { /* below */ }
   return null;
+}
+// A damaged link loads nothing: a warning says so and what was opened instead (`kept`).
+export function warnDamagedLink(why, kept) {
+  const w = $('link-warning');
+  w.querySelector('span').textContent = `this share link is damaged: ${why}; ${kept}`;
+  w.hidden = false;
 }
 // A fragment edited or pasted into the address bar loads its design.
 export function followFragment() {
-  const sc = fromFragment();
-  if (sc && JSON.stringify(sc) !== JSON.stringify(state.scenario)) loadScenario(sc);
+  const link = fromFragment();
+  if (!link) return;
+  if (link.damaged) { warnDamagedLink(link.damaged, 'your design was kept'); return; }
+  $('link-warning').hidden = true;
+  if (JSON.stringify(link.scenario) !== JSON.stringify(state.scenario)) loadScenario(link.scenario);
 }
 export async function share() {
   writeFragment(JSON.stringify(state.scenario));

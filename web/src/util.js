@@ -41,5 +41,15 @@ export function b64encode(s) {
 export function b64decode(s) {
   const b = s.replace(/-/g, '+').replace(/_/g, '/');
   const bin = atob(b + '==='.slice((b.length + 3) % 4));
-  return new TextDecoder().decode(Uint8Array.from(bin, (c) => c.charCodeAt(0)));
+  return new TextDecoder('utf-8', { fatal: true }).decode(Uint8Array.from(bin, (c) => c.charCodeAt(0)));
+}
+
+// Why a parsed JSON value cannot be opened as a scenario (the page draws its state space and
+// target before the server checks the rest), or '' when it can.
+export function notAScenario(sc) {
+  const box = (b) => Boolean(b && Array.isArray(b.lower) && Array.isArray(b.upper));
+  if (!sc || typeof sc !== 'object' || Array.isArray(sc)) return 'not a funnel-ras/1 scenario (not a JSON object)';
+  if (!box(sc.state_space)) return 'not a funnel-ras/1 scenario (no state_space)';
+  if (!box(sc.target)) return 'not a funnel-ras/1 scenario (no target)';
+  return '';
 }

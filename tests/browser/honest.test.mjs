@@ -1,0 +1,269 @@
+// Honest state (issue 15): a pending result faded under "synthesizing…", never another
+// scenario's runs, a status line that never widens the page, damaged share links refused with a
+// warning, failed starts marked in the arena, and stale requests aborted. The server runs with a
+// short budget so that a scenario with no controller (the target walled in) is a slow request
+// of a known length.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { OUT, abortedRequests, base, centerOf, consoleErrors, drag, openPage, pickExample, root, scenario, settled, useServerAndBrowser } from './harness.mjs';
+
+const BUDGET_MS = 2500;
+useServerAndBrowser(['--budget-ms', String(BUDGET_MS)]);
+
+const paperFig = () => JSON.parse(fs.readFileSync(path.join(root, 'examples', 'paper-fig.json'), 'utf8'));
+// paper-fig with the target walled in: no controller exists, every request runs to the budget
+// and answers with runs that failed (stopped) and a deadline warning.
+function cagedFile() {
+  const sc = paperFig();
+  sc.name = 'caged';
+  sc.params.algorithm = { ...sc.params.algorithm, horizon: 120, max_iterations: 200, restarts: 50 };
+  sc.obstacles.push({ id: 'c1', shape: 'box', lower: [3.7, 0.2], upper: [4.8, 0.3] }, { id: 'c2', shape: 'box', lower: [3.7, 1.2], upper: [4.8, 1.3] },
+    { id: 'c3', shape: 'box', lower: [3.7, 0.2], upper: [3.8, 1.3] }, { id: 'c4', shape: 'box', lower: [4.7, 0.2], upper: [4.8, 1.3] });
+  const file = path.join(OUT, 'caged.json');
+  fs.writeFileSync(file, JSON.stringify(sc));
+  return file;
+}
+async function importFile(page, file, name) {
+  await page.setInputFiles('#import-file', file);
+  await page.waitForFunction((n) => window.__funnelras.getScenario().name === n, name);
+  await settled(page);
+}
+const probe = (page, key) => page.evaluate((k) => window.__funnelras[k], key);
+const statusText = (page) => page.locator('#status').textContent();
+const opacityOf = (page, sel) => page.locator(sel).first().evaluate((e) => {
+  let o = 1;
+  for (let n = e; n && n.nodeType === 1; n = n.parentElement || n.parentNode) o *= Number(getComputedStyle(n).opacity);
+  return o;
+});
+const b64url = (s) => Buffer.from(s, 'utf8').toString('base64').replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+
+test('a pending result is faded under "synthesizing…" and restored when the answer is drawn', async () => {
+  const page = await openPage();
+  await importFile(page, cagedFile(), 'caged');
+  assert.ok(await opacityOf(page, '[data-testid="traj-0"]') > 0.99);
+  // a slow edit: nudge an obstacle's radius from the selection panel
+  await page.click('[data-testid="obstacle-2"]');
+  const v = await probe(page, 'version');
+  await page.fill('input[aria-label="radius"]', '0.3');
+  await page.press('input[aria-label="radius"]', 'Enter');
+  await page.waitForFunction(() => window.__funnelras.pending);
+  assert.equal(await probe(page, 'drawnVersion'), v);
+  assert.equal(await statusText(page), 'synthesizing…');
+  assert.ok(await page.evaluate(() => document.body.classList.contains('result-pending')));
+  const faded = await opacityOf(page, '[data-testid="traj-0"]');
+  assert.ok(faded < 0.5, `trajectory opacity while pending ${faded}`);
+  assert.ok(await opacityOf(page, '#runs table') < 0.5);
+  assert.ok(await opacityOf(page, '#view-funnels .plot') < 0.5);
+  await page.screenshot({ path: path.join(OUT, 'honest-pending.png') });
+  await settled(page);
+  assert.equal(await probe(page, 'pending'), false);
+  await page.waitForFunction(() => !document.body.classList.contains('result-stale') && !document.body.classList.contains('result-pending'));
+  assert.ok(await opacityOf(page, '[data-testid="traj-0"]') > 0.99);
+  assert.match(await statusText(page), /last synthesis took [0-9.]+ ms, 0\/3 runs succeeded/);
+  // a quick answer does not flash it (asserted when paper-fig answered well within 150 ms)
+  await pickExample(page, 'paper-fig');
+  await page.evaluate(() => {
+    window.__flashed = false;
+    new MutationObserver(() => { if (document.body.classList.contains('result-pending')) window.__flashed = true; })
+      .observe(document.body, { attributes: true, attributeFilter: ['class'] });
+  });
+  const c = await centerOf(page, 'obstacle-2');
+  await drag(page, c, { x: c.x + 6, y: c.y }, 1);
+  await settled(page);
+  const rtt = await probe(page, 'lastRoundTripMs');
+  if (rtt < 120) assert.equal(await page.evaluate(() => window.__flashed), false, `flashed for a ${rtt} ms answer`);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test("a loaded scenario that the server rejects shows its errors, not the previous scenario's runs", async () => {
+  const page = await openPage();
+  await pickExample(page, 'paper-fig');
+  assert.equal(await page.locator('[data-testid^="traj-"]').count(), 3);
+  await pickExample(page, 'task1-paper-mu');
+  assert.equal((await scenario(page)).name, 'task1-paper-mu');
+  assert.equal(await page.evaluate(() => window.__funnelras.getResult()), null);
+  assert.equal(await page.locator('[data-testid^="traj-"], [data-testid^="marker-"], [data-testid^="fail-ring-"]').count(), 0);
+  assert.match(await page.locator('#runs').textContent(), /no result: the server rejected the scenario/);
+  assert.equal(await page.locator('#runs table').count(), 0);
+  assert.equal(await page.locator('#view-funnels canvas').count(), 0);
+  assert.match(await page.locator('#view-funnels').textContent(), /no result/);
+  assert.match(await statusText(page), /the server rejected the scenario \(422\).*\/params\/adaptation\/mu/);
+  assert.match(await page.locator('[data-error-for="/params/adaptation/mu"]').textContent(), /μ = 10 cannot work here/);
+  await page.click('#tab-tube');
+  await page.waitForSelector('#tube canvas');
+  await page.screenshot({ path: path.join(OUT, 'honest-rejected-load.png') });
+  await page.click('#tab-funnels');
+  // while a loaded scenario's first answer is out, nothing of the previous one is drawn either
+  await pickExample(page, 'paper-fig');
+  await page.setInputFiles('#import-file', cagedFile());
+  await page.waitForFunction(() => window.__funnelras.getScenario().name === 'caged' && window.__funnelras.inFlight);
+  assert.equal(await page.locator('[data-testid^="traj-"], [data-testid^="fail-ring-"]').count(), 0);
+  assert.match(await page.locator('#runs').textContent(), /no result yet/);
+  await settled(page);
+  assert.equal(await page.locator('[data-testid^="fail-ring-"]').count(), 3);
+  await page.close();
+  assert.deepEqual(consoleErrors.filter((e) => !/422/.test(e)), []);
+  consoleErrors.length = 0;
+});
+
+test('a long status line wraps in its column: the page is never wider than the viewport', async () => {
+  const page = await openPage();
+  const fits = async (what) => {
+    const m = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, w: innerWidth,
+      side: document.querySelector('.side').getBoundingClientRect().right, status: document.getElementById('status').getBoundingClientRect().right }));
+    assert.ok(m.sw <= m.w, `${what}: scrollWidth ${m.sw} > innerWidth ${m.w}`);
+    assert.ok(m.side <= m.w + 0.5 && m.status <= m.w + 0.5, `${what}: side panel ends at ${m.side}, status at ${m.status}, viewport ${m.w}`);
+  };
+  for (const [w, h] of [[1440, 900], [1280, 800]]) {
+    await page.setViewportSize({ width: w, height: h });
+    await page.locator('#arena').focus();  // a focused field keeps its text through a load
+    await pickExample(page, 'paper-fig');
+    await page.fill('#p-adaptation-mu', '10');
+    await page.press('#p-adaptation-mu', 'Enter');
+    await settled(page);
+    const text = await statusText(page);
+    assert.ok(text.length > 150, text);
+    assert.equal(await page.locator('#status').getAttribute('title'), text);
+    await fits(`μ = 10 at ${w}x${h}`);
+    await page.screenshot({ path: path.join(OUT, `honest-long-status-${w}.png`) });
+  }
+  // a deadline's warnings are long too
+  await importFile(page, cagedFile(), 'caged');
+  assert.match(await statusText(page), /stopped by the deadline/);
+  await fits('a deadline at 1280x800');
+  await page.close();
+  assert.deepEqual(consoleErrors.filter((e) => !/422/.test(e)), []);
+  consoleErrors.length = 0;
+});
+
+test('a damaged share link warns and keeps the saved design; it never overwrites it', async () => {
+  const page = await openPage();
+  await pickExample(page, 'task2');
+  const saved = await scenario(page);
+  const stored = () => page.evaluate(() => localStorage.getItem('funnelras.scenario.v1'));
+  const storedBefore = await stored();
+  const good = b64url(JSON.stringify(paperFig()));
+  const links = {
+    garbage: 'garbage',
+    'cut short': good.slice(0, Math.floor(good.length / 2)),
+    'cut by one character': good.slice(0, good.length - 1),
+    'not a scenario': b64url('{"hello": 1}'),
+    'not base64url': 'abc%20def',
+  };
+  // a new page load, not a change of the fragment (tested below)
+  const load = async (url) => { await page.goto('about:blank'); await page.goto(url); };
+  for (const [what, code] of Object.entries(links)) {
+    await load(base + '/#s=' + code);
+    await settled(page);
+    const warning = page.locator('#link-warning');
+    assert.equal(await warning.isVisible(), true, what);
+    assert.match(await warning.textContent(), /this share link is damaged: .+; your saved design was kept/, what);
+    assert.deepEqual(await scenario(page), saved, what);
+    assert.equal(await stored(), storedBefore, what);
+  }
+  await page.screenshot({ path: path.join(OUT, 'honest-damaged-link.png') });
+  await page.click('#link-warning button');
+  assert.equal(await page.locator('#link-warning').isVisible(), false);
+  // pasted into the open page: the design on screen stays
+  const v = await probe(page, 'version');
+  await page.evaluate(() => { location.hash = '#s=garbage'; });
+  await page.waitForSelector('#link-warning', { state: 'visible' });
+  assert.match(await page.locator('#link-warning').textContent(), /damaged: .+; your design was kept/);
+  assert.equal(await probe(page, 'version'), v);
+  assert.deepEqual(await scenario(page), saved);
+  // a good link still opens its design, without a warning
+  await load(base + '/#s=' + good);
+  await settled(page);
+  assert.equal((await scenario(page)).name, 'paper-fig');
+  assert.equal(await page.locator('#link-warning').isVisible(), false);
+  // nothing saved: the default example, and the warning says so
+  await page.evaluate(() => localStorage.clear());
+  await load(base + '/#s=garbage');
+  await settled(page);
+  assert.equal((await scenario(page)).name, 'paper-fig');
+  assert.match(await page.locator('#link-warning').textContent(), /damaged: .+; no design was saved here, so the paper-fig example was opened/);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('a failed start is marked in the arena: a red ring, its partial path dashed red, the reason on hover', async () => {
+  const page = await openPage();
+  const sc = paperFig();
+  sc.name = 'failing-starts';
+  sc.starts[1] = [1.6, 1.0, 0.0];                 // inside wall-1: rejected, no path
+  sc.params.algorithm.max_iterations = 1;        // T1 cannot get round both walls: failed, a partial path
+  sc.params.algorithm.restarts = 0;
+  const file = path.join(OUT, 'failing-starts.json');
+  fs.writeFileSync(file, JSON.stringify(sc));
+  await importFile(page, file, 'failing-starts');
+  const runs = await page.evaluate(() => window.__funnelras.getResult().runs.map((r) => ({ status: r.status, reason: r.reason, n: r.trajectory ? r.trajectory.t.length : 0 })));
+  assert.equal(runs[0].status, 'failed'); assert.ok(runs[0].n > 1);
+  assert.equal(runs[1].status, 'rejected'); assert.equal(runs[1].n, 0);
+  assert.equal(runs[2].status, 'success');
+  for (const k of [0, 1]) {
+    const ring = page.getByTestId(`fail-ring-${k}`);
+    assert.equal(await ring.count(), 1, `ring ${k}`);
+    assert.equal(await ring.evaluate((e) => getComputedStyle(e).stroke), 'rgb(198, 40, 40)');
+    const [rc, sc2] = [await centerOf(page, `fail-ring-${k}`), await centerOf(page, `start-${k}`)];
+    assert.ok(Math.hypot(rc.x - sc2.x, rc.y - sc2.y) < 1, `ring ${k} is round its start`);
+    assert.equal(await ring.locator('title').textContent(), `T${k + 1} ${runs[k].status}: ${runs[k].reason}`);
+    assert.equal(await page.getByTestId(`start-${k}`).locator('title').textContent(), `T${k + 1} ${runs[k].status}: ${runs[k].reason}`);
+  }
+  assert.equal(await page.getByTestId('fail-ring-2').count(), 0);
+  assert.equal(await page.getByTestId('start-2').locator('title').textContent(), 'start T3');
+  const t0 = page.getByTestId('traj-0');
+  assert.equal(await t0.getAttribute('stroke'), '#c62828');
+  assert.notEqual(await t0.evaluate((e) => getComputedStyle(e).strokeDasharray), 'none');
+  assert.equal(await page.getByTestId('traj-1').count(), 0);
+  assert.equal(await page.getByTestId('traj-2').evaluate((e) => getComputedStyle(e).strokeDasharray), 'none');
+  // hovering the ring finds it (the start on top of it still takes the drag)
+  const r = await page.getByTestId('fail-ring-1').boundingBox();
+  const hit = await page.evaluate(([x, y]) => document.elementFromPoint(x, y).getAttribute('data-testid'), [r.x + 1.5, r.y + r.height / 2]);
+  assert.equal(hit, 'fail-ring-1');
+  await page.screenshot({ path: path.join(OUT, 'honest-failed-starts.png') });
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('an edit that supersedes a slow request aborts it; the newest answer comes one budget later', async () => {
+  const page = await openPage();
+  await importFile(page, cagedFile(), 'caged');
+  const a0 = await probe(page, 'aborted'), net0 = abortedRequests.length, r0 = await probe(page, 'requests');
+  await page.click('[data-testid="obstacle-2"]');
+  const setRadius = async (v) => { await page.fill('input[aria-label="radius"]', String(v)); await page.press('input[aria-label="radius"]', 'Enter'); };
+  await setRadius(0.3);
+  await page.waitForTimeout(600);
+  const t0 = await page.evaluate(() => performance.now());
+  await setRadius(0.32);
+  await page.waitForFunction((a) => window.__funnelras.aborted > a, a0);
+  assert.equal(await probe(page, 'inFlight'), true);
+  await settled(page);
+  const waited = await page.evaluate((t) => performance.now() - t, t0);
+  // without the abort the answer comes after the stale request's budget too
+  assert.ok(waited < 1.6 * BUDGET_MS, `waited ${waited.toFixed(0)} ms for the newest answer (budget ${BUDGET_MS} ms)`);
+  assert.equal((await scenario(page)).obstacles[2].radius, 0.32);
+  assert.equal(await probe(page, 'requests') - r0, 2);
+  assert.equal(abortedRequests.length - net0, 1);
+  assert.equal(await probe(page, 'maxInFlight'), 1);
+  assert.doesNotMatch(await statusText(page), /failed: /);
+  assert.equal(await page.locator('#status').evaluate((e) => e.classList.contains('error')), false);
+  // a drag during a slow request: the stale request is aborted at the first move, the request
+  // sent during the drag at the release; a few requests a drag, not one a pointer move
+  await setRadius(0.34);
+  await page.waitForTimeout(300);
+  const r1 = await probe(page, 'requests');
+  const c = await centerOf(page, 'obstacle-0');
+  await drag(page, c, { x: c.x + 30, y: c.y }, 20);
+  const t1 = await page.evaluate(() => performance.now());
+  await settled(page);
+  const afterDrag = await page.evaluate((t) => performance.now() - t, t1);
+  assert.ok(afterDrag < 1.6 * BUDGET_MS, `waited ${afterDrag.toFixed(0)} ms after the drag`);
+  const sent = await probe(page, 'requests') - r1;
+  assert.ok(sent >= 1 && sent <= 3, `sent ${sent} requests for one drag`);
+  assert.equal(await probe(page, 'maxInFlight'), 1);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});

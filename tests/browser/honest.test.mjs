@@ -104,6 +104,13 @@ test("a loaded scenario that the server rejects shows its errors, not the previo
   assert.match(await page.locator('#runs').textContent(), /no result yet/);
   await settled(page);
   assert.equal(await page.locator('[data-testid^="fail-ring-"]').count(), 3);
+  // an undo back across the load is a load too
+  await page.locator('#arena').focus();
+  await page.keyboard.press('Control+z');
+  await page.waitForFunction(() => window.__funnelras.getScenario().name === 'paper-fig');
+  assert.equal(await page.locator('[data-testid^="fail-ring-"]').count(), 0);
+  await settled(page);
+  assert.equal(await page.locator('[data-testid^="traj-"]').count(), 3);
   await page.close();
   assert.deepEqual(consoleErrors.filter((e) => !/422/.test(e)), []);
   consoleErrors.length = 0;

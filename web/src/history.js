@@ -42,13 +42,18 @@ export function undo() {
   if (state.editBase) endEdit();
   if (!state.undo.length) return;
   state.redo.push(clone(state.scenario));
-  state.scenario = state.undo.pop();
-  afterChange();
+  restore(state.undo.pop());
 }
 export function redo() {
   if (!state.redo.length) return;
   state.undo.push(clone(state.scenario));
-  state.scenario = state.redo.pop();
+  restore(state.redo.pop());
+}
+// An undo or redo across a load (another name) is a load too: the result drawn is not its.
+function restore(sc) {
+  const another = sc.name !== state.scenario.name;
+  state.scenario = sc;
+  if (another) { state.loadVersion = state.version + 1; clearResult(); }
   afterChange();
 }
 export function updateHistoryButtons() {

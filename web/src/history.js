@@ -4,7 +4,8 @@ import { state, probe } from './state.js';
 import { $, clone } from './util.js';
 import { arena } from './views.js';
 import { persist } from './persistence.js';
-import { scheduleSynthesis } from './scheduler.js';
+import { editEnded, scheduleSynthesis } from './scheduler.js';
+import { clearResult } from './results.js';
 import { renderSelection, validateSelection } from './panels/selection.js';
 import { renderParams } from './panels/parameters.js';
 
@@ -28,6 +29,7 @@ export function endEdit() {
   if (JSON.stringify(state.editBase) !== JSON.stringify(state.scenario)) { state.undo.push(state.editBase); state.redo = []; }
   state.editBase = null;
   updateHistoryButtons(); renderParams();
+  editEnded();
 }
 export function afterChange() {
   document.title = `${(state.scenario && state.scenario.name) || 'untitled'} · FunnelRAS studio`;
@@ -40,13 +42,18 @@ export function undo() {
   if (state.editBase) endEdit();
   if (!state.undo.length) return;
   state.redo.push(clone(state.scenario));
-  state.scenario = state.undo.pop();
-  afterChange();
+  restore(state.undo.pop());
 }
 export function redo() {
   if (!state.redo.length) return;
   state.undo.push(clone(state.scenario));
-  state.scenario = state.redo.pop();
+  restore(state.redo.pop());
+}
+// An undo or redo across a load (another name) is a load too: the result drawn is not its.
+function restore(sc) {
+  const another = sc.name !== state.scenario.name;
+  state.scenario = sc;
+  if (another) { state.loadVersion = state.version + 1; clearResult(); }
   afterChange();
 }
 export function updateHistoryButtons() {
@@ -58,6 +65,7 @@ export function loadScenario(sc, { undoable = true } = {}) {
   if (undoable && state.scenario) { state.undo.push(clone(state.scenario)); state.redo = []; }
   state.scenario = sc;
   state.selection = null; state.run = 0; state.iter = 0;
-  state.result = null;
+  state.loadVersion = state.version + 1;  // afterChange's markEdit makes it
+  clearResult();
   afterChange();
 }

@@ -65,7 +65,7 @@ double MutateNumber(double x, Rng& rng) {
 const std::array<const char*, 16> kStrings = {
     "box", "ball", "polygon", "paper", "projection", "search", "omnidirectional",
     "single_integrator", "omnidirectional_current", "funnel-ras/1", "funnel-ras-result/1",
-    "success", "failed", "rejected", "iso", "top"};
+    "success", "failed", "rejected", "not_attempted", "iso", "top"};
 
 void MutateOnce(json& document, Rng& rng) {
   std::vector<json*> values;

@@ -975,21 +975,57 @@ Scenario Task1() { return ScenarioFromJson(BaseScenario()); }
 
 // The format has no "stopped" status: a stopped run is written as it always was, failed and
 // marked stopped; a failed one is not marked.
-TEST(ResultToJson, AStoppedRunIsWrittenFailedAndMarkedStopped) {
+// Two runs, the first cut short by the deadline.
+SynthesisResult FirstRunStopped() {
   SynthesisResult result;
   result.runs.push_back(FakeRun(50, 10));
   result.runs.push_back(FakeRun(50, 10));
   result.runs[0].status = RunStatus::kStopped;
   result.runs[0].reason = "stopped before a controller was found";
+  result.stopped = true;
+  return result;
+}
+
+TEST(ResultToJson, AStoppedRunIsWrittenFailedAndMarkedStopped) {
+  SynthesisResult result = FirstRunStopped();
   result.runs[1].status = RunStatus::kFailed;
   result.runs[1].reason = "no controller found";
-  result.stopped = true;
   const json out = ResultToJson(Task1(), result);
   EXPECT_EQ(out["stopped"], true);
   EXPECT_EQ(out["runs"][0]["status"], "failed");
   EXPECT_EQ(out["runs"][0]["stopped"], true);
   EXPECT_EQ(out["runs"][1]["status"], "failed");
   EXPECT_EQ(out["runs"][1]["stopped"], false);
+}
+
+// A start never begun (the deadline passed during an earlier one) says so: "not_attempted",
+// marked stopped, in both encoders, and it reads back as such with nothing to draw.
+TEST(ResultToJson, ARunNeverAttemptedIsWrittenAndReadAsSuch) {
+  SynthesisResult result = FirstRunStopped();
+  result.runs[1] = RunResult{};
+  result.runs[1].start = result.runs[0].start;
+  result.runs[1].status = RunStatus::kNotAttempted;
+  result.runs[1].reason = "not attempted: the deadline had passed before this start's turn";
+  const json tree = ResultToJson(Task1(), result);
+  const json text = json::parse(WriteResultJson(Task1(), result));
+  for (const json& out : {tree, text}) {
+    EXPECT_EQ(out["runs"][0]["status"], "failed");
+    EXPECT_EQ(out["runs"][1]["status"], "not_attempted");
+    EXPECT_EQ(out["runs"][1]["stopped"], true);
+    EXPECT_EQ(out["runs"][1]["attempts"], 0);
+  }
+  const SynthesisResult back = ResultFromJson(tree, Task1());
+  ASSERT_EQ(back.runs.size(), 2u);
+  EXPECT_EQ(back.runs[1].status, RunStatus::kNotAttempted);
+  EXPECT_TRUE(back.runs[1].trajectory.empty());
+  json unknown = tree;
+  unknown["runs"][1]["status"] = "skipped";
+  try {
+    ResultFromJson(unknown, Task1());
+    ADD_FAILURE() << "an unknown status was read";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("not_attempted"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ResultToJson, EncodesTheResultFormat) {

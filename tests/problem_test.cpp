@@ -100,9 +100,12 @@ TEST(ProblemTest, AStopConditionThatFiresGivesStoppedRuns) {
   const SynthesisResult cut = Synthesize(p, {}, StopCondition(std::nullopt, &cancel));
   EXPECT_TRUE(cut.stopped);
   ASSERT_EQ(cut.runs.size(), p.scenario().starts.size());
-  for (const auto& run : cut.runs) {
-    EXPECT_EQ(run.status, RunStatus::kStopped);
-    EXPECT_NE(run.reason.find("stopped"), std::string::npos) << run.reason;
+  // The first start is cut short; the starts after it are never begun.
+  for (std::size_t k = 0; k < cut.runs.size(); ++k) {
+    const RunResult& run = cut.runs[k];
+    EXPECT_EQ(run.status, k == 0 ? RunStatus::kStopped : RunStatus::kNotAttempted);
+    EXPECT_NE(run.reason.find(k == 0 ? "stopped" : "not attempted"), std::string::npos)
+        << run.reason;
   }
   EXPECT_STREQ(ToString(RunStatus::kStopped), "stopped");
 }

@@ -81,6 +81,7 @@ TEST(PropertyTest, EverySuccessPassesTheVerifier) {
         EXPECT_EQ(run.pointer, "/starts/0");
         break;
       case RunStatus::kStopped:
+      case RunStatus::kNotAttempted:
         ADD_FAILURE() << s.name << ": stopped, with no stop condition given";
         break;
     }

@@ -117,7 +117,16 @@ TEST(SynthesizeTest, DeadlineStopsAndMarksThePartialResult) {
   std::atomic<bool> cancel{true};
   const SynthesisResult r = Synthesize(s, {}, StopCondition(std::nullopt, &cancel));
   EXPECT_TRUE(r.stopped);
-  for (const auto& run : r.runs) EXPECT_EQ(run.status, RunStatus::kStopped) << run.reason;
+  // The first start is cut short; the others are never begun, and say so.
+  ASSERT_EQ(r.runs.size(), 3u);
+  EXPECT_EQ(r.runs[0].status, RunStatus::kStopped) << r.runs[0].reason;
+  for (std::size_t k = 1; k < r.runs.size(); ++k) {
+    EXPECT_EQ(r.runs[k].status, RunStatus::kNotAttempted) << r.runs[k].reason;
+    EXPECT_EQ(r.runs[k].attempts, 0);
+    EXPECT_EQ(r.runs[k].reason.rfind("not attempted", 0), 0u) << r.runs[k].reason;
+    EXPECT_TRUE(r.runs[k].trajectory.empty());
+  }
+  EXPECT_STREQ(ToString(RunStatus::kNotAttempted), "not_attempted");
   EXPECT_FALSE(r.warnings.empty());
 }
 
@@ -135,9 +144,11 @@ TEST(SynthesizeTest, AnExpiredDeadlineStopsEveryStrategyAtOnceAndNeverSucceeds) 
       const SynthesisResult r = Synthesize(s, {}, expired);
       EXPECT_TRUE(r.stopped);
       ASSERT_EQ(r.runs.size(), s.starts.size());
-      for (const auto& run : r.runs) {
-        EXPECT_EQ(run.status, RunStatus::kStopped) << run.reason;
-        EXPECT_NE(run.reason.find("stopped"), std::string::npos) << run.reason;
+      for (std::size_t k = 0; k < r.runs.size(); ++k) {
+        const RunResult& run = r.runs[k];
+        EXPECT_EQ(run.status, k == 0 ? RunStatus::kStopped : RunStatus::kNotAttempted) << run.reason;
+        EXPECT_NE(run.reason.find(k == 0 ? "stopped" : "not attempted"), std::string::npos)
+            << run.reason;
         EXPECT_LE(run.log.size(), 1u);
         EXPECT_LE(run.trajectory.size(), 1u);
       }

@@ -18,6 +18,8 @@ const char* ToString(RunStatus status) {
       return "rejected";
     case RunStatus::kStopped:
       return "stopped";
+    case RunStatus::kNotAttempted:
+      return "not_attempted";
   }
   return "unknown";
 }
@@ -54,15 +56,17 @@ SynthesisResult Synthesize(const Problem& problem, const SynthesisOptions& optio
       run.attempts = 0;
     } else if (result.stopped) {
       run.start = scenario.starts[s];
-      run.status = RunStatus::kStopped;
-      run.reason = "not attempted: stopped by the caller's deadline";
+      run.status = RunStatus::kNotAttempted;
+      run.reason = "not attempted: the deadline had passed before this start's turn";
+      run.attempts = 0;
     } else if (scenario.params.controller.input_limit > 0.0) {
       run = internal::RunWithInputLimit(problem, *strategy, options, stop, s);
     } else {
       internal::RunContext context(problem, scenario.params.circumvent, options, stop, s);
       run = strategy->Run(context);
     }
-    result.stopped = result.stopped || run.status == RunStatus::kStopped;
+    result.stopped = result.stopped || run.status == RunStatus::kStopped ||
+                     run.status == RunStatus::kNotAttempted;
     result.runs.push_back(std::move(run));
   }
   if (result.stopped) result.warnings.push_back("stopped by the deadline: the result is partial");

@@ -35,6 +35,9 @@ std::string RunSummary(std::size_t index, const RunResult& run) {
     case RunStatus::kRejected:
       line += "rejected: " + (run.pointer.empty() ? "" : run.pointer + ": ") + run.reason;
       break;
+    case RunStatus::kNotAttempted:
+      line += run.reason;  // "not attempted: …"
+      break;
   }
   if (run.status == RunStatus::kStopped) line += " (stopped early)";
   return line;

@@ -100,7 +100,8 @@ RunResult RunFromJson(const json& value, std::size_t state_size, std::size_t con
   }
   const std::string status_at = At(pointer, "status");
   if (!value.contains("status") || !value["status"].is_string()) {
-    errors->Add(status_at, "expected \"success\", \"failed\" or \"rejected\"");
+    errors->Add(status_at,
+                "expected \"success\", \"failed\", \"rejected\" or \"not_attempted\"");
   } else {
     const auto& status = value["status"].get_ref<const std::string&>();
     if (status == "success") {
@@ -109,16 +110,23 @@ RunResult RunFromJson(const json& value, std::size_t state_size, std::size_t con
       run.status = RunStatus::kFailed;
     } else if (status == "rejected") {
       run.status = RunStatus::kRejected;
+    } else if (status == "not_attempted") {
+      run.status = RunStatus::kNotAttempted;
     } else {
-      errors->Add(status_at, "expected \"success\", \"failed\" or \"rejected\", got \"" +
-                                 status.substr(0, 40) + "\"");
+      errors->Add(status_at,
+                  "expected \"success\", \"failed\", \"rejected\" or \"not_attempted\", got \"" +
+                      status.substr(0, 40) + "\"");
     }
   }
   if (value.contains("reason") && value["reason"].is_string()) {
     run.reason = value["reason"].get<std::string>();
   }
-  // A rejected run has nothing to draw; its trajectory may be empty or absent.
-  if (!value.contains("trajectory") && run.status == RunStatus::kRejected) return run;
+  // A rejected run, or one never attempted, has nothing to draw; its trajectory may be empty or
+  // absent.
+  if (!value.contains("trajectory") &&
+      (run.status == RunStatus::kRejected || run.status == RunStatus::kNotAttempted)) {
+    return run;
+  }
   const std::string trajectory_at = At(pointer, "trajectory");
   if (!value.contains("trajectory") || !value["trajectory"].is_object()) {
     errors->Add(trajectory_at, "expected the trajectory (an object with t and x)");

@@ -28,7 +28,7 @@ json EncodeRun(const RunResult& run, const ResultJsonOptions& options,
   out["iterations"] = run.iterations;
   out["attempts"] = run.attempts;
   out["end"] = ToString(run.end);
-  out["stopped"] = run.status == RunStatus::kStopped;
+  out["stopped"] = internal::WasStopped(run);
   out["circumvents"] = internal::EncodeCircumvents(run.circumvents);
 
   const Trajectory& trajectory = run.trajectory;

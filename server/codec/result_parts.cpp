@@ -282,6 +282,10 @@ const char* StatusName(const RunResult& run) {
   return ToString(run.status == RunStatus::kStopped ? RunStatus::kFailed : run.status);
 }
 
+bool WasStopped(const RunResult& run) {
+  return run.status == RunStatus::kStopped || run.status == RunStatus::kNotAttempted;
+}
+
 json EncodeCircumvents(const std::vector<Circumvent>& circumvents) {
   json out = json::array();
   for (const auto& c : circumvents) out.push_back(EncodeCircumvent(c));

@@ -108,6 +108,8 @@ ResultPlan PlanResult(const Scenario& scenario, const SynthesisResult& result,
 
 /// A run's status as the format writes it (a stopped run is failed, and says it was stopped).
 const char* StatusName(const RunResult& run);
+/// The run's "stopped": cut short, or never attempted, by the stop condition.
+bool WasStopped(const RunResult& run);
 
 // The small parts of a run, as the format writes them; each @throws std::logic_error for a
 // non-finite number.

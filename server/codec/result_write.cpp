@@ -98,7 +98,7 @@ void WriteRun(JsonWriter& w, const RunResult& run, const ResultJsonOptions& opti
   w.Key("status");
   w.String(internal::StatusName(run));
   w.Key("stopped");
-  w.Bool(run.status == RunStatus::kStopped);
+  w.Bool(internal::WasStopped(run));
   w.Key("trajectory");
   w.BeginObject();
   w.Key("t");

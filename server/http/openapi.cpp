@@ -414,7 +414,7 @@ constexpr const char* kDocument = R"json({
                      "circumvents", "trajectory", "funnel", "metrics", "log"],
         "properties": {
           "start": { "$ref": "#/components/schemas/Numbers" },
-          "status": { "enum": ["success", "failed", "rejected"] },
+          "status": { "enum": ["success", "failed", "rejected", "not_attempted"] },
           "reason": { "type": ["string", "null"] },
           "pointer": { "type": "string", "description": "the field a rejection concerns, e.g. /starts/1" },
           "iterations": { "type": "integer", "minimum": 0 },

@@ -62,6 +62,11 @@ test('a pending result is faded under "synthesizing…" and restored when the an
   await page.waitForFunction(() => !document.body.classList.contains('result-stale') && !document.body.classList.contains('result-pending'));
   assert.ok(await opacityOf(page, '[data-testid="traj-0"]') > 0.99);
   assert.match(await statusText(page), /last synthesis took [0-9.]+ ms, 0\/3 runs succeeded/);
+  // the budget ran out in T1: T2 and T3 were never begun, and say so (not "failed")
+  assert.equal(await page.locator('#runs .st-failed').count(), 1);
+  assert.equal(await page.locator('#runs .st-not_attempted').count(), 2);
+  assert.equal(await page.locator('#runs .st-not_attempted').first().textContent(), 'not attempted');
+  assert.match(await page.getByTestId('fail-ring-1').locator('title').textContent(), /^T2 not attempted: /);
   // a quick answer does not flash it (asserted when paper-fig answered well within 150 ms)
   await pickExample(page, 'paper-fig');
   await page.evaluate(() => {

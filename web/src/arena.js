@@ -112,7 +112,7 @@ export class Arena {
       const col = COLORS[k % COLORS.length];
       const failed = run.status !== 'success';
       if (failed && run.start && run.start.length >= 2) {
-        const ring = el('circle', { class: 'a-fail-ring', cx: this.X(run.start[0]), cy: this.Y(run.start[1]), r: 12,
+        const ring = el('circle', { class: 'a-fail-ring' + (run.status === 'not_attempted' ? ' not-attempted' : ''), cx: this.X(run.start[0]), cy: this.Y(run.start[1]), r: 12,
           'data-testid': `fail-ring-${k}` }, tg);
         if (sameStart(run, (sc.starts || [])[k])) { ring.setAttribute('data-kind', 'start'); ring.setAttribute('data-index', k); }
         el('title', {}, ring).textContent = runSummary(run, k);
@@ -254,7 +254,10 @@ export class Arena {
 
 const FAILED = '#c62828';
 // "T2 failed: the reason" (or the status alone when the run gives no reason).
-function runSummary(run, k) { return `T${k + 1} ${run.status}${run.reason ? ': ' + run.reason : ''}`; }
+function runSummary(run, k) {
+  if (run.status === 'not_attempted') return `T${k + 1} ${run.reason || 'not attempted'}`;
+  return `T${k + 1} ${run.status}${run.reason ? ': ' + run.reason : ''}`;
+}
 // The run was synthesized from this start (a result drawn for an older version may not be).
 const sameStart = (run, s) => Boolean(s && run.start && run.start[0] === s[0] && run.start[1] === s[1]);
 

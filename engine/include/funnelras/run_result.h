@@ -13,8 +13,9 @@
 namespace funnelras {
 
 /// How a run ended: a controller found (reach, avoid and stay verified), none found, the start
-/// rejected before any work (`pointer` names it), or cut short by the stop condition.
-enum class RunStatus { kSuccess, kFailed, kRejected, kStopped };
+/// rejected before any work (`pointer` names it), cut short by the stop condition, or never
+/// begun because the stop condition had fired during an earlier start.
+enum class RunStatus { kSuccess, kFailed, kRejected, kStopped, kNotAttempted };
 const char* ToString(RunStatus status);
 
 /// The first obstacle a trajectory enters, with [t̲, t̄] (eqn:firstobs, Erratum 4).

@@ -37,6 +37,7 @@ std::vector<LegendEntry> LegendEntries(const Scenario& scenario, const Synthesis
       case RunStatus::kFailed:
       case RunStatus::kStopped: text += "FAILED"; break;
       case RunStatus::kRejected: text += "REJECTED"; break;
+      case RunStatus::kNotAttempted: text += "NOT ATTEMPTED"; break;
     }
     entries.push_back({LegendEntry::kRun, text, RunColor(k), k, run.status != RunStatus::kSuccess});
   }

@@ -30,7 +30,7 @@ export function renderRuns() {
     if (k === state.run) tr.className = 'active';
     const m = r.metrics || {};
     const cells = [`<span class="swatch" style="background:${COLORS[k % COLORS.length]}"></span>T${k + 1}`,
-      `<span class="st-${r.status}">${r.status}</span>`, `${r.iterations}${r.attempts > 1 ? ` (${r.attempts})` : ''}`,
+      `<span class="st-${r.status}">${r.status.replace('_', ' ')}</span>`, `${r.iterations}${r.attempts > 1 ? ` (${r.attempts})` : ''}`,
       m.reach_time == null ? '—' : fmt(m.reach_time) + ' s', fmt(m.min_clearance),
       fmt(m.max_abs_input) + inputLimitBadge(r.input_limit)];
     tr.innerHTML = cells.map((c) => `<td>${c}</td>`).join('');
@@ -45,7 +45,7 @@ export function renderRuns() {
       td.dataset.testid = `reason-${k}`;
       rr.appendChild(td); tb.appendChild(rr);
     }
-    const op = document.createElement('option'); op.value = k; op.textContent = `T${k + 1} (${r.status})`; picker.appendChild(op);
+    const op = document.createElement('option'); op.value = k; op.textContent = `T${k + 1} (${r.status.replace('_', ' ')})`; picker.appendChild(op);
   });
   t.appendChild(tb);
   box.innerHTML = '';

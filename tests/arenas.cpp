@@ -246,6 +246,34 @@ Scenario SteepEdge(SplitMix64& rng) {
 
 }  // namespace
 
+Scenario PropertyArena(SplitMix64& rng, int index) {
+  const auto u = [](SplitMix64& r) { return r.Unit(); };
+  Scenario s;
+  s.name = std::string("random-").append(std::to_string(index));
+  s.state_space = {Vec({0.0, 0.0}), Vec({5.0, 5.0})};
+  const double tx = 0.5 + 3.8 * u(rng), ty = 0.5 + 3.8 * u(rng);
+  s.target.box = {Vec({tx, ty}), Vec({tx + 0.5, ty + 0.5})};
+  const int count = 1 + static_cast<int>(u(rng) * 4);
+  for (int j = 0; j < count; ++j) {
+    const std::string id = std::string("o").append(std::to_string(j));
+    if (u(rng) < 0.5) {
+      const double x = 0.3 + 4.0 * u(rng), y = 0.3 + 4.0 * u(rng);
+      const double w = 0.2 + 0.8 * u(rng), h = 0.2 + 0.8 * u(rng);
+      s.obstacles.push_back(testing::BoxObstacle(id, Vec({x, y}), Vec({std::min(x + w, 5.0),
+                                                                       std::min(y + h, 5.0)})));
+    } else {
+      s.obstacles.push_back(
+          testing::BallObstacle(id, Vec({0.5 + 4.0 * u(rng), 0.5 + 4.0 * u(rng)}),
+                                0.15 + 0.4 * u(rng)));
+    }
+  }
+  s.starts = {Vec({0.2 + 4.6 * u(rng), 0.2 + 4.6 * u(rng), 0.0})};
+  s.params.algorithm.seed = static_cast<std::uint64_t>(index);
+  s.params.algorithm.max_iterations = 20;
+  s.params.algorithm.restarts = 2;
+  return s;
+}
+
 const std::vector<Family>& Families() {
   static const std::vector<Family> families = {
       {"boxes", Boxes},

@@ -1,6 +1,6 @@
 #pragma once
 // Seeded arena families shared by the strategy report (bench/strategy_report.cpp) and the
-// oracle's soundness suite (tests/oracle_test.cpp).
+// oracle's soundness suite (tests/oracle_test.cpp), and the property suite's arenas.
 //
 // Every draw comes from SplitMix64 and one fixed map to doubles, never from a standard-library
 // distribution (their output differs between standard libraries), so a seed names the same
@@ -53,6 +53,12 @@ const std::vector<Family>& Families();
 
 /// The family of that name. @throws std::invalid_argument for an unknown name.
 const Family& FamilyNamed(const std::string& name);
+
+/// The property suite's arena number `index` (tests/property_test.cpp, shared with the
+/// exported controller's tests): a 5 × 5 arena with a 0.5 × 0.5 target, 1 to 4 boxes or discs
+/// and one start, all drawn from `rng`; seed `index`, 20 iterations, 2 restarts. It may fail
+/// Validate (the suite counts those).
+Scenario PropertyArena(SplitMix64& rng, int index);
 
 /// Draws from `family` until the arena passes Validate and its start passes StartProblem.
 Scenario DrawValid(const Family& family, SplitMix64& rng);

@@ -14,36 +14,6 @@ namespace {
 
 using testing::Vec;
 
-/// Portable draws (SplitMix64, never a standard-library distribution): a seed names the same
-/// arenas with every standard library.
-Scenario RandomArena(arenas::SplitMix64& rng, int index) {
-  const auto u = [](arenas::SplitMix64& r) { return r.Unit(); };
-  Scenario s;
-  s.name = std::string("random-").append(std::to_string(index));
-  s.state_space = {Vec({0.0, 0.0}), Vec({5.0, 5.0})};
-  const double tx = 0.5 + 3.8 * u(rng), ty = 0.5 + 3.8 * u(rng);
-  s.target.box = {Vec({tx, ty}), Vec({tx + 0.5, ty + 0.5})};
-  const int count = 1 + static_cast<int>(u(rng) * 4);
-  for (int j = 0; j < count; ++j) {
-    const std::string id = std::string("o").append(std::to_string(j));
-    if (u(rng) < 0.5) {
-      const double x = 0.3 + 4.0 * u(rng), y = 0.3 + 4.0 * u(rng);
-      const double w = 0.2 + 0.8 * u(rng), h = 0.2 + 0.8 * u(rng);
-      s.obstacles.push_back(testing::BoxObstacle(id, Vec({x, y}), Vec({std::min(x + w, 5.0),
-                                                                       std::min(y + h, 5.0)})));
-    } else {
-      s.obstacles.push_back(
-          testing::BallObstacle(id, Vec({0.5 + 4.0 * u(rng), 0.5 + 4.0 * u(rng)}),
-                                0.15 + 0.4 * u(rng)));
-    }
-  }
-  s.starts = {Vec({0.2 + 4.6 * u(rng), 0.2 + 4.6 * u(rng), 0.0})};
-  s.params.algorithm.seed = static_cast<std::uint64_t>(index);
-  s.params.algorithm.max_iterations = 20;
-  s.params.algorithm.restarts = 2;
-  return s;
-}
-
 bool Finite(const Metrics& m) {
   return std::isfinite(m.max_abs_input) && std::isfinite(m.control_effort) &&
          std::isfinite(m.min_funnel_margin) &&
@@ -55,7 +25,7 @@ TEST(PropertyTest, EverySuccessPassesTheVerifier) {
   arenas::SplitMix64 rng(20261213);
   int valid = 0, successes = 0, failures = 0, rejected = 0, invalid = 0;
   for (int index = 0; index < 300; ++index) {
-    const Scenario s = RandomArena(rng, index);
+    const Scenario s = arenas::PropertyArena(rng, index);
     if (!Validate(s).empty()) {
       ++invalid;
       EXPECT_THROW(Synthesize(s), ScenarioError);
@@ -99,7 +69,7 @@ TEST(PropertyTest, EverySuccessPassesTheVerifier) {
 TEST(PropertyTest, SameSeedSameAnswer) {
   arenas::SplitMix64 rng(99);
   for (int index = 0; index < 20; ++index) {
-    const Scenario s = RandomArena(rng, index);
+    const Scenario s = arenas::PropertyArena(rng, index);
     if (!Validate(s).empty()) continue;
     const RunResult a = Synthesize(s).runs[0];
     const RunResult b = Synthesize(s).runs[0];

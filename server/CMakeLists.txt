@@ -1,8 +1,9 @@
 # The server side, one folder per library:
 #   codec/     JSON <-> engine values (the only place the engine's values meet nlohmann_json)
+#   export/    one run's controller as a dependency-free C99 header
 #   snapshot/  the snapshot request and result decoding over the renderer (when it is built)
 #   http/      the HTTP server (cpp-httplib): routes, OpenAPI document, problem+json errors
-#   cli/       the funnelras executable: synthesize | serve | snapshot
+#   cli/       the funnelras executable: synthesize | serve | snapshot | export
 # Each library's public headers are in its include/; everything else is private to it.
 
 # funnelras/version.h, generated from project(VERSION): the one version string of the front
@@ -14,6 +15,7 @@ target_include_directories(funnelras_version INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 
 add_subdirectory(codec)
+add_subdirectory(export)
 if(TARGET funnelras_render)
   add_subdirectory(snapshot)
 endif()

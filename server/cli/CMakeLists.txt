@@ -4,6 +4,7 @@
 find_package(CLI11 REQUIRED)
 add_library(funnelras_cli STATIC
   app.cpp
+  export_command.cpp
   input.cpp
   run_summary.cpp
   serve_command.cpp
@@ -12,7 +13,7 @@ add_library(funnelras_cli STATIC
   validators.cpp
 )
 add_library(funnelras::cli ALIAS funnelras_cli)
-target_link_libraries(funnelras_cli PUBLIC funnelras::codec funnelras::http CLI11::CLI11
+target_link_libraries(funnelras_cli PUBLIC funnelras::codec funnelras::export funnelras::http CLI11::CLI11
                       PRIVATE funnelras::version funnelras_warnings)
 if(TARGET funnelras_snapshot)
   target_link_libraries(funnelras_cli PUBLIC funnelras::snapshot)

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "exit_codes.h"
+#include "export_command.h"
 #include "funnelras/version.h"
 #include "serve_command.h"
 #include "snapshot_command.h"
@@ -51,15 +52,18 @@ int Run(int argc, const char* const* argv) {
   SynthesizeArgs synthesize;
   ServeArgs serve;
   SnapshotArgs snapshot;
+  ExportArgs export_args;
   CLI::App& synthesize_command = AddSynthesizeCommand(app, &synthesize);
   CLI::App& serve_command = AddServeCommand(app, &serve);
   CLI::App& snapshot_command = AddSnapshotCommand(app, &snapshot);
-  for (CLI::App* command : {&synthesize_command, &serve_command, &snapshot_command}) {
+  CLI::App& export_command = AddExportCommand(app, &export_args);
+  for (CLI::App* command :
+       {&synthesize_command, &serve_command, &snapshot_command, &export_command}) {
     command->allow_extras(!command->get_prefix_command());
   }
   app.footer(
       "funnelras SUBCOMMAND --help lists the subcommand's flags.\n"
-      "Exit status: 0 done; 1 a run failed or was rejected (synthesize), the server could not\n"
+      "Exit status: 0 done; 1 a run failed or was rejected (synthesize, export), the server could not\n"
       "start (serve); 2 bad arguments or unusable input; 3 not in this build, or the port is\n"
       "taken (serve); 4 no GL context"
       " or drawing failed (snapshot).\n");
@@ -82,6 +86,7 @@ int Run(int argc, const char* const* argv) {
   if (synthesize_command) return RunSynthesize(synthesize, std::cout, std::cerr);
   if (serve_command) return RunServe(serve);
   if (snapshot_command) return RunSnapshot(snapshot, std::cout, std::cerr);
+  if (export_command) return RunExport(export_args, std::cout, std::cerr);
   std::cerr << app.help();
   return kExitUsage;
 }

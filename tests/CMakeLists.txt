@@ -89,3 +89,16 @@ funnelras_add_test(oracle_tests
   LIBS funnelras::engine Boost::boost
   LABELS oracle
   COST 1000)
+
+# The exported C controller (funnelras export) compiled by gcc as C99 and run against the
+# engine: every example and 50 property-suite arenas, in double and in float.
+if(FUNNELRAS_BUILD_SERVER)
+  find_program(FUNNELRAS_GCC gcc REQUIRED)
+  funnelras_add_test(export_tests
+    SOURCES export_test.cpp arenas.cpp test_util.cpp
+    LIBS funnelras::export funnelras::codec
+    COST 300)
+  target_compile_definitions(export_tests PRIVATE
+    FUNNELRAS_GCC="${FUNNELRAS_GCC}"
+    FUNNELRAS_EXPORT_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/export")
+endif()

@@ -155,6 +155,9 @@ typedef double real;
 #define LOOP_TOL 1e-10
 #endif
 
+/* Accepted and rejected steps of one closed loop before it counts as stalled. */
+#define MAX_LOOP_STEPS 400000L
+
 static double get(FILE *in) {
   double v;
   if (fread(&v, sizeof v, 1, in) != 1) { fprintf(stderr, "short input\n"); exit(3); }
@@ -196,6 +199,7 @@ static void put(FILE *out, double v) { fwrite(&v, sizeof v, 1, out); }
     real x0[U##STATE_SIZE];                                                                \
     P##state s;                                                                            \
     int failures = 0;                                                                      \
+    long steps = 0;                                                                        \
     P##init(&s);                                                                           \
     for (i = 0; i < U##STATE_SIZE; ++i) x0[i] = 0;                                         \
     for (k = 0; k < K; ++k) {                                                              \
@@ -254,6 +258,11 @@ static void put(FILE *out, double v) { fwrite(&v, sizeof v, 1, out); }
           factor = error > 0 ? 0.9 * pow(LOOP_TOL / error, 0.2) : 4;                       \
           if (factor > 4) factor = 4;                                                      \
           if (factor < 0.1) factor = 0.1;                                                  \
+          if (++steps > MAX_LOOP_STEPS) { /* stalled (a broken law): give up on the rest */  \
+            failures += 1;                                                                 \
+            t = ts[K - 1];                                                                 \
+            break;                                                                         \
+          }                                                                                \
           if (error <= LOOP_TOL || step < 1e-12) {                                         \
             failures += bad != 0;                                                          \
             for (i = 0; i < U##STATE_SIZE; ++i) x[i] = two[i];                             \
@@ -279,6 +288,7 @@ static void put(FILE *out, double v) { fwrite(&v, sizeof v, 1, out); }
       }                                                                                    \
     }                                                                                      \
     put(out, failures);                                                                    \
+    fprintf(stderr, "%ld steps\n", steps);                                                \
     free(ts);                                                                              \
     return 0;                                                                              \
   }
@@ -718,6 +728,38 @@ TEST(ExportTest, PrefixMustBeACIdentifier) {
   EXPECT_EQ(exporter::PrefixProblem("robot2_"), "");
   for (const char* bad : {"", "2robot", "my-robot", "__x", "_X", "a b", "x*/"}) {
     EXPECT_NE(exporter::PrefixProblem(bad), "") << bad;
+  }
+}
+
+}  // namespace
+}  // namespace funnelras
+
+namespace funnelras {
+namespace {
+
+// --result: a result document keeps every digit of the circumvents, so the header exported
+// from it is the one exported from the synthesis itself; bad documents name the field.
+TEST(ExportTest, FromAResultDocumentIsTheSameHeader) {
+  const Problem problem = Problem::Make(testing::PaperFig());
+  const SynthesisResult result = Synthesize(problem);
+  const nlohmann::json document = codec::ResultToJson(problem.scenario(), result);
+  for (int k = 0; k < static_cast<int>(result.runs.size()); ++k) {
+    if (result.runs[static_cast<std::size_t>(k)].status != RunStatus::kSuccess) continue;
+    const exporter::ExportRun from_memory = exporter::ChooseRun(result, k);
+    const exporter::ExportRun from_json = exporter::ChooseRun(document, problem, k);
+    EXPECT_EQ(exporter::ExportC(problem, from_json, {}), exporter::ExportC(problem, from_memory, {}))
+        << "run " << k;
+  }
+  nlohmann::json broken = document;
+  broken["runs"][0]["circumvents"][0]["radius"] = -1.0;
+  broken["runs"][0]["circumvents"][0]["side"] = "left";
+  try {
+    exporter::ChooseRun(broken, problem, 0, "/result");
+    ADD_FAILURE() << "a broken result was read";
+  } catch (const ScenarioError& e) {
+    ASSERT_EQ(e.errors().size(), 2u);
+    EXPECT_EQ(e.errors()[0].pointer, "/result/runs/0/circumvents/0/side");
+    EXPECT_EQ(e.errors()[1].pointer, "/result/runs/0/circumvents/0/radius");
   }
 }
 

@@ -598,6 +598,21 @@ std::string ExportC(const Problem& problem, const ExportRun& run, const ExportOp
     upper.push_back(arena.state_space.upper[i]);
     etas.push_back(eta[i]);
   }
+  std::vector<double> start, target_lower, target_upper;
+  const Vector& x0 = scenario.starts.at(static_cast<std::size_t>(run.index));
+  for (Eigen::Index i = 0; i < x0.size(); ++i) start.push_back(x0[i]);
+  for (int i = 0; i < nc; ++i) {
+    target_lower.push_back(scenario.target.box.lower[i]);
+    target_upper.push_back(scenario.target.box.upper[i]);
+  }
+  param("horizon", arena.params.algorithm.horizon, "the scenario's horizon, s");
+  data << "/* The run's start state and the target T (constrained components), for monitoring. */\n"
+       << "static const " << p << "real " << p << "start[" << P << "STATE_SIZE] = {"
+       << RealList(P, start) << "};\n"
+       << "static const " << p << "real " << p << "target_lower[" << P << "CONSTRAINED_SIZE] = {"
+       << RealList(P, target_lower) << "};\n"
+       << "static const " << p << "real " << p << "target_upper[" << P << "CONSTRAINED_SIZE] = {"
+       << RealList(P, target_upper) << "};\n";
   data << "/* Indices into x of the constrained components (the arena's axes). */\n"
        << "static const int " << p << "constrained[" << P << "CONSTRAINED_SIZE] = {"
        << IntList(model.constrained()) << "};\n"

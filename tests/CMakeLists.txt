@@ -102,3 +102,11 @@ if(FUNNELRAS_BUILD_SERVER)
     FUNNELRAS_GCC="${FUNNELRAS_GCC}"
     FUNNELRAS_EXPORT_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/export")
 endif()
+
+# examples/deploy: a C program closing the loop with a header exported from paper-fig.json.
+if(FUNNELRAS_BUILD_SERVER)
+  add_test(NAME deploy_example
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/deploy_example.sh $<TARGET_FILE:funnelras>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/deploy)
+  set_tests_properties(deploy_example PROPERTIES TIMEOUT 300)
+endif()

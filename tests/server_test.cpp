@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "funnelras/codec.h"
+#include "funnelras/export.h"
 #include "funnelras/http_server.h"
 #include "funnelras/synthesize.h"
 #include "server_util.h"
@@ -464,6 +465,70 @@ TEST_F(ServerTest, SynthesizeMatchesTheEngineInProcess) {
   const Scenario decoded = codec::ScenarioFromJson(scenario);
   const Json direct = codec::ResultToJson(decoded, funnelras::Synthesize(decoded));
   EXPECT_EQ(WithoutTiming(body), WithoutTiming(direct));
+}
+
+// POST /api/v1/export: the header the exporter writes for the engine's own synthesis, as an
+// attachment; wrapped bodies pick the run and the prefix; every refusal names its field.
+TEST_F(ServerTest, ExportAnswersTheExportersHeader) {
+  const Json scenario = PaperFig();
+  const auto result = PostJson("/api/v1/export", scenario.dump());
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200) << result->body.substr(0, 400);
+  EXPECT_EQ(MediaType(result->get_header_value("Content-Type")), "text/x-c");
+  EXPECT_EQ(result->get_header_value("Content-Disposition"),
+            "attachment; filename=\"paper-fig-controller.h\"");
+  const Problem problem = codec::ProblemFromJson(scenario);
+  const SynthesisResult synthesis = funnelras::Synthesize(problem);
+  exporter::ExportOptions options;
+  options.source = "POST /api/v1/export";
+  EXPECT_EQ(result->body,
+            exporter::ExportC(problem, exporter::ChooseRun(synthesis, std::nullopt), options));
+
+  // Few samples, to stay under this server's body limit: the circumvents keep every digit.
+  codec::ResultJsonOptions small;
+  small.max_samples = 3;
+  const Json document = codec::ResultToJson(problem.scenario(), synthesis, small);
+  const auto wrapped = PostJson(
+      "/api/v1/export",
+      Json{{"scenario", scenario}, {"result", document}, {"run", 2}, {"prefix", "robot_"}}.dump());
+  ASSERT_TRUE(wrapped);
+  ASSERT_EQ(wrapped->status, 200) << wrapped->body.substr(0, 400);
+  options.prefix = "robot_";
+  EXPECT_EQ(wrapped->body, exporter::ExportC(problem, exporter::ChooseRun(synthesis, 2), options));
+}
+
+TEST_F(ServerTest, ExportRefusalsAre422NamingTheField) {
+  const Json scenario = PaperFig();
+  codec::ResultJsonOptions small;
+  small.max_samples = 3;
+  Json failed = codec::ResultToJson(codec::ScenarioFromJson(scenario),
+                                    funnelras::Synthesize(codec::ScenarioFromJson(scenario)), small);
+  failed["runs"][1]["status"] = "failed";
+  failed["runs"][1]["reason"] = "made to fail here";
+  struct Case {
+    Json body;
+    std::string pointer, mentions, type;
+  };
+  const std::vector<Case> cases = {
+      {Json{{"scenario", scenario}, {"result", failed}, {"run", 1}}, "/run", "made to fail here",
+       "not-exportable"},
+      {Json{{"scenario", scenario}, {"run", 3}}, "/run", "no run 3", "not-exportable"},
+      {Json{{"scenario", scenario}, {"run", -1}}, "/run", "whole number", "invalid-options"},
+      {Json{{"scenario", scenario}, {"prefix", "2fast"}}, "/prefix", "letter", "invalid-options"},
+      {Json{{"scenario", scenario}, {"lang", "rust"}}, "/lang", "\"c\"", "invalid-options"},
+      {Json{{"scenario", scenario}, {"colour", 1}}, "/colour", "unknown field", "invalid-options"},
+      {Json{{"scenario", Json{{"format", "funnel-ras/1"}}}}, "/scenario/model", "",
+       "invalid-scenario"},
+      {Json{{"scenario", scenario}, {"result", {{"runs", Json::array()}}}}, "/result/runs",
+       "3 start", "invalid-scenario"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.body.dump().substr(0, 200));
+    const Json problem = ExpectProblem(PostJson("/api/v1/export", c.body.dump()), 422);
+    EXPECT_TRUE(MessageMentions(problem, c.pointer, c.mentions)) << problem.dump();
+    EXPECT_EQ(problem["type"], "urn:funnelras:problem:" + c.type);
+  }
+  ExpectProblem(PostJson("/api/v1/export", scenario.dump(), "text/plain"), 415);
 }
 
 // The default response cap (--max-response-numbers) is far above what the paper's examples

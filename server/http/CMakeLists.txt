@@ -14,6 +14,7 @@ add_library(funnelras_http
   cpu_slots.cpp
   error_answers.cpp
   example_store.cpp
+  export_route.cpp
   http_server.cpp
   httplib_workarounds.cpp
   json_body.cpp
@@ -30,7 +31,7 @@ add_library(funnelras_http
 add_library(funnelras::http ALIAS funnelras_http)
 target_include_directories(funnelras_http PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(funnelras_http SYSTEM PUBLIC ${HTTPLIB_INCLUDE_DIR})
-target_link_libraries(funnelras_http PUBLIC funnelras::codec Threads::Threads
+target_link_libraries(funnelras_http PUBLIC funnelras::codec funnelras::export Threads::Threads
                       PRIVATE funnelras::version funnelras_warnings OpenSSL::Crypto)
 target_link_libraries(funnelras_http PUBLIC PkgConfig::CPP_HTTPLIB)
 target_compile_definitions(funnelras_http PUBLIC FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -29,6 +29,7 @@
 #include "request_log.h"
 #include "route_table.h"
 #include "printable.h"
+#include "export_route.h"
 #include "snapshot_route.h"
 #include "static_files.h"
 
@@ -61,6 +62,7 @@ struct HttpServer::Impl {
         log(owner.options_.log),
         api(owner.options_, owner.threads_, owner.stopping_),
         snapshot(owner.options_.limits, owner.stopping_),
+        exporter(owner.options_.limits, owner.stopping_),
         guard(ServedHosts(owner.options_), owner.options_.limits.max_body_bytes),
         files(owner.options_.web_dir),
         cpu(static_cast<std::size_t>(owner.threads_), owner.options_.queue_wait) {}
@@ -107,6 +109,7 @@ struct HttpServer::Impl {
   http::RequestLog log;
   http::ApiHandlers api;
   http::SnapshotRoute snapshot;
+  http::ExportRoute exporter;
   http::RequestGuard guard;
   http::StaticFiles files;
   http::CpuSlots cpu;
@@ -237,6 +240,10 @@ void HttpServer::Install() {
   impl.Add("POST", "/api/v1/snapshot",
            impl.InCpuSlot([&impl](const httplib::Request& req, httplib::Response& res) {
              impl.snapshot.Answer(req, res);
+           }));
+  impl.Add("POST", "/api/v1/export",
+           impl.InCpuSlot([&impl](const httplib::Request& req, httplib::Response& res) {
+             impl.exporter.Answer(req, res);
            }));
 }
 

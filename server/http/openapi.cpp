@@ -174,6 +174,39 @@ constexpr const char* kDocument = R"json({
           "default": { "$ref": "#/components/responses/Problem" }
         }
       }
+    },
+    "/api/v1/export": {
+      "post": {
+        "operationId": "exportController",
+        "summary": "One run's controller as a dependency-free C99 header",
+        "description": "The closed-form controller of one run (its reach funnel, circumvents, adaptive α and the model's input map u = −gᵀ(g gᵀ)⁻¹ v) as one C99 header that needs only <math.h>, allocates nothing and holds the run's data as static const: a state struct holding α, init, control(state, t, x, u), step(state, t, x, dt) advancing α (adaptive TR-BDF2), funnel(state, t, lower, upper) and funnel_violated(state, t, x) for run-time monitors; define FUNNELRAS_FLOAT32 for float arithmetic, <PREFIX>USER_INVERSE to supply the input map of another model. The body is a scenario (synthesized first, under the same bounds and budget as /api/v1/synthesize; the first run that succeeded is exported), or {scenario, result?, run?, prefix?, lang?}: result exports a run of that result document (its circumvents, every digit), run picks the run, prefix (a C identifier, default funnelras_) prefixes every symbol. Only a run that succeeded (verified) is exported: another is a 422 not-exportable naming /run (or the whole body when no run succeeded), with the run's status and reason.",
+        "requestBody": {
+          "required": true,
+          "content": { "application/json": {
+            "schema": { "anyOf": [
+              { "$ref": "#/components/schemas/Scenario" },
+              { "type": "object", "required": ["scenario"], "additionalProperties": false,
+                "properties": { "scenario": { "$ref": "#/components/schemas/Scenario" },
+                                "result": { "$ref": "#/components/schemas/Result" },
+                                "run": { "type": "integer", "minimum": 0, "description": "the run to export; default the first that succeeded" },
+                                "prefix": { "type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_]{0,31}$", "default": "funnelras_", "description": "prefix of every symbol (macros in upper case); a leading __ or _ and a capital are refused" },
+                                "lang": { "const": "c", "default": "c" } } } ] } } }
+        },
+        "responses": {
+          "200": { "description": "The header, as an attachment (Content-Disposition names <scenario>-controller.h)",
+                   "headers": { "Content-Disposition": { "schema": { "type": "string" } } },
+                   "content": { "text/x-c": { "schema": { "type": "string", "contentMediaType": "text/x-c" } } } },
+          "400": { "$ref": "#/components/responses/Problem" },
+          "411": { "$ref": "#/components/responses/Problem" },
+          "413": { "$ref": "#/components/responses/Problem" },
+          "415": { "$ref": "#/components/responses/Problem" },
+          "431": { "$ref": "#/components/responses/Problem" },
+          "422": { "$ref": "#/components/responses/Problem" },
+          "500": { "$ref": "#/components/responses/Problem" },
+          "503": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
     }
   },
   "components": {
@@ -203,7 +236,7 @@ constexpr const char* kDocument = R"json({
         "type": "object",
         "required": ["type", "title", "status", "detail", "errors"],
         "properties": {
-          "type": { "type": "string", "description": "urn:funnelras:problem:<kind>, e.g. invalid-scenario, limit-exceeded, invalid-json, not-found, method-not-allowed, unsupported-media-type, body-too-large, internal-error, invalid-options, render-failed, renderer-not-built, renderer-unavailable" },
+          "type": { "type": "string", "description": "urn:funnelras:problem:<kind>, e.g. invalid-scenario, limit-exceeded, invalid-json, not-found, method-not-allowed, unsupported-media-type, body-too-large, internal-error, invalid-options, not-exportable, render-failed, renderer-not-built, renderer-unavailable" },
           "title": { "type": "string" },
           "status": { "type": "integer", "minimum": 400, "maximum": 599 },
           "detail": { "type": "string" },

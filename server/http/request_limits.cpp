@@ -131,4 +131,18 @@ std::vector<FieldError> Prefixed(const std::string& at, std::vector<FieldError> 
   return errors;
 }
 
+std::string ScenarioPointer(const nlohmann::json& body) {
+  return body.is_object() && body.contains("scenario") ? "/scenario" : "";
+}
+
+bool RefusedOverSizeLimits(const nlohmann::json& body, const ServerLimits& limits,
+                           httplib::Response& res) {
+  const std::string at = ScenarioPointer(body);
+  auto errors = SizeErrors(at.empty() ? body : body["scenario"], limits);
+  if (errors.empty()) return false;
+  SendProblem(res, {422, "limit-exceeded", "", errors.front().message,
+                    Prefixed(at, std::move(errors))});
+  return true;
+}
+
 }  // namespace funnelras::http

@@ -31,6 +31,15 @@ nlohmann::json LimitsToJson(const ServerLimits& limits);
 /// decoding says what is wrong with it).
 std::vector<FieldError> SizeErrors(const nlohmann::json& scenario, const ServerLimits& limits);
 
+/// Where the scenario of a body sits: "/scenario" in a wrapped body ({"scenario": …, …}), ""
+/// when the body is the scenario itself.
+std::string ScenarioPointer(const nlohmann::json& body);
+
+/// Answers 422 "limit-exceeded" and returns true when the scenario of `body` (at
+/// ScenarioPointer) has more obstacles or starts than the limits allow.
+bool RefusedOverSizeLimits(const nlohmann::json& body, const ServerLimits& limits,
+                           httplib::Response& res);
+
 /// The wall-clock budget of one request (--budget-ms), from when its handler began: its whole
 /// answer (parsing, synthesis, then encoding or drawing) is due by the deadline. A stop
 /// condition made here also fires once the server is stopping.

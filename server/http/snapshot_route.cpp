@@ -63,13 +63,8 @@ void SnapshotRoute::Answer(const httplib::Request& req, httplib::Response& res) 
   const std::optional<nlohmann::json> body = ReadJsonBody(req, res, "/api/v1/snapshot");
   if (!body) return;
   const nlohmann::json& doc = *body;
-  const bool wrapped = doc.is_object() && doc.contains("scenario");
-  const std::string scenario_at = wrapped ? "/scenario" : "";
-  if (auto errors = SizeErrors(wrapped ? doc["scenario"] : doc, limits_); !errors.empty()) {
-    SendProblem(res, {422, "limit-exceeded", "", errors.front().message,
-                      Prefixed(scenario_at, std::move(errors))});
-    return;
-  }
+  const std::string scenario_at = ScenarioPointer(doc);
+  if (RefusedOverSizeLimits(doc, limits_, res)) return;
   snapshot::Request request;
   try {
     request = snapshot::DecodeRequest(doc);

@@ -315,6 +315,22 @@ test('a slider drag is one undo step, and the undo and redo buttons follow the h
   assert.deepEqual(consoleErrors, []);
 });
 
+test('the controller downloads as a C header for the selected run', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await page.selectOption('#run-picker', '1');
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#btn-controller')]);
+  assert.equal(dl.suggestedFilename(), 'paper-fig-controller.h');
+  const file = path.join(OUT, 'paper-fig-controller.h');
+  await dl.saveAs(file);
+  const header = fs.readFileSync(file, 'utf8');
+  assert.match(header, /^#ifndef FUNNELRAS_CONTROLLER_H$/m);
+  assert.match(header, /static inline int funnelras_control\(/);
+  assert.match(header, /Scenario "paper-fig".*, run 1, start/);
+  assert.match(await page.textContent('#status'), /run T2/);
+  await page.close();
+});
+
 test('export and re-import give the same scenario', async () => {
   const page = await openPage();
   await freshPaperFig(page);

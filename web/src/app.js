@@ -13,7 +13,7 @@ import { select } from './panels/selection.js';
 import { buildParams } from './panels/parameters.js';
 import { togglePlay, setTime } from './playback.js';
 import { wireTabs } from './tabs.js';
-import { doExport, importFile } from './io.js';
+import { doExport, downloadController, importFile } from './io.js';
 import { addAt, deleteSelection, setTool, snapValue } from './tools.js';
 import { wireKeys } from './keys.js';
 
@@ -31,6 +31,7 @@ $('btn-defaults').addEventListener('click', () => commit((s) => { delete s.param
 $('btn-import').addEventListener('click', () => $('import-file').click());
 $('import-file').addEventListener('change', (e) => { const f = e.target.files[0]; if (f) importFile(f); e.target.value = ''; });
 $('export-picker').addEventListener('change', (e) => { const k = e.target.value; e.target.value = ''; if (k) doExport(k); });
+$('btn-controller').addEventListener('click', downloadController);
 $('btn-share').addEventListener('click', share);
 $('time').addEventListener('input', (e) => setTime(Number(e.target.value)));
 $('btn-play').addEventListener('click', () => togglePlay());

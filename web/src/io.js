@@ -1,5 +1,6 @@
 // Import and export: the scenario and result as JSON, trajectories as CSV, the arena and the
-// current tab as PNG; a scenario file imported as an undoable load.
+// current tab as PNG, the selected run's controller as a C header; a scenario file imported
+// as an undoable load.
 import { state } from './state.js';
 import { $, download } from './util.js';
 import { plots, tubePng, tubeReady } from './views.js';
@@ -52,6 +53,30 @@ export async function doExport(kind) {
       if (c) c.toBlob((b) => download(`${name}.${state.tab === 'input' ? 'input' : 'funnels'}.png`, b), 'image/png');
     }
   }
+}
+// The selected run's controller as a C99 header (POST /api/v1/export; the server synthesizes
+// the scenario again, deterministically, so the body stays small). A run that did not succeed
+// is not exported: the server's first successful run is, or the refusal is shown.
+export async function downloadController() {
+  const runs = (state.result && state.result.runs) || [];
+  const body = { scenario: state.scenario };
+  const chosen = runs[state.run] && runs[state.run].status === 'success';
+  if (chosen) body.run = state.run;
+  setStatus('exporting the controller…');
+  try {
+    const res = await fetch('/api/v1/export', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
+    if (!res.ok) {
+      let problem = null;
+      try { problem = await res.json(); } catch { /* not JSON */ }
+      const e = problem && problem.errors && problem.errors[0];
+      setStatus(`controller not exported: ${e ? `${e.pointer ? e.pointer + ': ' : ''}${e.message}` : `HTTP ${res.status}`}`, true);
+      return;
+    }
+    const m = (res.headers.get('Content-Disposition') || '').match(/filename="([^"]+)"/);
+    const name = m ? m[1] : 'controller.h';
+    download(name, await res.blob());
+    setStatus(`${name}: the controller of ${chosen ? `run T${state.run + 1}` : 'the first successful run'}`);
+  } catch (err) { setStatus(`controller export failed: ${err.message}`, true); }
 }
 export async function importFile(file) {
   try {

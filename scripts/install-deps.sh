@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  cmake g++ make pkg-config
+  cmake g++ gcc make pkg-config  # gcc: the exported C controller is compiled by the tests
   libeigen3-dev libboost-dev
   nlohmann-json3-dev libcpp-httplib-dev libcli11-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev

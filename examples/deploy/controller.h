@@ -5,7 +5,7 @@
  * 2 circumvent function(s), 2 adaptive α.
  *
  * One C99 header: <math.h> only, no allocation, every symbol prefixed "funnelras_" (macros "FUNNELRAS_").
- * Define FUNNELRAS_FLOAT32 (or FUNNELRAS_FLOAT32) before including it for float arithmetic.
+ * Define FUNNELRAS_FLOAT32 before including it for float arithmetic.
  *
  * Use, every control period dt (α depends on t only, so one step per period):
  *   funnelras_state s;  funnelras_init(&s);
@@ -17,7 +17,9 @@
  *   }
  * The funnel guarantee is the continuous law's: u must follow x closely, so dt must
  * be small beside the closed loop's fastest rate (about 8 k^ / gamma_d^2 once the
- * funnel is narrow) and beside each circumvent edge (about 4.5 k r seconds wide).
+ * funnel is narrow) and beside each circumvent edge (about 4.5 k r seconds wide):
+ * with k = 0.001 a fixed RK4 step of 1e-5 s already leaves the funnel on an edge of
+ * the paper's figure (README.md, "Exporting a controller").
  * step() integrates α itself to FUNNELRAS_STEP_TOL per internal step whatever dt is.
  *
  * Another model: define FUNNELRAS_USER_INVERSE before including this header and

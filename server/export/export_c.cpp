@@ -538,8 +538,8 @@ std::string ExportC(const Problem& problem, const ExportRun& run, const ExportOp
        << " *\n"
        << " * One C99 header: <math.h> only, no allocation, every symbol prefixed \""
        << CommentSafe(p) << "\" (macros \"" << CommentSafe(P) << "\").\n"
-       << " * Define FUNNELRAS_FLOAT32 (or " << P
-       << "FLOAT32) before including it for float arithmetic.\n"
+       << " * Define FUNNELRAS_FLOAT32" << (P == "FUNNELRAS_" ? "" : " (or " + P + "FLOAT32)")
+       << " before including it for float arithmetic.\n"
        << " *\n"
        << " * Use, every control period dt (α depends on t only, so one step per period):\n"
        << " *   " << p << "state s;  " << p << "init(&s);\n"
@@ -551,7 +551,9 @@ std::string ExportC(const Problem& problem, const ExportRun& run, const ExportOp
        << " *   }\n"
        << " * The funnel guarantee is the continuous law's: u must follow x closely, so dt must\n"
        << " * be small beside the closed loop's fastest rate (about 8 k^ / gamma_d^2 once the\n"
-       << " * funnel is narrow) and beside each circumvent edge (about 4.5 k r seconds wide).\n"
+       << " * funnel is narrow) and beside each circumvent edge (about 4.5 k r seconds wide):\n"
+       << " * with k = 0.001 a fixed RK4 step of 1e-5 s already leaves the funnel on an edge of\n"
+       << " * the paper's figure (README.md, \"Exporting a controller\").\n"
        << " * step() integrates α itself to " << P
        << "STEP_TOL per internal step whatever dt is.\n"
        << " *\n"

@@ -597,9 +597,11 @@ TEST(ExportTest, DoubleMatchesTheEngine) {
 
 // float32: t, x and the data rounded to 24 bits. Measured: at the samples u 2.8e-5 (worst
 // run's median), 6.95 at worst, on a circumvent edge where ê is near ±1; bounds 3.5e-3; the
-// loop 6.9e-4 from the engine at rtol 1e-10; 55 of 56 loops verified.
+// loop 6.9e-4 from the engine at rtol 1e-10; 55 of 56 loops verified (54 in the clang ASan
+// build, whose engine rounds differently): the unverified ones end in the target but their
+// float α leaves the certificate of stay unmet at the end.
 TEST(ExportTest, Float32MatchesTheEngineLoosely) {
-  CheckVariant("float32", "-DFUNNELRAS_FLOAT32", {20.0, 1e-4, 1e-2, 2e-3, 2e-3, 50.0, 2});
+  CheckVariant("float32", "-DFUNNELRAS_FLOAT32", {20.0, 1e-4, 1e-2, 2e-3, 2e-3, 50.0, 4});
 }
 
 }  // namespace

@@ -666,7 +666,7 @@ TEST(ExportTest, UserInverseHookIsUsed) {
   const std::size_t step = std::max<std::size_t>(1, tr.size() / 50);
   std::vector<std::size_t> picks;
   for (std::size_t s = 0; s < tr.size(); s += step) picks.push_back(s);
-  char buffer[64];
+  char buffer[128];  // three %.17g of up to 24 characters each, and the braces
   for (std::size_t s : picks) {
     std::snprintf(buffer, sizeof buffer, "%.17g, ", tr.t[s]);
     c << buffer;

@@ -111,7 +111,8 @@ TEST(Admission, TricklingClientsDoNotStarveTheHealthRoute) {
   const Json load = Health(running)["load"]["connections"];
   EXPECT_EQ(load["io_threads"], 4);
   EXPECT_GE(load["evicted"].get<int>(), 1) << load;
-  EXPECT_GE(closed.load(), 1);
+  // A trickler sees its connection closed at its next line, up to one gap (300 ms) later.
+  EXPECT_TRUE(WaitFor([&] { return closed.load() >= 1; }, milliseconds(10000)));
   stop.store(true);
 }
 

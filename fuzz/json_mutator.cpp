@@ -62,7 +62,7 @@ double MutateNumber(double x, Rng& rng) {
   }
 }
 
-const std::array<const char*, 16> kStrings = {
+const std::array<const char*, 17> kStrings = {
     "box", "ball", "polygon", "paper", "projection", "search", "omnidirectional",
     "single_integrator", "omnidirectional_current", "funnel-ras/1", "funnel-ras-result/1",
     "success", "failed", "rejected", "not_attempted", "iso", "top"};

@@ -411,7 +411,7 @@ class DormandPrince {
     if (stepper_.current_time_step() > limit) {
       stepper_.initialize(stepper_.current_state(), stepper_.current_time(), limit);
     }
-    auto system = [&loop, this](const State& y, State& rate, double t) {
+    auto system = [&loop](const State& y, State& rate, double t) {
       if (!loop.Rhs(y.data(), rate.data(), t)) std::fill(rate.begin(), rate.end(), 1e30);
     };
     try {

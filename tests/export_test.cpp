@@ -752,6 +752,22 @@ TEST(ExportTest, FromAResultDocumentIsTheSameHeader) {
     EXPECT_EQ(exporter::ExportC(problem, from_json, {}), exporter::ExportC(problem, from_memory, {}))
         << "run " << k;
   }
+  // A result whose later starts the deadline never reached is read: run 0 is still exported,
+  // and a run never attempted is refused at --run, not as a bad document.
+  nlohmann::json partial = document;
+  partial["runs"][2]["status"] = "not_attempted";
+  EXPECT_EQ(exporter::ChooseRun(partial, problem, 0).index, 0);
+  try {
+    exporter::ChooseRun(partial, problem, 2, "/result", "/run");
+    ADD_FAILURE() << "a run never attempted was exported";
+  } catch (const ScenarioError& e) {
+    ASSERT_EQ(e.errors().size(), 1u);
+    EXPECT_EQ(e.errors()[0].pointer, "/run");
+    EXPECT_NE(e.errors()[0].message.find("not_attempted"), std::string::npos) << e.errors()[0].message;
+  }
+  EXPECT_EQ(exporter::RunIndexProblem(3, 3).rfind("there is no run 3", 0), 0u);
+  EXPECT_TRUE(exporter::RunIndexProblem(2, 3).empty());
+  EXPECT_TRUE(exporter::RunIndexProblem(std::nullopt, 0).empty());
   nlohmann::json broken = document;
   broken["runs"][0]["circumvents"][0]["radius"] = -1.0;
   broken["runs"][0]["circumvents"][0]["side"] = "left";

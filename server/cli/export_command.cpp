@@ -56,6 +56,14 @@ int RunExport(const ExportArgs& args, std::ostream& out, std::ostream& err) {
   const std::optional<Problem> read = ReadProblem(args.scenario_path, err);
   if (!read) return kExitUsage;
   const Problem& problem = *read;
+  // A result has one run per start: the index is checked once, before any work, so every
+  // refusal ChooseRun makes at --run afterwards is of a run that did not succeed (exit 1).
+  const std::string bad_index =
+      exporter::RunIndexProblem(args.run, problem.scenario().starts.size());
+  if (!bad_index.empty()) {
+    err << "funnelras export: --run: " << bad_index << "\n";
+    return kExitUsage;
+  }
   exporter::ExportRun run;
   if (args.result_path) {
     std::string error;
@@ -67,10 +75,8 @@ int RunExport(const ExportArgs& args, std::ostream& out, std::ostream& err) {
     try {
       run = exporter::ChooseRun(codec::ParseJson(*text), problem, args.run, "", "--run");
     } catch (const ScenarioError& e) {
-      // A run that is there but did not succeed is an outcome (1); a bad document is 2.
-      const bool refused = e.errors().size() == 1 && e.errors().front().pointer == "--run" &&
-                           e.errors().front().message.rfind("there is no run", 0) != 0;
-      if (refused) {
+      // A run that did not succeed is an outcome (1); a bad document is 2.
+      if (e.errors().size() == 1 && e.errors().front().pointer == "--run") {
         err << "funnelras export: " << e.errors().front().message << "\n";
         return kExitRunFailed;
       }
@@ -78,11 +84,6 @@ int RunExport(const ExportArgs& args, std::ostream& out, std::ostream& err) {
       return kExitUsage;
     }
   } else {
-    if (args.run && static_cast<std::size_t>(*args.run) >= problem.scenario().starts.size()) {
-      err << "funnelras export: --run: there is no run " << *args.run << ": the scenario has "
-          << problem.scenario().starts.size() << " start(s), numbered from 0\n";
-      return kExitUsage;
-    }
     const SynthesisResult result = Synthesize(problem);
     if (!args.quiet) {
       for (std::size_t k = 0; k < result.runs.size(); ++k) err << RunSummary(k, result.runs[k]) << "\n";

@@ -30,10 +30,7 @@ std::string NotExported(int k, RunStatus status, const std::string& reason) {
 int Pick(std::optional<int> k, std::size_t runs, const std::vector<RunStatus>& statuses,
          const std::vector<std::string>& reasons, const std::string& pointer) {
   if (k) {
-    if (*k < 0 || static_cast<std::size_t>(*k) >= runs) {
-      Refuse(pointer, "there is no run " + std::to_string(*k) + ": the result has " +
-                          std::to_string(runs) + " run(s), numbered from 0");
-    }
+    if (std::string problem = RunIndexProblem(k, runs); !problem.empty()) Refuse(pointer, problem);
     const auto at = static_cast<std::size_t>(*k);
     if (statuses[at] != RunStatus::kSuccess) Refuse(pointer, NotExported(*k, statuses[at], reasons[at]));
     return *k;
@@ -49,15 +46,32 @@ int Pick(std::optional<int> k, std::size_t runs, const std::vector<RunStatus>& s
   Refuse(pointer, why);
 }
 
+// The statuses the result format writes (a stopped run is written failed).
+constexpr RunStatus kWritten[] = {RunStatus::kSuccess, RunStatus::kFailed, RunStatus::kRejected,
+                                  RunStatus::kNotAttempted};
+
 std::optional<RunStatus> ParseStatus(const std::string& text) {
-  for (RunStatus s : {RunStatus::kSuccess, RunStatus::kFailed, RunStatus::kRejected,
-                      RunStatus::kStopped}) {
+  for (RunStatus s : kWritten) {
     if (text == ToString(s)) return s;
   }
   return std::nullopt;
 }
 
+std::string WrittenStatuses() {
+  std::string list;
+  for (RunStatus s : kWritten) {
+    list += std::string(list.empty() ? "" : ", ") + "\"" + ToString(s) + "\"";
+  }
+  return list;
+}
+
 }  // namespace
+
+std::string RunIndexProblem(std::optional<int> k, std::size_t runs) {
+  if (!k || (*k >= 0 && static_cast<std::size_t>(*k) < runs)) return {};
+  return "there is no run " + std::to_string(*k) + ": there are " + std::to_string(runs) +
+         " run(s), one per start, numbered from 0";
+}
 
 ExportRun ChooseRun(const SynthesisResult& result, std::optional<int> k,
                     const std::string& pointer) {
@@ -96,7 +110,7 @@ ExportRun ChooseRun(const json& result, const Problem& problem, std::optional<in
                                                       : std::nullopt;
     if (!parsed) {
       errors.Add(JsonPointerAppend(here, "status"),
-                 "expected one of \"success\", \"failed\", \"rejected\", \"stopped\"");
+                 "expected one of " + WrittenStatuses());
       statuses.push_back(RunStatus::kFailed);
     } else {
       statuses.push_back(*parsed);

@@ -98,12 +98,9 @@ void ExportRoute::Answer(const httplib::Request& req, httplib::Response& res) co
     if (wrapped && doc.contains("result")) {
       run = exporter::ChooseRun(doc["result"], *problem, wanted.run, "/result", run_at);
     } else {
-      if (wanted.run && static_cast<std::size_t>(*wanted.run) >= problem->scenario().starts.size()) {
-        throw ScenarioError({{"/run", "there is no run " + std::to_string(*wanted.run) +
-                                          ": the scenario has " +
-                                          std::to_string(problem->scenario().starts.size()) +
-                                          " start(s), numbered from 0"}});
-      }
+      const std::string bad_index =
+          exporter::RunIndexProblem(wanted.run, problem->scenario().starts.size());
+      if (!bad_index.empty()) throw ScenarioError({{"/run", bad_index}});
       std::optional<SynthesisResult> result = SynthesizeWithinLimits(
           *problem, limits_, budget.Leaving(EncodingReserve(limits_)), scenario_at, res);
       if (!result) return;

@@ -34,6 +34,10 @@ struct ExportOptions {
 /// Why `prefix` cannot prefix C identifiers, or empty when it can.
 std::string PrefixProblem(const std::string& prefix);
 
+/// Why run `k` cannot be one of `runs` runs (numbered from 0), or empty when it can (or
+/// when k is not given).
+std::string RunIndexProblem(std::optional<int> k, std::size_t runs);
+
 /// The run to export from a synthesis: run `k` if given, else the first success.
 /// @throws ScenarioError at pointer `pointer` ("/run" in a request body; the CLI names
 /// --run): k out of range, the chosen run not a success (a controller that was not verified

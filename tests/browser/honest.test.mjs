@@ -42,7 +42,10 @@ const b64url = (s) => Buffer.from(s, 'utf8').toString('base64').replace(/\+/g, '
 test('a pending result is faded under "synthesizing…" and restored when the answer is drawn', async () => {
   const page = await openPage();
   await importFile(page, cagedFile(), 'caged');
-  assert.ok(await opacityOf(page, '[data-testid="traj-0"]') > 0.99);
+  // T1's ring, not its path: the budget may stop T1 just as an iteration begins its simulation,
+  // and a path of one sample is not drawn (the CI run that found it was under load)
+  const runLayer = '[data-testid="fail-ring-0"]';
+  assert.ok(await opacityOf(page, runLayer) > 0.99);
   // a slow edit: nudge an obstacle's radius from the selection panel
   await page.click('[data-testid="obstacle-2"]');
   const v = await probe(page, 'version');
@@ -52,7 +55,7 @@ test('a pending result is faded under "synthesizing…" and restored when the an
   assert.equal(await probe(page, 'drawnVersion'), v);
   assert.equal(await statusText(page), 'synthesizing…');
   assert.ok(await page.evaluate(() => document.body.classList.contains('result-pending')));
-  const faded = await opacityOf(page, '[data-testid="traj-0"]');
+  const faded = await opacityOf(page, runLayer);
   assert.ok(faded < 0.5, `trajectory opacity while pending ${faded}`);
   assert.ok(await opacityOf(page, '#runs table') < 0.5);
   assert.ok(await opacityOf(page, '#view-funnels .plot') < 0.5);
@@ -60,7 +63,7 @@ test('a pending result is faded under "synthesizing…" and restored when the an
   await settled(page);
   assert.equal(await probe(page, 'pending'), false);
   await page.waitForFunction(() => !document.body.classList.contains('result-stale') && !document.body.classList.contains('result-pending'));
-  assert.ok(await opacityOf(page, '[data-testid="traj-0"]') > 0.99);
+  assert.ok(await opacityOf(page, runLayer) > 0.99);
   assert.match(await statusText(page), /last synthesis took [0-9.]+ ms, 0\/3 runs succeeded/);
   // the budget ran out in T1: T2 and T3 were never begun, and say so (not "failed")
   assert.equal(await page.locator('#runs .st-failed').count(), 1);

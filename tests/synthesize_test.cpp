@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include "funnelras/verify.h"
 #include "test_util.h"
@@ -128,6 +129,31 @@ TEST(SynthesizeTest, DeadlineStopsAndMarksThePartialResult) {
   }
   EXPECT_STREQ(ToString(RunStatus::kNotAttempted), "not_attempted");
   EXPECT_FALSE(r.warnings.empty());
+}
+
+// on_run sees each run once it is final, in start order, the same run the result holds, and
+// before the next start is begun (a rejected start's run too): what a stream sends first is
+// never revised.
+TEST(SynthesizeTest, EachRunIsHandedOverAsSoonAsItIsFinal) {
+  Scenario s = testing::Task1();
+  s.starts = {Vec({1.0, 2.0, 0.0}), Vec({2.5, 3.0, 0.0}), Vec({1.0, 2.5, 0.0})};
+  std::vector<RunResult> seen;
+  std::vector<std::size_t> order;
+  SynthesisOptions options;
+  options.on_run = [&](std::size_t index, const RunResult& run) {
+    order.push_back(index);
+    seen.push_back(run);
+  };
+  const SynthesisResult r = Synthesize(s, options);
+  ASSERT_EQ(order, (std::vector<std::size_t>{0, 1, 2}));
+  ASSERT_EQ(r.runs.size(), 3u);
+  EXPECT_EQ(seen[1].status, RunStatus::kRejected);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(seen[k].status, r.runs[k].status) << k;
+    EXPECT_EQ(seen[k].reason, r.runs[k].reason) << k;
+    EXPECT_EQ(seen[k].trajectory.size(), r.runs[k].trajectory.size()) << k;
+    EXPECT_EQ(seen[k].circumvents.size(), r.runs[k].circumvents.size()) << k;
+  }
 }
 
 // A deadline already past: every strategy, with and without input-limit tuning, stops in its

@@ -68,6 +68,7 @@ SynthesisResult Synthesize(const Problem& problem, const SynthesisOptions& optio
     result.stopped = result.stopped || run.status == RunStatus::kStopped ||
                      run.status == RunStatus::kNotAttempted;
     result.runs.push_back(std::move(run));
+    if (options.on_run) options.on_run(s, result.runs.back());
   }
   if (result.stopped) result.warnings.push_back("stopped by the deadline: the result is partial");
   result.total_ms =

@@ -2,6 +2,9 @@
 // Algorithm 1 of the paper: add circumvents one obstacle at a time until the closed loop
 // reaches T, avoids U and stays in X (Erratum 6: the paper checks only avoidance).
 
+#include <cstddef>
+#include <functional>
+
 #include "funnelras/problem.h"
 #include "funnelras/run_result.h"
 #include "funnelras/scenario.h"
@@ -14,6 +17,9 @@ struct SynthesisOptions {
   SimulationOptions simulation;
   /// Keep each iteration's trajectory in the log (for an iteration inspector).
   bool keep_iteration_trajectories = false;
+  /// Called with each run as soon as it is final, in start order, before the next start is
+  /// begun (a server streams it). The run is also in the result.
+  std::function<void(std::size_t index, const RunResult& run)> on_run;
 };
 
 /// Runs Algorithm 1 (params.algorithm.strategy) for every accepted start; a rejected start's

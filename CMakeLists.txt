@@ -93,7 +93,7 @@ endif()
 # there only (the oracle over 1000 arenas, the browser tests, the soak). Every other suite runs
 # once, in the one sanitizer build (the `asan` preset).
 add_custom_target(release_checks)
-foreach(target funnelras oracle_tests engine_bench codec_bench strategy_report render_bench soak)
+foreach(target funnelras oracle_tests export_tests engine_bench codec_bench strategy_report render_bench soak)
   if(TARGET ${target})
     add_dependencies(release_checks ${target})
   endif()

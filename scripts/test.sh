@@ -2,7 +2,8 @@
 # Every test: installs what is missing, then
 #   1. the Release build of the programs, the benchmarks and the suites that run in Release
 #      only (CMake target release_checks): the oracle over 1000 arenas (label `oracle`), the
-#      browser tests (`browser`) and the soak (`soak`);
+#      exporter's loops over every example and 50 arenas (`heavy`), the browser tests
+#      (`browser`) and the soak (`soak`);
 #   2. the one sanitizer build (the `asan` preset: clang, AddressSanitizer +
 #      UndefinedBehaviorSanitizer and libFuzzer coverage on every target; no browser tests or
 #      benchmarks) and every other suite on it, any report fatal;
@@ -38,7 +39,7 @@ if stage release; then
   echo "test.sh: [release] build and test (at ${SECONDS} s)"
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFUNNELRAS_BUILD_TESTS=ON -DFUNNELRAS_BUILD_BENCH=ON
   cmake --build build -j"$jobs" --target release_checks
-  ctest --test-dir build --output-on-failure -j"$jobs" -L '^(oracle|browser|soak)$'
+  ctest --test-dir build --output-on-failure -j"$jobs" -L '^(oracle|heavy|browser|soak)$'
 
 fi
 

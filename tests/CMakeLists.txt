@@ -2,7 +2,9 @@
 function(funnelras_add_test name)
   # COST: CTest starts the costliest first, so the long suites (the oracle, the hostile
   # catalogue's timeouts) do not start last and hold up the run.
-  cmake_parse_arguments(ARG "" "LABELS;COST" "SOURCES;LIBS" ${ARGN})
+  # HEAVY: tests of the suite that run once, in Release (label `heavy`, left out of the
+  # sanitizer preset like the oracle): loops over many arenas that ASan would only slow down.
+  cmake_parse_arguments(ARG "" "LABELS;COST" "SOURCES;LIBS;HEAVY" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
                         funnelras_warnings)
@@ -16,7 +18,15 @@ function(funnelras_add_test name)
   if(ARG_COST)
     list(APPEND properties COST ${ARG_COST})
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  if(ARG_HEAVY)
+    list(JOIN ARG_HEAVY ":" heavy)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${heavy}"
+                         PROPERTIES ${properties})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${heavy}"
+                         PROPERTIES ${properties} LABELS heavy)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  endif()
 endfunction()
 
 funnelras_add_test(engine_tests
@@ -91,12 +101,14 @@ funnelras_add_test(oracle_tests
   COST 1000)
 
 # The exported C controller (funnelras export) compiled by gcc as C99 and run against the
-# engine: every example and 50 property-suite arenas, in double and in float.
+# engine: every example and 50 property-suite arenas, in double and in float (those two loops
+# are `heavy`: Release only).
 if(FUNNELRAS_BUILD_SERVER)
   find_program(FUNNELRAS_GCC gcc REQUIRED)
   funnelras_add_test(export_tests
     SOURCES export_test.cpp arenas.cpp test_util.cpp
     LIBS funnelras::export funnelras::codec
+    HEAVY ExportTest.DoubleMatchesTheEngine ExportTest.Float32MatchesTheEngineLoosely
     COST 300)
   target_compile_definitions(export_tests PRIVATE
     FUNNELRAS_GCC="${FUNNELRAS_GCC}"

@@ -449,7 +449,7 @@ TEST(Codec, DefaultsAreFilled) {
   EXPECT_DOUBLE_EQ(params["adaptation"]["theta0"], defaults.adaptation.theta0);
   EXPECT_DOUBLE_EQ(params["adaptation"]["sign_sharpness"], defaults.adaptation.sign_sharpness);
   EXPECT_DOUBLE_EQ(params["smooth_max"]["nu"], defaults.smooth_max.nu);
-  EXPECT_EQ(params["algorithm"]["strategy"], "paper");
+  EXPECT_EQ(params["algorithm"]["strategy"], "search");
   EXPECT_EQ(params["algorithm"]["max_iterations"], defaults.algorithm.max_iterations);
   EXPECT_EQ(params["algorithm"]["restarts"], defaults.algorithm.restarts);
   EXPECT_EQ(params["algorithm"]["seed"], defaults.algorithm.seed);

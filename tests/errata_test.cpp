@@ -155,6 +155,7 @@ FirstObstacleCase FirstObstacleArena(std::string name, Vector start, Vector targ
   c.first = first.id;
   s.obstacles = {std::move(decoy), std::move(first)};  // the decoy is listed first
   s.starts = {std::move(start)};
+  s.params.algorithm.strategy = Strategy::kPaper;  // the erratum is about the paper's rule
   s.params.algorithm.max_iterations = 1;  // the first iteration's choice is all we look at
   s.params.algorithm.restarts = 0;
   c.misleading_component = misleading_component;

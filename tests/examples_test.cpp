@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "funnelras/codec.h"
 #include "funnelras/verify.h"
@@ -221,6 +222,36 @@ TEST(Cli, UsageErrors) {
       RunCli("synthesize --max-samples x " + Quote(Example("task1").string()), "bad-n").status, 2);
   EXPECT_EQ(RunCli("synthesize --colour " + Quote(Example("task1").string()), "bad-flag").status,
             2);
+}
+
+// paper-fig with its first start walled in and the paper's rule given work without end: the
+// run budget stops T1 alone, each run's line is printed as it ends, and T2 and T3 still run.
+TEST(Cli, ARunBudgetStopsTheHopelessStartAndTheOthersStillRun) {
+  json sc = json::parse(ReadFile(Example("paper-fig").string()));
+  sc["params"]["algorithm"]["max_iterations"] = 200;
+  sc["params"]["algorithm"]["restarts"] = 1000000;
+  for (const auto& [id, lower, upper] :
+       {std::tuple{"cage-n", json{0.0, 1.2}, json{1.3, 1.3}},
+        std::tuple{"cage-e", json{1.2, 0.0}, json{1.3, 1.3}}}) {
+    sc["obstacles"].push_back({{"id", id}, {"shape", "box"}, {"lower", lower}, {"upper", upper}});
+  }
+  const std::string path = ::testing::TempDir() + "funnelras-caged-start.json";
+  std::ofstream(path) << sc.dump();
+  const Outcome outcome =
+      RunCli("synthesize --run-budget-ms 300 -o /dev/null " + Quote(path), "run-budget");
+  EXPECT_EQ(outcome.status, 1) << outcome.err;
+  const auto line0 = outcome.err.find("run 0: failed");
+  const auto line1 = outcome.err.find("run 1: success");
+  const auto line2 = outcome.err.find("run 2: success");
+  ASSERT_NE(line0, std::string::npos) << outcome.err;
+  EXPECT_NE(outcome.err.find("its budget of 300 ms per start", line0), std::string::npos)
+      << outcome.err;
+  ASSERT_NE(line1, std::string::npos) << outcome.err;
+  ASSERT_NE(line2, std::string::npos) << outcome.err;
+  EXPECT_LT(line0, line1);
+  EXPECT_LT(line1, line2);
+  EXPECT_EQ(RunCli("synthesize --budget-ms 0 " + Quote(path), "zero-budget").status, 2);
+  std::remove(path.c_str());
 }
 
 // A flag whose value is unusable is a usage error that names the flag and the value.

@@ -588,20 +588,19 @@ void CheckVariant(const std::string& variant, const std::string& flags, const Bo
   ::testing::Test::RecordProperty("max_x_loop", std::to_string(worst.x_loop));
 }
 
-// Measured (README.md): at the samples u 7.8e-9, bounds bit for bit; the loop 1.6e-9 from the
-// engine at rtol 1e-10 (u 2.3e-5) and 4.9e-4 from the run itself, whose Dormand-Prince at
+// Measured (README.md): at the samples u 8.8e-9, bounds bit for bit; the loop 1.7e-9 from the
+// engine at rtol 1e-10 (u 4.9e-5) and 7.4e-5 from the run itself, whose Dormand-Prince at
 // rtol 1e-6 shifts the steep circumvent edges in time; every loop verified.
 TEST(ExportTest, DoubleMatchesTheEngine) {
   CheckVariant("double", "", {1e-6, 1e-12, 1e-9, 1e-3, 1e-6, 1e-4, 0});
 }
 
-// float32: t, x and the data rounded to 24 bits. Measured: at the samples u 2.8e-5 (worst
-// run's median), 6.95 at worst, on a circumvent edge where ê is near ±1; bounds 3.5e-3; the
-// loop 6.9e-4 from the engine at rtol 1e-10; 55 of 56 loops verified (54 in the clang ASan
-// build, whose engine rounds differently): the unverified ones end in the target but their
-// float α leaves the certificate of stay unmet at the end.
+// float32: t, x and the data rounded to 24 bits. Measured: at the samples u 1.0e-4 (worst
+// run's median), 7.0 at worst, on a circumvent edge where ê is near ±1; bounds 1.6e-3; the
+// loop 4.5e-4 from the engine at rtol 1e-10; 54 of 56 loops verified: the unverified ones end
+// in the target but their float α leaves the certificate of stay unmet at the end.
 TEST(ExportTest, Float32MatchesTheEngineLoosely) {
-  CheckVariant("float32", "-DFUNNELRAS_FLOAT32", {20.0, 1e-4, 1e-2, 2e-3, 2e-3, 50.0, 4});
+  CheckVariant("float32", "-DFUNNELRAS_FLOAT32", {20.0, 2e-4, 1e-2, 2e-3, 2e-3, 50.0, 4});
 }
 
 }  // namespace

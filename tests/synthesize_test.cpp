@@ -156,6 +156,63 @@ TEST(SynthesizeTest, EachRunIsHandedOverAsSoonAsItIsFinal) {
   }
 }
 
+// paper-fig with T1 walled into its corner: T1 has no controller and works until it is
+// stopped (a generous iteration cap and a million restarts, minutes of work), while T2 and T3 take milliseconds.
+Scenario FirstStartCaged() {
+  Scenario s = testing::PaperFig();
+  s.params.algorithm.strategy = Strategy::kPaper;
+  s.params.algorithm.max_iterations = 200;
+  s.params.algorithm.restarts = 1000000;
+  using testing::BoxObstacle;
+  // with the state space's lower faces, two walls close T1's corner (far enough from the start
+  // that the first hit comes after δt, so every attempt simulates)
+  s.obstacles.push_back(BoxObstacle("cage-n", Vec({0.0, 1.2}), Vec({1.3, 1.3})));
+  s.obstacles.push_back(BoxObstacle("cage-e", Vec({1.2, 0.0}), Vec({1.3, 1.3})));
+  return s;
+}
+
+// Without a share, a hopeless first start spends the whole deadline and the others are never
+// begun; with share_time it gets its third, says so, and the others still run and succeed.
+TEST(SynthesizeTest, SharedTimeLetsTheLaterStartsRunAfterAHopelessOne) {
+  const Scenario s = FirstStartCaged();
+  const auto budget = std::chrono::milliseconds(1500);
+  const SynthesisResult plain = Synthesize(s, {}, StopCondition::After(budget));
+  ASSERT_EQ(plain.runs.size(), 3u);
+  EXPECT_EQ(plain.runs[0].status, RunStatus::kStopped) << plain.runs[0].reason;
+  EXPECT_EQ(plain.runs[1].status, RunStatus::kNotAttempted);
+  EXPECT_EQ(plain.runs[2].status, RunStatus::kNotAttempted);
+
+  SynthesisOptions options;
+  options.share_time = true;
+  const SynthesisResult shared = Synthesize(s, options, StopCondition::After(budget));
+  ASSERT_EQ(shared.runs.size(), 3u);
+  EXPECT_EQ(shared.runs[0].status, RunStatus::kStopped);
+  EXPECT_NE(shared.runs[0].reason.find("its share of the time left"), std::string::npos)
+      << shared.runs[0].reason;
+  EXPECT_NE(shared.runs[0].reason.find("for 3 starts; the later starts still run"),
+            std::string::npos)
+      << shared.runs[0].reason;
+  EXPECT_EQ(shared.runs[1].status, RunStatus::kSuccess) << shared.runs[1].reason;
+  EXPECT_EQ(shared.runs[2].status, RunStatus::kSuccess) << shared.runs[2].reason;
+  EXPECT_TRUE(shared.stopped);
+  ASSERT_EQ(shared.warnings.size(), 1u);
+  EXPECT_NE(shared.warnings[0].find("1 start(s) stopped after their own share"),
+            std::string::npos);
+}
+
+// A budget per start, without any deadline: the same, named as the budget.
+TEST(SynthesizeTest, ARunBudgetStopsOneStartAndTheOthersStillRun) {
+  SynthesisOptions options;
+  options.run_budget = std::chrono::milliseconds(300);
+  const SynthesisResult r = Synthesize(FirstStartCaged(), options);
+  ASSERT_EQ(r.runs.size(), 3u);
+  EXPECT_EQ(r.runs[0].status, RunStatus::kStopped);
+  EXPECT_NE(r.runs[0].reason.find("its budget of 300 ms per start"), std::string::npos)
+      << r.runs[0].reason;
+  EXPECT_EQ(r.runs[1].status, RunStatus::kSuccess) << r.runs[1].reason;
+  EXPECT_EQ(r.runs[2].status, RunStatus::kSuccess) << r.runs[2].reason;
+}
+
 // A deadline already past: every strategy, with and without input-limit tuning, stops in its
 // first simulation's first poll (one log entry, the start sample alone) and reports stopped
 // with a reason, never success. Promptness is counted in work, not timed.

@@ -24,6 +24,8 @@ Scenario EmptyArena(Vector target_lower, Vector target_upper, Vector start) {
   s.state_space = {Vec({0, 0}), Vec({5, 5})};
   s.target.box = {std::move(target_lower), std::move(target_upper)};
   s.starts = {std::move(start)};
+  // the paper's rule, as the examples that reproduce the paper name it (not the tool's default)
+  s.params.algorithm.strategy = Strategy::kPaper;
   return s;
 }
 

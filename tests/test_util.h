@@ -12,7 +12,7 @@ Obstacle BoxObstacle(std::string id, Vector lower, Vector upper);
 Obstacle BallObstacle(std::string id, Vector center, double radius);
 Vector Vec(std::initializer_list<double> values);
 
-/// The paper's 5×5 arena with its defaults, a target and no obstacles.
+/// The paper's 5×5 arena with its defaults and the paper's rule, a target and no obstacles.
 Scenario EmptyArena(Vector target_lower, Vector target_upper, Vector start);
 Scenario PaperFig();      // two walls and a disc, three starts
 Scenario Task1();         // one 1×1 block

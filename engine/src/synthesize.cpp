@@ -1,6 +1,7 @@
 #include "funnelras/synthesize.h"
 
 #include <chrono>
+#include <string>
 
 #include "input_limit.h"
 #include "run_context.h"
@@ -40,37 +41,93 @@ std::unique_ptr<SynthesisStrategy> MakeStrategy(Strategy strategy) {
 
 }  // namespace internal
 
+namespace {
+
+using Clock = StopCondition::Clock;
+
+std::string Milliseconds(Clock::duration d) {
+  return std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(d).count()) + " ms";
+}
+
+/// Start s's own stop condition: `stop`, its deadline brought forward to the start's share of
+/// the time left (`waiting` starts still to run, this one included) and its own budget. `why`
+/// names what set the sooner deadline, if anything did.
+StopCondition StartStop(const StopCondition& stop, const SynthesisOptions& options,
+                        std::size_t waiting, std::string* why) {
+  const auto now = Clock::now();
+  StopCondition own = stop;
+  if (options.share_time && stop.deadline() && waiting > 1) {
+    const auto left = *stop.deadline() - now;
+    if (left > Clock::duration::zero()) {
+      const auto share = left / static_cast<long>(waiting);
+      own = own.Sooner(now + share);
+      *why = "its share of the time left: " + Milliseconds(share) + " of " + Milliseconds(left) +
+             " for " + std::to_string(waiting) + " starts";
+    }
+  }
+  if (options.run_budget && (!own.deadline() || now + *options.run_budget < *own.deadline())) {
+    own = own.Sooner(now + *options.run_budget);
+    *why = "its budget of " + Milliseconds(*options.run_budget) + " per start";
+  }
+  return own;
+}
+
+}  // namespace
+
 SynthesisResult Synthesize(const Problem& problem, const SynthesisOptions& options,
                            const StopCondition& stop) {
   const auto started = std::chrono::steady_clock::now();
   const Scenario& scenario = problem.scenario();
   const auto strategy = internal::MakeStrategy(scenario.params.algorithm.strategy);
   SynthesisResult result;
+  std::size_t waiting = 0;  // accepted starts not yet run
+  for (std::size_t s = 0; s < scenario.starts.size(); ++s) waiting += !problem.start_problem(s);
+  bool out_of_time = false;  // `stop` itself stopped a run
+  int stopped_by_share = 0;
   for (std::size_t s = 0; s < scenario.starts.size(); ++s) {
     RunResult run;
+    std::string sooner;
+    const StopCondition own =
+        problem.start_problem(s) ? stop : StartStop(stop, options, waiting, &sooner);
     if (const auto& rejected = problem.start_problem(s)) {
       run.start = scenario.starts[s];
       run.status = RunStatus::kRejected;
       run.pointer = rejected->pointer;
       run.reason = rejected->message;
       run.attempts = 0;
-    } else if (result.stopped) {
+    } else if (out_of_time) {
       run.start = scenario.starts[s];
       run.status = RunStatus::kNotAttempted;
       run.reason = "not attempted: the deadline had passed before this start's turn";
       run.attempts = 0;
-    } else if (scenario.params.controller.input_limit > 0.0) {
-      run = internal::RunWithInputLimit(problem, *strategy, options, stop, s);
     } else {
-      internal::RunContext context(problem, scenario.params.circumvent, options, stop, s);
-      run = strategy->Run(context);
+      --waiting;
+      if (scenario.params.controller.input_limit > 0.0) {
+        run = internal::RunWithInputLimit(problem, *strategy, options, own, s);
+      } else {
+        internal::RunContext context(problem, scenario.params.circumvent, options, own, s);
+        run = strategy->Run(context);
+      }
+      if (run.status == RunStatus::kStopped) {
+        if (stop.ShouldStop() || sooner.empty()) {
+          out_of_time = true;
+        } else {
+          ++stopped_by_share;
+          run.reason += " after " + sooner + "; the later starts still run";
+        }
+      }
     }
     result.stopped = result.stopped || run.status == RunStatus::kStopped ||
                      run.status == RunStatus::kNotAttempted;
     result.runs.push_back(std::move(run));
     if (options.on_run) options.on_run(s, result.runs.back());
   }
-  if (result.stopped) result.warnings.push_back("stopped by the deadline: the result is partial");
+  if (out_of_time) result.warnings.push_back("stopped by the deadline: the result is partial");
+  if (stopped_by_share > 0) {
+    result.warnings.push_back(std::to_string(stopped_by_share) +
+                              " start(s) stopped after their own share of the time: the result "
+                              "is partial");
+  }
   result.total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   return result;

@@ -1,6 +1,7 @@
 #include "synthesize_command.h"
 
 #include <cerrno>
+#include <chrono>
 #include <fstream>
 #include <limits>
 #include <ostream>
@@ -30,10 +31,22 @@ CLI::App& AddSynthesizeCommand(CLI::App& app, SynthesizeArgs* args) {
       ->type_name("N")
       ->check(WholeNumber(3, std::numeric_limits<int>::max()))
       ->capture_default_str();
+  command
+      .add_option("--budget-ms", args->budget_ms,
+                  "stop after N ms of wall-clock time, shared among the starts: each gets an "
+                  "equal share of what is left at its turn")
+      ->type_name("N")
+      ->check(WholeNumber(1, std::numeric_limits<int>::max()));
+  command
+      .add_option("--run-budget-ms", args->run_budget_ms,
+                  "stop any one start after N ms; the later starts still run")
+      ->type_name("N")
+      ->check(WholeNumber(1, std::numeric_limits<int>::max()));
   command.add_flag("-q,--quiet", args->quiet, "no summary on standard error");
   command.footer(
       "The result (funnel-ras-result/1) goes to RESULT.json or standard output, one summary\n"
-      "line per run to standard error.\n"
+      "line per run to standard error as each run ends. A run stopped by a budget is partial\n"
+      "(status failed, stopped true); starts left when --budget-ms runs out are not_attempted.\n"
       "Exit status: 0 every run succeeded, 1 some run failed or was rejected, 2 unusable input.\n");
   return command;
 }
@@ -43,7 +56,20 @@ int RunSynthesize(const SynthesizeArgs& args, std::ostream& out, std::ostream& e
   if (!read) return kExitUsage;
   const Problem& problem = *read;
   const Scenario& scenario = problem.scenario();
-  const SynthesisResult result = Synthesize(problem);
+  SynthesisOptions synthesis;
+  StopCondition stop;
+  if (args.budget_ms) {
+    stop = StopCondition::After(std::chrono::milliseconds(*args.budget_ms));
+    synthesis.share_time = true;
+  }
+  if (args.run_budget_ms) synthesis.run_budget = std::chrono::milliseconds(*args.run_budget_ms);
+  if (!args.quiet) {
+    synthesis.on_run = [&err](std::size_t k, const RunResult& run) {
+      err << RunSummary(k, run) << "\n";
+      err.flush();
+    };
+  }
+  const SynthesisResult result = Synthesize(problem, synthesis, stop);
 
   codec::ResultJsonOptions options;
   options.max_samples = args.max_samples;
@@ -68,10 +94,8 @@ int RunSynthesize(const SynthesizeArgs& args, std::ostream& out, std::ostream& e
   }
 
   bool all_succeeded = true;
-  for (std::size_t k = 0; k < result.runs.size(); ++k) {
-    const RunResult& run = result.runs[k];
+  for (const RunResult& run : result.runs) {
     if (run.status != RunStatus::kSuccess) all_succeeded = false;
-    if (!args.quiet) err << RunSummary(k, run) << "\n";
   }
   if (!args.quiet) {
     for (const auto& warning : result.warnings) err << "warning: " << warning << "\n";

@@ -1,5 +1,6 @@
 #pragma once
-// `funnelras synthesize SCENARIO.json [-o RESULT.json] [--max-samples N] [--quiet]`.
+// `funnelras synthesize SCENARIO.json [-o RESULT.json] [--max-samples N] [--budget-ms N]
+// [--run-budget-ms N] [--quiet]`.
 
 #include <CLI/CLI.hpp>
 #include <cstddef>
@@ -13,6 +14,8 @@ struct SynthesizeArgs {
   std::string scenario_path;               // "-" reads standard input
   std::optional<std::string> output_path;  // standard output when absent
   std::size_t max_samples = 2000;
+  std::optional<int> budget_ms;      // the whole synthesis, shared among the starts
+  std::optional<int> run_budget_ms;  // each start's own
   bool quiet = false;
 };
 

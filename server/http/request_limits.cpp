@@ -118,7 +118,11 @@ std::optional<SynthesisResult> SynthesizeWithinLimits(const Problem& problem,
                                                       const std::string& at,
                                                       httplib::Response& res) {
   if (RefusedOverWorkLimits(problem, limits, at, res)) return std::nullopt;
-  return funnelras::Synthesize(problem, SynthesisOptions{}, stop);
+  // The request's budget is shared among its starts, so a hopeless one cannot leave the
+  // others unattempted.
+  SynthesisOptions options;
+  options.share_time = true;
+  return funnelras::Synthesize(problem, options, stop);
 }
 
 bool RefusedOverWorkLimits(const Problem& problem, const ServerLimits& limits,

@@ -368,6 +368,33 @@ test('tabs follow the arrow keys, the 3D tube loads on first show, play runs the
   assert.deepEqual(consoleErrors, []);
 });
 
+// paper-fig names the paper's rule; with the target moved behind the disc some start fails
+// with it. The runs panel offers the other strategies; one click reruns with one (one undo step).
+test('a failed run offers the other strategies, and one click reruns with it', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  const moved = JSON.parse(fs.readFileSync(path.join(path.dirname(new URL(import.meta.url).pathname), '..', '..', 'examples', 'paper-fig.json'), 'utf8'));
+  moved.name = 'target-behind-disc';
+  moved.target = { lower: [4.0, 4.25], upper: [4.5, 4.75] };
+  const file = path.join(OUT, 'target-behind-disc.json');
+  fs.writeFileSync(file, JSON.stringify(moved));
+  await page.setInputFiles('#import-file', file);
+  await page.waitForFunction(() => window.__funnelras.getScenario().name === 'target-behind-disc');
+  await settled(page, 60000);
+  const statuses = () => page.evaluate(() => window.__funnelras.getResult().runs.map((r) => r.status));
+  assert.ok((await statuses()).includes('failed'), String(await statuses()));
+  assert.match(await page.locator('.try-strategy').textContent(), /failed with the paper strategy\. Try search or projection\./);
+  await page.getByTestId('try-strategy-search').click();
+  await settled(page, 60000);
+  assert.equal((await scenario(page)).params.algorithm.strategy, 'search');
+  assert.deepEqual(await statuses(), ['success', 'success', 'success']);
+  assert.equal(await page.locator('.try-strategy').count(), 0);
+  await page.click('#btn-undo');
+  assert.equal((await scenario(page)).params.algorithm.strategy, 'paper');
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
 test('edit-to-redraw time on paper-fig (measured, not asserted)', async () => {
   const page = await openPage();
   await freshPaperFig(page);

@@ -57,7 +57,7 @@ std::optional<Strategy> StrategyFromString(const std::string& name);
 const char* ToString(Strategy strategy);
 
 struct AlgorithmParams {
-  Strategy strategy = Strategy::kPaper;
+  Strategy strategy = Strategy::kSearch;  // the tool's default: it solves the most (strategy report)
   int max_iterations = 50;  // circumvents added per attempt before giving up
   int restarts = 10;        // further attempts with fresh random draws
   std::uint64_t seed = 1;

@@ -20,6 +20,14 @@ class StopCondition {
     return StopCondition(Clock::now() + budget, nullptr);
   }
 
+  /// The same condition with its deadline moved to `sooner` if that comes first.
+  StopCondition Sooner(Clock::time_point sooner) const {
+    StopCondition copy = *this;
+    if (!copy.deadline_ || sooner < *copy.deadline_) copy.deadline_ = sooner;
+    return copy;
+  }
+  const std::optional<Clock::time_point>& deadline() const { return deadline_; }
+
   bool ShouldStop() const {
     if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) return true;
     if (also_ != nullptr && also_->load(std::memory_order_relaxed)) return true;

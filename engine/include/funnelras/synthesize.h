@@ -2,8 +2,10 @@
 // Algorithm 1 of the paper: add circumvents one obstacle at a time until the closed loop
 // reaches T, avoids U and stays in X (Erratum 6: the paper checks only avoidance).
 
+#include <chrono>
 #include <cstddef>
 #include <functional>
+#include <optional>
 
 #include "funnelras/problem.h"
 #include "funnelras/run_result.h"
@@ -20,12 +22,20 @@ struct SynthesisOptions {
   /// Called with each run as soon as it is final, in start order, before the next start is
   /// begun (a server streams it). The run is also in the result.
   std::function<void(std::size_t index, const RunResult& run)> on_run;
+  /// Shares the time up to the stop condition's deadline among the starts: each start still to
+  /// run gets an equal share of what is left when its turn comes (time a quick start leaves
+  /// goes to the later ones), so one hopeless start cannot leave the others unattempted. A
+  /// start stopped by its share is kStopped, says so, and the later starts still run.
+  bool share_time = false;
+  /// A bound of each start's own, whatever the deadline (none: only the deadline and the share).
+  std::optional<std::chrono::milliseconds> run_budget;
 };
 
 /// Runs Algorithm 1 (params.algorithm.strategy) for every accepted start; a rejected start's
 /// run says why (Problem::start_problem). An infeasible arena is an outcome (status failed
-/// with a reason), never an exception. Once `stop` fires, the run in progress and every later
-/// one come back kStopped, and the result is marked stopped.
+/// with a reason), never an exception. Once `stop` fires, the run in progress comes back
+/// kStopped and every later one kNotAttempted, and the result is marked stopped (as it is when
+/// a start's own share or budget stops it: options.share_time, options.run_budget).
 SynthesisResult Synthesize(const Problem& problem, const SynthesisOptions& options = {},
                            const StopCondition& stop = {});
 

@@ -2,6 +2,39 @@
 import { state } from '../state.js';
 import { $, COLORS, fmt } from '../util.js';
 import { redrawResult } from '../results.js';
+import { commit } from '../history.js';
+import { PARAM_GROUPS, defaultOf } from '../params.js';
+
+const STRATEGY = PARAM_GROUPS.flatMap((g) => g.group === 'algorithm' ? g.fields : []).find((f) => f.name === 'strategy');
+const strategyOf = (sc) => (sc && sc.params && sc.params.algorithm && sc.params.algorithm.strategy) || defaultOf(STRATEGY, sc);
+
+// When a run failed: one button per other strategy, the tool's default first; a click is one
+// undoable edit that reruns Algorithm 1 with it.
+function otherStrategies(res) {
+  const failed = res.runs.filter((r) => r.status === 'failed').length;
+  if (!failed || !STRATEGY) return null;
+  const current = strategyOf(state.scenario);
+  const others = [STRATEGY.def, ...STRATEGY.options].filter((o, i, all) => o !== current && all.indexOf(o) === i);
+  if (!others.length) return null;
+  const p = document.createElement('p');
+  p.className = 'try-strategy';
+  p.append(`${failed} run${failed > 1 ? 's' : ''} failed with the ${current} strategy. Try `);
+  others.forEach((name, i) => {
+    if (i) p.append(' or ');
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.textContent = name;
+    b.dataset.testid = `try-strategy-${name}`;
+    b.title = `rerun with params.algorithm.strategy = "${name}" (undo returns to ${current})`;
+    b.addEventListener('click', () => commit((sc) => {
+      sc.params = sc.params || {};
+      sc.params.algorithm = { ...(sc.params.algorithm || {}), strategy: name };
+    }));
+    p.appendChild(b);
+  });
+  p.append('.');
+  return p;
+}
 
 // "/ limit" after the largest input when the scenario sets one: green when met, red when not.
 function inputLimitBadge(limit) {
@@ -49,6 +82,8 @@ export function renderRuns() {
   });
   t.appendChild(tb);
   box.innerHTML = '';
+  const offer = otherStrategies(res);
+  if (offer) box.appendChild(offer);
   box.appendChild(t);
   picker.value = String(state.run);
 }

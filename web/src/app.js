@@ -4,7 +4,7 @@
 // import/export (io.js), arena tools (tools.js) and keyboard shortcuts (keys.js).
 import { state } from './state.js';
 import { $, download } from './util.js';
-import { createViews, presetTube, tubePng, tubeReady } from './views.js';
+import { arena, createViews, presetTube, tubePng, tubeReady } from './views.js';
 import { setStatus } from './status.js';
 import { redrawResult } from './results.js';
 import { afterChange, beginEdit, commit, endEdit, liveEdit, loadScenario, redo, undo } from './history.js';
@@ -14,16 +14,20 @@ import { buildParams } from './panels/parameters.js';
 import { togglePlay, setTime } from './playback.js';
 import { wireTabs } from './tabs.js';
 import { doExport, downloadController, importFile } from './io.js';
-import { addAt, deleteSelection, setTool, snapValue } from './tools.js';
+import { addAt, addPolygon, deleteSelection, deleteVertex, setTool, snapValue } from './tools.js';
+import { setNote } from './note.js';
 import { wireKeys } from './keys.js';
 
 createViews({
-  getScenario: () => state.scenario, beginEdit, liveEdit, endEdit, select, addAt,
-  snapValue, snapPoint: (p) => [snapValue(p[0]), snapValue(p[1])],
+  getScenario: () => state.scenario, getSelection: () => state.selection, beginEdit, liveEdit, endEdit, select,
+  addAt, addPolygon, deleteVertex, snapValue, snapPoint: (p) => [snapValue(p[0]), snapValue(p[1])],
+  readout: (text) => { $('arena-readout').textContent = text; }, note: setNote,
 });
 
 wireKeys();
 document.querySelectorAll('[data-tool]').forEach((b) => b.addEventListener('click', () => setTool(b.dataset.tool)));
+$('btn-fit').addEventListener('click', () => arena.fitView());
+$('sweep').addEventListener('change', (e) => { arena.showSweep = e.target.checked; arena.render(); });
 $('btn-undo').addEventListener('click', undo);
 $('btn-redo').addEventListener('click', redo);
 $('btn-delete').addEventListener('click', deleteSelection);

@@ -1,6 +1,11 @@
 // The arena: the state-space box to scale, obstacles, target, starts and trajectories, in SVG,
-// with direct manipulation (drag bodies, corner / rim handles, Shift = one axis, snapping).
+// with direct manipulation (drag bodies, corner / rim / vertex handles, Shift = one axis,
+// snapping, edits kept in the state space), the polygon tool, and a view that zooms about the
+// cursor (wheel) and pans (drag on empty space, or the middle button).
 import { COLORS, sampleAt } from './util.js';
+import { Camera } from './camera.js';
+import { boundsOf, clampPoint, clampShift, insidePoint, maxRadius } from './bounds.js';
+import { draftProblem, polygonProblem } from './polygon.js';
 
 const NS = 'http://www.w3.org/2000/svg';
 function el(name, attrs = {}, parent = null) {
@@ -11,41 +16,49 @@ function el(name, attrs = {}, parent = null) {
 }
 
 export class Arena {
-  // hooks: { getScenario, beginEdit(), liveEdit(mutator), endEdit(), select(sel), addAt(tool, p), snap() }
+  // hooks: { getScenario, getSelection, beginEdit(), liveEdit(mutator), endEdit(), select(sel),
+  //   addAt(tool, p), addPolygon(vertices), deleteVertex(sel, j), snapValue(v), snapPoint(p),
+  //   readout(text), note(text) }
   constructor(svg, hooks) {
     this.svg = svg;
     this.h = hooks;
     this.tool = 'select';
-    this.selection = null;
+    this.draft = null;             // the polygon tool's vertices placed so far
+    this.hover = null;             // the pointer in world units (the polygon tool's preview)
     this.highlight = { obstacles: new Set(), starts: new Set() };
     this.iterHit = null;
     this.result = null;
     this.time = 0;
-    this.drag = null;
-    this.view = { s: 100, ox: 0, oy: 0 };
+    this.drag = null;              // an object or handle being dragged
+    this.gesture = null;           // a press on empty space or with an adding tool: a click, or a pan
+    this.showSweep = false;        // the robot's disc along each path
+    this.camera = new Camera();
     svg.addEventListener('pointerdown', (e) => this.onDown(e));
     svg.addEventListener('pointermove', (e) => this.onMove(e));
     svg.addEventListener('pointerup', (e) => this.onUp(e));
     svg.addEventListener('pointercancel', (e) => this.onUp(e));
+    svg.addEventListener('pointerleave', () => { if (!this.drag && !this.gesture) { this.hover = null; this.h.readout(''); if (this.draft) this.render(); } });
+    svg.addEventListener('wheel', (e) => this.onWheel(e), { passive: false });
+    svg.addEventListener('dblclick', () => { if (this.draft && this.draft.length >= 3) this.closeDraft(); });
+    svg.addEventListener('contextmenu', (e) => this.onContextMenu(e));
     new ResizeObserver(() => this.render()).observe(svg);
   }
 
+  get selection() { return this.h.getSelection(); }
+  setTool(tool) {
+    this.tool = tool;
+    this.draft = tool === 'polygon' ? [] : null;
+    this.h.note('');
+    this.render();
+  }
+  // Frames the whole state space.
+  fitView() { this.camera.fit(); this.render(); }
+
   // world <-> screen (y up)
-  fit(sc) {
-    const r = this.svg.getBoundingClientRect();
-    const lo = sc.state_space.lower, hi = sc.state_space.upper;
-    const w = hi[0] - lo[0], hgt = hi[1] - lo[1];
-    const pad = 28;
-    const s = Math.max(1, Math.min((r.width - 2 * pad) / (w || 1), (r.height - 2 * pad) / (hgt || 1)));
-    this.view = { s, ox: (r.width - s * w) / 2 - s * lo[0], oy: (r.height + s * hgt) / 2 + s * lo[1] };
-    this.size = { w: r.width, h: r.height };
-  }
-  X(x) { return this.view.ox + this.view.s * x; }
-  Y(y) { return this.view.oy - this.view.s * y; }
-  toWorld(e) {
-    const r = this.svg.getBoundingClientRect();
-    return [(e.clientX - r.left - this.view.ox) / this.view.s, (this.view.oy - (e.clientY - r.top)) / this.view.s];
-  }
+  X(x) { return this.camera.X(x); }
+  Y(y) { return this.camera.Y(y); }
+  local(e) { const r = this.svg.getBoundingClientRect(); return [e.clientX - r.left, e.clientY - r.top]; }
+  toWorld(e) { return this.camera.toWorld(...this.local(e)); }
 
   render() {
     const sc = this.h.getScenario();
@@ -56,31 +69,22 @@ export class Arena {
       el('text', { x: 20, y: 30, class: 'a-label' }, svg).textContent = 'the arena view needs at least two constrained components';
       return;
     }
-    this.fit(sc);
+    const r = svg.getBoundingClientRect();
     const lo = sc.state_space.lower, hi = sc.state_space.upper;
+    this.camera.layout(r.width, r.height, lo, hi);
+    const S = this.camera.s;
     const g = el('g', {}, svg);
-    el('rect', { class: 'a-space', x: this.X(lo[0]), y: this.Y(hi[1]), width: this.view.s * (hi[0] - lo[0]),
-      height: this.view.s * (hi[1] - lo[1]) }, g);
-    // grid every 0.5 (or coarser for big boxes) and axis labels
-    const span = Math.max(hi[0] - lo[0], hi[1] - lo[1]);
-    const step = span <= 6 ? 0.5 : span <= 15 ? 1 : Math.pow(10, Math.floor(Math.log10(span / 5)));
-    for (let x = Math.ceil(lo[0] / step) * step; x <= hi[0] + 1e-9; x += step) {
-      el('line', { class: 'a-grid', x1: this.X(x), x2: this.X(x), y1: this.Y(lo[1]), y2: this.Y(hi[1]) }, g);
-      el('text', { class: 'a-axis', x: this.X(x), y: this.Y(lo[1]) + 14, 'text-anchor': 'middle' }, g).textContent = +x.toFixed(3);
-    }
-    for (let y = Math.ceil(lo[1] / step) * step; y <= hi[1] + 1e-9; y += step) {
-      el('line', { class: 'a-grid', y1: this.Y(y), y2: this.Y(y), x1: this.X(lo[0]), x2: this.X(hi[0]) }, g);
-      el('text', { class: 'a-axis', x: this.X(lo[0]) - 5, y: this.Y(y) + 4, 'text-anchor': 'end' }, g).textContent = +y.toFixed(3);
-    }
-    el('rect', { class: 'a-space', x: this.X(lo[0]), y: this.Y(hi[1]), width: this.view.s * (hi[0] - lo[0]),
-      height: this.view.s * (hi[1] - lo[1]), fill: 'none', style: 'fill:none' }, g);
+    el('rect', { class: 'a-space', x: this.X(lo[0]), y: this.Y(hi[1]), width: S * (hi[0] - lo[0]), height: S * (hi[1] - lo[1]) }, g);
+    this.drawGrid(g, lo, hi, r);
+    el('rect', { class: 'a-space', x: this.X(lo[0]), y: this.Y(hi[1]), width: S * (hi[0] - lo[0]),
+      height: S * (hi[1] - lo[1]), fill: 'none', style: 'fill:none' }, g);
 
     // target
     const t = sc.target;
     const sel = this.selection;
     const tr = el('rect', { class: 'a-target' + (sel && sel.kind === 'target' ? ' a-sel' : ''),
-      x: this.X(t.lower[0]), y: this.Y(t.upper[1]), width: Math.max(0, this.view.s * (t.upper[0] - t.lower[0])),
-      height: Math.max(0, this.view.s * (t.upper[1] - t.lower[1])), 'data-kind': 'target' }, g);
+      x: this.X(t.lower[0]), y: this.Y(t.upper[1]), width: Math.max(0, S * (t.upper[0] - t.lower[0])),
+      height: Math.max(0, S * (t.upper[1] - t.lower[1])), 'data-kind': 'target' }, g);
     el('title', {}, tr).textContent = 'target';
 
     // obstacles
@@ -89,10 +93,10 @@ export class Arena {
         + (sel && sel.kind === 'obstacle' && sel.index === i ? ' a-sel' : '');
       let shape;
       if (o.shape === 'box') {
-        shape = el('rect', { class: cls, x: this.X(o.lower[0]), y: this.Y(o.upper[1]), width: Math.max(0, this.view.s * (o.upper[0] - o.lower[0])),
-          height: Math.max(0, this.view.s * (o.upper[1] - o.lower[1])) }, g);
+        shape = el('rect', { class: cls, x: this.X(o.lower[0]), y: this.Y(o.upper[1]), width: Math.max(0, S * (o.upper[0] - o.lower[0])),
+          height: Math.max(0, S * (o.upper[1] - o.lower[1])) }, g);
       } else if (o.shape === 'ball') {
-        shape = el('circle', { class: cls, cx: this.X(o.center[0]), cy: this.Y(o.center[1]), r: o.radius > 0 ? this.view.s * o.radius : 6 }, g);
+        shape = el('circle', { class: cls, cx: this.X(o.center[0]), cy: this.Y(o.center[1]), r: o.radius > 0 ? S * o.radius : 6 }, g);
       } else if (o.shape === 'polygon') {
         shape = el('polygon', { class: cls, points: o.vertices.map((v) => `${this.X(v[0])},${this.Y(v[1])}`).join(' ') }, g);
       } else return;
@@ -105,8 +109,10 @@ export class Arena {
     });
 
     // trajectories with circumvent windows as ticks, markers at the scrubber time; a run that
-    // failed: a red ring at its start with the reason on hover, its partial path dashed red
+    // failed: a red ring at its start with the reason on hover, its partial path dashed red;
+    // on demand, the robot's disc swept along each path
     const runs = this.result ? this.result.runs : [];
+    const radius = robotRadius(sc);
     const tg = el('g', { class: 'a-runs' }, g);
     runs.forEach((run, k) => {
       const col = COLORS[k % COLORS.length];
@@ -119,12 +125,11 @@ export class Arena {
       }
       const tj = run.trajectory;
       if (!tj || !tj.t || tj.t.length < 2) return;
-      const pts = [];
-      const stride = Math.max(1, Math.floor(tj.t.length / 1500));
-      for (let j = 0; j < tj.t.length; j += stride) pts.push(`${this.X(tj.x[j][0]).toFixed(1)},${this.Y(tj.x[j][1]).toFixed(1)}`);
-      const last = tj.x[tj.t.length - 1];
-      pts.push(`${this.X(last[0]).toFixed(1)},${this.Y(last[1]).toFixed(1)}`);
-      el('polyline', { class: 'a-traj' + (failed ? ' failed' : ''), stroke: failed ? FAILED : col, points: pts.join(' '),
+      const pts = this.pathPoints(tj);
+      if (this.showSweep && radius > 0) {
+        el('polyline', { class: 'a-sweep', stroke: failed ? FAILED : col, 'stroke-width': 2 * radius * S, points: pts, 'data-testid': `sweep-${k}` }, tg);
+      }
+      el('polyline', { class: 'a-traj' + (failed ? ' failed' : ''), stroke: failed ? FAILED : col, points: pts,
         'data-testid': `traj-${k}` }, tg);
       for (const c of run.circumvents || []) {
         const a = c.center - c.radius, b = c.center + c.radius;
@@ -136,9 +141,10 @@ export class Arena {
       if (p) el('circle', { class: 'a-marker', cx: this.X(p[0]), cy: this.Y(p[1]), r: 5, fill: col, 'data-testid': `marker-${k}` }, tg);
     });
 
-    // starts
+    // starts, each with the robot's disc when it has a radius
     (sc.starts || []).forEach((s, i) => {
       const col = COLORS[i % COLORS.length];
+      if (radius > 0) el('circle', { class: 'a-robot', cx: this.X(s[0]), cy: this.Y(s[1]), r: radius * S, stroke: col, 'data-testid': `robot-${i}` }, g);
       const isSel = sel && sel.kind === 'start' && sel.index === i;
       const c = el('circle', { class: 'a-start' + (isSel ? ' a-sel' : ''), cx: this.X(s[0]), cy: this.Y(s[1]), r: 7, fill: col,
         'data-kind': 'start', 'data-index': i, 'data-testid': `start-${i}` }, g);
@@ -148,15 +154,62 @@ export class Arena {
       el('text', { class: 'a-label', x: this.X(s[0]) + 9, y: this.Y(s[1]) - 8 }, g).textContent = `T${i + 1}`;
     });
 
-    // handles of the selection
+    // handles of the selection: squares on corners and rims, discs on a polygon's vertices (the
+    // selected one filled), small squares on its edges' midpoints (drag one to add a vertex)
     if (sel) {
-      const hs = this.handlesOf(sc, sel);
-      for (const hd of hs) {
-        el('rect', { class: `a-handle ${hd.cursor}`, x: this.X(hd.p[0]) - 5, y: this.Y(hd.p[1]) - 5, width: 10, height: 10,
-          'data-kind': 'handle', 'data-handle': hd.id, 'data-testid': `handle-${hd.id}` }, g);
+      for (const hd of this.handlesOf(sc, sel)) {
+        const a = { class: `a-handle ${hd.cursor}`, 'data-kind': 'handle', 'data-handle': hd.id, 'data-testid': `handle-${hd.id}` };
+        const x = this.X(hd.p[0]), y = this.Y(hd.p[1]);
+        if (hd.id[0] === 'v') el('circle', { ...a, class: a.class + (sel.vertex === Number(hd.id.slice(1)) ? ' on' : ''), cx: x, cy: y, r: 5.5 }, g);
+        else if (hd.id[0] === 'm') el('rect', { ...a, class: a.class + ' mid', x: x - 3.5, y: y - 3.5, width: 7, height: 7 }, g);
+        else el('rect', { ...a, x: x - 5, y: y - 5, width: 10, height: 10 }, g);
       }
     }
-    if (this.preview) el(this.preview.name, this.preview.attrs, g);
+    if (this.draft) this.drawDraft(g, sc);
+  }
+
+  // The grid (steps of 1, 2 or 5 times a power of ten, coarser for big boxes) over the part of the
+  // state space in view, its labels at the state space's edges or the view's.
+  drawGrid(g, lo, hi, r) {
+    const [vlo, vhi] = this.camera.visible();
+    const span = Math.min(Math.max(hi[0] - lo[0], hi[1] - lo[1]), Math.max(vhi[0] - vlo[0], vhi[1] - vlo[1]));
+    const step = span <= 6 ? Math.min(0.5, niceStep(span / 8)) : span <= 15 ? 1 : Math.pow(10, Math.floor(Math.log10(span / 5)));
+    const digits = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
+    const from = (k) => Math.ceil(Math.max(lo[k], vlo[k]) / step - 1e-9), to = (k) => Math.floor(Math.min(hi[k], vhi[k]) / step + 1e-9);
+    const labelY = Math.min(this.Y(lo[1]) + 14, r.height - 4), labelX = Math.max(this.X(lo[0]) - 5, 34);
+    for (let i = from(0); i <= to(0); i++) {
+      const x = i * step;
+      el('line', { class: 'a-grid', x1: this.X(x), x2: this.X(x), y1: this.Y(lo[1]), y2: this.Y(hi[1]) }, g);
+      el('text', { class: 'a-axis', x: this.X(x), y: labelY, 'text-anchor': 'middle' }, g).textContent = +x.toFixed(digits);
+    }
+    for (let i = from(1); i <= to(1); i++) {
+      const y = i * step;
+      el('line', { class: 'a-grid', y1: this.Y(y), y2: this.Y(y), x1: this.X(lo[0]), x2: this.X(hi[0]) }, g);
+      el('text', { class: 'a-axis', x: labelX, y: this.Y(y) + 4, 'text-anchor': 'end' }, g).textContent = +y.toFixed(digits);
+    }
+  }
+
+  // A trajectory's points in the view, at most about 1500 of them.
+  pathPoints(tj) {
+    const pts = [];
+    const stride = Math.max(1, Math.floor(tj.t.length / 1500));
+    for (let j = 0; j < tj.t.length; j += stride) pts.push(`${this.X(tj.x[j][0]).toFixed(1)},${this.Y(tj.x[j][1]).toFixed(1)}`);
+    const last = tj.x[tj.t.length - 1];
+    pts.push(`${this.X(last[0]).toFixed(1)},${this.Y(last[1]).toFixed(1)}`);
+    return pts.join(' ');
+  }
+
+  // The polygon being placed: its vertices, the edge to the pointer (red where the pointer's
+  // vertex would be refused) and the edge that closes it.
+  drawDraft(g, sc) {
+    const d = this.draft;
+    const q = this.hover && this.h.snapPoint(clampPoint(sc, this.hover));
+    const refused = q && d.length && draftProblem(d, q);
+    const chain = q ? [...d, q] : d;
+    if (chain.length > 1) el('polyline', { class: 'a-draft' + (refused ? ' refused' : ''), points: chain.map((v) => `${this.X(v[0])},${this.Y(v[1])}`).join(' ') }, g);
+    if (chain.length > 2) el('line', { class: 'a-preview', x1: this.X(chain[chain.length - 1][0]), y1: this.Y(chain[chain.length - 1][1]), x2: this.X(d[0][0]), y2: this.Y(d[0][1]) }, g);
+    d.forEach((v, j) => el('circle', { class: 'a-draft-vertex' + (j === 0 && d.length >= 3 ? ' closes' : ''), cx: this.X(v[0]), cy: this.Y(v[1]), r: j === 0 && d.length >= 3 ? 7 : 4,
+      'data-testid': `draft-${j}` }, g));
   }
 
   handlesOf(sc, sel) {
@@ -169,29 +222,37 @@ export class Arena {
       if (!o) return [];
       if (o.shape === 'box') return corners(o.lower, o.upper);
       if (o.shape === 'ball') return [{ id: 'rim', p: [o.center[0] + o.radius, o.center[1]], cursor: 'ew' }];
+      if (o.shape === 'polygon') {
+        const n = o.vertices.length;
+        const mids = o.vertices.map((v, j) => { const w = o.vertices[(j + 1) % n]; return { id: `m${j}`, p: [(v[0] + w[0]) / 2, (v[1] + w[1]) / 2], cursor: 'copy' }; });
+        return [...mids, ...o.vertices.map((v, j) => ({ id: `v${j}`, p: v, cursor: 'move' }))];
+      }
     }
     return [];
   }
 
   onDown(e) {
+    if (e.button === 1) { this.startGesture(e, 'pan'); e.preventDefault(); return; }  // the middle button pans with any tool
     if (e.button !== 0) return;
     this.svg.focus({ preventScroll: true });
     const sc = this.h.getScenario();
+    if (!sc || !sc.state_space) return;
     const p = this.toWorld(e);
-    if (this.tool !== 'select') {
-      const lo = sc.state_space.lower, hi = sc.state_space.upper;
-      const inset = 0.01 * Math.max(hi[0] - lo[0], hi[1] - lo[1]);
-      const q = [Math.min(hi[0] - inset, Math.max(lo[0] + inset, p[0])), Math.min(hi[1] - inset, Math.max(lo[1] + inset, p[1]))];
-      this.h.addAt(this.tool, this.h.snapPoint(q));
-      return;
-    }
+    if (this.tool !== 'select') { this.startGesture(e, 'tool'); return; }  // a click adds, a drag pans
     const target = e.target.closest('[data-kind]');
-    if (!target) { this.h.select(null); return; }
+    if (!target) { this.h.select(null); this.startGesture(e, 'pan'); return; }
     const kind = target.getAttribute('data-kind');
     let sel = this.selection;
     let handle = null;
-    if (kind === 'handle') handle = target.getAttribute('data-handle');
-    else {
+    if (kind === 'handle') {
+      handle = target.getAttribute('data-handle');
+      if (handle[0] === 'v') {
+        const j = Number(handle.slice(1));
+        if (e.altKey) { this.h.deleteVertex(sel, j); return; }
+        sel = { ...sel, vertex: j };
+        this.h.select(sel);
+      }
+    } else {
       sel = { kind, index: target.hasAttribute('data-index') ? Number(target.getAttribute('data-index')) : undefined };
       this.h.select(sel);
     }
@@ -201,54 +262,193 @@ export class Arena {
     this.svg.setPointerCapture(e.pointerId);
     e.preventDefault();
   }
+  startGesture(e, kind) {
+    const [x, y] = this.local(e);
+    this.gesture = { kind, id: e.pointerId, x0: x, y0: y, x, y, moved: false, at: this.toWorld(e), shift: e.shiftKey };
+    this.svg.setPointerCapture(e.pointerId);
+  }
 
   onMove(e) {
-    const d = this.drag;
-    if (!d || e.pointerId !== d.id) return;
     const p = this.toWorld(e);
+    const gs = this.gesture;
+    if (gs && e.pointerId === gs.id) {
+      const [x, y] = this.local(e);
+      if (!gs.moved && Math.hypot(x - gs.x0, y - gs.y0) < 4) return;
+      gs.moved = true;
+      this.camera.panBy(x - gs.x, y - gs.y);
+      gs.x = x; gs.y = y;
+      this.svg.classList.add('panning');
+      this.render();
+      return;
+    }
+    const d = this.drag;
+    if (!d || e.pointerId !== d.id) {
+      this.h.readout(this.pointText(p));
+      if (this.draft) { this.hover = p; this.render(); }
+      return;
+    }
     let dx = p[0] - d.start[0], dy = p[1] - d.start[1];
     if (!d.moved) {
-      if (Math.hypot(dx, dy) * this.view.s < 2) return;
+      if (Math.hypot(dx, dy) * this.camera.s < 2) return;
       d.moved = true;
       this.h.beginEdit();
     }
     if (e.shiftKey) { if (Math.abs(dx) > Math.abs(dy)) dy = 0; else dx = 0; }
+    const edit = this.dragEdit(d, dx, dy, p);
+    if (!edit) return;
+    this.h.liveEdit((sc) => { const cur = pick(sc, d.sel); if (cur) edit(cur); });
+    this.h.readout(this.describe(d.sel, d.handle));
+  }
+
+  // What dragging `d` by (dx, dy) (the pointer at p) does to the dragged object, kept in the state
+  // space; null when the edit is refused (a polygon that would not be convex: the page says why).
+  dragEdit(d, dx, dy, p) {
+    const sc = this.h.getScenario();
     const sn = (v) => this.h.snapValue(v);
     const o = d.orig;
-    this.h.liveEdit((sc) => {
-      const cur = pick(sc, d.sel);
-      if (!cur) return;
-      if (d.sel.kind === 'start') {
-        cur[0] = sn(o[0] + dx); cur[1] = sn(o[1] + dy);
-      } else if (cur.shape === 'ball' || (cur.center && !cur.lower)) {
-        if (d.handle === 'rim') {
-          const q = [d.start[0] + dx, d.start[1] + dy];
-          cur.radius = Math.max(0.01, sn(Math.hypot(q[0] - o.center[0], q[1] - o.center[1])));
-        } else { cur.center = [sn(o.center[0] + dx), sn(o.center[1] + dy)]; }
-      } else if (cur.shape === 'polygon') {
-        cur.vertices = o.vertices.map((v) => [round(v[0] + dx), round(v[1] + dy)]);
-      } else if (cur.lower) {
-        if (!d.handle) {
-          const nx = sn(o.lower[0] + dx) - o.lower[0], ny = sn(o.lower[1] + dy) - o.lower[1];
-          cur.lower = [round(o.lower[0] + nx), round(o.lower[1] + ny), ...o.lower.slice(2)];
-          cur.upper = [round(o.upper[0] + nx), round(o.upper[1] + ny), ...o.upper.slice(2)];
-        } else {
-          const lo = [...o.lower], up = [...o.upper];
-          const min = 0.01;
-          if (d.handle[1] === 'l') lo[0] = Math.min(sn(o.lower[0] + dx), up[0] - min); else up[0] = Math.max(sn(o.upper[0] + dx), lo[0] + min);
-          if (d.handle[0] === 'l') lo[1] = Math.min(sn(o.lower[1] + dy), up[1] - min); else up[1] = Math.max(sn(o.upper[1] + dy), lo[1] + min);
-          cur.lower = lo.map(round); cur.upper = up.map(round);
-        }
+    if (d.sel.kind === 'start') {
+      const q = insidePoint(sc, [sn(o[0] + dx), sn(o[1] + dy)], o);
+      return (cur) => { cur[0] = round(q[0]); cur[1] = round(q[1]); };
+    }
+    if (o.shape === 'ball' || (o.center && !o.lower)) {
+      if (d.handle === 'rim') {
+        const q = [d.start[0] + dx, d.start[1] + dy];
+        const r = Math.min(Math.max(0.01, sn(Math.hypot(q[0] - o.center[0], q[1] - o.center[1]))), maxRadius(sc, o.center, o.radius));
+        return (cur) => { cur.radius = round(r); };
       }
-    });
+      const [bl, bh] = boundsOf(o);
+      const sh = clampShift(sc, [sn(o.center[0] + dx) - o.center[0], sn(o.center[1] + dy) - o.center[1]], bl, bh);
+      return (cur) => { cur.center = [round(o.center[0] + sh[0]), round(o.center[1] + sh[1]), ...o.center.slice(2)]; };
+    }
+    if (o.shape === 'polygon') return this.polygonEdit(d, o, dx, dy, p, sc);
+    if (!o.lower) return null;
+    if (!d.handle) {
+      const sh = clampShift(sc, [sn(o.lower[0] + dx) - o.lower[0], sn(o.lower[1] + dy) - o.lower[1]], o.lower, o.upper);
+      return (cur) => {
+        cur.lower = [round(o.lower[0] + sh[0]), round(o.lower[1] + sh[1]), ...o.lower.slice(2)];
+        cur.upper = [round(o.upper[0] + sh[0]), round(o.upper[1] + sh[1]), ...o.upper.slice(2)];
+      };
+    }
+    // a corner: handle[1] is its x side, handle[0] its y side ('l' lower, 'u' upper)
+    const lo = [...o.lower], up = [...o.upper];
+    const corner = [d.handle[1] === 'l' ? o.lower[0] : o.upper[0], d.handle[0] === 'l' ? o.lower[1] : o.upper[1]];
+    const q = clampPoint(sc, [sn(corner[0] + dx), sn(corner[1] + dy)], corner);
+    const min = 0.01;
+    if (d.handle[1] === 'l') lo[0] = Math.min(q[0], up[0] - min); else up[0] = Math.max(q[0], lo[0] + min);
+    if (d.handle[0] === 'l') lo[1] = Math.min(q[1], up[1] - min); else up[1] = Math.max(q[1], lo[1] + min);
+    return (cur) => { cur.lower = lo.map(round); cur.upper = up.map(round); };
+  }
+  // A polygon's drag: the whole body, one vertex ('v j'), or a new vertex after vertex j ('m j').
+  polygonEdit(d, o, dx, dy, p, sc) {
+    let vs;
+    if (!d.handle) {
+      const [bl, bh] = boundsOf(o);
+      const v0 = o.vertices[0];
+      const sh = clampShift(sc, [this.h.snapValue(v0[0] + dx) - v0[0], this.h.snapValue(v0[1] + dy) - v0[1]], bl, bh);
+      vs = o.vertices.map((v) => [round(v[0] + sh[0]), round(v[1] + sh[1])]);
+      return (cur) => { cur.vertices = vs; };
+    }
+    const j = Number(d.handle.slice(1));
+    vs = o.vertices.map((v) => [...v]);
+    if (d.handle[0] === 'v') vs[j] = clampPoint(sc, [this.h.snapValue(o.vertices[j][0] + dx), this.h.snapValue(o.vertices[j][1] + dy)], o.vertices[j]).map(round);
+    else vs.splice(j + 1, 0, this.h.snapPoint(clampPoint(sc, p)).map(round));
+    const why = polygonProblem(vs);
+    this.h.note(why ? `${why}: the vertex stays at its last convex position` : '');
+    return why ? null : (cur) => { cur.vertices = vs; };
   }
 
   onUp(e) {
+    const gs = this.gesture;
+    if (gs && e.pointerId === gs.id) {
+      this.gesture = null;
+      this.svg.classList.remove('panning');
+      if (this.svg.hasPointerCapture(e.pointerId)) this.svg.releasePointerCapture(e.pointerId);
+      if (!gs.moved && gs.kind === 'tool') this.toolClick(gs.at, [gs.x0, gs.y0]);
+      return;
+    }
     const d = this.drag;
     if (!d || e.pointerId !== d.id) return;
     this.drag = null;
     if (this.svg.hasPointerCapture(e.pointerId)) this.svg.releasePointerCapture(e.pointerId);
-    if (d.moved) this.h.endEdit();
+    if (!d.moved) return;
+    this.h.endEdit();
+    // a vertex added on an edge is the one selected
+    if (d.handle && d.handle[0] === 'm' && pick(this.h.getScenario(), d.sel).vertices.length > d.orig.vertices.length) {
+      this.h.select({ ...d.sel, vertex: Number(d.handle.slice(1)) + 1 });
+    }
+  }
+
+  // A click with an adding tool at world point p (screen point px): add the body there (inside
+  // the state space), or place the polygon's next vertex.
+  toolClick(p, px) {
+    const sc = this.h.getScenario();
+    if (this.tool !== 'polygon') { this.h.addAt(this.tool, this.h.snapPoint(insidePoint(sc, p))); return; }
+    const d = this.draft;
+    const onScreen = (v) => Math.hypot(this.X(v[0]) - px[0], this.Y(v[1]) - px[1]);
+    if (d.length >= 3 && onScreen(d[0]) <= 8) { this.closeDraft(); return; }
+    if (d.length && onScreen(d[d.length - 1]) <= 6) return;  // the second click of a double click
+    const q = this.h.snapPoint(clampPoint(sc, p)).map(round);
+    const why = draftProblem(d, q);
+    this.h.note(why ? `${why}: the vertex was not placed` : '');
+    if (!why) d.push(q);
+    this.render();
+  }
+  // The polygon tool: finish (Enter, the first vertex, a double click) or cancel (Escape) the
+  // polygon being placed; Backspace takes its last vertex back.
+  closeDraft() {
+    const d = this.draft;
+    if (!d) return;
+    const why = polygonProblem(d);
+    if (why) { this.h.note(why); return; }
+    this.draft = [];
+    this.h.note('');
+    this.h.addPolygon(d);
+  }
+  cancelDraft() {
+    if (!this.draft || !this.draft.length) return false;
+    this.draft = [];
+    this.h.note('');
+    this.render();
+    return true;
+  }
+  dropDraftVertex() {
+    if (!this.draft || !this.draft.length) return false;
+    this.draft.pop();
+    this.render();
+    return true;
+  }
+
+  onWheel(e) {
+    e.preventDefault();
+    const [x, y] = this.local(e);
+    const k = e.deltaMode === 1 ? 0.05 : e.deltaMode === 2 ? 1 : 0.002;
+    this.camera.zoomAt(x, y, Math.exp(-e.deltaY * k));
+    this.render();
+    this.h.readout(this.drag ? this.describe(this.drag.sel, this.drag.handle) : this.pointText(this.toWorld(e)));
+  }
+  onContextMenu(e) {
+    const t = e.target.closest('[data-handle]');
+    if (!t || t.getAttribute('data-handle')[0] !== 'v') return;
+    e.preventDefault();
+    this.h.deleteVertex(this.selection, Number(t.getAttribute('data-handle').slice(1)));
+  }
+
+  // The readout: a point, or the dragged object's numbers, in state units, to the pixel's
+  // precision.
+  num(v) { return v.toFixed(Math.min(6, Math.max(0, Math.ceil(Math.log10(this.camera.s))))); }
+  pointText(p) { return `x1 ${this.num(p[0])}  x2 ${this.num(p[1])}`; }
+  describe(sel, handle) {
+    const o = pick(this.h.getScenario(), sel);
+    if (!o) return '';
+    const pt = (v) => `(${this.num(v[0])}, ${this.num(v[1])})`;
+    if (sel.kind === 'start') return `T${sel.index + 1} at ${pt(o)}`;
+    const name = sel.kind === 'target' ? 'target' : o.id || `obstacle ${sel.index}`;
+    if (o.shape === 'ball') return `${name}: centre ${pt(o.center)}, radius ${this.num(o.radius)}`;
+    if (o.shape === 'polygon') {
+      const j = handle && handle[0] === 'v' ? Number(handle.slice(1)) : handle ? Number(handle.slice(1)) + 1 : -1;
+      return j >= 0 && o.vertices[j] ? `${name}: vertex ${j + 1} at ${pt(o.vertices[j])}` : `${name}: vertex 1 at ${pt(o.vertices[0])}`;
+    }
+    return `${name}: lower ${pt(o.lower)}, upper ${pt(o.upper)}`;
   }
 }
 
@@ -278,3 +478,13 @@ export function pick(sc, sel) {
   return null;
 }
 export function round(v) { return Math.round(v * 1e6) / 1e6; }
+// params.robot.radius, 0 when absent.
+function robotRadius(sc) {
+  const r = sc.params && sc.params.robot && sc.params.robot.radius;
+  return typeof r === 'number' && r > 0 ? r : 0;
+}
+// The smallest of 1, 2 or 5 times a power of ten that is at least x.
+function niceStep(x) {
+  const p = Math.pow(10, Math.floor(Math.log10(x)));
+  return [1, 2, 5, 10].map((m) => m * p).find((v) => v >= x * (1 - 1e-9));
+}

@@ -6,7 +6,7 @@ import { arena } from './views.js';
 import { persist } from './persistence.js';
 import { editEnded, scheduleSynthesis } from './scheduler.js';
 import { clearResult } from './results.js';
-import { renderSelection, validateSelection } from './panels/selection.js';
+import { followSelection, renderSelection, validateSelection } from './panels/selection.js';
 import { renderParams } from './panels/parameters.js';
 
 export function markEdit() {
@@ -50,8 +50,10 @@ export function redo() {
   restore(state.redo.pop());
 }
 // An undo or redo across a load (another name) is a load too: the result drawn is not its.
+// The selection stays on its object (or clears when the step removed it).
 function restore(sc) {
   const another = sc.name !== state.scenario.name;
+  if (another) state.selection = null; else followSelection(state.scenario, sc);
   state.scenario = sc;
   if (another) { state.loadVersion = state.version + 1; clearResult(); }
   afterChange();

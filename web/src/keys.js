@@ -1,9 +1,11 @@
-// Keyboard shortcuts: undo and redo, Delete, Space to play, arrows to scrub, Esc, tool keys.
+// Keyboard shortcuts: undo and redo, Delete, Space to play, arrows to scrub, Esc, tool keys; the
+// polygon tool's Enter (finish), Escape (cancel) and Backspace (take the last vertex back).
 import { state, tMax } from './state.js';
 import { redo, undo } from './history.js';
 import { select } from './panels/selection.js';
 import { setTime, togglePlay } from './playback.js';
 import { deleteSelection, setTool } from './tools.js';
+import { arena } from './views.js';
 
 function isTyping(e) {
   const t = e.target;
@@ -16,6 +18,8 @@ export function wireKeys() {
     if (mod && (e.key === 'y' || e.key === 'Y')) { if (isTyping(e)) return; e.preventDefault(); redo(); return; }
     if (isTyping(e) || mod || e.altKey) return;
     const onSlider = e.target && e.target.type === 'range' && e.target.id !== 'time';
+    if (e.key === 'Enter' && arena.draft && arena.draft.length) { e.preventDefault(); arena.closeDraft(); return; }
+    if ((e.key === 'Delete' || e.key === 'Backspace') && arena.dropDraftVertex()) { e.preventDefault(); return; }
     if (e.key === 'Delete' || e.key === 'Backspace') { if (state.selection) { e.preventDefault(); deleteSelection(); } return; }
     // Space plays / pauses everywhere but on a button that Space would press (tabs and the play button excepted)
     if (e.key === ' ' && !(e.target && e.target.tagName === 'BUTTON' && e.target.getAttribute('role') !== 'tab' && e.target.id !== 'btn-play')) {
@@ -27,8 +31,9 @@ export function wireKeys() {
       const d = (e.shiftKey ? tm / 1000 : tm / 100) * (e.key === 'ArrowLeft' ? -1 : 1);
       setTime(state.time + d); return;
     }
-    if (e.key === 'Escape') { setTool('select'); select(null); return; }
-    const toolKeys = { b: 'box', d: 'disc', s: 'start', t: 'target' };
+    if (e.key === 'Escape') { if (!arena.cancelDraft()) { setTool('select'); select(null); } return; }
+    if (e.key === 'f' && e.target.tagName !== 'INPUT') { arena.fitView(); return; }
+    const toolKeys = { b: 'box', d: 'disc', p: 'polygon', s: 'start', t: 'target' };
     if (toolKeys[e.key] && e.target.tagName !== 'INPUT') setTool(toolKeys[e.key]);
   });
 }

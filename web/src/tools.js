@@ -1,14 +1,17 @@
-// The toolbar's arena tools: select, add a box, a disc or a start, move the target; snapping;
-// deleting the selection.
+// The toolbar's arena tools: select, add a box, a disc, a polygon or a start, move the target;
+// snapping; deleting the selection (or the selected vertex of a polygon).
 import { state } from './state.js';
 import { $ } from './util.js';
 import { round } from './arena.js';
+import { clampShift } from './bounds.js';
+import { polygonProblem } from './polygon.js';
 import { arena } from './views.js';
+import { setNote } from './note.js';
 import { commit } from './history.js';
 import { select } from './panels/selection.js';
 
 export function setTool(tool) {
-  arena.tool = tool;
+  arena.setTool(tool);
   document.querySelectorAll('[data-tool]').forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.tool === tool)));
   $('arena').style.cursor = tool === 'select' ? '' : 'crosshair';
 }
@@ -23,16 +26,23 @@ function uniqueId(prefix) {
   while (ids.has(`${prefix}-${k}`)) k++;
   return `${prefix}-${k}`;
 }
+function addObstacle(o) {
+  commit((s) => { s.obstacles = s.obstacles || []; s.obstacles.push(o); });
+  select({ kind: 'obstacle', index: state.scenario.obstacles.length - 1 });
+}
+// A body of half-size h centred at p, moved to lie inside the state space.
+function centredBox(p, h) {
+  const sh = clampShift(state.scenario, [0, 0], [p[0] - h, p[1] - h], [p[0] + h, p[1] + h]);
+  return [[p[0] + sh[0] - h, p[1] + sh[1] - h].map(round), [p[0] + sh[0] + h, p[1] + sh[1] + h].map(round)];
+}
 export function addAt(tool, p) {
   const sc = state.scenario;
   if (tool === 'box') {
-    const id = uniqueId('box');
-    commit((s) => { s.obstacles = s.obstacles || []; s.obstacles.push({ id, shape: 'box', lower: [round(p[0] - 0.25), round(p[1] - 0.25)], upper: [round(p[0] + 0.25), round(p[1] + 0.25)] }); });
-    select({ kind: 'obstacle', index: sc.obstacles.length - 1 });
+    const [lower, upper] = centredBox(p, 0.25);
+    addObstacle({ id: uniqueId('box'), shape: 'box', lower, upper });
   } else if (tool === 'disc') {
-    const id = uniqueId('disc');
-    commit((s) => { s.obstacles = s.obstacles || []; s.obstacles.push({ id, shape: 'ball', center: [p[0], p[1]], radius: 0.3 }); });
-    select({ kind: 'obstacle', index: sc.obstacles.length - 1 });
+    const [lower] = centredBox(p, 0.3);
+    addObstacle({ id: uniqueId('disc'), shape: 'ball', center: [round(lower[0] + 0.3), round(lower[1] + 0.3)], radius: 0.3 });
   } else if (tool === 'start') {
     const n = sc.starts.length ? sc.starts[0].length : 2;
     commit((s) => { const st = [p[0], p[1]]; while (st.length < n) st.push(0); s.starts.push(st); });
@@ -48,9 +58,25 @@ export function addAt(tool, p) {
   }
   setTool('select');
 }
+// The polygon tool's finished polygon (convex: the arena refuses any other).
+export function addPolygon(vertices) {
+  addObstacle({ id: uniqueId('polygon'), shape: 'polygon', vertices });
+  setTool('select');
+}
+// Removes vertex j of the polygon `sel` selects, keeping at least three.
+export function deleteVertex(sel, j) {
+  const o = sel && sel.kind === 'obstacle' && state.scenario.obstacles[sel.index];
+  if (!o || o.shape !== 'polygon') return;
+  const vs = o.vertices.filter((_, k) => k !== j);
+  const why = polygonProblem(vs);
+  if (why) { setNote(`vertex ${j + 1} was not deleted: ${why}`); return; }
+  commit((s) => { s.obstacles[sel.index].vertices = vs; });
+  select({ ...sel, vertex: undefined });
+}
 export function deleteSelection() {
   const sel = state.selection;
   if (!sel || sel.kind === 'target') return;
+  if (sel.vertex !== undefined) { deleteVertex(sel, sel.vertex); return; }
   commit((s) => { if (sel.kind === 'obstacle') s.obstacles.splice(sel.index, 1); else s.starts.splice(sel.index, 1); });
   select(null);
 }

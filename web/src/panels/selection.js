@@ -5,14 +5,50 @@ import { $ } from '../util.js';
 import { pick } from '../arena.js';
 import { arena } from '../views.js';
 import { commit, updateHistoryButtons } from '../history.js';
+import { polygonProblem } from '../polygon.js';
+import { setNote } from '../note.js';
 
+// An obstacle's id (the codec's default when it has none: "obstacle-k").
+const idOf = (o, k) => (o && o.id) || `obstacle-${k}`;
+const same = (a, b) => JSON.stringify(a) === JSON.stringify(b);
+
+// The selection after an edit that keeps every index (a move, a field, a drag): still on its
+// object, with that object's id; cleared when it is gone.
 export function validateSelection() {
   const s = state.selection;
-  if (s && !pick(state.scenario, s)) state.selection = null;
+  if (s && !pick(state.scenario, s)) { state.selection = null; return; }
+  if (s && s.kind === 'obstacle') s.id = idOf(state.scenario.obstacles[s.index], s.index);
+  if (s && s.vertex !== undefined && !(pick(state.scenario, s).vertices || [])[s.vertex]) s.vertex = undefined;
+}
+// The selection across an undo or redo from scenario `before` to `after`: the same object, an
+// obstacle by its id, else (a start, or an obstacle whose id the step changed) by lining the two
+// lists up (a step adds, removes or changes one item, or loads another scenario); null when the
+// object is not in `after`.
+export function followSelection(before, after) {
+  const s = state.selection;
+  if (!s || s.kind === 'target') return;
+  const list = (sc) => (s.kind === 'obstacle' ? sc.obstacles : sc.starts) || [];
+  const a = list(before), b = list(after);
+  let k = -1;
+  if (s.kind === 'obstacle') k = b.findIndex((o, j) => idOf(o, j) === s.id && o.id !== undefined);
+  if (k < 0) k = alignedIndex(a, b, s.index);
+  state.selection = k < 0 ? null : { ...s, index: k };
+  if (k >= 0 && (a[s.index].vertices || []).length !== (b[k].vertices || []).length) state.selection.vertex = undefined;
+}
+// Where item i of list a stands in list b, b being a with one run of items changed: the common
+// head and tail keep their items; an item in between is the same only where the lengths agree.
+function alignedIndex(a, b, i) {
+  let head = 0;
+  while (head < a.length && head < b.length && same(a[head], b[head])) head++;
+  let tail = 0;
+  while (tail < a.length - head && tail < b.length - head && same(a[a.length - 1 - tail], b[b.length - 1 - tail])) tail++;
+  if (i < head) return i;
+  if (i >= a.length - tail) return i + b.length - a.length;
+  return a.length === b.length ? i : -1;
 }
 export function select(sel) {
   state.selection = sel;
-  arena.selection = sel;
+  validateSelection();
   updateHistoryButtons();
   arena.render(); renderSelection();
 }
@@ -43,6 +79,14 @@ export function renderSelection() {
   const obj = sc && pick(sc, sel);
   if (!obj) { box.innerHTML = '<p class="hint">Click an obstacle, the target or a start; drag to move, drag a handle to resize.</p>'; return; }
   const set = (path, v) => commit((s) => { const o = pick(s, sel); path(o, v); });
+  // a vertex typed in: refused, with the reason, where the polygon would not be convex
+  const setVertex = (j, k, x) => {
+    const vs = obj.vertices.map((v) => [...v]);
+    vs[j][k] = x;
+    const why = polygonProblem(vs);
+    setNote(why ? `vertex ${j + 1} was not changed: ${why}` : '');
+    if (why) renderSelection(); else set((o) => { o.vertices = vs; });
+  };
   const errorsFor = (prefix) => state.errors.filter((e) => (e.pointer || '').startsWith(prefix));
   let prefix = '';
   if (sel.kind === 'obstacle') {
@@ -58,7 +102,13 @@ export function renderSelection() {
       propRow(box, 'center', obj.center.map((v, k) => numInput(v, (x) => set((o) => { o.center[k] = x; }), `center x${k + 1}`)));
       propRow(box, 'radius', [numInput(obj.radius, (x) => set((o) => { o.radius = x; }), 'radius')]);
     } else if (obj.shape === 'polygon') {
-      obj.vertices.forEach((vx, j) => propRow(box, `vertex ${j}`, vx.map((v, k) => numInput(v, (x) => set((o) => { o.vertices[j][k] = x; }), `vertex ${j} x${k + 1}`))));
+      obj.vertices.forEach((vx, j) => {
+        propRow(box, `vertex ${j + 1}`, vx.map((v, k) => numInput(v, (x) => setVertex(j, k, x), `vertex ${j + 1} x${k + 1}`)));
+        if (sel.vertex === j) box.lastChild.classList.add('on');
+      });
+      const h2 = document.createElement('p'); h2.className = 'hint';
+      h2.textContent = 'drag a vertex to move it, an edge\'s middle to add one; Alt+click, right-click or Delete on a selected vertex removes it';
+      box.appendChild(h2);
     }
   } else if (sel.kind === 'target') {
     prefix = '/target';

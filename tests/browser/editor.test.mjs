@@ -1,7 +1,8 @@
 // The arena editor in a real browser (harness.mjs): zoom about the cursor, pan and fit; edits
 // kept in the state space; the polygon tool and a polygon's vertex handles; the robot's radius;
-// the pointer's coordinates; the selection kept on its object across undo and redo. Real mouse
-// and keyboard through playwright. Run: FUNNELRAS_BIN=build/server/funnelras node --test tests/browser/
+// the pointer's coordinates; the selection kept on its object across undo and redo; the side
+// panel as one scroll area of collapsible groups, and the example picker naming the design. Real
+// mouse and keyboard through playwright. Run: FUNNELRAS_BIN=build/server/funnelras node --test tests/browser/
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
@@ -241,6 +242,7 @@ test('the polygon tool places a convex polygon in one undo step; its vertex hand
 test("the robot's radius is drawn around each start and, on demand, along each path; the readout follows the pointer and the dragged object", async () => {
   const page = await paperFig();
   assert.equal(await page.locator('[data-testid^="robot-"]').count(), 0, 'a point robot has no disc');
+  await page.click('details[data-group=robot] > summary');
   await page.fill('#p-robot-radius', '0.1');
   await page.press('#p-robot-radius', 'Enter');
   await settled(page);
@@ -330,4 +332,59 @@ test('the selection stays on its object across undo and redo, by obstacle id or 
   await settled(page);
   assert.equal(await selected(page), 'obstacle-0');
   await done(page);
+});
+
+test('the side panel is one scroll area: Selection and Runs in view at 1440×900, nothing over a row, groups fold and are remembered; the picker names the design', async () => {
+  const page = await openPage();
+  await page.evaluate(() => localStorage.removeItem('funnelras.param-groups.v1'));   // the groups open at first
+  await page.setViewportSize({ width: 1440, height: 900 });
+  await page.reload();
+  await pickExample(page, 'paper-fig');
+  const picked = () => page.$eval('#example-picker', (s) => s.selectedOptions[0].textContent);
+  assert.equal(await picked(), 'paper-fig');
+  // one scroll area: the parameters do not scroll on their own
+  assert.equal(await page.$eval('#params', (e) => getComputedStyle(e).overflowY), 'visible');
+  const side = await page.locator('aside.side').boundingBox();
+  for (const name of ['Selection', 'Runs']) {
+    const b = await page.locator('aside.side > details > summary', { hasText: name }).boundingBox();
+    assert.ok(b.y >= side.y && b.y + b.height <= side.y + side.height, `${name} at ${b.y} in ${side.y}..${side.y + side.height}`);
+  }
+  assert.ok(await page.locator('#runs tbody tr').first().isVisible());
+  // nothing covers a row: the middle of each shown field is the field itself
+  const covered = await page.evaluate(() => [...document.querySelectorAll('#params .prow input[type=number], #params .prow select')]
+    .filter((i) => i.checkVisibility() && i.getBoundingClientRect().bottom < document.querySelector('aside.side').getBoundingClientRect().bottom)
+    .filter((i) => { const r = i.getBoundingClientRect(); return document.elementFromPoint(r.x + r.width / 2, r.y + r.height / 2) !== i; })
+    .map((i) => i.id));
+  assert.deepEqual(covered, []);
+  const reset = await page.locator('#btn-defaults').boundingBox();
+  for (const row of await page.locator('#params .prow').all()) {
+    const r = await row.boundingBox();
+    if (r) assert.ok(r.y >= reset.y + reset.height || r.y + r.height <= reset.y, 'Reset all to defaults lies over a row');
+  }
+  await page.screenshot({ path: path.join(OUT, 'editor-side-1440.png') });
+  // a group folds, says what it holds that is changed, and stays as the reader left it
+  await page.click('details[data-group=funnel] > summary');
+  assert.equal(await page.locator('#p-funnel-decay').isVisible(), false);
+  await page.evaluate(() => { const n = document.getElementById('p-funnel-decay'); n.value = '0.8'; n.dispatchEvent(new Event('change', { bubbles: true })); });
+  await settled(page);
+  assert.match(await page.locator('details[data-group=funnel] > summary').textContent(), /1 changed/);
+  // a closed group with an error opens to show it
+  await page.evaluate(() => { const n = document.getElementById('p-robot-radius'); n.value = '-1'; n.dispatchEvent(new Event('change', { bubbles: true })); });
+  await settled(page);
+  await page.waitForFunction(() => document.querySelector('details[data-group=robot]').open);
+  assert.ok(await page.locator('[data-error-for="/params/robot/radius"]').isVisible());
+  await key(page, 'Control+z');
+  await settled(page);
+  await page.reload();
+  await settled(page);
+  assert.equal(await page.$eval('details[data-group=funnel]', (d) => d.open), false);
+  assert.equal(await page.$eval('details[data-group=robot]', (d) => d.open), true);
+  // the picker names each design loaded, and picking the one shown loads it again
+  await pickExample(page, 'task2');
+  assert.equal(await picked(), 'task2');
+  await pickExample(page, 'task2');
+  assert.equal(await picked(), 'task2');
+  await page.close();
+  assert.deepEqual(consoleErrors.filter((e) => !/422/.test(e)), []);
+  consoleErrors.length = 0;
 });

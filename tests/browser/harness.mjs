@@ -94,9 +94,14 @@ export const scenario = (page) => page.evaluate(() => window.__funnelras.getScen
 // Loads an example through the picker and waits until it is drawn.
 export async function pickExample(page, name) {
   const v = await page.evaluate(() => window.__funnelras.version);
-  await page.selectOption('#example-picker', name);
+  await page.selectOption('#example-picker', { value: name });  // by value: the first option is labelled with the design's name
   await page.waitForFunction((old) => window.__funnelras.version > old, v);
   await settled(page);
+}
+
+// Opens a group of the parameters panel (most are closed at first) so its fields can be typed in.
+export async function openParamGroup(page, group) {
+  await page.$eval(`#params details[data-group="${group}"]`, (d) => { d.open = true; });
 }
 
 export async function centerOf(page, testid) {

@@ -7,7 +7,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { OUT, abortedRequests, base, centerOf, consoleErrors, drag, openPage, pickExample, root, scenario, settled, useServerAndBrowser } from './harness.mjs';
+import { OUT, abortedRequests, base, centerOf, consoleErrors, drag, openPage, openParamGroup, pickExample, root, scenario, settled, useServerAndBrowser } from './harness.mjs';
 
 const BUDGET_MS = 2500;
 useServerAndBrowser(['--budget-ms', String(BUDGET_MS)]);
@@ -136,6 +136,7 @@ test('a long status line wraps in its column: the page is never wider than the v
     await page.setViewportSize({ width: w, height: h });
     await page.locator('#arena').focus();  // a focused field keeps its text through a load
     await pickExample(page, 'paper-fig');
+    await openParamGroup(page, 'adaptation');
     await page.fill('#p-adaptation-mu', '10');
     await page.press('#p-adaptation-mu', 'Enter');
     await settled(page);

@@ -4,7 +4,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { OUT, base, centerOf, consoleErrors, drag, openPage, pickExample, scenario, settled, useServerAndBrowser } from './harness.mjs';
+import { OUT, base, centerOf, consoleErrors, drag, openPage, openParamGroup, pickExample, scenario, settled, useServerAndBrowser } from './harness.mjs';
 
 useServerAndBrowser();
 const freshPaperFig = (page) => pickExample(page, 'paper-fig');
@@ -124,6 +124,7 @@ test('toolbar adds a box, a disc and a start; Delete removes; a fast drag does n
 test("a bad value shows the server's error next to its field", async () => {
   const page = await openPage();
   await freshPaperFig(page);
+  await openParamGroup(page, 'adaptation');
   await page.fill('#p-adaptation-mu', '10');
   await page.press('#p-adaptation-mu', 'Enter');
   await settled(page);

@@ -7,7 +7,7 @@ import { $, download } from './util.js';
 import { arena, createViews, presetTube, tubePng, tubeReady } from './views.js';
 import { setStatus } from './status.js';
 import { redrawResult } from './results.js';
-import { afterChange, beginEdit, commit, endEdit, liveEdit, loadScenario, redo, undo } from './history.js';
+import { afterChange, beginEdit, commit, endEdit, liveEdit, loadScenario, redo, scenarioName, undo } from './history.js';
 import { followFragment, fromFragment, fromStorage, share, warnDamagedLink } from './persistence.js';
 import { select } from './panels/selection.js';
 import { buildParams } from './panels/parameters.js';
@@ -54,7 +54,7 @@ $('example-picker').addEventListener('change', async (e) => {
     if (!res.ok) throw new Error(`HTTP ${res.status}`);
     loadScenario(await res.json());
   } catch (err) { setStatus(`could not load example ${name}: ${err.message}`, true); }
-  e.target.value = '';  // a load action: picking the same example again reloads it
+  e.target.value = '';  // back to the hidden first option, which names the design: picking the same example again reloads it
 });
 window.addEventListener('hashchange', followFragment);
 $('link-warning').querySelector('button').addEventListener('click', () => { $('link-warning').hidden = true; });
@@ -64,7 +64,8 @@ async function start() {
   setTool('select');
   const list = fetch('/api/v1/examples').then((r) => r.json()).then((ex) => {
     const p = $('example-picker');
-    p.innerHTML = '<option value="">choose…</option>';
+    p.innerHTML = '<option value="" hidden></option>';
+    p.options[0].textContent = scenarioName();
     for (const x of ex) { const o = document.createElement('option'); o.value = x.name; o.textContent = x.name; o.title = x.description || ''; p.appendChild(o); }
   }).catch(() => {});
   // a share link, else the last design, else paper-fig; a damaged link opens the one it would

@@ -4,6 +4,7 @@ import { state } from './state.js';
 import { $ } from './util.js';
 import { arena } from './views.js';
 import { renderSelection } from './panels/selection.js';
+import { openGroupOf } from './panels/parameters.js';
 
 export function markPointer(pointer) {
   const m = pointer.match(/^\/(obstacles|starts)\/(\d+)/);
@@ -21,7 +22,13 @@ export function showErrors(errors) {
     const pm = p.match(/^\/params\/([^/]+)(?:\/([^/]+))?/);
     if (pm) {
       const slot = document.querySelector(`[data-error-for="/params/${pm[1]}/${pm[2] || ''}"]`);
-      if (slot) { slot.textContent = e.message; slot.closest('.prow').classList.add('has-error'); continue; }
+      if (slot) {
+        slot.textContent = e.message;
+        const row = slot.closest('.prow');
+        if (row) row.classList.add('has-error');
+        openGroupOf(slot);
+        continue;
+      }
       general.push(text); continue;
     }
     const om = p.match(/^\/(obstacles|starts)\/(\d+)/);

@@ -32,12 +32,15 @@ export function endEdit() {
   editEnded();
 }
 export function afterChange() {
-  document.title = `${(state.scenario && state.scenario.name) || 'untitled'} · FunnelRAS studio`;
+  document.title = `${scenarioName()} · FunnelRAS studio`;
+  // the example picker shows the design loaded (its first, hidden option), not a prompt
+  $('example-picker').options[0].textContent = scenarioName();
   updateHistoryButtons();
   validateSelection();
   arena.render(); renderSelection(); renderParams();
   markEdit();
 }
+export const scenarioName = () => (state.scenario && state.scenario.name) || 'untitled';
 export function undo() {
   if (state.editBase) endEdit();
   if (!state.undo.length) return;

@@ -1,5 +1,5 @@
-// The parameters panel: a row per parameter of params.js (slider, number, reset to default),
-// each with its error slot.
+// The parameters panel: a collapsible group per section of params.js, a row per parameter
+// (slider, number, reset to default), each with its error slot.
 import { PARAM_GROUPS, toSlider, fromSlider, defaultOf } from '../params.js';
 import { state } from '../state.js';
 import { $ } from '../util.js';
@@ -13,14 +13,31 @@ function setParam(group, name, v, live) {
   const m = (s) => { s.params = s.params || {}; s.params[group] = s.params[group] || {}; s.params[group][name] = v; };
   if (live) { beginEdit(); liveEdit(m); } else if (state.editBase) { m(state.scenario); endEdit(); markEdit(); } else commit(m);
 }
+// Which groups are open: the reader's last choice in this browser, else OPEN_BY_DEFAULT, so that
+// the selection and the runs stay in view below them on a laptop screen.
+const OPEN_BY_DEFAULT = new Set(['funnel', 'controller']);
+const GROUPS_KEY = 'funnelras.param-groups.v1';
+function openGroups() {
+  try { const v = JSON.parse(localStorage.getItem(GROUPS_KEY)); if (Array.isArray(v)) return new Set(v); } catch { /* below */ }
+  return OPEN_BY_DEFAULT;
+}
+function keepOpenGroups() {
+  const open = [...document.querySelectorAll('#params details.pgroup[open]')].map((d) => d.dataset.group);
+  try { localStorage.setItem(GROUPS_KEY, JSON.stringify(open)); } catch { /* storage full or disabled */ }
+}
 export function buildParams() {
   const root = $('params');
   root.innerHTML = '';
+  const open = openGroups();
   for (const g of PARAM_GROUPS) {
-    const sec = document.createElement('fieldset');
+    const sec = document.createElement('details');
     sec.className = 'pgroup';
-    sec.style.border = '0'; sec.style.padding = '0'; sec.style.margin = '0';
-    const h = document.createElement('h3'); h.textContent = g.title; sec.appendChild(h);
+    sec.dataset.group = g.group;
+    sec.open = open.has(g.group);
+    sec.addEventListener('toggle', keepOpenGroups);
+    const h = document.createElement('summary'); h.textContent = g.title;
+    const mark = document.createElement('span'); mark.className = 'pgroup-changed'; h.appendChild(mark);
+    sec.appendChild(h);
     for (const f of g.fields) {
       const row = document.createElement('div');
       row.className = 'prow';
@@ -85,4 +102,11 @@ export function renderParams() {
     row.classList.toggle('is-default', v === def);
     row.classList.toggle('changed', v !== def);
   }
+  // a group says how many of its values differ from their defaults, so a closed one hides none
+  for (const sec of document.querySelectorAll('#params details.pgroup')) {
+    const n = sec.querySelectorAll('.prow.changed').length;
+    sec.querySelector('.pgroup-changed').textContent = n ? ` · ${n} changed` : '';
+  }
 }
+// Opens the group of a parameter that has an error, so the error is seen.
+export function openGroupOf(row) { const sec = row.closest('details.pgroup'); if (sec) sec.open = true; }

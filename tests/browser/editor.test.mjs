@@ -136,6 +136,20 @@ test('drags stay in the state space: a body, a start, a corner and a rim stop at
   await settled(page);
   sc = await scenario(page);
   assert.deepEqual(sc.starts[2].slice(0, 2), [0.05, 4.95]);
+  // the target tool and a new box, clicked near a face, place the body inside
+  await page.click('button[data-tool=target]');
+  let q = sp.screen([4.98, 0.02]);
+  await page.mouse.click(q.x, q.y);
+  await settled(page);
+  sc = await scenario(page);
+  assert.deepEqual([sc.target.lower, sc.target.upper], [[4, 0], [5, 0.5]]);   // 1 wide since its corner was dragged
+  await page.click('button[data-tool=box]');
+  q = sp.screen([2.0, 4.98]);
+  await page.mouse.click(q.x, q.y);
+  await settled(page);
+  sc = await scenario(page);
+  assert.equal(sc.obstacles[3].upper[1], 5);
+  assert.ok(Math.abs(sc.obstacles[3].lower[1] - 4.5) < 1e-9);
   assert.equal(await page.locator('#arena-error').isHidden(), true);
   await page.screenshot({ path: path.join(OUT, 'editor-clamped.png') });
   for (const o of sc.obstacles) {

@@ -32,6 +32,12 @@ export function clampShift(sc, [dx, dy], blo, bhi) {
   const d = [dx, dy];
   return [0, 1].map((k) => clamp(d[k], Math.min(0, lo[k] - blo[k]), Math.max(0, hi[k] - bhi[k])));
 }
+// The shift that moves a new body with bounding box [blo, bhi] into the state space (its lower
+// faces on the space's where it is larger than the space).
+export function placeShift(sc, blo, bhi) {
+  const [lo, hi] = space(sc);
+  return [0, 1].map((k) => (blo[k] < lo[k] ? lo[k] - blo[k] : bhi[k] > hi[k] ? Math.max(hi[k] - bhi[k], lo[k] - blo[k]) : 0));
+}
 // The largest radius a disc centred at c may take in the state space (at least `r0`, its radius
 // before the edit).
 export function maxRadius(sc, c, r0) {

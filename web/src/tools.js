@@ -3,7 +3,7 @@
 import { state } from './state.js';
 import { $ } from './util.js';
 import { round } from './arena.js';
-import { clampShift } from './bounds.js';
+import { placeShift } from './bounds.js';
 import { polygonProblem } from './polygon.js';
 import { arena } from './views.js';
 import { setNote } from './note.js';
@@ -30,18 +30,19 @@ function addObstacle(o) {
   commit((s) => { s.obstacles = s.obstacles || []; s.obstacles.push(o); });
   select({ kind: 'obstacle', index: state.scenario.obstacles.length - 1 });
 }
-// A body of half-size h centred at p, moved to lie inside the state space.
-function centredBox(p, h) {
-  const sh = clampShift(state.scenario, [0, 0], [p[0] - h, p[1] - h], [p[0] + h, p[1] + h]);
-  return [[p[0] + sh[0] - h, p[1] + sh[1] - h].map(round), [p[0] + sh[0] + h, p[1] + sh[1] + h].map(round)];
+// A box of half-sizes [hx, hy] centred at p, moved to lie inside the state space.
+function centredBox(p, [hx, hy]) {
+  const [lo, up] = [[p[0] - hx, p[1] - hy], [p[0] + hx, p[1] + hy]];
+  const sh = placeShift(state.scenario, lo, up);
+  return [[lo[0] + sh[0], lo[1] + sh[1]].map(round), [up[0] + sh[0], up[1] + sh[1]].map(round)];
 }
 export function addAt(tool, p) {
   const sc = state.scenario;
   if (tool === 'box') {
-    const [lower, upper] = centredBox(p, 0.25);
+    const [lower, upper] = centredBox(p, [0.25, 0.25]);
     addObstacle({ id: uniqueId('box'), shape: 'box', lower, upper });
   } else if (tool === 'disc') {
-    const [lower] = centredBox(p, 0.3);
+    const [lower] = centredBox(p, [0.3, 0.3]);
     addObstacle({ id: uniqueId('disc'), shape: 'ball', center: [round(lower[0] + 0.3), round(lower[1] + 0.3)], radius: 0.3 });
   } else if (tool === 'start') {
     const n = sc.starts.length ? sc.starts[0].length : 2;
@@ -49,9 +50,9 @@ export function addAt(tool, p) {
     select({ kind: 'start', index: sc.starts.length - 1 });
   } else if (tool === 'target') {
     commit((s) => {
-      const w = s.target.upper[0] - s.target.lower[0], h = s.target.upper[1] - s.target.lower[1];
-      s.target.lower = [round(p[0] - w / 2), round(p[1] - h / 2), ...s.target.lower.slice(2)];
-      s.target.upper = [round(p[0] + w / 2), round(p[1] + h / 2), ...s.target.upper.slice(2)];
+      const [lower, upper] = centredBox(p, [0, 1].map((k) => (s.target.upper[k] - s.target.lower[k]) / 2));
+      s.target.lower = [...lower, ...s.target.lower.slice(2)];
+      s.target.upper = [...upper, ...s.target.upper.slice(2)];
       delete s.target.eta;
     });
     select({ kind: 'target' });

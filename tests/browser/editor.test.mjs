@@ -234,6 +234,7 @@ test('the polygon tool places a convex polygon in one undo step; its vertex hand
     assert.equal((await scenario(page)).obstacles[n0].vertices.length, expect);
   }
   assert.deepEqual((await scenario(page)).obstacles[n0].vertices, poly.vertices);
+  assert.equal(await note(page).isHidden(), true, 'the next edit takes the refusal away');
   await key(page, 'Control+z');
   await settled(page);
   assert.equal((await scenario(page)).obstacles.length, n0);

@@ -8,8 +8,10 @@ import { editEnded, scheduleSynthesis } from './scheduler.js';
 import { clearResult } from './results.js';
 import { followSelection, renderSelection, validateSelection } from './panels/selection.js';
 import { renderParams } from './panels/parameters.js';
+import { setNote } from './note.js';
 
 export function markEdit() {
+  setNote('');  // a refusal's reason goes with the next edit that is made
   state.version++;
   probe.editAt.set(state.version, performance.now());
   persist();

@@ -97,10 +97,23 @@ test('the wheel zooms about the cursor, a drag on empty space pans, Fit frames t
   assert.equal(await version(page), v1);
   await key(page, 'Escape');
   await page.screenshot({ path: path.join(OUT, 'editor-zoomed.png') });
-  // Fit frames the whole state space again
+  // Fit (the button, or F) frames the whole state space again; + and - zoom about the middle
+  const isFitted = async () => { const f = await space(page); return Math.abs(f.s - sp.s) < 1e-6 && Math.abs(f.r.x - sp.r.x) < 0.5 && Math.abs(f.r.y - sp.r.y) < 0.5; };
   await page.click('#btn-fit');
-  const fitted = await space(page);
-  assert.ok(Math.abs(fitted.s - sp.s) < 1e-6 && Math.abs(fitted.r.x - sp.r.x) < 0.5 && Math.abs(fitted.r.y - sp.r.y) < 0.5);
+  assert.ok(await isFitted());
+  await key(page, '=');   // the + key, unshifted
+  const plus = await space(page);
+  assert.ok(Math.abs(plus.s / sp.s - 1.25) < 5e-3, String(plus.s / sp.s));
+  const mid = await page.locator('#arena').boundingBox();
+  const c0 = sp.screen([(sp.lo[0] + sp.hi[0]) / 2, (sp.lo[1] + sp.hi[1]) / 2]);
+  const c1 = plus.screen([(sp.lo[0] + sp.hi[0]) / 2, (sp.lo[1] + sp.hi[1]) / 2]);
+  assert.ok(Math.abs(c1.x - c0.x) < 1 && Math.abs(c1.y - c0.y) < 1, 'about the middle of the view');
+  assert.ok(Math.abs(c0.x - (mid.x + mid.width / 2)) < 1);
+  await key(page, '-');
+  assert.ok(await isFitted());
+  await key(page, '=');
+  await key(page, 'f');
+  assert.ok(await isFitted());
   await done(page);
 });
 

@@ -51,8 +51,9 @@ export class Arena {
     this.h.note('');
     this.render();
   }
-  // Frames the whole state space.
+  // Frames the whole state space; zooms about the middle of the view.
   fitView() { this.camera.fit(); this.render(); }
+  zoomBy(factor) { this.camera.zoomAt(this.camera.w / 2, this.camera.h / 2, factor); this.render(); }
 
   // world <-> screen (y up)
   X(x) { return this.camera.X(x); }

@@ -1,5 +1,6 @@
 // Keyboard shortcuts: undo and redo, Delete, Space to play, arrows to scrub, Esc, tool keys; the
-// polygon tool's Enter (finish), Escape (cancel) and Backspace (take the last vertex back).
+// polygon tool's Enter (finish), Escape (cancel) and Backspace (take the last vertex back); the
+// arena's view: + and - zoom about its middle, F fits.
 import { state, tMax } from './state.js';
 import { redo, undo } from './history.js';
 import { select } from './panels/selection.js';
@@ -33,6 +34,7 @@ export function wireKeys() {
     }
     if (e.key === 'Escape') { if (!arena.cancelDraft()) { setTool('select'); select(null); } return; }
     if (e.key === 'f' && e.target.tagName !== 'INPUT') { arena.fitView(); return; }
+    if ((e.key === '+' || e.key === '=' || e.key === '-') && e.target.tagName !== 'INPUT') { arena.zoomBy(e.key === '-' ? 1 / 1.25 : 1.25); return; }
     const toolKeys = { b: 'box', d: 'disc', p: 'polygon', s: 'start', t: 'target' };
     if (toolKeys[e.key] && e.target.tagName !== 'INPUT') setTool(toolKeys[e.key]);
   });

@@ -6,18 +6,26 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
-import { OUT, centerOf, consoleErrors, drag, openPage, pickExample, scenario, settled, useServerAndBrowser } from './harness.mjs';
+import { OUT, consoleErrors, drag, openPage, pickExample, scenario, settled, useServerAndBrowser } from './harness.mjs';
 
 useServerAndBrowser();
 
 // The state space as drawn: its box on the page and the pixels per state unit.
 async function space(page) {
-  const r = await page.locator('#arena rect.a-space').first().boundingBox();
+  const r = await rectOf(page, '#arena rect.a-space');
   const sc = await scenario(page);
   const lo = sc.state_space.lower, hi = sc.state_space.upper;
   const s = r.width / (hi[0] - lo[0]);
   return { r, s, lo, hi, screen: ([x, y]) => ({ x: r.x + (x - lo[0]) * s, y: r.y + (hi[1] - y) * s }) };
 }
+// An arena element's box on the page, and its middle, read in one step (the arena redraws itself
+// as answers come in, and most checks here do not wait for them).
+const rectOf = (page, selector) => page.evaluate((q) => {
+  const r = document.querySelector(q).getBoundingClientRect();
+  return { x: r.x, y: r.y, width: r.width, height: r.height };
+}, selector);
+const byId = (id) => `[data-testid="${id}"]`;
+async function centerOf(page, testid) { const r = await rectOf(page, byId(testid)); return { x: r.x + r.width / 2, y: r.y + r.height / 2 }; }
 const readout = (page) => page.locator('#arena-readout').textContent();
 const version = (page) => page.evaluate(() => window.__funnelras.version);
 const note = (page) => page.locator('#arena-note');
@@ -36,14 +44,15 @@ const emptySpot = (page) => page.evaluate(() => {
   return null;
 });
 async function paperFig() { const page = await openPage(); await pickExample(page, 'paper-fig'); return page; }
-// Closes the page, which must have logged no error.
-async function done(page) { await page.close(); assert.deepEqual(consoleErrors, []); }
+// Closes the page once its newest edit is drawn (the checks before read the scenario, which an
+// edit changes at once, and so wait for no synthesis); it must have logged no error.
+async function done(page) { await settled(page); await page.close(); assert.deepEqual(consoleErrors, []); }
 async function key(page, k) { await page.locator('#arena').focus(); await page.keyboard.press(k); }
 
 test('the wheel zooms about the cursor, a drag on empty space pans, Fit frames the state space; edits and tools work zoomed', async () => {
   const page = await paperFig();
   const sp = await space(page);
-  const box0 = await page.getByTestId('obstacle-1').boundingBox();
+  const box0 = await rectOf(page, byId('obstacle-1'));
   // the point under the cursor stays under it
   const at = sp.screen([2.4, 1.2]);
   await page.mouse.move(at.x, at.y);
@@ -60,23 +69,23 @@ test('the wheel zooms about the cursor, a drag on empty space pans, Fit frames t
   const [bx, by] = before.match(/-?\d+\.\d+/g).map(Number);
   assert.ok(Math.abs(wx - bx) <= 2 / sp.s && Math.abs(wy - by) <= 2 / sp.s, `${before} -> ${await readout(page)}`);
   // a drag on empty space pans by the pointer's motion
-  const b1 = await page.getByTestId('obstacle-0').boundingBox();
+  const b1 = await rectOf(page, byId('obstacle-0'));
   const empty = await emptySpot(page);
   await drag(page, empty, { x: empty.x + 60, y: empty.y + 40 });
-  const b2 = await page.getByTestId('obstacle-0').boundingBox();
+  const b2 = await rectOf(page, byId('obstacle-0'));
   assert.ok(Math.abs(b2.x - b1.x - 60) < 1.5 && Math.abs(b2.y - b1.y - 40) < 1.5, `moved by ${b2.x - b1.x}, ${b2.y - b1.y}`);
   assert.equal(await version(page), v0, 'zoom and pan are not edits');
   // a drag of an obstacle at this zoom moves it by the pointer's motion in state units, and the
   // redraw after it keeps the view
   const o0 = (await scenario(page)).obstacles[0];
-  const other = await page.locator('#arena [data-kind=target]').boundingBox();
+  const other = await rectOf(page, '#arena [data-kind=target]');
   const c = await centerOf(page, 'obstacle-0');
   await drag(page, c, { x: c.x + 40, y: c.y });
   await settled(page);
   const o1 = (await scenario(page)).obstacles[0];
   assert.ok(Math.abs(o1.lower[0] - o0.lower[0] - 40 / zoomed.s) < 2 / zoomed.s, `moved ${o1.lower[0] - o0.lower[0]}, zoom ×${k.toFixed(2)}`);
   assert.equal(o1.lower[1], o0.lower[1]);
-  assert.deepEqual(await page.locator('#arena [data-kind=target]').boundingBox(), other);
+  assert.deepEqual(await rectOf(page, '#arena [data-kind=target]'), other);
   assert.ok(Math.abs((await space(page)).s - zoomed.s) < 1e-6, 'the view is kept across the redraw');
   // an adding tool: a click adds where the cursor is, a drag pans
   await page.click('button[data-tool=start]');
@@ -84,14 +93,13 @@ test('the wheel zooms about the cursor, a drag on empty space pans, Fit frames t
   await page.mouse.move(pt.x, pt.y);
   const [sx, sy] = (await readout(page)).match(/-?\d+\.\d+/g).map(Number);
   await page.mouse.click(pt.x, pt.y);
-  await settled(page);
   const st = (await scenario(page)).starts[3];
   assert.ok(Math.abs(st[0] - sx) < 2 / zoomed.s && Math.abs(st[1] - sy) < 2 / zoomed.s, `${st} vs ${sx}, ${sy}`);
   await page.click('button[data-tool=box]');
   const n = (await scenario(page)).obstacles.length, v1 = await version(page);
-  const t1 = await page.getByTestId('start-3').boundingBox();
+  const t1 = await rectOf(page, byId('start-3'));
   await drag(page, pt, { x: pt.x - 30, y: pt.y + 20 });
-  const t2 = await page.getByTestId('start-3').boundingBox();
+  const t2 = await rectOf(page, byId('start-3'));
   assert.ok(Math.abs(t2.x - t1.x + 30) < 1.5 && Math.abs(t2.y - t1.y - 20) < 1.5, 'a drag with an adding tool pans');
   assert.equal((await scenario(page)).obstacles.length, n);
   assert.equal(await version(page), v1);
@@ -125,35 +133,29 @@ test('drags stay in the state space: a body, a start, a corner and a rim stop at
     tr: { x: arena.x + arena.width - 3, y: arena.y + 3 } };
   // the disc, dragged into the margin, stops touching the faces
   await drag(page, await centerOf(page, 'obstacle-2'), margin.tr, 12);
-  await settled(page);
   let sc = await scenario(page);
   assert.deepEqual(sc.obstacles[2].center, [4.65, 4.65]);
   // its rim handle cannot grow it out of the space
   const rim = await centerOf(page, 'handle-rim');
   await drag(page, rim, { x: margin.tr.x, y: rim.y });
-  await settled(page);
   assert.equal((await scenario(page)).obstacles[2].radius, 0.35);
   // a box stops at the faces (wall-1 already touches the bottom: it may stay there)
   await drag(page, await centerOf(page, 'obstacle-0'), margin.bl, 12);
-  await settled(page);
   sc = await scenario(page);
   assert.deepEqual([sc.obstacles[0].lower, sc.obstacles[0].upper], [[0, 0], [0.25, 3]]);
   // the target's corner stops at the right face
   await page.locator('#arena [data-kind=target]').click();
   const ur = await centerOf(page, 'handle-ur');
   await drag(page, ur, { x: margin.tr.x, y: ur.y });
-  await settled(page);
   assert.equal((await scenario(page)).target.upper[0], 5);
   // a start stays inside by 1% of the longest side
   await drag(page, await centerOf(page, 'start-2'), margin.tl, 12);
-  await settled(page);
   sc = await scenario(page);
   assert.deepEqual(sc.starts[2].slice(0, 2), [0.05, 4.95]);
   // the target tool and a new box, clicked near a face, place the body inside
   await page.click('button[data-tool=target]');
   let q = sp.screen([4.98, 0.02]);
   await page.mouse.click(q.x, q.y);
-  await settled(page);
   sc = await scenario(page);
   assert.deepEqual([sc.target.lower, sc.target.upper], [[4, 0], [5, 0.5]]);   // 1 wide since its corner was dragged
   await page.click('button[data-tool=box]');
@@ -208,33 +210,28 @@ test('the polygon tool places a convex polygon in one undo step; its vertex hand
   // move a vertex: one undo step
   const v2 = await centerOf(page, 'handle-v2');
   await drag(page, v2, { x: v2.x + 0.2 * sp.s, y: v2.y });
-  await settled(page);
   sc = await scenario(page);
   assert.ok(Math.abs(sc.obstacles[n0].vertices[2][0] - 4.5) < 0.02, JSON.stringify(sc.obstacles[n0].vertices));
   const moved = sc.obstacles[n0];
   // a vertex dragged into a dent stays where it was, and the page says why
   const v3 = await centerOf(page, 'handle-v3');
   await drag(page, v3, at(4.2, 2.0), 1);
-  await settled(page);
   assert.deepEqual((await scenario(page)).obstacles[n0], moved);
   assert.match(await note(page).textContent(), /not be convex.*stays at its last convex position/);
   // an edge's midpoint handle, dragged out, adds a vertex there (selected)
   const m2 = await centerOf(page, 'handle-m2');
   await drag(page, m2, { x: m2.x, y: m2.y - 0.3 * sp.s });
-  await settled(page);
   sc = await scenario(page);
   assert.equal(sc.obstacles[n0].vertices.length, 5);
   assert.ok(Math.abs(sc.obstacles[n0].vertices[3][1] - 2.95) < 0.06, JSON.stringify(sc.obstacles[n0].vertices));
   assert.ok(await page.getByTestId('handle-v3').evaluate((e) => e.classList.contains('on')));
   // Delete removes the selected vertex, Alt+click another, right-click a third is refused at 3
   await key(page, 'Delete');
-  await settled(page);
   assert.deepEqual((await scenario(page)).obstacles[n0], moved);
   const v1 = await centerOf(page, 'handle-v1');
   await page.keyboard.down('Alt');
   await page.mouse.click(v1.x, v1.y);
   await page.keyboard.up('Alt');
-  await settled(page);
   assert.deepEqual((await scenario(page)).obstacles[n0].vertices, [moved.vertices[0], moved.vertices[2], moved.vertices[3]]);
   const w = await centerOf(page, 'handle-v0');
   await page.mouse.click(w.x, w.y, { button: 'right' });
@@ -243,19 +240,16 @@ test('the polygon tool places a convex polygon in one undo step; its vertex hand
   // each change was one undo step
   for (const expect of [4, 5, 4, 4]) {
     await key(page, 'Control+z');
-    await settled(page);
     assert.equal((await scenario(page)).obstacles[n0].vertices.length, expect);
   }
   assert.deepEqual((await scenario(page)).obstacles[n0].vertices, poly.vertices);
   assert.equal(await note(page).isHidden(), true, 'the next edit takes the refusal away');
   await key(page, 'Control+z');
-  await settled(page);
   assert.equal((await scenario(page)).obstacles.length, n0);
   // Enter and a double click finish a polygon too
   await page.click('button[data-tool=polygon]');
   await click(3.6, 1.8); await click(4.6, 1.8); await click(4.6, 2.6);
   await key(page, 'Enter');
-  await settled(page);
   assert.equal((await scenario(page)).obstacles[n0].vertices.length, 3);
   await page.click('button[data-tool=polygon]');
   await click(0.2, 3.2); await click(1.2, 3.2); await click(1.2, 3.9);
@@ -276,7 +270,7 @@ test("the robot's radius is drawn around each start and, on demand, along each p
   await settled(page);
   const sp = await space(page);
   assert.equal(await page.locator('[data-testid^="robot-"]').count(), 3);
-  const r0 = await page.getByTestId('robot-0').boundingBox();
+  const r0 = await rectOf(page, byId('robot-0'));
   assert.ok(Math.abs(r0.width - 2 * 0.1 * sp.s) < 1, `${r0.width} vs ${0.2 * sp.s}`);
   const s0 = await centerOf(page, 'start-0');
   assert.ok(Math.abs(r0.x + r0.width / 2 - s0.x) < 0.5 && Math.abs(r0.y + r0.height / 2 - s0.y) < 0.5);
@@ -302,7 +296,6 @@ test("the robot's radius is drawn around each start and, on demand, along each p
   assert.equal(await readout(page), `T2 at (${mid[0].toFixed(2)}, ${mid[1].toFixed(2)})`);
   assert.ok(Math.abs(mid[0] - 1.0) < 0.02 && Math.abs(mid[1] - 2.75) < 0.02, String(mid));
   await page.mouse.up();
-  await settled(page);
   // and a disc's centre and radius
   const d = await centerOf(page, 'obstacle-2');
   await page.mouse.move(d.x, d.y);
@@ -311,7 +304,6 @@ test("the robot's radius is drawn around each start and, on demand, along each p
   const disc = (await scenario(page)).obstacles[2];
   assert.equal(await readout(page), `disc: centre (${disc.center[0].toFixed(2)}, ${disc.center[1].toFixed(2)}), radius 0.35`);
   await page.mouse.up();
-  await settled(page);
   await done(page);
 });
 
@@ -320,44 +312,35 @@ test('the selection stays on its object across undo and redo, by obstacle id or 
   // delete wall-2 and select the disc, which takes wall-2's place in the list
   await page.getByTestId('obstacle-1').click();
   await key(page, 'Delete');
-  await settled(page);
   assert.equal(await selected(page), '');
   await page.getByTestId('obstacle-1').click();
   assert.equal(await page.locator('input[aria-label="obstacle id"]').inputValue(), 'disc');
   // the undo brings wall-2 back before it: the selection stays on the disc
   await key(page, 'Control+z');
-  await settled(page);
   assert.equal(await selected(page), 'obstacle-2');
   assert.equal(await page.locator('input[aria-label="obstacle id"]').inputValue(), 'disc');
   await key(page, 'Control+Shift+z');
-  await settled(page);
   assert.equal(await selected(page), 'obstacle-1');
   assert.equal(await page.locator('input[aria-label="obstacle id"]').inputValue(), 'disc');
   // starts have no id: after deleting T1 and selecting the new T1 (the old T2), the undo
   // restores T1 and the selection follows the old T2 to its place
   await page.getByTestId('start-0').click();
   await key(page, 'Delete');
-  await settled(page);
   await page.getByTestId('start-0').click();
   await key(page, 'Control+z');
-  await settled(page);
   assert.equal(await selected(page), 'start-1');
   // a start the undo removes is no longer selected
   await page.click('button[data-tool=start]');
   const sp = await space(page);
   const q = sp.screen([2.2, 0.4]);
   await page.mouse.click(q.x, q.y);
-  await settled(page);
   assert.equal(await selected(page), 'start-3');
   await key(page, 'Control+z');
-  await settled(page);
   assert.equal(await selected(page), '');
   // an undo of a move keeps the moved object selected
   const c = await centerOf(page, 'obstacle-0');
   await drag(page, c, { x: c.x + 20, y: c.y });
-  await settled(page);
   await key(page, 'Control+z');
-  await settled(page);
   assert.equal(await selected(page), 'obstacle-0');
   await done(page);
 });
@@ -394,7 +377,6 @@ test('the side panel is one scroll area: Selection and Runs in view at 1440×900
   await page.click('details[data-group=funnel] > summary');
   assert.equal(await page.locator('#p-funnel-decay').isVisible(), false);
   await page.evaluate(() => { const n = document.getElementById('p-funnel-decay'); n.value = '0.8'; n.dispatchEvent(new Event('change', { bubbles: true })); });
-  await settled(page);
   assert.match(await page.locator('details[data-group=funnel] > summary').textContent(), /1 changed/);
   // a closed group with an error opens to show it
   await page.evaluate(() => { const n = document.getElementById('p-robot-radius'); n.value = '-1'; n.dispatchEvent(new Event('change', { bubbles: true })); });

@@ -4,26 +4,30 @@
 // import/export (io.js), arena tools (tools.js) and keyboard shortcuts (keys.js).
 import { state } from './state.js';
 import { $, download } from './util.js';
-import { createViews, presetTube, tubePng, tubeReady } from './views.js';
+import { arena, createViews, presetTube, tubePng, tubeReady } from './views.js';
 import { setStatus } from './status.js';
 import { redrawResult } from './results.js';
-import { afterChange, beginEdit, commit, endEdit, liveEdit, loadScenario, redo, undo } from './history.js';
+import { afterChange, beginEdit, commit, endEdit, liveEdit, loadScenario, redo, scenarioName, undo } from './history.js';
 import { followFragment, fromFragment, fromStorage, share, warnDamagedLink } from './persistence.js';
 import { select } from './panels/selection.js';
 import { buildParams } from './panels/parameters.js';
 import { togglePlay, setTime } from './playback.js';
 import { wireTabs } from './tabs.js';
 import { doExport, downloadController, importFile } from './io.js';
-import { addAt, deleteSelection, setTool, snapValue } from './tools.js';
+import { addAt, addPolygon, deleteSelection, deleteVertex, setTool, snapValue } from './tools.js';
+import { setNote } from './note.js';
 import { wireKeys } from './keys.js';
 
 createViews({
-  getScenario: () => state.scenario, beginEdit, liveEdit, endEdit, select, addAt,
-  snapValue, snapPoint: (p) => [snapValue(p[0]), snapValue(p[1])],
+  getScenario: () => state.scenario, getSelection: () => state.selection, beginEdit, liveEdit, endEdit, select,
+  addAt, addPolygon, deleteVertex, snapValue, snapPoint: (p) => [snapValue(p[0]), snapValue(p[1])],
+  readout: (text) => { $('arena-readout').textContent = text; }, note: setNote,
 });
 
 wireKeys();
 document.querySelectorAll('[data-tool]').forEach((b) => b.addEventListener('click', () => setTool(b.dataset.tool)));
+$('btn-fit').addEventListener('click', () => arena.fitView());
+$('sweep').addEventListener('change', (e) => { arena.showSweep = e.target.checked; arena.render(); });
 $('btn-undo').addEventListener('click', undo);
 $('btn-redo').addEventListener('click', redo);
 $('btn-delete').addEventListener('click', deleteSelection);
@@ -50,7 +54,7 @@ $('example-picker').addEventListener('change', async (e) => {
     if (!res.ok) throw new Error(`HTTP ${res.status}`);
     loadScenario(await res.json());
   } catch (err) { setStatus(`could not load example ${name}: ${err.message}`, true); }
-  e.target.value = '';  // a load action: picking the same example again reloads it
+  e.target.value = '';  // back to the hidden first option, which names the design: picking the same example again reloads it
 });
 window.addEventListener('hashchange', followFragment);
 $('link-warning').querySelector('button').addEventListener('click', () => { $('link-warning').hidden = true; });
@@ -60,7 +64,8 @@ async function start() {
   setTool('select');
   const list = fetch('/api/v1/examples').then((r) => r.json()).then((ex) => {
     const p = $('example-picker');
-    p.innerHTML = '<option value="">choose…</option>';
+    p.innerHTML = '<option value="" hidden></option>';
+    p.options[0].textContent = scenarioName();
     for (const x of ex) { const o = document.createElement('option'); o.value = x.name; o.textContent = x.name; o.title = x.description || ''; p.appendChild(o); }
   }).catch(() => {});
   // a share link, else the last design, else paper-fig; a damaged link opens the one it would

@@ -6,10 +6,12 @@ import { arena } from './views.js';
 import { persist } from './persistence.js';
 import { editEnded, scheduleSynthesis } from './scheduler.js';
 import { clearResult } from './results.js';
-import { renderSelection, validateSelection } from './panels/selection.js';
+import { followSelection, renderSelection, validateSelection } from './panels/selection.js';
 import { renderParams } from './panels/parameters.js';
+import { setNote } from './note.js';
 
 export function markEdit() {
+  setNote('');  // a refusal's reason goes with the next edit that is made
   state.version++;
   probe.editAt.set(state.version, performance.now());
   persist();
@@ -32,12 +34,15 @@ export function endEdit() {
   editEnded();
 }
 export function afterChange() {
-  document.title = `${(state.scenario && state.scenario.name) || 'untitled'} · FunnelRAS studio`;
+  document.title = `${scenarioName()} · FunnelRAS studio`;
+  // the example picker shows the design loaded (its first, hidden option), not a prompt
+  $('example-picker').options[0].textContent = scenarioName();
   updateHistoryButtons();
   validateSelection();
   arena.render(); renderSelection(); renderParams();
   markEdit();
 }
+export const scenarioName = () => (state.scenario && state.scenario.name) || 'untitled';
 export function undo() {
   if (state.editBase) endEdit();
   if (!state.undo.length) return;
@@ -50,8 +55,10 @@ export function redo() {
   restore(state.redo.pop());
 }
 // An undo or redo across a load (another name) is a load too: the result drawn is not its.
+// The selection stays on its object (or clears when the step removed it).
 function restore(sc) {
   const another = sc.name !== state.scenario.name;
+  if (another) state.selection = null; else followSelection(state.scenario, sc);
   state.scenario = sc;
   if (another) { state.loadVersion = state.version + 1; clearResult(); }
   afterChange();

@@ -10,6 +10,7 @@ add_library(funnelras_codec
   result_decode.cpp
   result_encode.cpp
   result_parts.cpp
+  result_stream.cpp
   result_write.cpp
   scenario_decode.cpp
   scenario_encode.cpp

@@ -127,6 +127,8 @@ json EncodeCircumvent(const Circumvent& c) {
           {"smoothness", Finite(c.smoothness, "circumvent smoothness")}};
 }
 
+}  // namespace
+
 Publishing PublishingFor(const Scenario& scenario, const ResultJsonOptions& options) {
   Publishing out;
   try {
@@ -140,6 +142,8 @@ Publishing PublishingFor(const Scenario& scenario, const ResultJsonOptions& opti
   }
   return out;
 }
+
+namespace {
 
 constexpr std::size_t kNoCap = std::numeric_limits<std::size_t>::max();
 
@@ -247,35 +251,46 @@ std::optional<std::size_t> SamplesCap(const std::vector<std::size_t>& kept,
 
 ResultPlan PlanResult(const Scenario& scenario, const SynthesisResult& result,
                       const ResultJsonOptions& options) {
+  return PlanRuns(PublishingFor(scenario, options), result.runs, options);
+}
+
+ResultPlan PlanRuns(const Publishing& publishing, std::span<const RunResult> runs,
+                    const ResultJsonOptions& options) {
   ResultPlan plan;
-  plan.publishing = PublishingFor(scenario, options);
+  plan.publishing = publishing;
   std::vector<std::size_t> kept, per_sample;
-  for (const auto& run : result.runs) {
+  for (const auto& run : runs) {
     CheckSizes(run.trajectory);
     plan.runs.push_back(PublishedSamples(run.trajectory, options, plan.publishing));
     kept.push_back(plan.runs.back().keep.size());
     per_sample.push_back(NumbersPerSample(run.trajectory));
   }
-  std::size_t total = 0;
-  const std::optional<std::size_t> cap = SamplesCap(kept, per_sample, options.max_numbers, &total);
+  const std::optional<std::size_t> cap =
+      SamplesCap(kept, per_sample, options.max_numbers, &plan.numbers);
   if (!cap) return plan;
-  for (std::size_t k = 0; k < result.runs.size(); ++k) {
+  for (std::size_t k = 0; k < runs.size(); ++k) {
     if (kept[k] > *cap) {
-      plan.runs[k] = PublishedSamples(result.runs[k].trajectory, options, plan.publishing, *cap);
+      plan.runs[k] = PublishedSamples(runs[k].trajectory, options, plan.publishing, *cap);
     }
   }
+  NoteThinned(plan, *cap, plan.numbers, options);
+  return plan;
+}
+
+void NoteThinned(ResultPlan& plan, std::size_t samples, std::size_t numbers,
+                 const ResultJsonOptions& options) {
+  plan.capped_samples = samples;
   const std::string source =
       options.max_numbers_source.empty() ? "" : " (" + options.max_numbers_source + ")";
-  plan.thinned = {{"max_samples", *cap},
+  plan.thinned = {{"max_samples", samples},
                   {"max_numbers", options.max_numbers},
                   {"reason", "response cap: at most " + std::to_string(options.max_numbers) +
                                  " numbers" + source + " in the trajectories and funnels, " +
-                                 "which would hold " + std::to_string(total)}};
+                                 "which would hold " + std::to_string(numbers)}};
   plan.thinned_warning = "the response cap binds: every trajectory is thinned to at most " +
-                         std::to_string(*cap) + " samples (at most " +
+                         std::to_string(samples) + " samples (at most " +
                          std::to_string(options.max_numbers) + " numbers" + source +
                          "); trajectory.tolerance says how far each drawn path may stray";
-  return plan;
 }
 
 const char* StatusName(const RunResult& run) {

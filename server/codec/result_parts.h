@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -96,15 +97,29 @@ struct Published {
 struct ResultPlan {
   Publishing publishing;
   std::vector<Published> runs;  // per run of the result
-  /// When the response cap binds: the "thinned" object and the warning that says so.
+  /// The numbers the runs' trajectories and funnels would hold without the response cap.
+  std::size_t numbers = 0;
+  /// When the response cap binds: the samples every run is thinned to, the "thinned" object
+  /// and the warning that say so.
+  std::optional<std::size_t> capped_samples;
   std::optional<nlohmann::json> thinned;
   std::optional<std::string> thinned_warning;
 };
+
+/// What the thinning of `scenario`'s trajectories needs under `options`.
+Publishing PublishingFor(const Scenario& scenario, const ResultJsonOptions& options);
 
 /// Checks every run's sample counts and picks the samples to write under options' limits.
 /// @throws std::logic_error for sample counts that disagree.
 ResultPlan PlanResult(const Scenario& scenario, const SynthesisResult& result,
                       const ResultJsonOptions& options);
+/// PlanResult over some runs only, the cap (options.max_numbers) theirs alone: what a
+/// streamed answer plans for each run as it comes.
+ResultPlan PlanRuns(const Publishing& publishing, std::span<const RunResult> runs,
+                    const ResultJsonOptions& options);
+/// Sets plan.thinned and plan.thinned_warning for a cap of `samples` a run over `numbers`.
+void NoteThinned(ResultPlan& plan, std::size_t samples, std::size_t numbers,
+                 const ResultJsonOptions& options);
 
 /// A run's status as the format writes it (a stopped run is failed, and says it was stopped).
 const char* StatusName(const RunResult& run);

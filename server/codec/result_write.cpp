@@ -5,16 +5,16 @@
 #include <string>
 #include <vector>
 
+#include "result_write.h"
+
 #include "encode.h"
 #include "funnelras/codec.h"
 #include "json_writer.h"
 #include "result_parts.h"
 
 namespace funnelras::codec {
+namespace internal {
 namespace {
-
-using internal::Finite;
-using internal::JsonWriter;
 
 // Rounded(value, digits), as the tree holds it, written from its decimal digits when they are
 // its shortest form (nearly always), which spares finding them again.
@@ -46,6 +46,8 @@ void WriteSamples(JsonWriter& w, const std::vector<Vector>& samples,
   }
   w.EndArray();
 }
+
+}  // namespace
 
 // Members in sorted order, as nlohmann::json::dump writes the tree ResultToJson makes.
 void WriteRun(JsonWriter& w, const RunResult& run, const ResultJsonOptions& options,
@@ -115,36 +117,14 @@ void WriteRun(JsonWriter& w, const RunResult& run, const ResultJsonOptions& opti
   w.EndObject();
 }
 
-// About what the text takes, so it grows once: a sample's numbers at most ~14 bytes each.
-std::size_t ExpectedBytes(const SynthesisResult& result, const internal::ResultPlan& plan) {
-  std::size_t bytes = 4096;
-  for (std::size_t k = 0; k < result.runs.size(); ++k) {
-    const Trajectory& tr = result.runs[k].trajectory;
-    if (tr.empty()) continue;
-    const auto per_sample = static_cast<std::size_t>(2 + tr.x[0].size() + tr.u[0].size() +
-                                                     tr.lower[0].size() + tr.upper[0].size());
-    bytes += plan.runs[k].keep.size() * per_sample * 14 + 4096 * (1 + result.runs[k].log.size());
-  }
-  return bytes;
-}
-
-}  // namespace
-
-std::string WriteResultJson(const Scenario& scenario, const SynthesisResult& result,
-                            const ResultJsonOptions& options, int indent) {
-  const internal::ResultPlan plan = internal::PlanResult(scenario, result, options);
-  JsonWriter w(indent, ExpectedBytes(result, plan));
-  w.BeginObject();
+void WriteHeadMembers(JsonWriter& w, const std::string& name) {
   w.Key("format");
   w.String(kResultFormat);
   w.Key("name");
-  w.String(scenario.name);
-  w.Key("runs");
-  w.BeginArray();
-  for (std::size_t k = 0; k < result.runs.size(); ++k) {
-    WriteRun(w, result.runs[k], options, plan.publishing, plan.runs[k]);
-  }
-  w.EndArray();
+  w.String(name);
+}
+
+void WriteTailMembers(JsonWriter& w, const SynthesisResult& result, const ResultPlan& plan) {
   w.Key("stopped");
   w.Bool(result.stopped);
   if (plan.thinned) {
@@ -161,6 +141,36 @@ std::string WriteResultJson(const Scenario& scenario, const SynthesisResult& res
   for (const auto& warning : result.warnings) w.String(warning);
   if (plan.thinned_warning) w.String(*plan.thinned_warning);
   w.EndArray();
+}
+
+std::size_t ExpectedBytes(std::span<const RunResult> runs, const ResultPlan& plan) {
+  std::size_t bytes = 4096;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Trajectory& tr = runs[k].trajectory;
+    if (tr.empty()) continue;
+    const auto per_sample = static_cast<std::size_t>(2 + tr.x[0].size() + tr.u[0].size() +
+                                                     tr.lower[0].size() + tr.upper[0].size());
+    bytes += plan.runs[k].keep.size() * per_sample * 14 + 4096 * (1 + runs[k].log.size());
+  }
+  return bytes;
+}
+
+}  // namespace internal
+
+std::string WriteResultJson(const Scenario& scenario, const SynthesisResult& result,
+                            const ResultJsonOptions& options, int indent) {
+  using internal::JsonWriter;
+  const internal::ResultPlan plan = internal::PlanResult(scenario, result, options);
+  JsonWriter w(indent, internal::ExpectedBytes(result.runs, plan));
+  w.BeginObject();
+  internal::WriteHeadMembers(w, scenario.name);
+  w.Key("runs");
+  w.BeginArray();
+  for (std::size_t k = 0; k < result.runs.size(); ++k) {
+    internal::WriteRun(w, result.runs[k], options, plan.publishing, plan.runs[k]);
+  }
+  w.EndArray();
+  internal::WriteTailMembers(w, result, plan);
   w.EndObject();
   return w.Take();
 }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "funnelras/error.h"
 #include "funnelras/problem.h"
@@ -16,6 +17,8 @@ namespace funnelras::codec {
 
 inline constexpr const char* kScenarioFormat = "funnel-ras/1";
 inline constexpr const char* kResultFormat = "funnel-ras-result/1";
+/// A result as lines of JSON (NDJSON), each written once it is final (ResultStream).
+inline constexpr const char* kResultStreamFormat = "funnel-ras-result-stream/1";
 
 /// Parses JSON text. Duplicate keys in an object and nesting deeper than 64 levels are
 /// refused (with the pointer of the key or of the container that goes too deep).
@@ -81,6 +84,43 @@ nlohmann::json ResultToJson(const Scenario& scenario, const SynthesisResult& res
 /// @throws std::logic_error as ResultToJson does.
 std::string WriteResultJson(const Scenario& scenario, const SynthesisResult& result,
                             const ResultJsonOptions& options = {}, int indent = -1);
+
+/// A result document written as NDJSON lines (kResultStreamFormat), each as soon as its part is
+/// final, so a client draws the first run before the last is computed:
+///   {"format": "funnel-ras-result-stream/1", "result": {"format", "name"}, "runs": N}
+///   {"index": k, "run": {…}}                  once per run, k = 0 … N − 1 in order
+///   {"end": {"stopped", "thinned"?, "timing", "warnings"}}
+/// The result is head.result's members, "runs" (the runs in index order) and end's members:
+/// the very document WriteResultJson writes (each run's text is its text), but where the
+/// response cap binds. Each run's line is written before the next run exists, so the cap
+/// (options.max_numbers) is shared out evenly, max_numbers / N numbers a run, and a run the
+/// whole answer would have kept whole may be thinned; "thinned" then names the largest count
+/// a run was thinned to. A stream cut short by an error after its first line ends with
+/// {"problem": {problem+json}} instead of the end line.
+class ResultStream {
+ public:
+  /// `runs`: how many the result will hold (one per start).
+  ResultStream(const Scenario& scenario, std::size_t runs, const ResultJsonOptions& options);
+
+  /// The first line (each line ends in '\n').
+  std::string Head() const;
+  /// The line of run `index`. @pre index is the count of runs written so far.
+  /// @throws std::logic_error as WriteResultJson does.
+  std::string Run(std::size_t index, const RunResult& run);
+  /// The last line. @pre every run written. @throws std::logic_error as WriteResultJson does.
+  std::string End(const SynthesisResult& result) const;
+  /// The line that ends a stream cut short: {"problem": problem}.
+  static std::string Problem(const nlohmann::json& problem);
+
+ private:
+  std::string name_;
+  std::size_t runs_;
+  ResultJsonOptions options_;  // max_numbers: the whole answer's cap
+  ResultJsonOptions per_run_;  // max_numbers: one run's share
+  std::vector<int> constrained_;
+  double tolerance_ = 0.0;
+  std::size_t written_ = 0, numbers_ = 0, capped_samples_ = 0;
+};
 
 /// Decodes, from a result document (funnel-ras-result/1), what a result's runs draw: per run
 /// the status, the reason, trajectory.t and trajectory.x, funnel.lower and funnel.upper (on

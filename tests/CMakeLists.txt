@@ -39,7 +39,7 @@ if(FUNNELRAS_BUILD_SERVER)
   endif()
 
   funnelras_add_test(server_tests
-    SOURCES server_test.cpp connection_test.cpp server_util.cpp
+    SOURCES server_test.cpp connection_test.cpp stream_test.cpp server_util.cpp
     LIBS funnelras::cli)
   # The contract test checks answers against the OpenAPI document's schemas with a real JSON
   # Schema 2020-12 validator: tests/validate_json.py on Debian's python3 and python3-jsonschema

@@ -24,29 +24,19 @@ namespace {
 
 namespace fs = std::filesystem;
 using http_test::ConnectLoopback;
+using http_test::ExamplesOptions;
+using http_test::Health;
 using http_test::PaperFig;
 using http_test::RawExchange;
 using http_test::RawStatus;
 using http_test::ReadResponse;
 using http_test::RunningServer;
+using http_test::WaitFor;
 using http_test::WebTree;
 using http_test::WriteText;
 using Json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
-
-ServerOptions Options() {
-  ServerOptions options;
-  options.examples_dir = FUNNELRAS_EXAMPLES_DIR;
-  return options;
-}
-
-Json Health(const RunningServer& running) {
-  auto client = running.Client();
-  const auto answer = client.Get("/api/v1/health");
-  if (!answer || answer->status != 200) return Json();
-  return Json::parse(answer->body);
-}
 
 // A client that sends a request head one line at a time, `gap` apart, never finishing it,
 // until the server closes the connection or `stop` is raised. Counts the closes it sees.
@@ -80,19 +70,9 @@ class Trickler {
   std::thread thread_;
 };
 
-// Waits until `ready` holds, polling every 20 ms, for at most `wait`.
-template <typename Ready>
-bool WaitFor(Ready ready, milliseconds wait = milliseconds(30000)) {
-  const auto deadline = Clock::now() + wait;
-  while (Clock::now() < deadline) {
-    if (ready()) return true;
-    std::this_thread::sleep_for(milliseconds(20));
-  }
-  return ready();
-}
 
 TEST(Admission, TricklingClientsDoNotStarveTheHealthRoute) {
-  ServerOptions options = Options();
+  ServerOptions options = ExamplesOptions();
   options.io_threads = 4;
   RunningServer running(options);
   std::atomic<bool> stop{false};
@@ -117,7 +97,7 @@ TEST(Admission, TricklingClientsDoNotStarveTheHealthRoute) {
 }
 
 TEST(Admission, ARequestMustArriveWithinTheRequestTimeout) {
-  ServerOptions options = Options();
+  ServerOptions options = ExamplesOptions();
   options.read_timeout = milliseconds(5000);  // never reached: bytes come every 100 ms
   options.request_timeout = milliseconds(300);
   RunningServer running(options);
@@ -143,7 +123,7 @@ std::string CostlyScenario() {
 }
 
 TEST(Admission, BusySlotsAnswer503WithRetryAfter) {
-  ServerOptions options = Options();
+  ServerOptions options = ExamplesOptions();
   options.threads = 2;
   options.queue_wait = milliseconds(1);
   options.limits.budget = milliseconds(4000);
@@ -178,7 +158,7 @@ TEST(Admission, BusySlotsAnswer503WithRetryAfter) {
 // The costly scenario's three starts, each taken four times, fail after ≈ 13 s each here,
 // so the synthesis alone would hold the slot for minutes, far beyond the 20 s waited.
 TEST(Admission, AClientThatGoesAwayStopsItsSynthesis) {
-  ServerOptions options = Options();
+  ServerOptions options = ExamplesOptions();
   options.threads = 1;
   options.limits.budget = milliseconds(600000);
   RunningServer running(options);
@@ -209,7 +189,7 @@ TEST(Admission, AClientThatGoesAwayStopsItsSynthesis) {
 }
 
 TEST(Admission, StopClosesTricklingClientsAfterTheGrace) {
-  ServerOptions options = Options();
+  ServerOptions options = ExamplesOptions();
   options.grace = milliseconds(200);
   RunningServer running(options);
   std::atomic<bool> stop{false};
@@ -228,8 +208,8 @@ TEST(Admission, StopClosesTricklingClientsAfterTheGrace) {
 }
 
 TEST(Binding, ASecondServerOnATakenPortCannotBind) {
-  RunningServer first(Options());
-  ServerOptions options = Options();
+  RunningServer first(ExamplesOptions());
+  ServerOptions options = ExamplesOptions();
   options.port = first.port();
   HttpServer second(options);
   EXPECT_THROW(second.Bind(), BindError);

@@ -342,6 +342,31 @@ TEST_F(ServerTest, EveryRouteAnswersAsDocumented) {
   }
 }
 
+// The streamed answer (Accept: application/x-ndjson) is documented as the 200's second media
+// type, each line one ResultStreamLine; a bad query parameter is a documented 400.
+TEST_F(ServerTest, EveryStreamedLineMatchesItsSchema) {
+  const Json& doc = openapi();
+  const std::string response = "/paths/~1api~1v1~1synthesize/post/responses/200/content/";
+  ASSERT_TRUE(doc.contains(Json::json_pointer(response + "application~1x-ndjson/schema")));
+  auto client = running_.Client();
+  const auto result = client.Post("/api/v1/synthesize", {{"Accept", "application/x-ndjson"}},
+                                  PaperFig().dump(), "application/json");
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200) << result->body.substr(0, 300);
+  EXPECT_EQ(result->get_header_value("Content-Type"), "application/x-ndjson");
+  std::istringstream lines(result->body);
+  int count = 0;
+  for (std::string line; std::getline(lines, line); ++count) {
+    SCOPED_TRACE(line.substr(0, 80));
+    const auto problems =
+        SchemaProblems("/components/schemas/ResultStreamLine", Json::parse(line), doc);
+    EXPECT_TRUE(problems.empty()) << Join(problems);
+  }
+  EXPECT_EQ(count, 5);
+  const Json problem = ExpectProblem(PostJson("/api/v1/synthesize?tolerance=-1", PaperFig().dump()), 400);
+  EXPECT_EQ(problem["type"], "urn:funnelras:problem:invalid-parameter");
+}
+
 TEST_F(ServerTest, EveryExampleMatchesTheScenarioSchema) {
   const auto list = Get("/api/v1/examples");
   ASSERT_TRUE(list);

@@ -84,6 +84,19 @@ httplib::Client RunningServer::Client() const {
   return client;
 }
 
+ServerOptions ExamplesOptions() {
+  ServerOptions options;
+  options.examples_dir = FUNNELRAS_EXAMPLES_DIR;
+  return options;
+}
+
+nlohmann::json Health(const RunningServer& running) {
+  auto client = running.Client();
+  const auto answer = client.Get("/api/v1/health");
+  if (!answer || answer->status != 200) return nlohmann::json();
+  return nlohmann::json::parse(answer->body);
+}
+
 int ConnectLoopback(int port) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
   if (fd < 0) return -1;

@@ -67,6 +67,23 @@ class RunningServer {
   std::thread thread_;
 };
 
+/// Default options serving examples/.
+ServerOptions ExamplesOptions();
+
+/// GET /api/v1/health's body, or null when it does not answer 200.
+nlohmann::json Health(const RunningServer& running);
+
+/// Waits until `ready` holds, polling every 20 ms, for at most `wait`.
+template <typename Ready>
+bool WaitFor(Ready ready, std::chrono::milliseconds wait = std::chrono::milliseconds(30000)) {
+  const auto deadline = std::chrono::steady_clock::now() + wait;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return ready();
+}
+
 /// A TCP connection to 127.0.0.1:`port`, or -1.
 int ConnectLoopback(int port);
 

@@ -2,6 +2,7 @@
 # One concept a file; the headers beside the sources are private to this library.
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 for the page's CSP hash
+find_package(ZLIB REQUIRED)  # a streamed answer's lines, gzipped one by one
 # Debian ships cpp-httplib split: httplib.h declares, libcpp-httplib.so implements, and the
 # library was built with OpenSSL, zlib and Brotli on. Its pkg-config file carries the matching
 # -D flags; without them httplib::Request has a different layout than the library's (ODR).
@@ -25,14 +26,16 @@ add_library(funnelras_http
   request_limits.cpp
   request_log.cpp
   route_table.cpp
+  sampling_query.cpp
   snapshot_route.cpp
   static_files.cpp
+  synthesis_stream.cpp
 )
 add_library(funnelras::http ALIAS funnelras_http)
 target_include_directories(funnelras_http PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(funnelras_http SYSTEM PUBLIC ${HTTPLIB_INCLUDE_DIR})
 target_link_libraries(funnelras_http PUBLIC funnelras::codec funnelras::export Threads::Threads
-                      PRIVATE funnelras::version funnelras_warnings OpenSSL::Crypto)
+                      PRIVATE funnelras::version funnelras_warnings OpenSSL::Crypto ZLIB::ZLIB)
 target_link_libraries(funnelras_http PUBLIC PkgConfig::CPP_HTTPLIB)
 target_compile_definitions(funnelras_http PUBLIC FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET funnelras_snapshot)

@@ -13,6 +13,8 @@
 #include "json_body.h"
 #include "problem_details.h"
 #include "request_limits.h"
+#include "sampling_query.h"
+#include "synthesis_stream.h"
 
 // After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would
 // rewrite a parameter name inside Eigen's headers.
@@ -77,11 +79,19 @@ void ApiHandlers::GetExample(const httplib::Request& req, httplib::Response& res
   res.set_content(*text, kJson);
 }
 
-void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res) const {
+void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res,
+                             std::shared_ptr<CpuSlots::Lease> slot) const {
   // The budget covers the whole answer: parsing, synthesis and encoding.
   const RequestBudget budget(options_.limits, stopping_);
   const std::optional<Json> body = ReadJsonBody(req, res, "/api/v1/synthesize");
   if (!body) return;
+  // After the media type's check: cpp-httplib reads a form-encoded body into the parameters.
+  ProblemDetails refused;
+  const std::optional<SamplingQuery> sampling = ReadSamplingQuery(req, &refused);
+  if (!sampling) {
+    SendProblem(res, refused);
+    return;
+  }
   const Json& doc = *body;
   if (auto errors = SizeErrors(doc, options_.limits); !errors.empty()) {
     SendProblem(res, {422, "limit-exceeded", "", errors.front().message, std::move(errors)});
@@ -94,20 +104,20 @@ void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res
     SendProblem(res, UndecodableBody(std::current_exception()));
     return;
   }
-  std::optional<SynthesisResult> result = SynthesizeWithinLimits(
-      *problem, options_.limits, budget.Leaving(EncodingReserve(options_.limits)), "", res);
-  if (!result) return;
-  if (result->stopped) {
-    result->warnings.push_back(
-        stopping_.load()
-            ? std::string("stopped early: the server is shutting down; runs marked stopped are "
-                          "partial")
-            : "stopped after the wall-clock budget of " +
-                  std::to_string(options_.limits.budget.count()) +
-                  " ms per request (--budget-ms); runs marked stopped are partial");
+  if (RefusedOverWorkLimits(*problem, options_.limits, "", res)) return;
+  codec::ResultJsonOptions answer = AnswerOptions(options_.limits);
+  ApplySampling(*sampling, problem->scenario(), answer);
+  if (WantsStream(req)) {
+    AnswerAsStream(req, res,
+                   std::make_shared<StreamedSynthesis>(StreamedSynthesis{
+                       std::move(*problem), budget, options_.limits, stopping_, answer,
+                       std::move(slot)}));
+    return;
   }
-  SendJsonText(res, codec::WriteResultJson(problem->scenario(), *result,
-                                           AnswerOptions(options_.limits)));
+  SynthesisResult result = funnelras::Synthesize(
+      *problem, SynthesisOptions{}, budget.Leaving(EncodingReserve(options_.limits)));
+  WarnIfStopped(result, options_.limits, stopping_.load());
+  SendJsonText(res, codec::WriteResultJson(problem->scenario(), result, answer));
 }
 
 }  // namespace funnelras::http

@@ -3,9 +3,11 @@
 // snapshot_route.h's). They hold no state of their own, so any number run at once.
 
 #include <atomic>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
+#include "cpu_slots.h"
 #include "example_store.h"
 #include "funnelras/http_server.h"
 #include "httplib_fwd.h"
@@ -26,8 +28,11 @@ class ApiHandlers {
   void ListExamples(httplib::Response& res) const;
   /// GET /api/v1/examples/{name}: the file as it is, a 500 if it is not JSON.
   void GetExample(const httplib::Request& req, httplib::Response& res) const;
-  /// POST /api/v1/synthesize: scenario -> result, within the limits.
-  void Synthesize(const httplib::Request& req, httplib::Response& res) const;
+  /// POST /api/v1/synthesize: scenario -> result, within the limits, sampled as the query asks
+  /// (sampling_query.h); as a stream of lines when the request accepts application/x-ndjson
+  /// (synthesis_stream.h), which keeps `slot` until its synthesis is done.
+  void Synthesize(const httplib::Request& req, httplib::Response& res,
+                  std::shared_ptr<CpuSlots::Lease> slot) const;
 
  private:
   const ServerOptions& options_;

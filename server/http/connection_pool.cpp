@@ -272,6 +272,12 @@ const std::atomic<bool>* ConnectionPool::ClientGone() {
   return t_pool == nullptr || t_current == nullptr ? nullptr : &t_current->gone;
 }
 
+void ConnectionPool::Abandon() {
+  if (t_pool == nullptr || t_current == nullptr) return;
+  std::lock_guard<std::mutex> lock(t_pool->mutex_);
+  if (!t_current->gone.exchange(true)) ++t_pool->abandoned_;
+}
+
 void ConnectionPool::Answering() {
   if (t_pool == nullptr || t_current == nullptr) return;
   std::lock_guard<std::mutex> lock(t_pool->mutex_);

@@ -68,6 +68,9 @@ class ConnectionPool final : public httplib::TaskQueue {
   /// Turns true once the client of the request in hand on this I/O thread has closed its end
   /// of the connection; nullptr on other threads. Valid while the request is handled.
   static const std::atomic<bool>* ClientGone();
+  /// The answer in hand on this I/O thread can no longer be written (a streamed answer's write
+  /// failed): ClientGone() turns true, as when the watchdog sees the client close.
+  static void Abandon();
   /// A handler returned: its answer must be taken within the request timeout.
   static void Answering();
   /// The answer is written: the connection waits for its next request.

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -72,12 +73,24 @@ struct HttpServer::Impl {
     server.routes_.push_back(routes.Add(*server.server_, method, path, std::move(handler)));
   }
 
+  /// A handler that holds a CPU slot: the slot is freed when its last holder lets it go (a
+  /// streamed answer keeps it past the handler's return, while it synthesizes).
+  using SlotHandler = std::function<void(const httplib::Request&, httplib::Response&,
+                                         std::shared_ptr<http::CpuSlots::Lease>)>;
+
   /// A route that computes (synthesis, rendering): it runs in a CPU slot, or is refused with
   /// 503 when none comes free within --queue-wait-ms.
   http::RouteTable::Handler InCpuSlot(http::RouteTable::Handler handler) {
+    return InCpuSlot(SlotHandler(
+        [handler = std::move(handler)](const httplib::Request& req, httplib::Response& res,
+                                       std::shared_ptr<http::CpuSlots::Lease>) {
+          handler(req, res);
+        }));
+  }
+  http::RouteTable::Handler InCpuSlot(SlotHandler handler) {
     return [this, handler = std::move(handler)](const httplib::Request& req,
                                                 httplib::Response& res) {
-      const auto lease = cpu.Acquire();
+      auto lease = cpu.Acquire();
       if (!lease) {
         const bool stopping = server.stopping_.load();
         http::SendProblem(
@@ -94,7 +107,7 @@ struct HttpServer::Impl {
         res.set_header("Retry-After", std::to_string(std::max<long long>(1, budget.count())));
         return;
       }
-      handler(req, res);
+      handler(req, res, std::make_shared<http::CpuSlots::Lease>(std::move(*lease)));
     };
   }
 
@@ -234,9 +247,11 @@ void HttpServer::Install() {
              impl.api.GetExample(req, res);
            });
   impl.Add("POST", "/api/v1/synthesize",
-           impl.InCpuSlot([&impl](const httplib::Request& req, httplib::Response& res) {
-             impl.api.Synthesize(req, res);
-           }));
+           impl.InCpuSlot(Impl::SlotHandler(
+               [&impl](const httplib::Request& req, httplib::Response& res,
+                       std::shared_ptr<http::CpuSlots::Lease> slot) {
+                 impl.api.Synthesize(req, res, std::move(slot));
+               })));
   impl.Add("POST", "/api/v1/snapshot",
            impl.InCpuSlot([&impl](const httplib::Request& req, httplib::Response& res) {
              impl.snapshot.Answer(req, res);

@@ -122,16 +122,27 @@ constexpr const char* kDocument = R"json({
       "post": {
         "operationId": "synthesize",
         "summary": "Run Algorithm 1 for every start of a scenario",
-        "description": "A start that cannot be used (outside X, inside an obstacle) does not fail the request: its run comes back with status rejected and the pointer of the start. The wall-clock budget (--budget-ms) covers the whole answer, counted from when the request's handler begins: synthesis is stopped in time to leave a tenth of it (at most 200 ms) for encoding, and a synthesis cut short returns 200 with the partial result, stopped true and a warning. An answer whose trajectories and funnels would hold more numbers than --max-response-numbers has its runs thinned to fewer samples, and says so in thinned and a warning.",
+        "description": "A start that cannot be used (outside X, inside an obstacle) does not fail the request: its run comes back with status rejected and the pointer of the start. The wall-clock budget (--budget-ms) covers the whole answer, counted from when the request's handler begins: synthesis is stopped in time to leave a tenth of it (at most 200 ms) for encoding, and a synthesis cut short returns 200 with the partial result, stopped true and a warning. An answer whose trajectories and funnels would hold more numbers than --max-response-numbers has its runs thinned to fewer samples, and says so in thinned and a warning. A request whose Accept header names application/x-ndjson is answered as a stream (funnel-ras-result-stream/1, one JSON document a line, each line sent once its part is final, so the first run can be drawn before the last is computed): a first line {format, result: {format, name}, runs: N}, then {index: k, run} for k = 0 … N − 1 in start order, each run exactly as the plain answer writes it, then {end: {stopped, thinned?, timing, warnings}}; head.result's members, the runs and end's members make the plain answer's document. The stream shares the response cap out evenly (--max-response-numbers / N a run), so where the cap binds a run may be thinned more than in the plain answer, and thinned says so. Everything refused is refused before the first line, as the plain answer's problem; an error after it ends the stream with a line {problem}. A client that accepts gzip gets each line compressed and flushed on its own. A client that closes the connection stops its synthesis.",
+        "parameters": [ {
+          "name": "max_samples", "in": "query", "required": false,
+          "description": "The samples a run keeps for the input plots (its time range cut into (max_samples − 1) / 2 buckets, each keeping its first sample and its largest input), besides those the error-bounded thinning keeps for the path: a page asks for about as many as it has pixels. A bad value is a 400 (invalid-parameter) naming max_samples.",
+          "schema": { "type": "integer", "minimum": 3, "maximum": 2000, "default": 2000 }
+        }, {
+          "name": "tolerance", "in": "query", "required": false,
+          "description": "How far the polyline through the written samples may stray from the continuous path, in the state space's units (default: a quarter of the default clearance, 2.5e-4 of the state space's longest side, so a drawn path never crosses an obstacle the run clears): a page asks for about half a pixel. Each run's trajectory.tolerance states the bound it keeps. A bad value is a 400 (invalid-parameter) naming tolerance.",
+          "schema": { "type": "number", "exclusiveMinimum": 0 }
+        } ],
         "requestBody": {
           "required": true,
           "content": { "application/json": {
             "schema": { "$ref": "#/components/schemas/Scenario" } } }
         },
         "responses": {
-          "200": { "description": "The result, one run per start",
+          "200": { "description": "The result, one run per start; as a stream of lines (application/x-ndjson, each line one ResultStreamLine) when the request accepts it",
                    "content": { "application/json": {
-                     "schema": { "$ref": "#/components/schemas/Result" } } } },
+                     "schema": { "$ref": "#/components/schemas/Result" } },
+                                "application/x-ndjson": {
+                     "schema": { "$ref": "#/components/schemas/ResultStreamLine" } } } },
           "400": { "$ref": "#/components/responses/Problem" },
           "411": { "$ref": "#/components/responses/Problem" },
           "413": { "$ref": "#/components/responses/Problem" },
@@ -212,7 +223,7 @@ constexpr const char* kDocument = R"json({
   "components": {
     "responses": {
       "Problem": {
-        "description": "An error (RFC 9457). 400 malformed JSON; 404 no such route or example; 405 wrong method (with an Allow header); 411 a chunked body (send Content-Length); 413 body over --max-body; 415 not application/json; 431 more than 100 header fields; 422 invalid scenario or options, or a bound exceeded; 500 internal error; 501 not in this build; 503 no off-screen GL context on this server.",
+        "description": "An error (RFC 9457). 400 malformed JSON; 404 no such route or example; 405 wrong method (with an Allow header); 411 a chunked body (send Content-Length); 413 body over --max-body; 415 not application/json; 431 more than 100 header fields; 400 a bad query parameter (invalid-parameter, naming it); 422 invalid scenario or options, or a bound exceeded; 500 internal error; 501 not in this build; 503 no off-screen GL context on this server.",
         "content": { "application/problem+json": {
           "schema": { "$ref": "#/components/schemas/Problem" } } }
       }
@@ -236,7 +247,7 @@ constexpr const char* kDocument = R"json({
         "type": "object",
         "required": ["type", "title", "status", "detail", "errors"],
         "properties": {
-          "type": { "type": "string", "description": "urn:funnelras:problem:<kind>, e.g. invalid-scenario, limit-exceeded, invalid-json, not-found, method-not-allowed, unsupported-media-type, body-too-large, internal-error, invalid-options, not-exportable, render-failed, renderer-not-built, renderer-unavailable" },
+          "type": { "type": "string", "description": "urn:funnelras:problem:<kind>, e.g. invalid-scenario, limit-exceeded, invalid-json, invalid-parameter, not-found, method-not-allowed, unsupported-media-type, body-too-large, internal-error, invalid-options, not-exportable, render-failed, renderer-not-built, renderer-unavailable" },
           "title": { "type": "string" },
           "status": { "type": "integer", "minimum": 400, "maximum": 599 },
           "detail": { "type": "string" },
@@ -421,6 +432,33 @@ constexpr const char* kDocument = R"json({
           "params": { "$ref": "#/components/schemas/Params" }
         }
       },
+      "ResultStreamLine": {
+        "description": "One line of a streamed result (funnel-ras-result-stream/1): the first line, a run's, the last, or the problem that cut the stream short.",
+        "oneOf": [
+          { "type": "object", "title": "head", "additionalProperties": false,
+            "required": ["format", "result", "runs"],
+            "properties": {
+              "format": { "const": "funnel-ras-result-stream/1" },
+              "result": { "type": "object", "additionalProperties": false, "required": ["format"],
+                          "description": "the result's members before its runs",
+                          "properties": { "format": { "const": "funnel-ras-result/1" },
+                                          "name": { "type": "string" } } },
+              "runs": { "type": "integer", "minimum": 0, "description": "how many run lines follow" } } },
+          { "type": "object", "title": "run", "additionalProperties": false, "required": ["index", "run"],
+            "properties": { "index": { "type": "integer", "minimum": 0 },
+                            "run": { "$ref": "#/components/schemas/Run" } } },
+          { "type": "object", "title": "end", "additionalProperties": false, "required": ["end"],
+            "properties": { "end": { "type": "object", "additionalProperties": false,
+              "description": "the result's members after its runs",
+              "required": ["stopped", "timing", "warnings"],
+              "properties": { "stopped": { "$ref": "#/components/schemas/Result/properties/stopped" },
+                              "thinned": { "$ref": "#/components/schemas/Result/properties/thinned" },
+                              "timing": { "$ref": "#/components/schemas/Result/properties/timing" },
+                              "warnings": { "$ref": "#/components/schemas/Result/properties/warnings" } } } } },
+          { "type": "object", "title": "problem", "additionalProperties": false, "required": ["problem"],
+            "properties": { "problem": { "$ref": "#/components/schemas/Problem" } } }
+        ]
+      },
       "Result": {
         "type": "object",
         "description": "Result format v1. The circumvents with the scenario are the whole controller and reproduce the trajectory.",
@@ -563,6 +601,10 @@ nlohmann::json BuildOpenApi(const ServerLimits& limits) {
   schemas["Params"] = codec::ParamsSchema();
   schemas["Scenario"]["properties"]["format"]["const"] = codec::kScenarioFormat;
   schemas["Result"]["properties"]["format"]["const"] = codec::kResultFormat;
+  schemas["ResultStreamLine"]["oneOf"][0]["properties"]["format"]["const"] =
+      codec::kResultStreamFormat;
+  schemas["ResultStreamLine"]["oneOf"][0]["properties"]["result"]["properties"]["format"]
+         ["const"] = codec::kResultFormat;
 
   // The bounds this server enforces, as the schema's own limits.
   Json& scenario = schemas["Scenario"]["properties"];

@@ -53,27 +53,34 @@ const char* StatusTitle(int status) {
   }
 }
 
-void SendProblem(httplib::Response& res, const ProblemDetails& problem) {
-  const Json body = {
+Json ProblemBody(const ProblemDetails& problem) {
+  return {
       {"type", kProblemTypePrefix + problem.type},
       {"title", problem.title.empty() ? StatusTitle(problem.status) : problem.title},
       {"status", problem.status},
       {"detail", problem.detail},
       {"errors", codec::ErrorsToJson(problem.errors)},
   };
+}
+
+void SendProblem(httplib::Response& res, const ProblemDetails& problem) {
   res.status = problem.status;
-  res.set_content(body.dump(-1, ' ', false, Json::error_handler_t::replace), kProblemJson);
+  res.set_content(ProblemBody(problem).dump(-1, ' ', false, Json::error_handler_t::replace),
+                  kProblemJson);
+}
+
+ProblemDetails InternalError(std::exception_ptr error) {
+  try {
+    if (error) std::rethrow_exception(std::move(error));
+  } catch (const std::exception& e) {
+    return {500, "internal-error", "", std::string("internal error: ") + e.what(), {}};
+  } catch (...) {
+  }
+  return {500, "internal-error", "", "internal error", {}};
 }
 
 void SendInternalError(httplib::Response& res, std::exception_ptr error) {
-  try {
-    if (error) std::rethrow_exception(std::move(error));
-    SendProblem(res, {500, "internal-error", "", "internal error", {}});
-  } catch (const std::exception& e) {
-    SendProblem(res, {500, "internal-error", "", std::string("internal error: ") + e.what(), {}});
-  } catch (...) {
-    SendProblem(res, {500, "internal-error", "", "internal error", {}});
-  }
+  SendProblem(res, InternalError(std::move(error)));
 }
 
 }  // namespace funnelras::http

@@ -3,6 +3,7 @@
 // {pointer, message} that names each bad field (the codec's ErrorsToJson).
 
 #include <exception>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -27,11 +28,17 @@ struct ProblemDetails {
 /// "Server Error" for one without a phrase of its own here.
 const char* StatusTitle(int status);
 
+/// The body of `problem` as application/problem+json holds it.
+nlohmann::json ProblemBody(const ProblemDetails& problem);
+
 /// Answers `problem`: its status, and the body as application/problem+json.
 void SendProblem(httplib::Response& res, const ProblemDetails& problem);
 
-/// Answers 500 for an exception that escaped a handler (`error` may be null), with its
-/// what() when it is a std::exception.
+/// The 500 for an exception that escaped a handler (`error` may be null), with its what()
+/// when it is a std::exception.
+ProblemDetails InternalError(std::exception_ptr error);
+
+/// Answers InternalError(error).
 void SendInternalError(httplib::Response& res, std::exception_ptr error);
 
 }  // namespace funnelras::http

@@ -130,6 +130,16 @@ bool RefusedOverWorkLimits(const Problem& problem, const ServerLimits& limits,
   return true;
 }
 
+void WarnIfStopped(SynthesisResult& result, const ServerLimits& limits, bool stopping) {
+  if (!result.stopped) return;
+  result.warnings.push_back(
+      stopping ? std::string("stopped early: the server is shutting down; runs marked stopped "
+                             "are partial")
+               : "stopped after the wall-clock budget of " +
+                     std::to_string(limits.budget.count()) +
+                     " ms per request (--budget-ms); runs marked stopped are partial");
+}
+
 std::vector<FieldError> Prefixed(const std::string& at, std::vector<FieldError> errors) {
   for (auto& error : errors) error.pointer = at + error.pointer;
   return errors;

@@ -85,6 +85,10 @@ std::optional<SynthesisResult> SynthesizeWithinLimits(const Problem& problem,
                                                       const std::string& at,
                                                       httplib::Response& res);
 
+/// Adds to a result cut short the warning that says why: the server is stopping (`stopping`),
+/// or the budget (--budget-ms) ran out.
+void WarnIfStopped(SynthesisResult& result, const ServerLimits& limits, bool stopping);
+
 /// `errors` with `at` before each pointer.
 std::vector<FieldError> Prefixed(const std::string& at, std::vector<FieldError> errors);
 

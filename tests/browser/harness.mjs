@@ -65,7 +65,7 @@ export function useServerAndBrowser(serverArgs = []) {
   });
 }
 
-const isAbortedSynthesis = (r) => r.url() === base + '/api/v1/synthesize' && /ERR_ABORTED/.test((r.failure() || {}).errorText || '');
+const isAbortedSynthesis = (r) => r.url().split('?')[0] === base + '/api/v1/synthesize' && /ERR_ABORTED/.test((r.failure() || {}).errorText || '');
 
 // A page of the studio at `url`, settled; `settle: false` returns it as soon as it is loaded.
 export async function openPage(url = base + '/', { settle = true } = {}) {

@@ -282,3 +282,42 @@ test('an edit that supersedes a slow request aborts it; the newest answer comes 
   await page.close();
   assert.deepEqual(consoleErrors, []);
 });
+
+test('a streamed answer draws its first run while the last is still being computed', async () => {
+  const page = await openPage();
+  // the target up in the corner, a first start beside it (solved at once) and paper-fig's T1,
+  // which the paper's rule does not solve within the budget: the first run's line comes at once,
+  // the last one when the budget runs out
+  const sc = paperFig();
+  sc.name = 'fast-then-slow';
+  sc.target = { lower: [4.0, 4.25], upper: [4.5, 4.75] };
+  sc.params.algorithm.strategy = 'paper';
+  sc.starts = [[4.25, 3.9, 0.0], sc.starts[0]];
+  const file = path.join(OUT, 'fast-then-slow.json');
+  fs.writeFileSync(file, JSON.stringify(sc));
+  await page.setInputFiles('#import-file', file);
+  await page.waitForFunction(() => window.__funnelras.getScenario().name === 'fast-then-slow');
+  await page.waitForFunction(() => {
+    const p = window.__funnelras, r = p.getResult();
+    return p.inFlight && r && r.partial && !r.runs[0].pending && r.runs[1].pending && document.querySelector('[data-testid="traj-0"]');
+  });
+  // drawn before the last run's line came: T1 in full, T2 pending (no ring: not a failure)
+  assert.ok(await opacityOf(page, '[data-testid="traj-0"]') > 0.99);
+  assert.equal(await page.getByTestId('fail-ring-1').count(), 0);
+  assert.match(await statusText(page), /^synthesizing… 1\/2 runs in, 1 succeeded$/);
+  assert.ok(await opacityOf(page, '#runs tr.pending') < 0.5);
+  assert.ok(await opacityOf(page, '#runs tr.active') > 0.99);
+  const version = await probe(page, 'version');
+  await settled(page);
+  const arrived = (await probe(page, 'runsArrived')).filter((a) => a.version === version);
+  assert.deepEqual(arrived.map((a) => a.index), [0, 1]);
+  const result = await page.evaluate(() => window.__funnelras.getResult());
+  assert.equal(result.partial, undefined);
+  assert.equal(result.runs[0].status, 'success');
+  assert.equal(result.runs[1].stopped, true);
+  assert.equal(await page.locator('.a-pending, #runs tr.pending').count(), 0);
+  assert.match(await statusText(page), /last synthesis took [0-9.]+ ms, 1\/2 runs succeeded/);
+  await page.screenshot({ path: path.join(OUT, 'honest-streamed.png') });
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});

@@ -107,10 +107,11 @@ export class Arena {
     // trajectories with circumvent windows as ticks, markers at the scrubber time; a run that
     // failed: a red ring at its start with the reason on hover, its partial path dashed red
     const runs = this.result ? this.result.runs : [];
-    const tg = el('g', { class: 'a-runs' }, g);
+    const runsLayer = el('g', { class: 'a-runs' }, g);
     runs.forEach((run, k) => {
       const col = COLORS[k % COLORS.length];
-      const failed = run.status !== 'success';
+      const failed = run.status !== 'success' && run.status !== 'pending';
+      const tg = run.pending ? el('g', { class: 'a-pending' }, runsLayer) : runsLayer;  // a streamed run still to come
       if (failed && run.start && run.start.length >= 2) {
         const ring = el('circle', { class: 'a-fail-ring' + (run.status === 'not_attempted' ? ' not-attempted' : ''), cx: this.X(run.start[0]), cy: this.Y(run.start[1]), r: 12,
           'data-testid': `fail-ring-${k}` }, tg);

@@ -13,8 +13,51 @@ import { setTime } from './playback.js';
 // Answers to requests sent before the last load are another scenario's: not drawn.
 const fromAnotherScenario = (version) => version < state.loadVersion;
 
+// A streamed run's line arrived: the runs in so far are drawn (once a frame), the others shown
+// pending: the drawn result's run of that start, faded, or a pending placeholder.
+let partialFrame = 0, partial = null;
+export function onRunArrived(result, index, version) {
+  if (fromAnotherScenario(version)) return;
+  partial = { result, version };
+  probe.runsArrived.push({ version, index, at: performance.now() });
+  if (!partialFrame) partialFrame = requestAnimationFrame(drawPartial);
+}
+function drawPartial() {
+  partialFrame = 0;
+  if (!partial || fromAnotherScenario(partial.version)) return;
+  const { result, version } = partial;
+  partial = null;
+  const old = state.result && state.result.runs;
+  const starts = (state.scenario && state.scenario.starts) || [];
+  const runs = result.runs.map((r, k) => r || (old && old[k] && !old[k].pendingPlaceholder
+    ? { ...old[k], pending: true }
+    : { start: starts[k] || [], status: 'pending', pending: true, pendingPlaceholder: true, reason: null, iterations: 0,
+      attempts: 0, circumvents: [], trajectory: { t: [], x: [], u: [] }, funnel: { t: [], lower: [], upper: [] }, metrics: {}, log: [] }));
+  const arrived = result.runs.filter(Boolean);
+  state.result = { ...result, runs, partial: true }; state.resultVersion = version;
+  const ok = arrived.filter((r) => r.status === 'success').length;
+  setPending(false);
+  document.body.classList.add('result-partial');
+  setStatus(`synthesizing… ${arrived.length}/${runs.length} runs in, ${ok} succeeded`);
+  const drawable = (r) => r && !r.pending && r.trajectory && r.trajectory.t.length > 1;
+  if (state.run >= runs.length) state.run = 0;
+  if (!drawable(runs[state.run]) && !runs[state.run].pending) { const k = runs.findIndex(drawable); if (k >= 0) state.run = k; }
+  const r0 = performance.now();
+  redrawResult();
+  probe.lastRenderMs = performance.now() - r0;
+  probe.partialDraws++;
+}
+// The plots and the tube show one run: faded while that run is still to come.
+function markShownPending() {
+  const r = state.result && state.result.runs[state.run];
+  document.body.classList.toggle('run-pending', Boolean(r && r.pending));
+}
+
 export function onResult(result, version, rtt) {
   if (fromAnotherScenario(version)) return;
+  if (partialFrame) { cancelAnimationFrame(partialFrame); partialFrame = 0; }
+  partial = null;
+  document.body.classList.remove('result-partial');
   state.result = result; state.resultVersion = version;
   markStale(false);
   showErrors([]);
@@ -44,6 +87,10 @@ export function onResult(result, version, rtt) {
 
 export function onProblem(json, status, text, version) {
   if (fromAnotherScenario(version)) return;
+  if (partialFrame) { cancelAnimationFrame(partialFrame); partialFrame = 0; }
+  partial = null;
+  document.body.classList.remove('result-partial', 'run-pending');
+  if (state.result && state.result.partial) state.result = null;  // a stream cut short: nothing of it stays
   markStale(true);
   const errors = json && Array.isArray(json.errors) && json.errors.length ? json.errors
     : [{ pointer: '', message: (json && (json.detail || json.title)) || text || `HTTP ${status}` }];
@@ -54,6 +101,7 @@ export function onProblem(json, status, text, version) {
 }
 
 export function redrawResult() {
+  markShownPending();
   arena.result = state.result;
   const tm = tMax();
   const slider = $('time');
@@ -71,6 +119,9 @@ export function redrawResult() {
 
 // A new scenario (a load): nothing of the previous one's result stays drawn.
 export function clearResult() {
+  if (partialFrame) { cancelAnimationFrame(partialFrame); partialFrame = 0; }
+  partial = null;
+  document.body.classList.remove('result-partial', 'run-pending');
   state.result = null; state.resultVersion = -1;
   markStale(false);
   showErrors([]);
@@ -82,6 +133,8 @@ export function clearResult() {
 // runs table (style.css).
 function markStale(on) { state.stale = on; document.body.classList.toggle('result-stale', on); }
 export function setPending(on) {
+  // the newest edit's runs are streaming in: those still to come are faded, not the rest
+  if (on && state.result && state.result.partial && state.resultVersion === state.version) return;
   probe.pending = on;
   document.body.classList.toggle('result-pending', on);
   $('spinner').hidden = !on;

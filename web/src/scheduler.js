@@ -1,12 +1,18 @@
 // Synthesis requests: at most one in flight, the newest edit wins. A request that is still out
 // after SLOW_MS when a newer edit supersedes it is aborted and the newest edit sent at once: the
-// page does not wait for stale answers. A request sent during a drag is kept until the release
-// (then superseded if it is stale), so a slow scenario costs a few requests a drag, not one a
-// pointer move (the server does not stop work on a closed connection). A request out for
-// SLOW_MS shows the drawn result as pending (results.js: faded, "synthesizing…").
+// page does not wait for stale answers (the server stops the work of a closed connection). A
+// request sent during a drag is kept until the release (then superseded if it is stale), so a
+// slow scenario costs a few requests a drag, not one a pointer move. A request out for SLOW_MS
+// shows the drawn result as pending (results.js: faded, "synthesizing…").
+// The answer is asked for as a stream (application/x-ndjson, README "Streaming"): each run is
+// drawn as its line arrives, the runs still to come shown pending; and sampled for what the page
+// draws: about a sample a pixel of the plots, the path within half a pixel of the arena.
 import { state, probe } from './state.js';
 import { setStatus } from './status.js';
-import { onResult, onProblem, setPending } from './results.js';
+import { onResult, onProblem, onRunArrived, setPending } from './results.js';
+import { arena } from './views.js';
+
+const STREAM = 'application/x-ndjson';
 
 const SLOW_MS = 150;
 let current = null;        // the request in flight: { controller, version, sentAt, drag }
@@ -47,10 +53,22 @@ function send() {
   run(req, JSON.stringify(state.scenario));
 }
 
+// The sampling the views can show: a sample a pixel of the widest view (2000 at most, the
+// server's default and bound), the drawn path within half a pixel of the arena's scale.
+export function samplingQuery() {
+  const widths = [...document.querySelectorAll('#arena, .views')].map((e) => e.clientWidth || 0);
+  const px = Math.max(200, ...widths);
+  const q = new URLSearchParams({ max_samples: String(Math.min(2000, Math.round(px))) });
+  const s = arena && arena.view && arena.view.s;
+  if (s > 0 && Number.isFinite(s)) q.set('tolerance', String(Number((0.5 / s).toPrecision(3))));
+  return q.toString();
+}
+
 async function run(req, body) {
   try {
-    const res = await fetch('/api/v1/synthesize', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body,
-      signal: req.controller.signal });
+    const res = await fetch(`/api/v1/synthesize?${samplingQuery()}`, { method: 'POST',
+      headers: { 'Content-Type': 'application/json', Accept: STREAM }, body, signal: req.controller.signal });
+    if (res.ok && (res.headers.get('Content-Type') || '').startsWith(STREAM)) { await readStream(res, req); return; }
     const text = await res.text();
     if (req !== current) return;
     let json = null;
@@ -68,6 +86,39 @@ async function run(req, body) {
       else { clearTimeout(slowTimer); setPending(false); }
     }
   }
+}
+
+// The lines of a streamed answer: the head, a line a run (drawn as it comes), the end (the whole
+// result: head.result's members, the runs, end's members) or a problem that cut it short.
+async function readStream(res, req) {
+  const reader = res.body.getReader();
+  const decoder = new TextDecoder();
+  let buffer = '', result = null, done = false;
+  const line = (text) => {
+    if (!text || req !== current) return;
+    const msg = JSON.parse(text);
+    if (msg.format) {
+      result = { ...msg.result, runs: new Array(msg.runs).fill(null) };
+    } else if (msg.run && result) {
+      result.runs[msg.index] = msg.run;
+      onRunArrived(result, msg.index, req.version);
+    } else if (msg.end && result) {
+      done = true;
+      onResult({ ...result, ...msg.end }, req.version, performance.now() - req.sentAt);
+    } else if (msg.problem) {
+      done = true;
+      onProblem(msg.problem, msg.problem.status, text, req.version);
+    }
+  };
+  for (;;) {
+    const { value, done: over } = await reader.read();
+    buffer += decoder.decode(value || new Uint8Array(), { stream: !over });
+    let nl;
+    while ((nl = buffer.indexOf('\n')) >= 0) { line(buffer.slice(0, nl)); buffer = buffer.slice(nl + 1); }
+    if (over) break;
+  }
+  line(buffer);
+  if (!done && req === current) throw new Error('the answer was cut short');
 }
 
 function close(req) {

@@ -24,6 +24,8 @@ export const probe = window.__funnelras = {
   get version() { return state.version; }, inFlight: false, maxInFlight: 0, openRequests: 0,
   aborted: 0,            // requests aborted because a newer edit superseded them
   pending: false,        // the drawn result is shown as pending (faded, "synthesizing…")
+  runsArrived: [],       // streamed run lines as they came: { version, index, at }
+  partialDraws: 0,       // draws of a streamed result before its last line
 };
 
 // The last time of the result's longest run, 0 without a result.

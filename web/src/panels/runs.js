@@ -28,6 +28,7 @@ export function renderRuns() {
     const tr = document.createElement('tr');
     tr.tabIndex = 0; tr.dataset.run = k;
     if (k === state.run) tr.className = 'active';
+    if (r.pending) tr.classList.add('pending');  // a streamed run still to come
     const m = r.metrics || {};
     const cells = [`<span class="swatch" style="background:${COLORS[k % COLORS.length]}"></span>T${k + 1}`,
       `<span class="st-${r.status}">${r.status.replace('_', ' ')}</span>`, `${r.iterations}${r.attempts > 1 ? ` (${r.attempts})` : ''}`,

@@ -52,27 +52,22 @@ export class Tube {
 
   draw() { if (this.ok) this.renderer.render(this.scene, this.camera); }
 
-  clear() {
-    for (const o of [...this.group.children]) {
-      this.group.remove(o);
-      o.traverse((c) => { if (c.geometry) c.geometry.dispose(); if (c.material) c.material.dispose(); });
-    }
-    this.markers = [];
+  // The scene in two parts. What the scenario fixes (floor, box, target and obstacle prisms) is
+  // rebuilt only when the scenario's arena or the time scale changes; what a result draws (the
+  // funnel tube, a line and a marker a run) lives in buffers updated in place, a draw range
+  // marking what is used, and grows only when a result needs more room.
+  clearStatic() {
+    if (!this.statics) return;
+    this.group.remove(this.statics);
+    this.statics.traverse((c) => { if (c.geometry) c.geometry.dispose(); if (c.material) c.material.dispose(); });
+    this.statics = null;
   }
 
-  update(sc, result, k, tmax) {
-    if (!this.ok || !sc) return;
-    const first = !this.built;
-    this.built = true;
-    this.clear();
+  buildStatic(sc, H) {
+    this.clearStatic();
+    const g = this.statics = new THREE.Group();
+    this.group.add(g);
     const lo = sc.state_space.lower, hi = sc.state_space.upper;
-    const span = Math.max(hi[0] - lo[0], hi[1] - lo[1]);
-    const T = tmax > 0 ? tmax : 1;
-    this.tScale = span / T;
-    const Z = (t) => t * this.tScale;
-    const H = span;
-    const g = this.group;
-    // floor: the state space and a time axis
     const floor = new THREE.Mesh(new THREE.PlaneGeometry(hi[0] - lo[0], hi[1] - lo[1]),
       new THREE.MeshBasicMaterial({ color: 0xf3f4f6, side: THREE.DoubleSide }));
     floor.position.set((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, 0);
@@ -104,47 +99,112 @@ export class Tube {
         g.add(m);
       }
     }
-    const runs = result ? result.runs : [];
-    // funnel tube of run k: four faces of the box [l0,u0] x [l1,u1] swept over t
-    const run = runs[k];
-    if (run && run.funnel && run.funnel.t.length > 1) {
-      const f = run.funnel;
-      const stride = Math.max(1, Math.floor(f.t.length / 400));
-      const idx = [];
-      for (let j = 0; j < f.t.length; j += stride) idx.push(j);
-      if (idx[idx.length - 1] !== f.t.length - 1) idx.push(f.t.length - 1);
-      const pos = [];
-      const ring = (j) => {
-        const l = f.lower[j], u = f.upper[j], z = Z(f.t[j]);
-        return [[l[0], l[1], z], [u[0], l[1], z], [u[0], u[1], z], [l[0], u[1], z]];
-      };
-      for (let q = 0; q + 1 < idx.length; q++) {
-        const a = ring(idx[q]), b = ring(idx[q + 1]);
-        for (let s = 0; s < 4; s++) {
-          const s2 = (s + 1) % 4;
-          pos.push(...a[s], ...a[s2], ...b[s2], ...a[s], ...b[s2], ...b[s]);
+  }
+
+  // `object`'s geometry with room for `count` vertices of each named attribute (item size 3),
+  // its draw range set to them: the same buffers while they fit, twice the room when they do not.
+  fitBuffers(object, count, names) {
+    let geom = object.geometry;
+    const room = geom.getAttribute(names[0]) ? geom.getAttribute(names[0]).count : 0;
+    if (count > room) {
+      geom.dispose();
+      geom = object.geometry = new THREE.BufferGeometry();
+      const size = Math.max(count, 2 * room, 64);
+      for (const name of names) geom.setAttribute(name, new THREE.BufferAttribute(new Float32Array(3 * size), 3).setUsage(THREE.DynamicDrawUsage));
+      this.grown++;
+    }
+    for (const name of names) geom.getAttribute(name).needsUpdate = true;
+    geom.setDrawRange(0, count);
+    return names.map((name) => geom.getAttribute(name).array);
+  }
+
+  // The funnel of run `run` as the four faces of the box [l0,u0] x [l1,u1] swept over t.
+  updateFunnel(run, Z) {
+    if (!this.funnel) {
+      this.funnel = new THREE.Mesh(new THREE.BufferGeometry(), new THREE.MeshLambertMaterial({ color: 0x1f6feb, transparent: true,
+        opacity: 0.18, side: THREE.DoubleSide, depthWrite: false }));
+      this.funnel.frustumCulled = false;  // its bounds change with every result
+      this.group.add(this.funnel);
+    }
+    const f = run && run.funnel;
+    const n = f && f.t.length > 1 ? f.t.length : 0;
+    this.funnel.visible = n > 0;
+    if (!n) return;
+    const stride = Math.max(1, Math.floor(n / 400));
+    const idx = [];
+    for (let j = 0; j < n; j += stride) idx.push(j);
+    if (idx[idx.length - 1] !== n - 1) idx.push(n - 1);
+    const [pos, nor] = this.fitBuffers(this.funnel, (idx.length - 1) * 24, ['position', 'normal']);
+    const ring = (j) => {
+      const l = f.lower[j], u = f.upper[j], z = Z(f.t[j]);
+      return [l[0], l[1], z, u[0], l[1], z, u[0], u[1], z, l[0], u[1], z];
+    };
+    let o = 0;
+    const put = (r, s) => { pos[o] = r[3 * s]; pos[o + 1] = r[3 * s + 1]; pos[o + 2] = r[3 * s + 2]; o += 3; };
+    let a = ring(idx[0]);
+    for (let q = 0; q + 1 < idx.length; q++) {
+      const b = ring(idx[q + 1]);
+      for (let s = 0; s < 4; s++) {
+        const s2 = (s + 1) % 4, from = o;
+        put(a, s); put(a, s2); put(b, s2); put(a, s); put(b, s2); put(b, s);
+        // flat normals, a triangle's to its three vertices (what computeVertexNormals gives)
+        for (let v = from; v < o; v += 9) {
+          const ux = pos[v + 3] - pos[v], uy = pos[v + 4] - pos[v + 1], uz = pos[v + 5] - pos[v + 2];
+          const wx = pos[v + 6] - pos[v], wy = pos[v + 7] - pos[v + 1], wz = pos[v + 8] - pos[v + 2];
+          let nx = uy * wz - uz * wy, ny = uz * wx - ux * wz, nz = ux * wy - uy * wx;
+          const len = Math.hypot(nx, ny, nz) || 1;
+          nx /= len; ny /= len; nz /= len;
+          for (let c = 0; c < 9; c += 3) { nor[v + c] = nx; nor[v + c + 1] = ny; nor[v + c + 2] = nz; }
         }
       }
-      const geom = new THREE.BufferGeometry();
-      geom.setAttribute('position', new THREE.Float32BufferAttribute(pos, 3));
-      geom.computeVertexNormals();
-      g.add(new THREE.Mesh(geom, new THREE.MeshLambertMaterial({ color: 0x1f6feb, transparent: true, opacity: 0.18,
-        side: THREE.DoubleSide, depthWrite: false })));
+      a = b;
     }
+  }
+
+  // A line and a marker a run, in place; those of runs beyond the result's hidden.
+  updateRuns(runs, Z, span) {
+    this.lines = this.lines || [];
     runs.forEach((r, i) => {
+      if (!this.lines[i]) {
+        const color = COLORS[i % COLORS.length];
+        const line = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color }));
+        const marker = new THREE.Mesh(new THREE.SphereGeometry(1, 16, 12), new THREE.MeshBasicMaterial({ color }));
+        line.frustumCulled = false;
+        this.group.add(line, marker);
+        this.lines[i] = { line, marker };
+      }
+      const { line, marker } = this.lines[i];
       const tj = r.trajectory;
-      if (!tj || tj.t.length < 2) return;
+      const shown = Boolean(tj && tj.t.length >= 2);
+      line.visible = marker.visible = shown;
+      marker.userData = { tj: shown ? tj : null };
+      if (!shown) return;
       const stride = Math.max(1, Math.floor(tj.t.length / 1500));
-      const pts = [];
-      for (let j = 0; j < tj.t.length; j += stride) pts.push(new THREE.Vector3(tj.x[j][0], tj.x[j][1], Z(tj.t[j])));
-      const line = new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts),
-        new THREE.LineBasicMaterial({ color: COLORS[i % COLORS.length] }));
-      g.add(line);
-      const mk = new THREE.Mesh(new THREE.SphereGeometry(span * 0.012, 16, 12), new THREE.MeshBasicMaterial({ color: COLORS[i % COLORS.length] }));
-      mk.userData = { tj };
-      g.add(mk);
-      this.markers.push(mk);
+      const count = Math.ceil(tj.t.length / stride);
+      const [pos] = this.fitBuffers(line, count, ['position']);
+      for (let j = 0, o = 0; j < tj.t.length; j += stride, o += 3) { pos[o] = tj.x[j][0]; pos[o + 1] = tj.x[j][1]; pos[o + 2] = Z(tj.t[j]); }
+      marker.scale.setScalar(span * 0.012);
     });
+    for (let i = runs.length; i < this.lines.length; i++) this.lines[i].line.visible = this.lines[i].marker.visible = false;
+    this.markers = this.lines.slice(0, runs.length).map((l) => l.marker).filter((m) => m.userData.tj);
+  }
+
+  update(sc, result, k, tmax) {
+    if (!this.ok || !sc) return;
+    const first = !this.built;
+    this.built = true;
+    this.grown = this.grown || 0;
+    const lo = sc.state_space.lower, hi = sc.state_space.upper;
+    const span = Math.max(hi[0] - lo[0], hi[1] - lo[1]);
+    const T = tmax > 0 ? tmax : 1;
+    this.tScale = span / T;
+    const Z = (t) => t * this.tScale;
+    const H = span;
+    const key = JSON.stringify([sc.state_space, sc.target, sc.obstacles || []]);
+    if (key !== this.staticKey) { this.buildStatic(sc, H); this.staticKey = key; }
+    const runs = result ? result.runs : [];
+    this.updateFunnel(runs[k], Z);
+    this.updateRuns(runs, Z, span);
     this.frame = { c: new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, H / 2), d: span * 2.9 };
     if (first) this.preset('iso');
     this.setTime(this.time || 0);

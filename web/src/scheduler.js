@@ -53,14 +53,17 @@ function send() {
   run(req, JSON.stringify(state.scenario));
 }
 
-// The sampling the views can show: a sample a pixel of the widest view (2000 at most, the
-// server's default and bound), the drawn path within half a pixel of the arena's scale.
+// The sampling the views can show: about a sample a pixel of the widest time plot (half the
+// window when none is shown), rounded up to 256 (200 to 2000, the server's default and bound),
+// and the drawn path within half a pixel of the arena's scale, rounded down to a power of 2.
+// Rounded, so the same design in the same layout is sent the same samples (an undo redraws what
+// was drawn), whatever a plot's few pixels of layout.
 export function samplingQuery() {
-  const widths = [...document.querySelectorAll('#arena, .views')].map((e) => e.clientWidth || 0);
-  const px = Math.max(200, ...widths);
-  const q = new URLSearchParams({ max_samples: String(Math.min(2000, Math.round(px))) });
+  const widths = [...document.querySelectorAll('.views .plot')].map((e) => e.clientWidth || 0).filter((w) => w > 0);
+  const px = widths.length ? Math.max(...widths) : window.innerWidth / 2;
+  const q = new URLSearchParams({ max_samples: String(Math.min(2000, Math.max(200, Math.ceil(px / 256) * 256))) });
   const s = arena && arena.view && arena.view.s;
-  if (s > 0 && Number.isFinite(s)) q.set('tolerance', String(Number((0.5 / s).toPrecision(3))));
+  if (s > 0 && Number.isFinite(s)) q.set('tolerance', String(2 ** Math.floor(Math.log2(0.5 / s))));
   return q.toString();
 }
 

@@ -142,6 +142,46 @@ void BM_EncodePaperFigWriter(benchmark::State& state, int indent) {
   }
   state.counters["bytes"] = static_cast<double>(bytes);
 }
+// The answer sampled as the studio asks at 1440x900 (about a sample a pixel of its views, the
+// path within half a pixel of the arena: ?max_samples and ?tolerance), whole or as a stream's
+// lines.
+ResultJsonOptions Sampled(std::size_t max_samples, double tolerance) {
+  ResultJsonOptions options;
+  options.max_samples = max_samples;
+  options.path_tolerance = tolerance / 5.0;  // paper-fig's longest side
+  return options;
+}
+void BM_EncodePaperFigSampled(benchmark::State& state, std::size_t max_samples, double tolerance) {
+  const PaperFigResult& fig = PaperFig();
+  const ResultJsonOptions options = Sampled(max_samples, tolerance);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string text = WriteResultJson(fig.problem.scenario(), fig.result, options);
+    bytes = text.size();
+    benchmark::DoNotOptimize(text.data());
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+}
+void BM_StreamPaperFigSampled(benchmark::State& state, std::size_t max_samples, double tolerance) {
+  const PaperFigResult& fig = PaperFig();
+  const ResultJsonOptions options = Sampled(max_samples, tolerance);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    // Each line on its own, as the server sends and drops it.
+    ResultStream stream(fig.problem.scenario(), fig.result.runs.size(), options);
+    bytes = stream.Head().size();
+    for (std::size_t k = 0; k < fig.result.runs.size(); ++k) {
+      const std::string line = stream.Run(k, fig.result.runs[k]);
+      bytes += line.size();
+      benchmark::DoNotOptimize(line.data());
+    }
+    bytes += stream.End(fig.result).size();
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK_CAPTURE(BM_EncodePaperFigSampled, page, 768, 0.00390625)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_StreamPaperFigSampled, page, 768, 0.00390625)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_StreamPaperFigSampled, defaults, 2000, 0.00125)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EncodePaperFigTree, compact, -1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EncodePaperFigWriter, compact, -1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EncodePaperFigTree, indent2, 2)->Unit(benchmark::kMillisecond);

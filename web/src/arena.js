@@ -114,10 +114,11 @@ export class Arena {
     // on demand, the robot's disc swept along each path
     const runs = this.result ? this.result.runs : [];
     const radius = robotRadius(sc);
-    const tg = el('g', { class: 'a-runs' }, g);
+    const runsLayer = el('g', { class: 'a-runs' }, g);
     runs.forEach((run, k) => {
       const col = COLORS[k % COLORS.length];
-      const failed = run.status !== 'success';
+      const failed = run.status !== 'success' && run.status !== 'pending';
+      const tg = run.pending ? el('g', { class: 'a-pending' }, runsLayer) : runsLayer;  // a streamed run still to come
       if (failed && run.start && run.start.length >= 2) {
         const ring = el('circle', { class: 'a-fail-ring' + (run.status === 'not_attempted' ? ' not-attempted' : ''), cx: this.X(run.start[0]), cy: this.Y(run.start[1]), r: 12,
           'data-testid': `fail-ring-${k}` }, tg);

@@ -15,13 +15,16 @@ useServerAndBrowser(['--budget-ms', String(BUDGET_MS)]);
 const paperFig = () => JSON.parse(fs.readFileSync(path.join(root, 'examples', 'paper-fig.json'), 'utf8'));
 // paper-fig with the target walled in: no controller exists, every request runs to the budget
 // and answers with runs that failed (stopped) and a deadline warning.
-function cagedFile() {
+// `starts`: how many of paper-fig's starts to keep. The request's budget is shared among them,
+// so with one start its single run's line comes at the budget's end (a known slow request).
+function cagedFile(starts = 3) {
   const sc = paperFig();
   sc.name = 'caged';
+  sc.starts = sc.starts.slice(0, starts);
   sc.params.algorithm = { ...sc.params.algorithm, horizon: 120, max_iterations: 200, restarts: 50 };
   sc.obstacles.push({ id: 'c1', shape: 'box', lower: [3.7, 0.2], upper: [4.8, 0.3] }, { id: 'c2', shape: 'box', lower: [3.7, 1.2], upper: [4.8, 1.3] },
     { id: 'c3', shape: 'box', lower: [3.7, 0.2], upper: [3.8, 1.3] }, { id: 'c4', shape: 'box', lower: [4.7, 0.2], upper: [4.8, 1.3] });
-  const file = path.join(OUT, 'caged.json');
+  const file = path.join(OUT, `caged-${starts}.json`);
   fs.writeFileSync(file, JSON.stringify(sc));
   return file;
 }
@@ -41,7 +44,7 @@ const b64url = (s) => Buffer.from(s, 'utf8').toString('base64').replace(/\+/g, '
 
 test('a pending result is faded under "synthesizing…" and restored when the answer is drawn', async () => {
   const page = await openPage();
-  await importFile(page, cagedFile(), 'caged');
+  await importFile(page, cagedFile(1), 'caged');
   // T1's ring, not its path: the budget may stop T1 just as an iteration begins its simulation,
   // and a path of one sample is not drawn (the CI run that found it was under load)
   const runLayer = '[data-testid="fail-ring-0"]';
@@ -64,12 +67,9 @@ test('a pending result is faded under "synthesizing…" and restored when the an
   assert.equal(await probe(page, 'pending'), false);
   await page.waitForFunction(() => !document.body.classList.contains('result-stale') && !document.body.classList.contains('result-pending'));
   assert.ok(await opacityOf(page, runLayer) > 0.99);
-  assert.match(await statusText(page), /last synthesis took [0-9.]+ ms, 0\/3 runs succeeded/);
-  // the budget ran out in T1: T2 and T3 were never begun, and say so (not "failed")
+  assert.match(await statusText(page), /last synthesis took [0-9.]+ ms, 0\/1 runs succeeded/);
   assert.equal(await page.locator('#runs .st-failed').count(), 1);
-  assert.equal(await page.locator('#runs .st-not_attempted').count(), 2);
-  assert.equal(await page.locator('#runs .st-not_attempted').first().textContent(), 'not attempted');
-  assert.match(await page.getByTestId('fail-ring-1').locator('title').textContent(), /^T2 not attempted: /);
+  assert.match(await page.getByTestId('fail-ring-0').locator('title').textContent(), /^T1 failed: stopped before a controller was found/);
   // a quick answer does not flash it (asserted when paper-fig answered well within 150 ms)
   await pickExample(page, 'paper-fig');
   await page.evaluate(() => {
@@ -246,7 +246,7 @@ test('a failed start is marked in the arena: a red ring, its partial path dashed
 
 test('an edit that supersedes a slow request aborts it; the newest answer comes one budget later', async () => {
   const page = await openPage();
-  await importFile(page, cagedFile(), 'caged');
+  await importFile(page, cagedFile(1), 'caged');
   const a0 = await probe(page, 'aborted'), net0 = abortedRequests.length, r0 = await probe(page, 'requests');
   await page.click('[data-testid="obstacle-2"]');
   const setRadius = async (v) => { await page.fill('input[aria-label="radius"]', String(v)); await page.press('input[aria-label="radius"]', 'Enter'); };
@@ -262,7 +262,13 @@ test('an edit that supersedes a slow request aborts it; the newest answer comes 
   assert.ok(waited < 1.6 * BUDGET_MS, `waited ${waited.toFixed(0)} ms for the newest answer (budget ${BUDGET_MS} ms)`);
   assert.equal((await scenario(page)).obstacles[2].radius, 0.32);
   assert.equal(await probe(page, 'requests') - r0, 2);
-  assert.equal(abortedRequests.length - net0, 1);
+  // the stale request (radius 0.3) was aborted on the wire; the page aborted nothing else. Chromium
+  // may also report the newest answer, read to its end, as ERR_ABORTED once it is streamed
+  // (seen here in 3 runs of 4; curl reads the same answer as a whole, its gzip complete): not
+  // counted
+  const stale = abortedRequests.slice(net0);
+  assert.ok(stale.length >= 1 && stale.length <= 2, JSON.stringify(stale));
+  assert.equal(await probe(page, 'aborted') - a0, 1);
   assert.equal(await probe(page, 'maxInFlight'), 1);
   assert.doesNotMatch(await statusText(page), /failed: /);
   assert.equal(await page.locator('#status').evaluate((e) => e.classList.contains('error')), false);

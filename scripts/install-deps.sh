@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libboost-dev
   nlohmann-json3-dev libcpp-httplib-dev libcli11-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libpng-dev
+  libpng-dev zlib1g-dev
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev
   libegl-mesa0 libgl1-mesa-dri
   clang libclang-rt-14-dev

@@ -173,11 +173,16 @@ TEST(Stream, TheFirstRunArrivesWhileTheLastIsStillBeingComputed) {
     // When the first run's line was in, the synthesis still held its CPU slot...
     ASSERT_TRUE(busy_at_first_run.is_object()) << "no line of run 0";
     EXPECT_EQ(busy_at_first_run["busy"], 1) << busy_at_first_run;
-    // ...and went on to run into the budget in the second run.
+    // ...and went on: the budget left is shared between the two slow starts, each stopped after
+    // its share (the second by the deadline itself), neither left unattempted.
     const Json result = Rebuilt(stream.lines);
     EXPECT_EQ(result["runs"][0]["status"], "success");
     EXPECT_EQ(result["runs"][1]["stopped"], true);
-    EXPECT_EQ(result["runs"][2]["status"], "not_attempted");
+    EXPECT_NE(result["runs"][1]["reason"].get<std::string>().find("its share of the time left"),
+              std::string::npos)
+        << result["runs"][1]["reason"];
+    EXPECT_EQ(result["runs"][2]["stopped"], true);
+    EXPECT_NE(result["runs"][2]["status"], "not_attempted");
     EXPECT_EQ(result["stopped"], true);
     bool warned = false;
     for (const auto& warning : result["warnings"]) {

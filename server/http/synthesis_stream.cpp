@@ -122,6 +122,7 @@ void Stream(StreamedSynthesis& job, LineWriter& out) {
   out.Write(lines.Head());
   try {
     SynthesisOptions options;
+    options.share_time = true;  // as the plain answer's (SynthesizeWithinLimits)
     options.on_run = [&](std::size_t index, const RunResult& run) {
       if (out.ok()) out.Write(lines.Run(index, run));  // else nobody reads it: the work stops
     };

@@ -264,8 +264,8 @@ test('an edit that supersedes a slow request aborts it; the newest answer comes 
   assert.equal(await probe(page, 'requests') - r0, 2);
   // the stale request (radius 0.3) was aborted on the wire; the page aborted nothing else. Chromium
   // may also report the newest answer, read to its end, as ERR_ABORTED once it is streamed
-  // (seen here in 3 runs of 4; curl reads the same answer as a whole, its gzip complete): not
-  // counted
+  // (seen here in 6 of 7 runs of this test; curl reads the same answer as a whole, its gzip
+  // complete): not counted
   const stale = abortedRequests.slice(net0);
   assert.ok(stale.length >= 1 && stale.length <= 2, JSON.stringify(stale));
   assert.equal(await probe(page, 'aborted') - a0, 1);

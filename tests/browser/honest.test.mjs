@@ -35,11 +35,26 @@ async function importFile(page, file, name) {
 }
 const probe = (page, key) => page.evaluate((k) => window.__funnelras[k], key);
 const statusText = (page) => page.locator('#status').textContent();
-const opacityOf = (page, sel) => page.locator(sel).first().evaluate((e) => {
-  let o = 1;
-  for (let n = e; n && n.nodeType === 1; n = n.parentElement || n.parentNode) o *= Number(getComputedStyle(n).opacity);
-  return o;
-});
+// The page's state in one step, once the fades' transitions are over: the probe's pending and
+// drawn version, the status line, the body's classes and the opacity (through every ancestor)
+// of the first element each selector names.
+async function pageState(page, selectors) {
+  for (const sel of selectors) await page.locator(sel).first().waitFor({ state: 'attached' });
+  return page.evaluate(async (list) => {
+    // transitions only: the spinner's animation never ends
+    const fades = document.getAnimations().filter((a) => a instanceof CSSTransition);
+    await Promise.all(fades.map((a) => a.finished.catch(() => {})));
+    const opacity = (e) => {
+      let o = 1;
+      for (let n = e; n && n.nodeType === 1; n = n.parentElement || n.parentNode) o *= Number(getComputedStyle(n).opacity);
+      return o;
+    };
+    return { pending: window.__funnelras.pending, drawnVersion: window.__funnelras.drawnVersion,
+      status: document.querySelector('#status').textContent, classes: [...document.body.classList],
+      opacity: list.map((sel) => opacity(document.querySelector(sel))) };
+  }, selectors);
+}
+const opacityOf = async (page, sel) => (await pageState(page, [sel])).opacity[0];
 const b64url = (s) => Buffer.from(s, 'utf8').toString('base64').replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
 
 test('a pending result is faded under "synthesizing…" and restored when the answer is drawn', async () => {
@@ -54,14 +69,18 @@ test('a pending result is faded under "synthesizing…" and restored when the an
   const v = await probe(page, 'version');
   await page.fill('input[aria-label="radius"]', '0.3');
   await page.press('input[aria-label="radius"]', 'Enter');
+  // The pending state, read in one step once the fade's transition is over: on a loaded
+  // machine each call to the page takes a while, and the answer comes one budget after the edit
   await page.waitForFunction(() => window.__funnelras.pending);
-  assert.equal(await probe(page, 'drawnVersion'), v);
-  assert.equal(await statusText(page), 'synthesizing…');
-  assert.ok(await page.evaluate(() => document.body.classList.contains('result-pending')));
-  const faded = await opacityOf(page, runLayer);
-  assert.ok(faded < 0.5, `trajectory opacity while pending ${faded}`);
-  assert.ok(await opacityOf(page, '#runs table') < 0.5);
-  assert.ok(await opacityOf(page, '#view-funnels .plot') < 0.5);
+  const seen = await pageState(page, [runLayer, '#runs table', '#view-funnels .plot']);
+  assert.equal(seen.pending, true, 'the answer came before the pending state was read');
+  assert.equal(seen.drawnVersion, v);
+  assert.equal(seen.status, 'synthesizing…');
+  assert.ok(seen.classes.includes('result-pending'));
+  const [ring, table, plot] = seen.opacity;
+  assert.ok(ring < 0.5, `the ring's opacity while pending ${ring}`);
+  assert.ok(table < 0.5, `the runs table's opacity while pending ${table}`);
+  assert.ok(plot < 0.5, `the plot's opacity while pending ${plot}`);
   await page.screenshot({ path: path.join(OUT, 'honest-pending.png') });
   await settled(page);
   assert.equal(await probe(page, 'pending'), false);

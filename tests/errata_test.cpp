@@ -297,7 +297,10 @@ TEST(ErrataTest, Erratum6DefaultSharpnessIs20) {
 }
 
 TEST(ErrataTest, Erratum6SignNeedsASharpnessAndSuccessNeedsReach) {
-  const Scenario blunt = SmallArena(1.0);
+  Scenario blunt = SmallArena(1.0);
+  // the paper's rule: a bounded number of attempts, each refused for reach (the default search
+  // spends its whole budget of simulations before it gives up, minutes under the sanitizers)
+  blunt.params.algorithm.strategy = Strategy::kPaper;
   ASSERT_TRUE(Validate(blunt).empty());
   const SynthesisResult r1 = Synthesize(blunt);
   const RunResult& run1 = r1.runs[0];

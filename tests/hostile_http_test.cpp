@@ -659,11 +659,9 @@ class GoodRequests {
     expected_ = WithoutTiming(codec::ResultToJson(decoded, funnelras::Synthesize(decoded)));
   }
 
-  std::string Check() const {
-    httplib::Client client("127.0.0.1", port_);
-    client.set_connection_timeout(5);
-    client.set_read_timeout(30);
-    client.set_write_timeout(5);
+  // The health route only: cheap enough to follow every hostile request.
+  std::string CheckHealth() const {
+    httplib::Client client = Client();
     const auto health = client.Get("/api/v1/health");
     if (!health) return "health: " + httplib::to_string(health.error());
     if (health->status != 200) return "health: HTTP " + std::to_string(health->status);
@@ -671,6 +669,13 @@ class GoodRequests {
     if (!body.is_object() || body.value("status", std::string()) != "ok") {
       return "health: " + health->body;
     }
+    return "";
+  }
+
+  // Health, then a synthesis compared with the engine's answer in process.
+  std::string Check() const {
+    if (std::string problem = CheckHealth(); !problem.empty()) return problem;
+    httplib::Client client = Client();
     const auto synth = client.Post("/api/v1/synthesize", scenario_, "application/json");
     if (!synth) return "synthesize: " + httplib::to_string(synth.error());
     if (synth->status != 200) return "synthesize: HTTP " + std::to_string(synth->status);
@@ -682,6 +687,14 @@ class GoodRequests {
   }
 
  private:
+  httplib::Client Client() const {
+    httplib::Client client("127.0.0.1", port_);
+    client.set_connection_timeout(5);
+    client.set_read_timeout(30);
+    client.set_write_timeout(5);
+    return client;
+  }
+
   int port_;
   std::string scenario_;
   Json expected_;
@@ -718,7 +731,9 @@ TEST_F(HostileServerTest, CatalogueIsAnsweredAndGoodRequestsKeepWorking) {
   std::cout << std::endl;
   ASSERT_EQ(good_.Check(), "");
 
-  // Good requests on a thread of their own, all through the catalogue.
+  // Good requests on a thread of their own, all through the catalogue: a synthesis compared
+  // with the engine's answer, one after another (a pause between them leaves the catalogue a
+  // core: under the sanitizers a synthesis costs a third of a second).
   std::atomic<bool> done{false};
   std::atomic<int> good_answers{0};
   std::mutex failures_mutex;
@@ -732,6 +747,7 @@ TEST_F(HostileServerTest, CatalogueIsAnsweredAndGoodRequestsKeepWorking) {
         const std::lock_guard<std::mutex> lock(failures_mutex);
         failures.push_back(problem);
       }
+      std::this_thread::sleep_for(milliseconds(100));
     }
   });
 
@@ -740,10 +756,12 @@ TEST_F(HostileServerTest, CatalogueIsAnsweredAndGoodRequestsKeepWorking) {
     const Answer answer = Deliver(running_.port(), entry);
     ExpectAnswer(entry, answer);
     EXPECT_LT(answer.seconds, std::chrono::duration<double>(kAnswerWait).count());
-    EXPECT_EQ(good_.Check(), "") << "after this entry";
+    // the server is up after each one; its answers are checked throughout in the background
+    EXPECT_EQ(good_.CheckHealth(), "") << "after this entry";
   }
   done.store(true);
   background.join();
+  EXPECT_EQ(good_.Check(), "") << "after the catalogue";
   EXPECT_TRUE(failures.empty()) << failures.size() << " background failures, first: "
                                 << (failures.empty() ? "" : failures.front());
   EXPECT_GT(good_answers.load(), 0);

@@ -395,27 +395,3 @@ test('a failed run offers the other strategies, and one click reruns with it', a
   await page.close();
   assert.deepEqual(consoleErrors, []);
 });
-
-test('edit-to-redraw time on paper-fig (measured, not asserted)', async () => {
-  const page = await openPage();
-  await freshPaperFig(page);
-  const times = [], parts = [];
-  for (let i = 0; i < 20; i++) {
-    const c = await centerOf(page, 'obstacle-2');
-    const d = i % 2 === 0 ? 6 : -6;
-    const t0 = await page.evaluate(() => performance.now());
-    await drag(page, c, { x: c.x + d, y: c.y }, 2);
-    await settled(page);
-    const ms = await page.evaluate((s) => performance.now() - s, t0);
-    times.push(ms);
-    parts.push(await page.evaluate(() => [window.__funnelras.lastRoundTripMs, window.__funnelras.lastRenderMs, window.__funnelras.lastLatencyMs]));
-  }
-  times.sort((a, b) => a - b);
-  const median = (times[9] + times[10]) / 2;
-  const med = (xs) => { const v = [...xs].sort((a, b) => a - b); return (v[9] + v[10]) / 2; };
-  console.log(`edit-to-redraw on paper-fig (in the page, last edit of a drag to its redraw): median ${med(parts.map((p) => p[2])).toFixed(1)} ms over ${times.length} drags; ` +
-    `request round trip median ${med(parts.map((p) => p[0])).toFixed(1)} ms, redraw median ${med(parts.map((p) => p[1])).toFixed(1)} ms`);
-  console.log(`edit-to-redraw on paper-fig (seen by the test: whole drag to settled): median ${median.toFixed(1)} ms (min ${times[0].toFixed(1)}, max ${times[times.length - 1].toFixed(1)})`);
-  await page.close();
-  assert.deepEqual(consoleErrors, []);
-});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string_view>
 
 #include "clearance.h"
 #include "text.h"
@@ -11,6 +12,8 @@ namespace funnelras {
 namespace {
 
 using internal::Short;
+
+constexpr std::string_view kNotFullyVerified = "was not fully verified: the stop condition fired first";
 
 std::string At(double t) { return " at t = " + Short(t, 4) + " s"; }
 
@@ -115,7 +118,7 @@ Verification Verify(const Problem& problem, const std::vector<Circumvent>& circu
   // Cut short, nothing is verified: the checks not run are not failures either.
   const auto stopped = [&v] {
     v.stopped = true;
-    v.violations.push_back("was not fully verified: the stop condition fired first");
+    v.violations.emplace_back(kNotFullyVerified);
     return v;
   };
   Measured measured = Measure(scenario, tr, path, stop);

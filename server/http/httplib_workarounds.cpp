@@ -39,7 +39,8 @@ void RefuseBrotli(httplib::Request& req) {
   for (auto it = range.first; it != range.second; ++it) {
     std::string& value = it->second;
     for (auto pos = value.find("br"); pos != std::string::npos; pos = value.find("br", pos)) {
-      value.replace(pos, 2, "xx");
+      value[pos] = 'x';
+      value[pos + 1] = 'x';
     }
   }
 }

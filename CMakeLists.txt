@@ -48,6 +48,16 @@ target_compile_options(funnelras_warnings INTERFACE -Wall -Wextra -Wpedantic -Ws
                        -Woverloaded-virtual -Wconversion -Wsign-conversion
                        -Wdouble-promotion -Wformat=2)
 
+# Precompiled headers: the third-party headers every file of a target includes (Eigen,
+# nlohmann_json, cpp-httplib, GoogleTest) parse in 1.5 to 2 s each, most of a clean build's
+# time on two cores. A target names them once and its files reuse the parsed form.
+option(FUNNELRAS_PCH "Precompile the heavy third-party headers of each target" ON)
+function(funnelras_precompile target)
+  if(FUNNELRAS_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.71 REQUIRED)  # header-only: Boost.Odeint
 

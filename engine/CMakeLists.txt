@@ -27,3 +27,4 @@ target_include_directories(funnelras_engine
 target_compile_features(funnelras_engine PUBLIC cxx_std_20)
 target_link_libraries(funnelras_engine PUBLIC Eigen3::Eigen PRIVATE Boost::boost funnelras_warnings)
 set_target_properties(funnelras_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
+funnelras_precompile(funnelras_engine <Eigen/Dense> <vector> <string> <optional> <functional>)

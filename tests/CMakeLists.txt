@@ -11,6 +11,13 @@ function(funnelras_add_test name)
   target_compile_definitions(${name} PRIVATE
     FUNNELRAS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
     FUNNELRAS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  set(pch <gtest/gtest.h> <Eigen/Dense> <vector> <string>)
+  if("funnelras::http" IN_LIST ARG_LIBS OR "funnelras::cli" IN_LIST ARG_LIBS)
+    list(APPEND pch <nlohmann/json.hpp> <httplib.h>)
+  elseif("funnelras::codec" IN_LIST ARG_LIBS OR "funnelras::export" IN_LIST ARG_LIBS)
+    list(APPEND pch <nlohmann/json.hpp>)
+  endif()
+  funnelras_precompile(${name} ${pch})
   set(properties TIMEOUT 600)
   if(ARG_LABELS)
     list(APPEND properties LABELS ${ARG_LABELS})

@@ -15,6 +15,7 @@ add_library(funnelras_cli STATIC
 add_library(funnelras::cli ALIAS funnelras_cli)
 target_link_libraries(funnelras_cli PUBLIC funnelras::codec funnelras::export funnelras::http CLI11::CLI11
                       PRIVATE funnelras::version funnelras_warnings)
+funnelras_precompile(funnelras_cli <nlohmann/json.hpp> <Eigen/Dense> <vector> <string>)
 if(TARGET funnelras_snapshot)
   target_link_libraries(funnelras_cli PUBLIC funnelras::snapshot)
 endif()

@@ -20,3 +20,4 @@ target_include_directories(funnelras_codec PUBLIC $<BUILD_INTERFACE:${CMAKE_CURR
 target_compile_features(funnelras_codec PUBLIC cxx_std_20)
 target_link_libraries(funnelras_codec PUBLIC funnelras::engine nlohmann_json::nlohmann_json
                       PRIVATE funnelras_warnings)
+funnelras_precompile(funnelras_codec <nlohmann/json.hpp> <Eigen/Dense> <vector> <string>)

@@ -37,6 +37,7 @@ target_include_directories(funnelras_http SYSTEM PUBLIC ${HTTPLIB_INCLUDE_DIR})
 target_link_libraries(funnelras_http PUBLIC funnelras::codec funnelras::export Threads::Threads
                       PRIVATE funnelras::version funnelras_warnings OpenSSL::Crypto ZLIB::ZLIB)
 target_link_libraries(funnelras_http PUBLIC PkgConfig::CPP_HTTPLIB)
+funnelras_precompile(funnelras_http <Eigen/Dense> <nlohmann/json.hpp> <httplib.h> <vector> <string>)
 target_compile_definitions(funnelras_http PUBLIC FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET funnelras_snapshot)
   target_link_libraries(funnelras_http PUBLIC funnelras::snapshot)

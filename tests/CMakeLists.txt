@@ -39,7 +39,7 @@ endfunction()
 funnelras_add_test(engine_tests
   SOURCES geometry_test.cpp model_test.cpp funnel_test.cpp controller_test.cpp
           simulate_test.cpp synthesize_test.cpp verify_test.cpp scenario_test.cpp
-          problem_test.cpp errata_test.cpp property_test.cpp strategy_test.cpp verdict_test.cpp
+          problem_test.cpp errata_test.cpp strategy_test.cpp verdict_test.cpp
           arenas.cpp test_util.cpp oracle/oracle.cpp
   LIBS funnelras::engine Boost::boost)
 
@@ -99,10 +99,11 @@ if(FUNNELRAS_BUILD_RENDER)
 endif()
 
 # The independent oracle (tests/oracle/) the engine is checked against, with the seeded arena
-# families (tests/arenas.h). Label `oracle`: 1000 arenas, run once, in Release (the sanitizer
-# preset leaves it out).
+# families (tests/arenas.h), and the property suite over 300 random arenas. Label `oracle`:
+# run once, in Release (the sanitizer preset leaves it out; under ASan the property suite alone
+# took 5 minutes).
 funnelras_add_test(oracle_tests
-  SOURCES oracle_test.cpp oracle/oracle.cpp arenas.cpp test_util.cpp
+  SOURCES oracle_test.cpp property_test.cpp oracle/oracle.cpp arenas.cpp test_util.cpp
   LIBS funnelras::engine Boost::boost
   LABELS oracle
   COST 1000)

@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "test_util.h"
 
@@ -104,6 +108,18 @@ TEST(GeometryTest, InvalidShapesAreRejected) {
   // Not convex: a dart.
   EXPECT_THROW(PolygonShape({{0.0, 0.0}, {2.0, 1.0}, {4.0, 0.0}, {2.0, 3.0}}),
                std::invalid_argument);
+  // Every turn to the left, but a star: the pentagram's edges cross, winding twice around.
+  std::vector<Eigen::Vector2d> pentagram;
+  for (int k = 0; k < 5; ++k) {
+    const double angle = 2.0 * std::numbers::pi * (2 * k) / 5.0;
+    pentagram.emplace_back(std::cos(angle), std::sin(angle));
+  }
+  try {
+    PolygonShape star(pentagram);
+    ADD_FAILURE() << "a pentagram was accepted as a convex polygon";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("winding 2 times"), std::string::npos) << e.what();
+  }
   // Clockwise input is accepted and reoriented.
   EXPECT_NO_THROW(PolygonShape({{0.0, 0.0}, {0.0, 1.0}, {1.0, 0.0}}));
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -147,16 +148,27 @@ PolygonShape::PolygonShape(std::vector<Eigen::Vector2d> vertices) : vertices_(st
   }
   if (!(std::abs(area2) > 0.0)) throw std::invalid_argument("polygon: has no area");
   if (area2 < 0.0) std::reverse(vertices_.begin(), vertices_.end());
+  double turning = 0.0;
   for (std::size_t i = 0; i < count; ++i) {
     const Eigen::Vector2d e1 = vertices_[(i + 1) % count] - vertices_[i];
     const Eigen::Vector2d e2 = vertices_[(i + 2) % count] - vertices_[(i + 1) % count];
-    if (e1.x() * e2.y() - e1.y() * e2.x() <= 0.0) {
+    const double cross = e1.x() * e2.y() - e1.y() * e2.x();
+    if (cross <= 0.0) {
       throw std::invalid_argument("polygon: vertices must form a strictly convex polygon (at vertex " +
                                   std::to_string((i + 1) % count) + ")");
     }
+    turning += std::atan2(cross, e1.dot(e2));
     const Eigen::Vector2d normal = Eigen::Vector2d(e1.y(), -e1.x()).normalized();
     normals_.push_back(normal);
     offsets_.push_back(normal.dot(vertices_[i]));
+  }
+  // Every turn to the left, yet winding twice or more (a star: 4π for a pentagram): the
+  // boundary crosses itself. A convex polygon turns once, 2π.
+  if (turning > 3.0 * std::numbers::pi) {
+    const long windings = std::lround(turning / (2.0 * std::numbers::pi));
+    throw std::invalid_argument("polygon: vertices must form a strictly convex polygon (its edges "
+                                "cross each other, winding " + std::to_string(windings) +
+                                " times around)");
   }
 }
 

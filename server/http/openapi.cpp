@@ -471,6 +471,7 @@ constexpr const char* kDocument = R"json({
           "timing": { "type": "object", "required": ["total_ms"],
                       "properties": { "total_ms": { "type": "number" } } },
           "stopped": { "type": "boolean", "description": "cut short by the wall-clock budget (--budget-ms); runs marked stopped are partial" },
+          "scenario": { "$ref": "#/components/schemas/Scenario", "description": "the scenario answered, embedded by the studio's result export; never written by the server" },
           "thinned": {
             "type": "object", "required": ["max_samples", "max_numbers", "reason"],
             "description": "present only when the response cap bound: the runs' trajectories and funnels would hold more numbers (a kept sample writes its state, its input and both funnel bounds) than the cap, so every run is thinned to at most max_samples samples (at least 3), shared by the input plots' buckets and the error-bounded thinning; each run's trajectory.tolerance states its larger deviation",

@@ -256,7 +256,7 @@ test('export and re-import give the same scenario', async () => {
   // other exports work too
   const [csv] = await Promise.all([page.waitForEvent('download'), page.selectOption('#export-picker', 'csv')]);
   await csv.saveAs(path.join(OUT, 'exported-trajectories.csv'));
-  assert.match(fs.readFileSync(path.join(OUT, 'exported-trajectories.csv'), 'utf8').split('\n')[0], /^run,t,x1,x2,x3,u1,u2,u3$/);
+  assert.match(fs.readFileSync(path.join(OUT, 'exported-trajectories.csv'), 'utf8').split('\n')[2], /^run,status,t \[s\],x1,x2,x3,u1,u2,u3,x1 lower,x1 upper,x2 lower,x2 upper$/);
   await pickExample(page, 'task1');
   assert.notDeepEqual(await scenario(page), exported);
   const task1 = await scenario(page);
@@ -265,11 +265,11 @@ test('export and re-import give the same scenario', async () => {
   await page.waitForFunction(() => window.__funnelras.getScenario().name === 'paper-fig');
   await settled(page);
   assert.deepEqual(await scenario(page), exported);
-  // the result export is the result drawn
+  // the result export is the result drawn, with its scenario
   const [res] = await Promise.all([page.waitForEvent('download'), page.selectOption('#export-picker', 'result')]);
   await res.saveAs(path.join(OUT, 'exported-result.json'));
   assert.deepEqual(JSON.parse(fs.readFileSync(path.join(OUT, 'exported-result.json'), 'utf8')),
-    await page.evaluate(() => JSON.parse(JSON.stringify(window.__funnelras.getResult()))));
+    { ...await page.evaluate(() => JSON.parse(JSON.stringify(window.__funnelras.getResult()))), scenario: exported });
   // an import is one undoable load
   await page.locator('#arena').focus();
   await page.keyboard.press('Control+z');
@@ -392,6 +392,75 @@ test('a failed run offers the other strategies, and one click reruns with it', a
   assert.equal(await page.locator('.try-strategy').count(), 0);
   await page.click('#btn-undo');
   assert.equal((await scenario(page)).params.algorithm.strategy, 'paper');
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+// Save what is picked in the export picker; returns the download's file name and the path it
+// was saved to (numbered: two exports of one name are two files).
+let exports = 0;
+async function exportAs(page, kind) {
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.selectOption('#export-picker', kind)]);
+  const file = path.join(OUT, `export-${++exports}-${dl.suggestedFilename()}`);
+  await dl.saveAs(file);
+  return { name: dl.suggestedFilename(), file };
+}
+
+test('exports are named after the design; the arena PNG has no handles; the CSV holds the funnel bounds; the result embeds its scenario; the tab PNG follows the tab', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  assert.equal((await exportAs(page, 'scenario')).name, 'paper-fig.json');
+  // the selection's handles and highlight are not in the picture: the same PNG with and without
+  const plain = await exportAs(page, 'arena-png');
+  assert.equal(plain.name, 'paper-fig.arena.png');
+  await page.click('[data-testid="obstacle-1"]');
+  assert.ok(await page.locator('[data-testid^="handle-"]').count() > 0);
+  const selected = await exportAs(page, 'arena-png');
+  assert.ok(fs.readFileSync(plain.file).equals(fs.readFileSync(selected.file)), 'the arena PNG changed with the selection');
+  // every row of a success lies in its funnel, one row a sample of each run
+  const csv = fs.readFileSync((await exportAs(page, 'csv')).file, 'utf8').trim().split('\n');
+  assert.match(csv[0], /^# FunnelRAS trajectories of "paper-fig"/);
+  assert.match(csv[1], /^# t in seconds/);
+  const head = csv[2].split(',');
+  const result = await page.evaluate(() => window.__funnelras.getResult());
+  assert.equal(csv.length - 3, result.runs.reduce((n, r) => n + r.trajectory.t.length, 0));
+  const rows = csv.slice(3).map((l) => l.split(','));
+  let checked = 0;
+  for (const row of rows) {
+    if (row[1] !== 'success') continue;
+    for (const c of ['x1', 'x2']) {
+      const x = Number(row[head.indexOf(c)]), lo = Number(row[head.indexOf(`${c} lower`)]), hi = Number(row[head.indexOf(`${c} upper`)]);
+      assert.ok(lo <= x && x <= hi, `${c} = ${x} outside [${lo}, ${hi}] in row ${row.join(',')}`);
+      checked++;
+    }
+  }
+  assert.ok(checked > 100);
+  // an edit renames the exports; an undo back to the loaded design drops the suffix
+  const c = await centerOf(page, 'obstacle-2');
+  await drag(page, c, { x: c.x + 8, y: c.y });
+  await settled(page);
+  const edited = await exportAs(page, 'result');
+  assert.equal(edited.name, 'paper-fig-edited.result.json');
+  const doc = JSON.parse(fs.readFileSync(edited.file, 'utf8'));
+  assert.deepEqual(doc.scenario, await scenario(page));
+  await page.click('#btn-undo');
+  await settled(page);
+  assert.equal((await exportAs(page, 'scenario')).name, 'paper-fig.json');
+  // the exported result imports as its design
+  await pickExample(page, 'task1');
+  await page.setInputFiles('#import-file', edited.file);
+  await page.waitForFunction(() => window.__funnelras.getScenario().name === 'paper-fig');
+  await settled(page);
+  assert.deepEqual(await scenario(page), doc.scenario);
+  // the tab PNG names its tab, and the Iterations log has none
+  const png = page.locator('#export-picker option[value="plots-png"]');
+  assert.equal(await png.textContent(), 'funnel plots PNG');
+  assert.equal((await exportAs(page, 'plots-png')).name, 'paper-fig.funnels.png');
+  await page.click('#tab-input');
+  assert.equal(await png.textContent(), 'input plots PNG');
+  assert.equal((await exportAs(page, 'plots-png')).name, 'paper-fig.input.png');
+  await page.click('#tab-iterations');
+  assert.ok(await png.evaluate((o) => o.disabled));
   await page.close();
   assert.deepEqual(consoleErrors, []);
 });

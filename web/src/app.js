@@ -7,7 +7,7 @@ import { $, download } from './util.js';
 import { arena, createViews, presetTube, tubePng, tubeReady } from './views.js';
 import { setStatus } from './status.js';
 import { redrawResult } from './results.js';
-import { afterChange, beginEdit, commit, endEdit, liveEdit, loadScenario, redo, scenarioName, undo } from './history.js';
+import { afterChange, beginEdit, commit, endEdit, liveEdit, loadScenario, markLoaded, redo, scenarioName, undo } from './history.js';
 import { followFragment, fromFragment, fromStorage, share, warnDamagedLink } from './persistence.js';
 import { select } from './panels/selection.js';
 import { buildParams } from './panels/parameters.js';
@@ -73,9 +73,10 @@ async function start() {
   const link = fromFragment();
   let sc = link && link.scenario, kept = 'your saved design was kept';
   if (!sc) sc = fromStorage();
+  if (link && link.scenario) markLoaded(sc);
   if (!sc) {
     kept = 'no design was saved here, so the paper-fig example was opened';
-    try { const r = await fetch('/api/v1/examples/paper-fig'); if (r.ok) sc = await r.json(); } catch { /* below */ }
+    try { const r = await fetch('/api/v1/examples/paper-fig'); if (r.ok) { sc = await r.json(); markLoaded(sc); } } catch { /* below */ }
   }
   if (link && link.damaged) warnDamagedLink(link.damaged, kept);
   if (!sc) { setStatus('could not load the paper-fig example', true); return; }

@@ -43,6 +43,24 @@ export function afterChange() {
   markEdit();
 }
 export const scenarioName = () => (state.scenario && state.scenario.name) || 'untitled';
+// The design as files name it: the scenario's name, "-edited" once it differs from the design
+// loaded under that name (an undo back to it drops the suffix again). The loaded designs are
+// kept with the saved one (persistence.js), the last few names.
+const loadedText = new Map();
+export function designName() {
+  const name = scenarioName();
+  return loadedText.get(name) === JSON.stringify(state.scenario) ? name : `${name}-edited`;
+}
+export function markLoaded(sc) {
+  const name = (sc && sc.name) || 'untitled';
+  loadedText.delete(name);
+  loadedText.set(name, JSON.stringify(sc));
+  while (loadedText.size > 8) loadedText.delete(loadedText.keys().next().value);
+}
+export const loadedDesigns = () => Object.fromEntries(loadedText);
+export function restoreLoadedDesigns(designs) {
+  for (const [name, text] of Object.entries(designs || {})) if (typeof text === 'string') loadedText.set(name, text);
+}
 export function undo() {
   if (state.editBase) endEdit();
   if (!state.undo.length) return;
@@ -71,6 +89,7 @@ export function updateHistoryButtons() {
 export function loadScenario(sc, { undoable = true } = {}) {
   if (undoable && state.scenario) { state.undo.push(clone(state.scenario)); state.redo = []; }
   state.scenario = sc;
+  markLoaded(sc);
   state.selection = null; state.run = 0; state.iter = 0;
   state.loadVersion = state.version + 1;  // afterChange's markEdit makes it
   clearResult();

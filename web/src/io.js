@@ -1,29 +1,53 @@
 // Import and export: the scenario and result as JSON, trajectories as CSV, the arena and the
-// current tab as PNG, the selected run's controller as a C header; a scenario file imported
-// as an undoable load.
+// current tab as PNG, the selected run's controller as a C header; a scenario file (or an
+// exported result, which embeds its scenario) imported as an undoable load. Files are named
+// after the design: the scenario's name, with "-edited" once it differs from what was loaded.
 import { state } from './state.js';
 import { $, download, notAScenario } from './util.js';
 import { plots, tubePng, tubeReady } from './views.js';
-import { loadScenario } from './history.js';
+import { designName, loadScenario } from './history.js';
 import { setStatus } from './status.js';
 
+// What the current tab's PNG is of, or null when the tab is not a picture (the iterations log).
+export function tabPicture(tab) {
+  return { funnels: 'funnel plots', input: 'input plots', tube: '3D tube' }[tab] || null;
+}
+
+// The trajectories, a row a sample: the run, its status, t, the state, the input and the
+// funnel's bounds on each constrained component at that sample (the result samples both at the
+// same times). Two comment lines say what the columns are and their units.
 function csvOfResult() {
   const r = state.result;
   if (!r) return '';
   const run0 = r.runs.find((x) => x.trajectory && x.trajectory.t.length);
   const n = run0 ? run0.trajectory.x[0].length : 0, m = run0 && run0.trajectory.u[0] ? run0.trajectory.u[0].length : 0;
-  const head = ['run', 't', ...Array.from({ length: n }, (_, i) => `x${i + 1}`), ...Array.from({ length: m }, (_, i) => `u${i + 1}`)];
-  const lines = [head.join(',')];
+  const nc = run0 && run0.funnel && run0.funnel.lower.length ? run0.funnel.lower[0].length : 0;
+  const count = (k, f) => Array.from({ length: k }, (_, i) => f(i + 1));
+  const head = ['run', 'status', 't [s]', ...count(n, (i) => `x${i}`), ...count(m, (i) => `u${i}`),
+    ...count(nc, (i) => [`x${i} lower`, `x${i} upper`]).flat()];
+  const lines = [
+    `# FunnelRAS trajectories of "${designName()}" (${r.format || 'funnel-ras-result/1'}), ${r.runs.length} runs`,
+    `# t in seconds; x1..x${n} the state and u1..u${m} the input in the scenario's own units; xi lower/upper: the funnel's bounds on xi at t`,
+    head.join(','),
+  ];
   r.runs.forEach((run, k) => {
-    const tj = run.trajectory;
-    for (let j = 0; j < tj.t.length; j++) lines.push([k + 1, tj.t[j], ...tj.x[j], ...(tj.u[j] || [])].join(','));
+    const tj = run.trajectory, f = run.funnel;
+    const same = f && f.t.length === tj.t.length;
+    for (let j = 0; j < tj.t.length; j++) {
+      const bounds = same ? f.lower[j].flatMap((lo, i) => [lo, f.upper[j][i]]) : new Array(2 * nc).fill('');
+      lines.push([k + 1, run.status, tj.t[j], ...tj.x[j], ...(tj.u[j] || []), ...bounds].join(','));
+    }
   });
   return lines.join('\n') + '\n';
 }
+// The arena as drawn, without what is there only to edit it: the selection's handles and
+// highlight, a polygon in progress, the drop preview.
 async function arenaPng() {
   const svg = $('arena');
   const r = svg.getBoundingClientRect();
   const copy = svg.cloneNode(true);
+  for (const e of copy.querySelectorAll('.a-handle, .a-draft, .a-draft-vertex, .a-preview')) e.remove();
+  for (const e of copy.querySelectorAll('.a-sel')) e.classList.remove('a-sel');
   copy.setAttribute('xmlns', 'http://www.w3.org/2000/svg');
   copy.setAttribute('width', r.width); copy.setAttribute('height', r.height);
   const css = await (await fetch('/style.css')).text();
@@ -41,17 +65,26 @@ async function arenaPng() {
   return new Promise((ok) => c.toBlob(ok, 'image/png'));
 }
 export async function doExport(kind) {
-  const name = (state.scenario && state.scenario.name) || 'scenario';
+  const name = designName();
+  // the result drawn is for the design shown (a pending or stale one is not exported as its)
+  const result = state.result && !state.result.partial && state.resultVersion === state.version ? state.result : null;
+  const noResult = () => setStatus(`no ${kind === 'csv' ? 'trajectories' : 'result'} to export: the design shown has no answer yet`, true);
   if (kind === 'scenario') download(`${name}.json`, JSON.stringify(state.scenario, null, 2) + '\n', 'application/json');
-  else if (kind === 'result') { if (state.result) download(`${name}.result.json`, JSON.stringify(state.result, null, 2) + '\n', 'application/json'); }
-  else if (kind === 'csv') { if (state.result) download(`${name}.trajectories.csv`, csvOfResult(), 'text/csv'); }
-  else if (kind === 'arena-png') download(`${name}.arena.png`, await arenaPng());
+  else if (kind === 'result') {
+    if (!result) { noResult(); return; }
+    download(`${name}.result.json`, JSON.stringify({ ...result, scenario: state.scenario }, null, 2) + '\n', 'application/json');
+  } else if (kind === 'csv') {
+    if (!result) { noResult(); return; }
+    download(`${name}.trajectories.csv`, csvOfResult(), 'text/csv');
+  } else if (kind === 'arena-png') download(`${name}.arena.png`, await arenaPng());
   else if (kind === 'plots-png') {
-    if (state.tab === 'tube' && tubeReady()) download(`${name}.tube.png`, await tubePng());
-    else {
-      const c = plots.toCanvas($(state.tab === 'input' ? 'view-input' : 'view-funnels'));
-      if (c) c.toBlob((b) => download(`${name}.${state.tab === 'input' ? 'input' : 'funnels'}.png`, b), 'image/png');
+    if (!tabPicture(state.tab)) { setStatus('the Iterations tab is a log, not a picture: export the result JSON for it', true); return; }
+    if (state.tab === 'tube') {
+      if (tubeReady()) download(`${name}.tube.png`, await tubePng());
+      return;
     }
+    const c = plots.toCanvas($(`view-${state.tab}`));
+    if (c) c.toBlob((b) => download(`${name}.${state.tab}.png`, b), 'image/png');
   }
 }
 // The selected run's controller as a C99 header (POST /api/v1/export; the server synthesizes
@@ -80,7 +113,9 @@ export async function downloadController() {
 }
 export async function importFile(file) {
   try {
-    const sc = JSON.parse(await file.text());
+    const text = JSON.parse(await file.text());
+    // an exported result carries the scenario it answers
+    const sc = text && typeof text === 'object' && typeof text.format === 'string' && text.format.startsWith('funnel-ras-result/') && text.scenario ? text.scenario : text;
     const why = notAScenario(sc);
     if (why) throw new Error(why);
     loadScenario(sc);

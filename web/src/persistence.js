@@ -2,15 +2,19 @@
 // #s=… (a share link).
 import { state } from './state.js';
 import { $, b64encode, b64decode, notAScenario } from './util.js';
-import { loadScenario } from './history.js';
+import { loadScenario, loadedDesigns, restoreLoadedDesigns } from './history.js';
 
 const STORE_KEY = 'funnelras.scenario.v1';
+const LOADED_KEY = 'funnelras.loaded.v1';  // the designs as loaded, which file names compare with
 
 function writeFragment(text) { history.replaceState(null, '', '#s=' + b64encode(text)); }
 
 export function persist() {
   const text = JSON.stringify(state.scenario);
-  try { localStorage.setItem(STORE_KEY, text); } catch { /* storage full or disabled */ }
+  try {
+    localStorage.setItem(STORE_KEY, text);
+    localStorage.setItem(LOADED_KEY, JSON.stringify(loadedDesigns()));
+  } catch { /* storage full or disabled */ }
   writeFragment(text);
 }
 // The design the share link in the address bar carries: null without one, else { scenario }, or
@@ -26,7 +30,10 @@ export function fromFragment() {
   return why ? { damaged: why } : { scenario: sc };
 }
 export function fromStorage() {
-  try { const t = localStorage.getItem(STORE_KEY); const sc = t && JSON.parse(t); if (sc && !notAScenario(sc)) return sc; } catch { /* below */ }
+  try {
+    const t = localStorage.getItem(STORE_KEY); const sc = t && JSON.parse(t);
+    if (sc && !notAScenario(sc)) { restoreLoadedDesigns(JSON.parse(localStorage.getItem(LOADED_KEY) || '{}')); return sc; }
+  } catch { /* below */ }
   return null;
 }
 // A damaged link loads nothing: a warning says so and what was opened instead (`kept`).

@@ -3,6 +3,7 @@ import { state } from './state.js';
 import { $ } from './util.js';
 import { arena, plots, showTube } from './views.js';
 import { renderIterations } from './panels/iterations.js';
+import { tabPicture } from './io.js';
 
 const tabs = ['funnels', 'input', 'tube', 'iterations'];
 
@@ -14,6 +15,11 @@ async function showTab(name) {
     $('tab-' + t).tabIndex = on ? 0 : -1;
     $('view-' + t).hidden = !on;
   }
+  // the export picker's tab PNG names what it saves; the iterations log has none
+  const png = $('export-picker').querySelector('option[value="plots-png"]');
+  const what = tabPicture(name);
+  png.textContent = what ? `${what} PNG` : 'tab PNG (none for the Iterations log)';
+  png.disabled = !what;
   if (name === 'tube') await showTube();
   if (name === 'funnels' || name === 'input') { plots.resize(); plots.setTime(state.time); }
   renderIterations();

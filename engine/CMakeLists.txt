@@ -4,6 +4,7 @@ add_library(funnelras_engine
   src/geometry.cpp
   src/model.cpp
   src/scenario.cpp
+  src/arena_bounds.cpp
   src/problem.cpp
   src/funnel.cpp
   src/controller.cpp

@@ -564,12 +564,13 @@ TEST(ParamTable, TheDecoderAcceptsEveryValueJustInsideTheRange) {
   for (const auto& field : ParamTable()) {
     for (const json& value : NextToTheRange(field, false)) {
       SCOPED_TRACE(field.pointer() + " = " + value.dump());
-      // Rules between fields may still object (ρ0 tiny leaves no room for ρ∞; ρ∞ near 1 is
-      // beyond eqn:perform's bound for this target), but no range check of the field.
+      // The arena's bounds may still object (ρ0 tiny leaves no room for ρ∞; ρ∞ near 1 is
+      // beyond this target's bound), with a fix below the bound, but no range check of the field.
       for (const auto& error : ErrorsWith(field, value)) {
         if (error.pointer != field.pointer()) continue;
-        const bool between_fields = error.message.find("eqn:perform") != std::string::npos;
-        EXPECT_TRUE(between_fields) << error.message;
+        const bool arena_bound = error.fix.has_value() &&
+                                 error.message.find("cannot work here") != std::string::npos;
+        EXPECT_TRUE(arena_bound) << error.message;
       }
     }
   }

@@ -1,5 +1,6 @@
 // Validation names the field of every problem.
 #include "funnelras/scenario.h"
+#include "funnelras/arena_bounds.h"
 
 #include <gtest/gtest.h>
 
@@ -67,6 +68,59 @@ TEST(ScenarioTest, RhoInfinityBoundOfEqnPerform) {
   EXPECT_TRUE(Pointers(s).empty());
   s.params.funnel.rho_inf = 0.0;
   EXPECT_TRUE(Has(Pointers(s), "/params/funnel/rho_inf"));
+}
+
+// The bounds the arena sets, by hand: Task 1's target is 0.5 wide about η = (4.25, 3.75) in
+// [0, 5]², so ρ∞ < 0.25 / 4.25 (on x1); the block [2, 3] × [2.5, 3.5] leaves μ a widest gap of
+// 2.5 (below it), less the circumvent's margin.
+TEST(ScenarioTest, ArenaBoundsAreTheTightestComponentAndObstacle) {
+  Scenario s = testing::Task1();
+  const std::vector<ArenaBound> bounds = ArenaBounds(s);
+  ASSERT_EQ(bounds.size(), 2u);
+  EXPECT_EQ(bounds[0].pointer, "/params/funnel/rho_inf");
+  EXPECT_NEAR(bounds[0].upper, 0.25 / 4.25, 1e-12);
+  EXPECT_EQ(bounds[1].pointer, "/params/adaptation/mu");
+  double room = 0.0;  // the widest gap beside the one obstacle, less the margin, by hand
+  for (int i = 0; i < 2; ++i) {
+    const auto [lo, hi] = s.obstacles[0].shape->Projection(i);
+    room = std::max({room, s.state_space.upper[i] - hi, lo - s.state_space.lower[i]});
+  }
+  EXPECT_NEAR(bounds[1].upper, room - s.params.circumvent.margin_height, 1e-12);
+  EXPECT_NE(bounds[1].why.find("\"" + s.obstacles[0].id + "\""), std::string::npos);
+  // Without obstacles only ρ∞ is bounded; with ρ0 below the target's bound, ρ0 is the bound.
+  s.obstacles.clear();
+  s.params.funnel.rho0 = 0.03;
+  ASSERT_EQ(ArenaBounds(s).size(), 1u);
+  EXPECT_EQ(ArenaBounds(s)[0].upper, 0.03);
+  EXPECT_NE(ArenaBounds(s)[0].why.find("ρ0"), std::string::npos);
+}
+
+TEST(ScenarioTest, RoundBelowIsTwoDigitsStrictlyBelow) {
+  EXPECT_EQ(RoundBelow(0.0593), 0.059);
+  EXPECT_EQ(RoundBelow(3.25), 3.2);
+  EXPECT_EQ(RoundBelow(0.06), 0.059);
+  EXPECT_EQ(RoundBelow(2.5), 2.4);
+  EXPECT_EQ(RoundBelow(125.0), 120.0);
+  for (double upper : {1e-7, 0.0123456, 0.1, 1.0, 7.77, 1e6}) EXPECT_LT(RoundBelow(upper), upper);
+}
+
+// A value at a bound is refused with a fix; the fix is accepted.
+TEST(ScenarioTest, AnArenaBoundsRefusalOffersAFixThatValidates) {
+  Scenario s = testing::Task1();
+  s.params.funnel.rho_inf = 0.2;
+  s.params.adaptation.mu = 10.0;
+  const auto errors = Validate(s);
+  ASSERT_EQ(errors.size(), 2u);
+  for (const FieldError& error : errors) {
+    SCOPED_TRACE(error.message);
+    ASSERT_TRUE(error.fix.has_value());
+    EXPECT_NE(error.message.find("cannot work here"), std::string::npos);
+    const bool rho = error.pointer == "/params/funnel/rho_inf";
+    EXPECT_EQ(*error.fix, rho ? 0.058 : 2.4);  // 0.0588 and 2.5 rounded down to two digits
+    EXPECT_NE(error.message.find(rho ? "Set ρ∞ = 0.058" : "Set μ = 2.4"), std::string::npos);
+    (rho ? s.params.funnel.rho_inf : s.params.adaptation.mu) = *error.fix;
+  }
+  EXPECT_TRUE(Validate(s).empty());
 }
 
 TEST(ScenarioTest, NonFiniteNumbersAndBadGains) {

@@ -32,9 +32,9 @@ std::string Escape(const std::string& part) {
 ScenarioError::ScenarioError(std::vector<FieldError> errors)
     : std::invalid_argument(Summarize(errors)), errors_(std::move(errors)) {}
 
-void FieldErrors::Add(std::string pointer, std::string message) {
+void FieldErrors::Add(std::string pointer, std::string message, std::optional<double> fix) {
   ++count_;
-  if (!full()) errors_.push_back({std::move(pointer), std::move(message)});
+  if (!full()) errors_.push_back({std::move(pointer), std::move(message), fix});
 }
 
 std::vector<FieldError> FieldErrors::Take() {

@@ -95,7 +95,7 @@ std::vector<ParamField> MakeTable() {
            .upper = {1.0, false},
            .unit = "fraction of the box",
            .help = "final funnel width; must be small enough that the funnel ends inside the "
-                   "target (eqn:perform)",
+                   "target (the arena sets the bound: POST /api/v1/bounds)",
            .slider = {0.001, 0.2, 0.001, true}}),
       Field<&Params::funnel, &FunnelParams::decay>(
           {.group = "funnel",
@@ -159,7 +159,7 @@ std::vector<ParamField> MakeTable() {
            .lower = kPositive,
            .unit = "state units",
            .help = "how far the adaptive funnel opens beyond the obstacle; must be smaller "
-                   "than the widest gap beside it (MATH.md Erratum 3)",
+                   "than the widest gap beside each obstacle (the arena sets the bound)",
            .slider = {0.001, 3.0, 0.001, true}}),
       Field<&Params::adaptation, &AdaptationParams::kappa>(
           {.group = "adaptation",

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "funnelras/arena_bounds.h"
 #include "funnelras/param_table.h"
 #include "text.h"
 
@@ -54,16 +55,6 @@ bool CheckBox(FieldErrors& check, const std::string& pointer, const Box& box, in
   return true;
 }
 
-/// The widest gap between an obstacle and the state-space faces, over components and sides.
-double RoomBeside(const Shape& shape, const Box& space, double margin_height) {
-  double room = 0.0;
-  for (int i = 0; i < space.dimension(); ++i) {
-    const auto [lo, hi] = shape.Projection(i);
-    room = std::max({room, space.upper[i] - hi - margin_height, lo - space.lower[i] - margin_height});
-  }
-  return room;
-}
-
 }  // namespace
 
 Vector Scenario::eta() const { return target.eta ? *target.eta : target.box.center(); }
@@ -98,15 +89,6 @@ std::optional<Strategy> StrategyFromString(const std::string& name) {
     if (name == ToString(s)) return s;
   }
   return std::nullopt;
-}
-
-double RhoInfBound(const Scenario& scenario, int i) {
-  const Vector eta = scenario.eta();
-  const Box& x = scenario.state_space;
-  const Box& t = scenario.target.box;
-  const double to_face = std::min(eta[i] - t.lower[i], t.upper[i] - eta[i]);
-  const double c = std::max(eta[i] - x.lower[i], x.upper[i] - eta[i]);
-  return std::min(scenario.params.funnel.rho0, to_face / c);
 }
 
 namespace {
@@ -295,34 +277,28 @@ std::vector<FieldError> ValidateArena(const Scenario& scenario) {
   const Params& p = scenario.params;
   const bool arena_clean = check.empty();
   CheckRanges(p, check);
-  // eqn:perform's bound comes from ρ0 and the arena: only with both sound.
-  if (space_ok && target_ok && arena_clean && !RangeProblem(p, "/params/funnel/rho0") &&
-      !RangeProblem(p, "/params/funnel/rho_inf")) {
-    for (int i = 0; i < n; ++i) {
-      const double bound = RhoInfBound(scenario, i);
-      if (!(p.funnel.rho_inf > 0.0 && p.funnel.rho_inf < bound)) {
-        check.Add("/params/funnel/rho_inf",
-                  "must be in (0, " + Short(bound) + ") for component " + std::to_string(i) +
-                      " (eqn:perform: min(ρ0, |T_i − η_i| / max(c̲_i, c̄_i))), got " +
-                      Short(p.funnel.rho_inf));
-        break;
+  // The bounds the arena sets on ρ∞ (from ρ0 too) and μ (with the margin): each only with the
+  // arena and the fields it depends on sound.
+  const auto sound = [&p](std::initializer_list<const char*> pointers) {
+    return std::none_of(pointers.begin(), pointers.end(),
+                        [&p](const char* pointer) { return RangeProblem(p, pointer).has_value(); });
+  };
+  if (space_ok && target_ok && arena_clean) {
+    for (const ArenaBound& bound : ArenaBounds(scenario)) {
+      const bool rho = bound.pointer == "/params/funnel/rho_inf";
+      if (rho ? !sound({"/params/funnel/rho0", "/params/funnel/rho_inf"})
+              : !sound({"/params/adaptation/mu", "/params/circumvent/margin_height"})) {
+        continue;
       }
-    }
-  }
-  if (std::isfinite(p.adaptation.mu) && p.adaptation.mu > 0.0 && space_ok && obstacles_ok &&
-      std::isfinite(p.circumvent.margin_height)) {
-    // Erratum 3: the opened funnel must fit between the obstacle and the state-space face.
-    for (const auto& obstacle : scenario.obstacles) {
-      const double room =
-          RoomBeside(*obstacle.shape, scenario.state_space, p.circumvent.margin_height);
-      if (p.adaptation.mu >= room) {
-        check.Add("/params/adaptation/mu",
-                  "μ = " + Short(p.adaptation.mu) + " cannot work here: the widest gap beside "
-                  "obstacle \"" + obstacle.id + "\" is " + Short(room) +
-                  ", and the adaptive funnel must open by μ beyond the obstacle inside the "
-                  "state space (MATH.md Erratum 3); use μ < " + Short(room));
-        break;
-      }
+      const double value = rho ? p.funnel.rho_inf : p.adaptation.mu;
+      if (value < bound.upper) continue;
+      const std::string symbol = rho ? "ρ∞" : "μ";
+      const double fix = RoundBelow(bound.upper);
+      check.Add(bound.pointer,
+                symbol + " = " + Short(value) + " cannot work here: it must be below " +
+                    Short(bound.upper, 4) + ", because " + bound.why + ". Set " + symbol +
+                    " = " + Short(fix) + " (see " + bound.see + ")",
+                fix);
     }
   }
   return check.Take();

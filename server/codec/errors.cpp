@@ -5,7 +5,9 @@ namespace funnelras::codec {
 nlohmann::json ErrorsToJson(const std::vector<FieldError>& errors) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& error : errors) {
-    out.push_back({{"pointer", error.pointer}, {"message", error.message}});
+    nlohmann::json entry = {{"pointer", error.pointer}, {"message", error.message}};
+    if (error.fix) entry["fix"] = *error.fix;
+    out.push_back(std::move(entry));
   }
   return out;
 }

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,6 +15,9 @@ namespace funnelras {
 struct FieldError {
   std::string pointer;
   std::string message;
+  /// A value of the field that clears this problem, when one is known (the message says it
+  /// too; the studio offers it as one click).
+  std::optional<double> fix = std::nullopt;
 };
 
 /// Thrown when a scenario cannot be used at all. Carries every problem found, not just the first.
@@ -35,7 +39,7 @@ class FieldErrors {
   explicit FieldErrors(std::size_t limit = std::numeric_limits<std::size_t>::max())
       : limit_(limit) {}
 
-  void Add(std::string pointer, std::string message);
+  void Add(std::string pointer, std::string message, std::optional<double> fix = std::nullopt);
   /// Problems found so far, those past the limit included; comparing two counts tells
   /// whether a part was clean.
   std::size_t count() const { return count_; }

@@ -44,10 +44,6 @@ std::vector<FieldError> Validate(const Scenario& scenario);
 /// `index` is the start's position, used in the pointer "/starts/index".
 std::optional<FieldError> StartProblem(const Scenario& scenario, std::size_t index);
 
-/// The upper end of eqn:perform's bound on ρ∞ for component i:
-/// min(ρ0, |T_i − η_i| / max(c̲_i, c̄_i)).
-double RhoInfBound(const Scenario& scenario, int i);
-
 /// The settings tried for an input limit, in order: k from the scenario's value upward by
 /// factors of 4 while it stays at most 1 (a gentler edge lowers the input peak ≈ 0.8 B/(4.5 k r)),
 /// and for each k, δt from the scenario's value doubled three times (a gentler bump needs more

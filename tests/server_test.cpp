@@ -367,6 +367,35 @@ TEST_F(ServerTest, EveryStreamedLineMatchesItsSchema) {
   EXPECT_EQ(problem["type"], "urn:funnelras:problem:invalid-parameter");
 }
 
+// The bounds route states the arena's bounds whatever the two values, refuses a bad arena
+// naming its field, and a synthesis refused for a value at a bound carries the same fix.
+TEST_F(ServerTest, TheBoundsRouteStatesTheArenasBoundsAndTheFix) {
+  Json scenario = PaperFig();
+  scenario["params"]["funnel"]["rho_inf"] = 0.2;  // beyond the bound: still answered
+  const auto result = PostJson("/api/v1/bounds", scenario.dump());
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200) << result->body;
+  const Json bounds = Json::parse(result->body)["bounds"];
+  ASSERT_EQ(bounds.size(), 2u) << bounds.dump();
+  EXPECT_EQ(bounds[0]["pointer"], "/params/funnel/rho_inf");
+  EXPECT_NEAR(bounds[0]["below"].get<double>(), 0.25 / 4.25, 1e-12);  // paper-fig's target, by hand
+  EXPECT_EQ(bounds[0]["fix"], 0.058);
+  EXPECT_EQ(bounds[1]["pointer"], "/params/adaptation/mu");
+
+  const Json refused = ExpectProblem(Synthesize(scenario), 422);
+  ASSERT_FALSE(refused["errors"].empty());
+  EXPECT_EQ(refused["errors"][0]["pointer"], "/params/funnel/rho_inf");
+  EXPECT_EQ(refused["errors"][0]["fix"], 0.058);
+
+  Json bad_arena = PaperFig();
+  bad_arena["target"]["lower"][0] = 9.0;
+  const Json problem = ExpectProblem(PostJson("/api/v1/bounds", bad_arena.dump()), 422);
+  ASSERT_FALSE(problem["errors"].empty());
+  EXPECT_EQ(problem["errors"][0]["pointer"].get<std::string>().rfind("/target", 0), 0u)
+      << problem.dump();
+  ExpectProblem(PostJson("/api/v1/bounds", "{\"model\": "), 400);
+}
+
 TEST_F(ServerTest, EveryExampleMatchesTheScenarioSchema) {
   const auto list = Get("/api/v1/examples");
   ASSERT_TRUE(list);

@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 
+#include "funnelras/arena_bounds.h"
 #include "funnelras/codec.h"
 #include "funnelras/error.h"
 #include "funnelras/scenario.h"
@@ -118,6 +119,43 @@ void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res
       *problem, SynthesisOptions{}, budget.Leaving(EncodingReserve(options_.limits)));
   WarnIfStopped(result, options_.limits, stopping_.load());
   SendJsonText(res, codec::WriteResultJson(problem->scenario(), result, answer));
+}
+
+void ApiHandlers::Bounds(const httplib::Request& req, httplib::Response& res) const {
+  const std::optional<Json> body = ReadJsonBody(req, res, "/api/v1/bounds");
+  if (!body) return;
+  if (auto errors = SizeErrors(*body, options_.limits); !errors.empty()) {
+    SendProblem(res, {422, "limit-exceeded", "", errors.front().message, std::move(errors)});
+    return;
+  }
+  // The arena's problems refuse the request, not the values the bounds are for: those are
+  // decoded as a value far inside any arena's bounds (their type still checked, left as sent
+  // when it is not a number).
+  Json probe = *body;
+  if (probe.is_object() && probe.value("params", Json::object()).is_object()) {
+    for (const auto& [group, name] : {std::pair{"funnel", "rho_inf"}, {"adaptation", "mu"}}) {
+      Json& params = probe["params"];
+      if (params.contains(group) && !params[group].is_object()) continue;
+      if (params[group].contains(name) && !params[group][name].is_number()) continue;
+      params[group][name] = 1e-9;
+    }
+  }
+  Scenario scenario;
+  try {
+    scenario = codec::ScenarioFromJson(probe);
+  } catch (...) {
+    SendProblem(res, UndecodableBody(std::current_exception()));
+    return;
+  }
+  Json bounds = Json::array();
+  for (const ArenaBound& bound : ArenaBounds(scenario)) {
+    bounds.push_back({{"pointer", bound.pointer},
+                      {"below", bound.upper},
+                      {"fix", RoundBelow(bound.upper)},
+                      {"why", bound.why},
+                      {"see", bound.see}});
+  }
+  SendJson(res, {{"bounds", std::move(bounds)}});
 }
 
 }  // namespace funnelras::http

@@ -33,6 +33,9 @@ class ApiHandlers {
   /// (synthesis_stream.h), which keeps `slot` until its synthesis is done.
   void Synthesize(const httplib::Request& req, httplib::Response& res,
                   std::shared_ptr<CpuSlots::Lease> slot) const;
+  /// POST /api/v1/bounds: scenario -> the bounds its arena sets on ρ∞ and μ (arena_bounds.h),
+  /// whatever the values of those two; a 422 when the arena itself is not valid.
+  void Bounds(const httplib::Request& req, httplib::Response& res) const;
 
  private:
   const ServerOptions& options_;

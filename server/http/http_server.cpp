@@ -252,6 +252,9 @@ void HttpServer::Install() {
                        std::shared_ptr<http::CpuSlots::Lease> slot) {
                  impl.api.Synthesize(req, res, std::move(slot));
                })));
+  impl.Add("POST", "/api/v1/bounds", [&impl](const httplib::Request& req, httplib::Response& res) {
+    impl.api.Bounds(req, res);
+  });
   impl.Add("POST", "/api/v1/snapshot",
            impl.InCpuSlot([&impl](const httplib::Request& req, httplib::Response& res) {
              impl.snapshot.Answer(req, res);

@@ -88,6 +88,30 @@ constexpr const char* kDocument = R"json({
         }
       }
     },
+    "/api/v1/bounds": {
+      "post": {
+        "operationId": "bounds",
+        "summary": "The parameters whose valid range this scenario's arena sets (ρ∞ below the target's bound, μ below the room beside the obstacles): the studio's sliders stop there",
+        "description": "The arena must be valid (a 422 names what is not); the parameters need not be: the bounds are the arena's, whatever the values asked. Validation refuses a value at or above a bound with the same numbers and a fix.",
+        "requestBody": {
+          "required": true,
+          "content": { "application/json": {
+            "schema": { "$ref": "#/components/schemas/Scenario" } } }
+        },
+        "responses": {
+          "200": { "description": "The bounds",
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/ArenaBounds" } } } },
+          "400": { "$ref": "#/components/responses/Problem" },
+          "411": { "$ref": "#/components/responses/Problem" },
+          "413": { "$ref": "#/components/responses/Problem" },
+          "415": { "$ref": "#/components/responses/Problem" },
+          "422": { "$ref": "#/components/responses/Problem" },
+          "431": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
     "/api/v1/examples": {
       "get": {
         "operationId": "listExamples",
@@ -254,12 +278,26 @@ constexpr const char* kDocument = R"json({
           "errors": { "type": "array", "items": { "$ref": "#/components/schemas/FieldError" } }
         }
       },
+      "ArenaBounds": {
+        "type": "object", "required": ["bounds"], "additionalProperties": false,
+        "properties": {
+          "bounds": { "type": "array", "items": {
+            "type": "object", "required": ["pointer", "below", "fix", "why", "see"], "additionalProperties": false,
+            "properties": {
+              "pointer": { "type": "string", "description": "the parameter, e.g. /params/funnel/rho_inf" },
+              "below": { "type": "number", "description": "a valid value lies strictly below it" },
+              "fix": { "type": "number", "description": "a round value below it, what a refusal offers" },
+              "why": { "type": "string", "description": "in plain words, naming the component or obstacle that sets it" },
+              "see": { "type": "string", "description": "where the rule is explained" } } } }
+        }
+      },
       "FieldError": {
         "type": "object",
         "required": ["pointer", "message"],
         "properties": {
           "pointer": { "type": "string", "description": "RFC 6901 JSON pointer into the request body (\"\" for the whole body)" },
-          "message": { "type": "string" }
+          "message": { "type": "string" },
+          "fix": { "type": "number", "description": "a value of the field that clears this problem, when one is known (the message says it too)" }
         }
       },
       "Health": {

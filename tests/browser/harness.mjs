@@ -65,7 +65,11 @@ export function useServerAndBrowser(serverArgs = []) {
   });
 }
 
-const isAbortedSynthesis = (r) => r.url().split('?')[0] === base + '/api/v1/synthesize' && /ERR_ABORTED/.test((r.failure() || {}).errorText || '');
+const aborted = (r) => /ERR_ABORTED/.test((r.failure() || {}).errorText || '');
+const isAbortedSynthesis = (r) => r.url().split('?')[0] === base + '/api/v1/synthesize' && aborted(r);
+// The arena's bounds are asked a moment after each edit; a page closed or reloaded in that
+// moment aborts the ask, which is no error (the page itself never aborts one).
+const isAbortedBounds = (r) => r.url() === base + '/api/v1/bounds' && aborted(r);
 
 // A page of the studio at `url`, settled; `settle: false` returns it as soon as it is loaded.
 export async function openPage(url = base + '/', { settle = true } = {}) {
@@ -74,6 +78,7 @@ export async function openPage(url = base + '/', { settle = true } = {}) {
   page.on('pageerror', (e) => consoleErrors.push(String(e)));
   page.on('requestfailed', (r) => {
     if (isAbortedSynthesis(r)) abortedRequests.push(r.url());
+    else if (isAbortedBounds(r)) return;
     else if (!/^blob:|^data:/.test(r.url())) consoleErrors.push(`request failed: ${r.url()}`);
   });
   page.on('request', (r) => { const u = r.url(); if (!u.startsWith(base) && !/^(blob|data):/.test(u)) consoleErrors.push(`external request: ${u}`); });

@@ -4,7 +4,7 @@ import { state } from './state.js';
 import { $ } from './util.js';
 import { arena } from './views.js';
 import { renderSelection } from './panels/selection.js';
-import { openGroupOf } from './panels/parameters.js';
+import { applyFix, openGroupOf, paramLabel } from './panels/parameters.js';
 
 export function markPointer(pointer) {
   const m = pointer.match(/^\/(obstacles|starts)\/(\d+)/);
@@ -23,7 +23,16 @@ export function showErrors(errors) {
     if (pm) {
       const slot = document.querySelector(`[data-error-for="/params/${pm[1]}/${pm[2] || ''}"]`);
       if (slot) {
-        slot.textContent = e.message;
+        const msg = document.createElement('span'); msg.className = 'msg'; msg.textContent = e.message;
+        slot.appendChild(msg);
+        if (typeof e.fix === 'number') {
+          const b = document.createElement('button');
+          b.type = 'button'; b.className = 'fix';
+          b.textContent = `set ${paramLabel(p)} = ${e.fix}`;
+          b.addEventListener('click', () => applyFix(p, e.fix));
+          slot.appendChild(document.createTextNode(' '));
+          slot.appendChild(b);
+        }
         const row = slot.closest('.prow');
         if (row) row.classList.add('has-error');
         openGroupOf(slot);

@@ -5,6 +5,7 @@ import { $, clone } from './util.js';
 import { arena } from './views.js';
 import { persist } from './persistence.js';
 import { editEnded, scheduleSynthesis } from './scheduler.js';
+import { scheduleArenaBounds } from './arena-bounds.js';
 import { clearResult } from './results.js';
 import { followSelection, renderSelection, validateSelection } from './panels/selection.js';
 import { renderParams } from './panels/parameters.js';
@@ -16,6 +17,7 @@ export function markEdit() {
   probe.editAt.set(state.version, performance.now());
   persist();
   scheduleSynthesis();
+  scheduleArenaBounds();
 }
 export function commit(mutator) {            // one discrete, undoable edit
   const before = clone(state.scenario);

@@ -42,15 +42,22 @@ export function defaultOf(f, scenario) {
   return f.defFrom ? Number(f.defFrom(scenario).toPrecision(6)) : f.def;
 }
 
+// The slider's right end: the table's, or the round value below the arena's bound (the fix a
+// refusal offers) when that is lower.
+export function sliderMax(f) {
+  return f.arena && f.arena.fix < f.max ? Math.max(f.arena.fix, f.min * 1.01) : f.max;
+}
 export function toSlider(f, v) {
-  const lo = f.min, hi = f.max;
+  const lo = f.min, hi = sliderMax(f);
   const c = Math.min(hi, Math.max(lo, v));
   if (f.scale === 'log') return Math.round(1000 * Math.log(c / lo) / Math.log(hi / lo));
   return Math.round(1000 * (c - lo) / (hi - lo));
 }
 export function fromSlider(f, s) {
   const p = s / 1000;
-  let v = f.scale === 'log' ? f.min * Math.pow(f.max / f.min, p) : f.min + p * (f.max - f.min);
+  const hi = sliderMax(f);
+  let v = f.scale === 'log' ? f.min * Math.pow(hi / f.min, p) : f.min + p * (hi - f.min);
+  if (s >= 1000) return hi;  // the right end is the round value itself
   if (f.integer) return Math.round(v);
   const digits = Math.max(0, -Math.floor(Math.log10(Math.abs(v) || 1)) + 2);
   return Number(v.toFixed(Math.min(6, digits)));

@@ -26,6 +26,7 @@ export const probe = window.__funnelras = {
   pending: false,        // the drawn result is shown as pending (faded, "synthesizing…")
   runsArrived: [],       // streamed run lines as they came: { version, index, at }
   partialDraws: 0,       // draws of a streamed result before its last line
+  arenaBounds: null,     // the last bounds of POST /api/v1/bounds the sliders follow
 };
 
 // The last time of the result's longest run, 0 without a result.

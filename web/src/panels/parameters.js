@@ -1,6 +1,6 @@
 // The parameters panel: a collapsible group per section of params.js, a row per parameter
 // (slider, number, reset to default), each with its error slot.
-import { PARAM_GROUPS, toSlider, fromSlider, defaultOf } from '../params.js';
+import { PARAM_GROUPS, toSlider, fromSlider, defaultOf, sliderMax } from '../params.js';
 import { state } from '../state.js';
 import { $ } from '../util.js';
 import { beginEdit, commit, endEdit, liveEdit, markEdit } from '../history.js';
@@ -46,6 +46,7 @@ export function buildParams() {
       const defText = f.defText || f.def;
       const tip = `${g.group}.${f.name}: ${f.help}${f.unit ? ` [${f.unit}]` : ''}; default ${defText}`;
       row.title = tip;
+      row.dataset.tip = tip;
       const lab = document.createElement('label'); lab.htmlFor = id; lab.textContent = f.label; row.appendChild(lab);
       if (f.options) {
         const s = document.createElement('select'); s.id = id; s.title = tip;
@@ -96,6 +97,13 @@ export function renderParams() {
     if (document.activeElement !== n) n.value = v;
     const r = row.querySelector('input[type=range]');
     if (r && document.activeElement !== r) r.value = toSlider(f, Number(v));
+    if (r) {
+      // the arena's bound, when it is what stops the slider, in the row's words
+      const bound = f.arena && sliderMax(f) < f.max
+        ? `; this arena stops it at ${sliderMax(f)}: it must stay below ${Number(f.arena.below.toPrecision(4))}, because ${f.arena.why} (${f.arena.see})` : '';
+      r.title = row.dataset.tip + bound;
+      r.dataset.max = String(sliderMax(f));
+    }
     const def = defaultOf(f, state.scenario);
     const op = row.querySelector('datalist option');
     if (op) op.value = toSlider(f, def);
@@ -107,6 +115,15 @@ export function renderParams() {
     const n = sec.querySelectorAll('.prow.changed').length;
     sec.querySelector('.pgroup-changed').textContent = n ? ` · ${n} changed` : '';
   }
+}
+// A refusal's fix (the server's errors[].fix) for the parameter at `pointer`, as one undoable edit.
+export function applyFix(pointer, value) {
+  const m = pointer.match(/^\/params\/([^/]+)\/([^/]+)$/);
+  if (m) setParam(m[1], m[2], value, false);
+}
+export function paramLabel(pointer) {
+  for (const g of PARAM_GROUPS) for (const f of g.fields) if (f.pointer === pointer) return f.label;
+  return pointer;
 }
 // Opens the group of a parameter that has an error, so the error is seen.
 export function openGroupOf(row) { const sec = row.closest('details.pgroup'); if (sec) sec.open = true; }

@@ -49,11 +49,13 @@ target_compile_options(funnelras_warnings INTERFACE -Wall -Wextra -Wpedantic -Ws
                        -Wdouble-promotion -Wformat=2)
 
 # Precompiled headers: the third-party headers every file of a target includes (Eigen,
-# nlohmann_json, cpp-httplib, GoogleTest) parse in 1.5 to 2 s each, most of a clean build's
-# time on two cores. A target names them once and its files reuse the parsed form.
-option(FUNNELRAS_PCH "Precompile the heavy third-party headers of each target" ON)
+# nlohmann_json, cpp-httplib, GoogleTest) parse in 1.5 to 2 s each. A target names them once
+# and its files reuse the parsed form: the clang (asan) build 473 -> 381 s. Clang only: GCC 12
+# then reports libstdc++'s inlined string copies as overflows (-Wstringop-overflow,
+# -Warray-bounds: the system header's silence is lost), and its Release build gained 24 s.
+option(FUNNELRAS_PCH "Precompile the heavy third-party headers of each target (clang)" ON)
 function(funnelras_precompile target)
-  if(FUNNELRAS_PCH)
+  if(FUNNELRAS_PCH AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     target_precompile_headers(${target} PRIVATE ${ARGN})
   endif()
 endfunction()

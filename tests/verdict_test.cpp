@@ -230,7 +230,7 @@ TEST(VerdictTest, ASqueezedFunnelIsNamedAsTheCause) {
   s.params.algorithm.restarts = 0;
   const RunResult run = Synthesize(s).runs[0];
   ASSERT_EQ(run.status, RunStatus::kFailed);
-  EXPECT_NE(run.reason.find("squeezed shut on component 0"), std::string::npos) << run.reason;
+  EXPECT_NE(run.reason.find("squeezed shut on x1"), std::string::npos) << run.reason;
   EXPECT_EQ(run.reason.find("a larger /params/circumvent/smoothness"), std::string::npos)
       << run.reason;
   // A true underflow on one steep edge keeps its own message.

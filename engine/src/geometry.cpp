@@ -49,8 +49,8 @@ BoxShape::BoxShape(Vector lower, Vector upper) : box_{std::move(lower), std::mov
   }
   for (int i = 0; i < box_.dimension(); ++i) {
     if (!(box_.lower[i] < box_.upper[i])) {
-      throw std::invalid_argument("box: lower must be below upper in every component (component " +
-                                  std::to_string(i) + ")");
+      throw std::invalid_argument("box: lower must be below upper in every component (not in x" +
+                                  std::to_string(i + 1) + ")");
     }
   }
 }

@@ -3,6 +3,8 @@
 #include <string>
 #include <utility>
 
+#include "text.h"
+
 namespace funnelras::internal {
 
 RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts) {
@@ -62,8 +64,8 @@ RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts) {
       record.outcome = std::string(!rule.merges() || circumvents.size() > run.circumvents.size()
                                        ? "added a circumvent on the "
                                        : "widened the circumvent on the ") +
-                       ToString(choice->side) + " bound of component " +
-                       std::to_string(choice->dim);
+                       ToString(choice->side) + " bound of " +
+                       internal::ComponentName(choice->dim);
       run.log.push_back(std::move(record));
     }
   }

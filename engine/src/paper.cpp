@@ -6,6 +6,7 @@
 
 #include "hit.h"
 #include "strategy.h"
+#include "text.h"
 
 namespace funnelras::internal {
 
@@ -39,7 +40,7 @@ std::optional<Candidate> PaperRule::Choose(RunContext& context, const Evaluation
   choice.dim = ties.size() == 1 ? ties[0] : ties[context.rng().Below(ties.size())];
   const auto [lo, hi] = shape.Projection(choice.dim);
   std::ostringstream why;
-  why << "component " << choice.dim
+  why << internal::ComponentName(choice.dim)
       << " entered the obstacle's projection first (t = " << Fmt(first) << " s"
       << (ties.size() > 1 ? ", drawn among " + std::to_string(ties.size()) + " tied components"
                           : std::string())

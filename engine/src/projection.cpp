@@ -7,6 +7,7 @@
 
 #include "paper.h"
 #include "strategy.h"
+#include "text.h"
 
 namespace funnelras::internal {
 
@@ -72,7 +73,7 @@ std::vector<Candidate> ProjectionCandidates(const RunContext& context, const Hit
       }
       std::ostringstream why;
       why << "while every other component is inside the obstacle's projection (t = " << Fmt(t_enter)
-          << " to " << Fmt(t_exit) << " s), keep component " << i
+          << " to " << Fmt(t_exit) << " s), keep " << internal::ComponentName(i)
           << (side == Side::kLower ? " above " : " below ") << Fmt(side == Side::kLower ? hi : lo)
           << " (push " << Fmt(std::max(c.cost, 0.0)) << ")";
       for (const auto& prior : existing) {

@@ -17,8 +17,8 @@ std::string ReachStayProblem(const Scenario& scenario, const std::vector<int>& c
       const double v = tr.x[s][constrained[k]];
       const auto i = static_cast<Eigen::Index>(k);
       if (v < scenario.state_space.lower[i] || v > scenario.state_space.upper[i]) {
-        return "leaves the state space at t = " + Fmt(tr.t[s]) + " s (component " +
-               std::to_string(k) + ")";
+        return "leaves the state space at t = " + Fmt(tr.t[s]) + " s (" +
+               internal::ComponentName(k) + ")";
       }
     }
   }

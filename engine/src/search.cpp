@@ -10,6 +10,7 @@
 
 #include "projection.h"
 #include "strategy.h"
+#include "text.h"
 
 namespace funnelras::internal {
 namespace {
@@ -165,8 +166,9 @@ RunResult SearchStrategy::Run(RunContext& context) {
       for (Side side : {Side::kLower, Side::kUpper}) {
         if (!context.SideFits(shape, i, side)) continue;
         candidates.push_back(Candidate{i, side, hit.t_enter, hit.t_exit, 0.0,
-                                       "the time inside the obstacle, component " +
-                                           std::to_string(i) + ", " + ToString(side) + " side"});
+                                       "the time inside the obstacle, " +
+                                           internal::ComponentName(i) + ", " + ToString(side) +
+                                           " side"});
       }
     }
     const std::vector<Circumvent> base = parent.circumvents;

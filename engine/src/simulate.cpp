@@ -155,7 +155,7 @@ class ClosedLoop {
       if (!(psi > 0.0)) {
         std::ostringstream why;
         why << "the adaptive law is singular at t = 0: ψ(0) = " << psi
-            << " <= 0 on component " << funnel_.alpha_slots()[static_cast<std::size_t>(k)].dim
+            << " <= 0 on " << internal::ComponentName(funnel_.alpha_slots()[static_cast<std::size_t>(k)].dim)
             << " (μ too large for the room left, or a circumvent already active at t = 0)";
         return why.str();
       }
@@ -169,7 +169,7 @@ class ClosedLoop {
       const double e = (2.0 * xi - (hi + lo)) / (hi - lo);
       if (!(hi > lo) || !(std::abs(e) < 1.0)) {
         std::ostringstream why;
-        why << "the start is not strictly inside the funnel at t = 0: component " << k << " is "
+        why << "the start is not strictly inside the funnel at t = 0: " << internal::ComponentName(k) << " is "
             << xi << ", the funnel is (" << lo << ", " << hi << ")";
         return why.str();
       }
@@ -330,7 +330,7 @@ std::string Squeeze(const AdaptiveFunnel& funnel, double t) {
     if (lower.side != Side::kLower || !active(lower)) continue;
     for (const auto& upper : circumvents) {
       if (upper.side != Side::kUpper || upper.dim != lower.dim || !active(upper)) continue;
-      return "the funnel was squeezed shut on component " + std::to_string(lower.dim) +
+      return "the funnel was squeezed shut on " + internal::ComponentName(lower.dim) +
              ": the circumvent raising its lower bound for obstacle \"" + lower.obstacle_id +
              "\" (active " + Short(lower.active_begin(), 4) + " to " + Short(lower.active_end(), 4) +
              " s) overlaps the one lowering its upper bound for obstacle \"" + upper.obstacle_id +

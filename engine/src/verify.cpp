@@ -193,7 +193,7 @@ Verification Verify(const Problem& problem, const std::vector<Circumvent>& circu
     for (Eigen::Index k = 0; k < p.size(); ++k) {
       const double slack = 1e-9 * std::max(1.0, point.upper[k] - point.lower[k]);
       if (!(p[k] >= point.lower[k] - slack && p[k] <= point.upper[k] + slack)) {
-        note(&v.inside_funnel, "leaves its funnel on component " + std::to_string(k) + At(tr.t[s]));
+        note(&v.inside_funnel, "leaves its funnel on " + internal::ComponentName(k) + At(tr.t[s]));
         break;
       }
     }

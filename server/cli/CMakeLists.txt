@@ -6,6 +6,7 @@ add_library(funnelras_cli STATIC
   app.cpp
   export_command.cpp
   input.cpp
+  output.cpp
   run_summary.cpp
   serve_command.cpp
   snapshot_command.cpp

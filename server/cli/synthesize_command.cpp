@@ -1,17 +1,15 @@
 #include "synthesize_command.h"
 
-#include <cerrno>
 #include <chrono>
-#include <fstream>
 #include <limits>
 #include <ostream>
-#include <system_error>
 
 #include "exit_codes.h"
 #include "funnelras/codec.h"
 #include "funnelras/error.h"
 #include "funnelras/synthesize.h"
 #include "input.h"
+#include "output.h"
 #include "run_summary.h"
 #include "validators.h"
 
@@ -75,23 +73,7 @@ int RunSynthesize(const SynthesizeArgs& args, std::ostream& out, std::ostream& e
   options.max_samples = args.max_samples;
   // Strings from the engine are meant to be UTF-8; the writer replaces what is not.
   const std::string body = codec::WriteResultJson(scenario, result, options, /*indent=*/2) + "\n";
-  if (args.output_path) {
-    std::ofstream file(*args.output_path, std::ios::binary | std::ios::trunc);
-    if (!file) {
-      err << "funnelras: cannot write " << *args.output_path << ": "
-          << std::generic_category().message(errno) << "\n";
-      return kExitUsage;
-    }
-    file << body;
-    file.close();
-    if (!file) {
-      err << "funnelras: cannot write " << *args.output_path << "\n";
-      return kExitUsage;
-    }
-  } else {
-    out << body;
-    out.flush();
-  }
+  if (!WriteOutput(args.output_path, body, out, err)) return kExitUsage;
 
   bool all_succeeded = true;
   for (const RunResult& run : result.runs) {

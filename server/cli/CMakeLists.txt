@@ -1,4 +1,4 @@
-# The command-line tool: funnelras synthesize | serve | snapshot, one CLI11 parser (app.cpp)
+# The command-line tool: funnelras synthesize | serve | snapshot | export | map | merge, one CLI11 parser (app.cpp)
 # and a file per subcommand. The subcommands are a library so the tests can run them in
 # process; main.cpp only calls Main().
 find_package(CLI11 REQUIRED)
@@ -6,7 +6,12 @@ add_library(funnelras_cli STATIC
   app.cpp
   export_command.cpp
   input.cpp
+  map_command.cpp
+  map_json.cpp
+  map_sweep.cpp
+  merge_command.cpp
   output.cpp
+  progress.cpp
   run_summary.cpp
   serve_command.cpp
   snapshot_command.cpp

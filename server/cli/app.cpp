@@ -8,6 +8,8 @@
 #include "exit_codes.h"
 #include "export_command.h"
 #include "funnelras/version.h"
+#include "map_command.h"
+#include "merge_command.h"
 #include "serve_command.h"
 #include "snapshot_command.h"
 #include "synthesize_command.h"
@@ -53,19 +55,23 @@ int Run(int argc, const char* const* argv) {
   ServeArgs serve;
   SnapshotArgs snapshot;
   ExportArgs export_args;
+  MapArgs map;
+  MergeArgs merge;
   CLI::App& synthesize_command = AddSynthesizeCommand(app, &synthesize);
   CLI::App& serve_command = AddServeCommand(app, &serve);
   CLI::App& snapshot_command = AddSnapshotCommand(app, &snapshot);
   CLI::App& export_command = AddExportCommand(app, &export_args);
-  for (CLI::App* command :
-       {&synthesize_command, &serve_command, &snapshot_command, &export_command}) {
+  CLI::App& map_command = AddMapCommand(app, &map);
+  CLI::App& merge_command = AddMergeCommand(app, &merge);
+  for (CLI::App* command : {&synthesize_command, &serve_command, &snapshot_command,
+                            &export_command, &map_command, &merge_command}) {
     command->allow_extras(!command->get_prefix_command());
   }
   app.footer(
       "funnelras SUBCOMMAND --help lists the subcommand's flags.\n"
       "Exit status: 0 done; 1 a run failed or was rejected (synthesize, export), the server could not\n"
-      "start (serve); 2 bad arguments or unusable input; 3 not in this build, or the port is\n"
-      "taken (serve); 4 no GL context"
+      "start (serve), interrupted (map); 2 bad arguments or unusable input; 3 not in this build, or\n"
+      "the port is taken (serve); 4 no GL context"
       " or drawing failed (snapshot).\n");
 
   try {
@@ -87,6 +93,8 @@ int Run(int argc, const char* const* argv) {
   if (serve_command) return RunServe(serve);
   if (snapshot_command) return RunSnapshot(snapshot, std::cout, std::cerr);
   if (export_command) return RunExport(export_args, std::cout, std::cerr);
+  if (map_command) return RunMap(map, std::cout, std::cerr);
+  if (merge_command) return RunMerge(merge, std::cout, std::cerr);
   std::cerr << app.help();
   return kExitUsage;
 }

@@ -1,0 +1,79 @@
+#pragma once
+// The "where it works" map: Algorithm 1 from every cell centre of an N×N grid over two
+// constrained components, on a pool of threads. Each cell is its own synthesis, seeded from the
+// scenario's seed and the cell's index, so the cells do not depend on the thread count.
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "funnelras/problem.h"
+#include "funnelras/run_result.h"
+
+namespace funnelras::cli {
+
+/// The grid: `n` × `n` cells over constrained components `components` (indices into the
+/// model's constrained components, the arena's axes) spanning the state space. Cell c =
+/// row · n + column; the column runs along components[0], the row along components[1], both
+/// from the lower bound; a cell's centre is lower + (k + ½)(upper − lower)/n.
+struct MapGrid {
+  int components[2] = {0, 1};
+  int n = 0;
+  double lower[2] = {0.0, 0.0};
+  double upper[2] = {0.0, 0.0};
+
+  std::size_t cell_count() const { return static_cast<std::size_t>(n) * static_cast<std::size_t>(n); }
+  /// The centre of cell `cell` in the two components. @pre cell < cell_count().
+  std::pair<double, double> Centre(std::size_t cell) const;
+};
+
+/// The grid over `components` of the problem's state space.
+/// @pre n >= 1, both components distinct and below the model's constrained_size().
+MapGrid MakeGrid(const Problem& problem, int n, int first, int second);
+
+/// Which cells one machine computes: cells c with c mod count == index (index from 0). A
+/// stride rather than blocks, so each shard gets its share of the hard cells.
+struct Shard {
+  int index = 0;
+  int count = 1;
+  bool Owns(std::size_t cell) const {
+    return cell % static_cast<std::size_t>(count) == static_cast<std::size_t>(index);
+  }
+};
+
+/// One cell's outcome, compact: no trajectory, no controller.
+struct MapCell {
+  RunStatus status = RunStatus::kNotAttempted;
+  int iterations = 0;
+  std::optional<double> reach_time;
+  std::optional<double> clearance;  // the run's smallest clearance to any obstacle
+  std::optional<double> max_input;  // largest |u_k|
+  std::string reason;               // why a rejected start was rejected
+};
+
+struct SweepOptions {
+  /// Each cell's own bound (SynthesisOptions::run_budget): a cell it stops is kStopped.
+  std::chrono::milliseconds cell_budget{1000};
+  unsigned threads = 1;
+  Shard shard;
+  /// Stops the sweep when it turns true: the cell in progress and the later ones come back
+  /// kNotAttempted (what is done is kept).
+  const std::atomic<bool>* cancel = nullptr;
+  /// Called from the calling thread, every `progress_period` and once at the end, with the
+  /// cells done and the cells to do.
+  std::function<void(std::size_t done, std::size_t total)> on_progress;
+  std::chrono::milliseconds progress_period{100};
+};
+
+/// The seed of cell `cell`'s synthesis: splitmix64 of the scenario's seed and the index.
+std::uint64_t CellSeed(std::uint64_t scenario_seed, std::size_t cell);
+
+/// Synthesizes from the centre of every cell the shard owns, in cell order; the other state
+/// components are those of the scenario's first start. @pre the scenario has a start.
+std::vector<MapCell> Sweep(const Problem& problem, const MapGrid& grid, const SweepOptions& options);
+
+}  // namespace funnelras::cli

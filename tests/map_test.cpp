@@ -1,0 +1,185 @@
+// The "where it works" map (funnelras map) and the merge of its shards, run in process through
+// the cli library: one result whatever the thread count, shards that merge into the unsharded
+// file byte for byte, and merges that cannot be made refused with a message naming why.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app.h"
+#include "funnelras/codec.h"
+#include "map_command.h"
+#include "map_sweep.h"
+#include "merge_command.h"
+#include "server_util.h"
+
+namespace funnelras::cli {
+namespace {
+
+using http_test::ReadText;
+using http_test::WriteText;
+
+const std::string kPaperFig = std::string(FUNNELRAS_EXAMPLES_DIR) + "/paper-fig.json";
+
+// A directory of the running test's own (CTest runs the tests side by side).
+std::filesystem::path TempDir() {
+  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("funnelras-map-test-" + std::to_string(getpid()) + "-" + test->name());
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// A 6 × 6 map of paper-fig written to `name` in the temp directory; its text.
+std::string Map(const std::string& name, int threads, const std::string& shard = "0/1",
+                int grid = 6, const std::string& scenario = kPaperFig) {
+  MapArgs args;
+  args.scenario_path = scenario;
+  args.grid = grid;
+  args.threads = threads;
+  args.shard = shard;
+  // Generous, so no cell stops on the clock (a stopped cell depends on the machine).
+  args.cell_budget_ms = 20000;
+  args.quiet = true;
+  args.output_path = (TempDir() / name).string();
+  std::ostringstream out, err;
+  EXPECT_EQ(RunMap(args, out, err), 0) << err.str();
+  return ReadText(*args.output_path);
+}
+
+struct Merged {
+  int status = 0;
+  std::string text;
+  std::string err;
+};
+
+Merged Merge(const std::vector<std::string>& names) {
+  MergeArgs args;
+  for (const std::string& name : names) args.shard_paths.push_back((TempDir() / name).string());
+  args.output_path = (TempDir() / "merged.json").string();
+  std::filesystem::remove(*args.output_path);
+  std::ostringstream out, err;
+  Merged merged;
+  merged.status = RunMerge(args, out, err);
+  merged.err = err.str();
+  if (merged.status == 0) merged.text = ReadText(*args.output_path);
+  return merged;
+}
+
+TEST(Map, PaperFigCellsAndTheirStatuses) {
+  const nlohmann::json map = nlohmann::json::parse(Map("one.json", 1));
+  EXPECT_EQ(map["format"], "funnel-ras-map/1");
+  EXPECT_EQ(map["scenario"]["name"], "paper-fig");
+  EXPECT_EQ(map["grid"]["n"], 6);
+  EXPECT_FALSE(map.contains("shard"));
+  ASSERT_EQ(map["cells"].size(), 36u);
+  // Cell 28 (row 4, column 4) has its centre (3.75, 3.75) inside the disc: the engine rejects
+  // it as it rejects such a start, and says why.
+  const nlohmann::json& disc = map["cells"][28];
+  EXPECT_EQ(disc["status"], "rejected");
+  EXPECT_NE(disc["reason"].get<std::string>(), "");
+  EXPECT_FALSE(disc.contains("iterations"));
+  // Cell 0, (0.42, 0.42), is the first start's neighbourhood: a success with its figures.
+  const nlohmann::json& corner = map["cells"][0];
+  EXPECT_EQ(corner["status"], "success");
+  EXPECT_GT(corner["reach_time"].get<double>(), 0.0);
+  EXPECT_GT(corner["clearance"].get<double>(), 0.0);
+  EXPECT_GT(corner["max_input"].get<double>(), 0.0);
+  int counted = 0;
+  for (const auto& [status, count] : map["counts"].items()) counted += count.get<int>();
+  EXPECT_EQ(counted, 36);
+  EXPECT_EQ(map["counts"]["not_attempted"], 0);
+}
+
+TEST(Map, TheSameBytesWhateverTheThreadCount) {
+  EXPECT_EQ(Map("threads-1.json", 1), Map("threads-3.json", 3));
+}
+
+TEST(Map, ShardsMergeIntoTheUnshardedFileByteForByte) {
+  const std::string whole = Map("whole.json", 2);
+  for (int k = 0; k < 3; ++k) Map("shard-" + std::to_string(k) + ".json", 1, std::to_string(k) + "/3");
+  const nlohmann::json shard = nlohmann::json::parse(ReadText(TempDir() / "shard-1.json"));
+  EXPECT_EQ(shard["shard"]["index"], 1);
+  EXPECT_EQ(shard["cells"].size(), 12u);
+  // In any order.
+  const Merged merged = Merge({"shard-2.json", "shard-0.json", "shard-1.json"});
+  ASSERT_EQ(merged.status, 0) << merged.err;
+  EXPECT_EQ(merged.text, whole);
+}
+
+TEST(Map, MergeRefusesShardsThatAreNotOneMap) {
+  for (int k = 0; k < 2; ++k) Map("half-" + std::to_string(k) + ".json", 1, std::to_string(k) + "/2");
+  Map("third-1.json", 1, "1/3");
+  Map("other-grid.json", 1, "1/2", 5);
+  Map("other-scenario.json", 1, "1/2", 6, std::string(FUNNELRAS_EXAMPLES_DIR) + "/task1.json");
+
+  const Merged missing = Merge({"half-0.json"});
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("missing shards: 1/2"), std::string::npos) << missing.err;
+
+  const Merged twice = Merge({"half-0.json", "half-1.json", "half-1.json"});
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.err.find("overlapping shards"), std::string::npos) << twice.err;
+
+  const Merged grid = Merge({"half-0.json", "other-grid.json"});
+  EXPECT_EQ(grid.status, 2);
+  EXPECT_NE(grid.err.find("/grid differs"), std::string::npos) << grid.err;
+
+  const Merged scenario = Merge({"half-0.json", "other-scenario.json"});
+  EXPECT_EQ(scenario.status, 2);
+  EXPECT_NE(scenario.err.find("/scenario differs"), std::string::npos) << scenario.err;
+
+  const Merged counts = Merge({"half-0.json", "third-1.json"});
+  EXPECT_EQ(counts.status, 2);
+  EXPECT_NE(counts.err.find("/shard/count"), std::string::npos) << counts.err;
+}
+
+TEST(Map, AStoppedSweepKeepsTheCellsDoneAndMarksTheRestNotAttempted) {
+  const Problem problem = codec::ProblemFromJson(http_test::PaperFig());
+  const MapGrid grid = MakeGrid(problem, 20, 0, 1);
+  std::atomic<bool> cancel{false};
+  SweepOptions options;
+  options.threads = 2;
+  options.cancel = &cancel;
+  options.progress_period = std::chrono::milliseconds(1);
+  options.on_progress = [&cancel](std::size_t done, std::size_t) {
+    if (done > 0) cancel.store(true);
+  };
+  const std::vector<MapCell> cells = Sweep(problem, grid, options);
+  ASSERT_EQ(cells.size(), 400u);
+  std::size_t done = 0;
+  for (const MapCell& cell : cells) {
+    if (cell.status != RunStatus::kNotAttempted) ++done;
+    EXPECT_NE(cell.status, RunStatus::kStopped);
+  }
+  EXPECT_GT(done, 0u);
+  EXPECT_LT(done, 400u);
+}
+
+TEST(Map, BadComponentsAndShardsNameTheFlag) {
+  MapArgs args;
+  args.scenario_path = kPaperFig;
+  args.grid = 2;
+  args.components = "0,2";
+  std::ostringstream out, err;
+  EXPECT_EQ(RunMap(args, out, err), 2);
+  EXPECT_NE(err.str().find("--components"), std::string::npos) << err.str();
+  // A shard index counts from 0, so K/K is past the end (CLI11 names the flag).
+  const char* argv[] = {"funnelras", "map", kPaperFig.c_str(), "--grid", "2", "--shard", "3/3"};
+  EXPECT_EQ(Main(7, argv), 2);
+}
+
+TEST(Map, CellSeedsDifferByCell) {
+  EXPECT_NE(CellSeed(1, 0), CellSeed(1, 1));
+  EXPECT_NE(CellSeed(1, 0), CellSeed(2, 0));
+  EXPECT_EQ(CellSeed(7, 12), CellSeed(7, 12));
+}
+
+}  // namespace
+}  // namespace funnelras::cli

@@ -17,7 +17,7 @@ struct MapArgs {
   std::string components = "0,1";  // indices into the constrained components
   int threads = 0;                 // 0: every core (std::thread::hardware_concurrency)
   std::string shard = "0/1";       // K/N, K from 0
-  int cell_budget_ms = 1000;
+  int cell_budget_ms = 250;
   bool quiet = false;
 };
 

@@ -57,7 +57,7 @@ struct MapCell {
 
 struct SweepOptions {
   /// Each cell's own bound (SynthesisOptions::run_budget): a cell it stops is kStopped.
-  std::chrono::milliseconds cell_budget{1000};
+  std::chrono::milliseconds cell_budget{250};
   unsigned threads = 1;
   Shard shard;
   /// Stops the sweep when it turns true: the cell in progress and the later ones come back

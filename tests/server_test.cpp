@@ -34,6 +34,7 @@
 #include "funnelras/export.h"
 #include "funnelras/http_server.h"
 #include "funnelras/synthesize.h"
+#include "map_command.h"
 #include "server_util.h"
 #ifdef FUNNELRAS_HAVE_RENDER
 #include "funnelras/render.h"
@@ -395,6 +396,26 @@ TEST_F(ServerTest, EveryExampleMatchesTheScenarioSchema) {
     EXPECT_TRUE(problems.empty()) << Join(problems);
   }
   EXPECT_TRUE(saw_paper_fig);
+}
+
+// The map format's schema (funnelras map, no route yet) holds for a whole map and for a shard.
+TEST_F(ServerTest, AMapAndAShardMatchTheMapSchema) {
+  for (const std::string shard : {"0/1", "1/2"}) {
+    SCOPED_TRACE(shard);
+    cli::MapArgs args;
+    args.scenario_path = std::string(FUNNELRAS_EXAMPLES_DIR) + "/paper-fig.json";
+    args.grid = 4;
+    args.shard = shard;
+    args.quiet = true;
+    std::ostringstream out, err;
+    ASSERT_EQ(cli::RunMap(args, out, err), 0) << err.str();
+    const Json map = Json::parse(out.str());
+    EXPECT_EQ(map.contains("shard"), shard != "0/1");
+    const auto problems = SchemaProblems("/components/schemas/Map", map, openapi());
+    EXPECT_TRUE(problems.empty()) << Join(problems);
+  }
+  Json broken = {{"format", codec::kMapFormat}};
+  EXPECT_FALSE(SchemaProblems("/components/schemas/Map", broken, openapi()).empty());
 }
 
 // Whether `problems` names the instance path `path` (the validator's "<path>: <message>").

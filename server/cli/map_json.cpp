@@ -29,7 +29,7 @@ constexpr RunStatus kStatuses[] = {RunStatus::kSuccess, RunStatus::kFailed, RunS
 MapJson MapHeader(const Problem& problem, const MapGrid& grid, const SweepOptions& options) {
   const Scenario& scenario = problem.scenario();
   MapJson header;
-  header["format"] = kMapFormat;
+  header["format"] = codec::kMapFormat;
   header["scenario"] = {{"name", scenario.name}, {"digest", Digest(scenario)}};
   header["grid"] = {{"components", {grid.components[0], grid.components[1]}},
                     {"n", grid.n},

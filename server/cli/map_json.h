@@ -1,6 +1,7 @@
 #pragma once
-// The map format `funnel-ras-map/1` (README.md, "Where it works: maps"): a header (scenario,
-// grid, options, the shard a file holds) and the cells, one a line, in the shard's cell order.
+// The map format `funnel-ras-map/1` (codec::kMapFormat; README.md, "Where it works: maps"; its
+// schema is the OpenAPI document's Map): a header (scenario, grid, options, the shard a file
+// holds) and the cells, one a line, in the shard's cell order.
 // A map and the merge of its shards are written by the same function, so they are byte-equal.
 
 #include <nlohmann/json.hpp>
@@ -8,14 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "funnelras/codec.h"
 #include "funnelras/problem.h"
 #include "map_sweep.h"
 
 namespace funnelras::cli {
 
 using MapJson = nlohmann::ordered_json;
-
-inline constexpr const char* kMapFormat = "funnel-ras-map/1";
 
 /// The header of a map of `problem` over `grid`: format, scenario (name and a digest of its
 /// JSON), grid, base state (the first start) and the options that shape the cells; "shard"

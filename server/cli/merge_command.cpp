@@ -42,8 +42,8 @@ ShardFile ReadShard(const std::string& path) {
     throw MergeError(source + ": not JSON: " + e.what());
   }
   MapJson& header = shard.header;
-  if (!header.is_object() || header.value("format", "") != std::string(kMapFormat)) {
-    throw MergeError(source + ": /format: needs \"" + kMapFormat + "\"");
+  if (!header.is_object() || header.value("format", "") != std::string(codec::kMapFormat)) {
+    throw MergeError(source + ": /format: needs \"" + codec::kMapFormat + "\"");
   }
   if (!header.contains("cells") || !header["cells"].is_array()) {
     throw MergeError(source + ": /cells: needs an array");

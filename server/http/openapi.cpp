@@ -229,6 +229,47 @@ constexpr const char* kDocument = R"json({
       }
     },
     "schemas": {
+      "Map": {
+        "type": "object",
+        "additionalProperties": false,
+        "description": "Map format v1 (funnelras map; README.md, Where it works: maps): Algorithm 1 from every cell centre of an n x n grid. Cells are row-major from the lower corner, the column along grid.components[0]; a shard file holds the cells index, index + count, ... only.",
+        "required": ["format", "scenario", "grid", "base_state", "options", "counts", "cells"],
+        "properties": {
+          "format": { "const": "funnel-ras-map/1" },
+          "scenario": { "type": "object", "additionalProperties": false, "required": ["name", "digest"],
+            "properties": { "name": { "type": "string" },
+                            "digest": { "type": "string", "pattern": "^fnv1a64:[0-9a-f]{16}$", "description": "FNV-1a of the scenario as the codec writes it" } } },
+          "grid": { "type": "object", "additionalProperties": false, "required": ["components", "n", "lower", "upper"],
+            "properties": { "components": { "type": "array", "items": { "type": "integer", "minimum": 0 }, "minItems": 2, "maxItems": 2 },
+                            "n": { "type": "integer", "minimum": 1 },
+                            "lower": { "type": "array", "items": { "type": "number" }, "minItems": 2, "maxItems": 2 },
+                            "upper": { "type": "array", "items": { "type": "number" }, "minItems": 2, "maxItems": 2 } } },
+          "base_state": { "type": "array", "items": { "type": "number" }, "description": "the first start: the state components off the grid" },
+          "options": { "type": "object", "additionalProperties": false, "required": ["cell_budget_ms"],
+            "properties": { "cell_budget_ms": { "type": "integer", "minimum": 1 } } },
+          "shard": { "type": "object", "additionalProperties": false, "required": ["index", "count"],
+            "properties": { "index": { "type": "integer", "minimum": 0 }, "count": { "type": "integer", "minimum": 2 } } },
+          "counts": { "type": "object", "additionalProperties": false,
+            "required": ["success", "failed", "stopped", "rejected", "not_attempted"],
+            "properties": { "success": { "type": "integer", "minimum": 0 }, "failed": { "type": "integer", "minimum": 0 },
+                            "stopped": { "type": "integer", "minimum": 0 }, "rejected": { "type": "integer", "minimum": 0 },
+                            "not_attempted": { "type": "integer", "minimum": 0 } } },
+          "cells": { "type": "array", "items": { "$ref": "#/components/schemas/MapCell" } }
+        }
+      },
+      "MapCell": {
+        "type": "object",
+        "additionalProperties": false,
+        "required": ["status"],
+        "properties": {
+          "status": { "enum": ["success", "failed", "stopped", "rejected", "not_attempted"] },
+          "reason": { "type": "string", "description": "rejected only: why the centre is not a usable start" },
+          "iterations": { "type": "integer", "minimum": 0 },
+          "reach_time": { "type": "number" },
+          "clearance": { "type": "number" },
+          "max_input": { "type": "number", "minimum": 0 }
+        }
+      },
       "SnapshotOptions": {
         "type": "object",
         "additionalProperties": false,
@@ -601,6 +642,7 @@ nlohmann::json BuildOpenApi(const ServerLimits& limits) {
   schemas["Params"] = codec::ParamsSchema();
   schemas["Scenario"]["properties"]["format"]["const"] = codec::kScenarioFormat;
   schemas["Result"]["properties"]["format"]["const"] = codec::kResultFormat;
+  schemas["Map"]["properties"]["format"]["const"] = codec::kMapFormat;
   schemas["ResultStreamLine"]["oneOf"][0]["properties"]["format"]["const"] =
       codec::kResultStreamFormat;
   schemas["ResultStreamLine"]["oneOf"][0]["properties"]["result"]["properties"]["format"]

@@ -17,6 +17,9 @@ namespace funnelras::codec {
 
 inline constexpr const char* kScenarioFormat = "funnel-ras/1";
 inline constexpr const char* kResultFormat = "funnel-ras-result/1";
+/// The "where it works" map (funnelras map); the CLI writes it, the OpenAPI document holds its
+/// schema.
+inline constexpr const char* kMapFormat = "funnel-ras-map/1";
 /// A result as lines of JSON (NDJSON), each written once it is final (ResultStream).
 inline constexpr const char* kResultStreamFormat = "funnel-ras-result-stream/1";
 

@@ -118,7 +118,8 @@ CLI::App& AddMapCommand(CLI::App& app, MapArgs* args) {
   command.add_flag("-q,--quiet", args->quiet, "no progress on standard error");
   command.footer(
       "The map (funnel-ras-map/1) goes to MAP.json or standard output. Cells are row-major,\n"
-      "the column along the first component. It is the same whatever --threads; Ctrl-C keeps\n"
+      "the column along the first component. It is the same whatever --threads, but for cells\n"
+      "that --cell-budget-ms stops (status stopped: they depend on the machine). Ctrl-C keeps\n"
       "the cells done and writes the rest not_attempted.\n"
       "Exit status: 0 every cell attempted, 1 interrupted, 2 unusable input.\n");
   return command;

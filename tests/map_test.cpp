@@ -36,7 +36,7 @@ std::filesystem::path TempDir() {
   return dir;
 }
 
-// A 6 × 6 map of paper-fig written to `name` in the temp directory; its text.
+// A map (by default 6 × 6 of paper-fig) written to `name` in the temp directory; its text.
 std::string Map(const std::string& name, int threads, const std::string& shard = "0/1",
                 int grid = 6, const std::string& scenario = kPaperFig) {
   MapArgs args;
@@ -97,16 +97,24 @@ TEST(Map, PaperFigCellsAndTheirStatuses) {
   EXPECT_EQ(map["counts"]["not_attempted"], 0);
 }
 
+// On task3, whose cells draw their sides at random (paper-fig's 6 × 6 cells all succeed on the
+// deterministic first attempt, so seeding a cell from its thread would pass there unseen; here
+// it fails, as was checked by doing so).
 TEST(Map, TheSameBytesWhateverTheThreadCount) {
-  EXPECT_EQ(Map("threads-1.json", 1), Map("threads-3.json", 3));
+  const std::string task3 = std::string(FUNNELRAS_EXAMPLES_DIR) + "/task3.json";
+  EXPECT_EQ(Map("threads-1.json", 1, "0/1", 6, task3), Map("threads-3.json", 3, "0/1", 6, task3));
 }
 
+// task3 (random sides): a cell seeded from its place in the shard would show.
 TEST(Map, ShardsMergeIntoTheUnshardedFileByteForByte) {
-  const std::string whole = Map("whole.json", 2);
-  for (int k = 0; k < 3; ++k) Map("shard-" + std::to_string(k) + ".json", 1, std::to_string(k) + "/3");
+  const std::string task3 = std::string(FUNNELRAS_EXAMPLES_DIR) + "/task3.json";
+  const std::string whole = Map("whole.json", 2, "0/1", 5, task3);
+  for (int k = 0; k < 3; ++k) {
+    Map("shard-" + std::to_string(k) + ".json", 1, std::to_string(k) + "/3", 5, task3);
+  }
   const nlohmann::json shard = nlohmann::json::parse(ReadText(TempDir() / "shard-1.json"));
   EXPECT_EQ(shard["shard"]["index"], 1);
-  EXPECT_EQ(shard["cells"].size(), 12u);
+  EXPECT_EQ(shard["cells"].size(), 8u);  // cells 1, 4, …, 22 of 25
   // In any order.
   const Merged merged = Merge({"shard-2.json", "shard-0.json", "shard-1.json"});
   ASSERT_EQ(merged.status, 0) << merged.err;

@@ -1,5 +1,7 @@
 #include "map_sweep.h"
 
+#include <condition_variable>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -87,25 +89,40 @@ std::vector<MapCell> Sweep(const Problem& problem, const MapGrid& grid,
     if (options.shard.Owns(cell)) owned.push_back(cell);
   }
   std::vector<MapCell> cells(owned.size());
+  const auto cancelled = [&options] {
+    return options.cancel != nullptr && options.cancel->load();
+  };
   std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> done{0};
+  std::mutex mutex;  // guards `done`; `changed` wakes the reporter when a worker ends a cell
+  std::condition_variable changed;
+  std::size_t done = 0;
+  unsigned working = options.threads == 0 ? 1 : options.threads;
   const auto work = [&] {
-    for (std::size_t k = next++; k < owned.size(); k = next++) {
-      if (options.cancel != nullptr && options.cancel->load()) return;
+    for (std::size_t k = next++; k < owned.size() && !cancelled(); k = next++) {
       cells[k] = SynthesizeCell(problem, grid, owned[k], options);
+      const std::lock_guard lock(mutex);
       ++done;
+      changed.notify_one();
     }
+    const std::lock_guard lock(mutex);
+    --working;
+    changed.notify_one();
   };
   {
-    const unsigned threads = options.threads == 0 ? 1 : options.threads;
     std::vector<std::jthread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work);
-    while (done.load() < owned.size() && !(options.cancel != nullptr && options.cancel->load())) {
-      if (options.on_progress) options.on_progress(done.load(), owned.size());
-      std::this_thread::sleep_for(options.progress_period);
+    for (unsigned t = working; t > 0; --t) pool.emplace_back(work);
+    std::unique_lock lock(mutex);
+    while (working > 0) {
+      if (options.on_progress) {
+        const std::size_t now = done;
+        lock.unlock();
+        options.on_progress(now, owned.size());
+        lock.lock();
+      }
+      changed.wait_for(lock, options.progress_period);
     }
   }  // the pool joins here
-  if (options.on_progress) options.on_progress(done.load(), owned.size());
+  if (options.on_progress) options.on_progress(done, owned.size());
   return cells;
 }
 

@@ -73,7 +73,8 @@ struct SweepOptions {
 std::uint64_t CellSeed(std::uint64_t scenario_seed, std::size_t cell);
 
 /// Synthesizes from the centre of every cell the shard owns, in cell order; the other state
-/// components are those of the scenario's first start. @pre the scenario has a start.
+/// components are those of the scenario's first start. @pre the scenario has a start of the
+/// model's state size (the codec's decoder refuses any other).
 std::vector<MapCell> Sweep(const Problem& problem, const MapGrid& grid, const SweepOptions& options);
 
 }  // namespace funnelras::cli

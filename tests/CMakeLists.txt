@@ -57,9 +57,7 @@ if(FUNNELRAS_BUILD_SERVER)
 
   funnelras_add_test(server_tests
     SOURCES server_test.cpp connection_test.cpp stream_test.cpp map_test.cpp server_util.cpp
-    LIBS funnelras::cli
-    # Two 6x6 maps of task3: 3 s in Release, 60 s under ASan.
-    HEAVY Map.TheSameBytesWhateverTheThreadCount)
+    LIBS funnelras::cli)
   # map_test.cpp drives the map and merge subcommands through their headers.
   target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/cli)
   # The contract test checks answers against the OpenAPI document's schemas with a real JSON

@@ -99,10 +99,11 @@ TEST(Map, PaperFigCellsAndTheirStatuses) {
 
 // On task3, whose cells draw their sides at random (paper-fig's 6 × 6 cells all succeed on the
 // deterministic first attempt, so seeding a cell from its thread would pass there unseen; here
-// it fails, as was checked by doing so).
+// it fails, as was checked by doing so, on this 4 × 4 grid too). Not `heavy`: the release
+// stage does not build server_tests, and two 4 × 4 maps take 0.4 s in Release.
 TEST(Map, TheSameBytesWhateverTheThreadCount) {
   const std::string task3 = std::string(FUNNELRAS_EXAMPLES_DIR) + "/task3.json";
-  EXPECT_EQ(Map("threads-1.json", 1, "0/1", 6, task3), Map("threads-3.json", 3, "0/1", 6, task3));
+  EXPECT_EQ(Map("threads-1.json", 1, "0/1", 4, task3), Map("threads-3.json", 3, "0/1", 4, task3));
 }
 
 // task3 (random sides): a cell seeded from its place in the shard would show.

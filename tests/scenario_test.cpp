@@ -123,6 +123,24 @@ TEST(ScenarioTest, AnArenaBoundsRefusalOffersAFixThatValidates) {
   EXPECT_TRUE(Validate(s).empty());
 }
 
+// A disc touching all four faces of the state space leaves μ no room beside it: refused
+// without a fix (the target and the start sit in the corners outside it).
+TEST(ScenarioTest, NoRoomBesideAnObstacleIsRefusedWithoutAFix) {
+  Scenario s = testing::Task1();
+  s.obstacles = {testing::BallObstacle("disc", Vec({2.5, 2.5}), 2.5)};
+  s.target.box = {Vec({4.5, 4.5}), Vec({4.9, 4.9})};
+  s.starts = {Vec({0.3, 0.3, 0.0})};
+  ASSERT_EQ(ArenaBounds(s).back().pointer, "/params/adaptation/mu");
+  EXPECT_EQ(ArenaBounds(s).back().upper, 0.0);
+  for (const FieldError& error : Validate(s)) {
+    if (error.pointer != "/params/adaptation/mu") continue;
+    EXPECT_FALSE(error.fix.has_value());
+    EXPECT_NE(error.message.find("no value can"), std::string::npos) << error.message;
+    return;
+  }
+  ADD_FAILURE() << "μ was not refused beside an obstacle that fills the state space";
+}
+
 TEST(ScenarioTest, NonFiniteNumbersAndBadGains) {
   Scenario s = testing::Task1();
   s.params.controller.gain = std::nan("");

@@ -293,11 +293,16 @@ std::vector<FieldError> ValidateArena(const Scenario& scenario) {
       const double value = rho ? p.funnel.rho_inf : p.adaptation.mu;
       if (value < bound.upper) continue;
       const std::string symbol = rho ? "ρ∞" : "μ";
+      const std::string head = symbol + " = " + Short(value) + " cannot work here: ";
+      if (!(bound.upper > 0.0)) {  // an obstacle as wide as the state space: no value fits
+        check.Add(bound.pointer, head + "no value can, because " + bound.why +
+                                     ": move or shrink the obstacle (see " + bound.see + ")");
+        continue;
+      }
       const double fix = RoundBelow(bound.upper);
       check.Add(bound.pointer,
-                symbol + " = " + Short(value) + " cannot work here: it must be below " +
-                    Short(bound.upper, 4) + ", because " + bound.why + ". Set " + symbol +
-                    " = " + Short(fix) + " (see " + bound.see + ")",
+                head + "it must be below " + Short(bound.upper, 4) + ", because " + bound.why +
+                    ". Set " + symbol + " = " + Short(fix) + " (see " + bound.see + ")",
                 fix);
     }
   }

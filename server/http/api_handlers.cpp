@@ -149,11 +149,10 @@ void ApiHandlers::Bounds(const httplib::Request& req, httplib::Response& res) co
   }
   Json bounds = Json::array();
   for (const ArenaBound& bound : ArenaBounds(scenario)) {
-    bounds.push_back({{"pointer", bound.pointer},
-                      {"below", bound.upper},
-                      {"fix", RoundBelow(bound.upper)},
-                      {"why", bound.why},
-                      {"see", bound.see}});
+    Json entry = {{"pointer", bound.pointer}, {"below", bound.upper}, {"why", bound.why},
+                  {"see", bound.see}};
+    if (bound.upper > 0.0) entry["fix"] = RoundBelow(bound.upper);
+    bounds.push_back(std::move(entry));
   }
   SendJson(res, {{"bounds", std::move(bounds)}});
 }

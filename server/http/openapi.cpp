@@ -323,11 +323,11 @@ constexpr const char* kDocument = R"json({
         "type": "object", "required": ["bounds"], "additionalProperties": false,
         "properties": {
           "bounds": { "type": "array", "items": {
-            "type": "object", "required": ["pointer", "below", "fix", "why", "see"], "additionalProperties": false,
+            "type": "object", "required": ["pointer", "below", "why", "see"], "additionalProperties": false,
             "properties": {
               "pointer": { "type": "string", "description": "the parameter, e.g. /params/funnel/rho_inf" },
               "below": { "type": "number", "description": "a valid value lies strictly below it" },
-              "fix": { "type": "number", "description": "a round value below it, what a refusal offers" },
+              "fix": { "type": "number", "description": "a round value below it, what a refusal offers; absent when no value fits (below is 0: an obstacle spans the state space)" },
               "why": { "type": "string", "description": "in plain words, naming the component or obstacle that sets it" },
               "see": { "type": "string", "description": "where the rule is explained" } } } }
         }

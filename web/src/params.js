@@ -45,7 +45,7 @@ export function defaultOf(f, scenario) {
 // The slider's right end: the table's, or the round value below the arena's bound (the fix a
 // refusal offers) when that is lower.
 export function sliderMax(f) {
-  return f.arena && f.arena.fix < f.max ? Math.max(f.arena.fix, f.min * 1.01) : f.max;
+  return f.arena && typeof f.arena.fix === 'number' && f.arena.fix < f.max ? Math.max(f.arena.fix, f.min * 1.01) : f.max;
 }
 export function toSlider(f, v) {
   const lo = f.min, hi = sliderMax(f);

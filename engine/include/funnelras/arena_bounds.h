@@ -10,7 +10,8 @@
 
 namespace funnelras {
 
-/// One parameter's upper bound in this arena: a valid value lies strictly below `upper`.
+/// One parameter's upper bound in this arena: a valid value lies strictly below `upper` (μ's
+/// is 0, and no value fits, when an obstacle spans the state space).
 struct ArenaBound {
   std::string pointer;  ///< the parameter, e.g. "/params/funnel/rho_inf"
   double upper = 0.0;

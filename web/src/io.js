@@ -26,7 +26,7 @@ function csvOfResult() {
   const head = ['run', 'status', 't [s]', ...count(n, (i) => `x${i}`), ...count(m, (i) => `u${i}`),
     ...count(nc, (i) => [`x${i} lower`, `x${i} upper`]).flat()];
   const lines = [
-    `# FunnelRAS trajectories of "${designName()}" (${r.format || 'funnel-ras-result/1'}), ${r.runs.length} runs`,
+    `# FunnelRAS trajectories of ${JSON.stringify(designName())} (${r.format || 'funnel-ras-result/1'}), ${r.runs.length} runs`,
     `# t in seconds; x1..x${n} the state and u1..u${m} the input in the scenario's own units; xi lower/upper: the funnel's bounds on xi at t`,
     head.join(','),
   ];

@@ -18,11 +18,6 @@ function(funnelras_add_test name)
     list(APPEND pch <nlohmann/json.hpp>)
   endif()
   funnelras_precompile(${name} ${pch})
-  if(FUNNELRAS_SANITIZE OR FUNNELRAS_BUILD_FUZZ)
-    # LeakSanitizer's tracer sometimes crashes at exit (no leak found): one more run then.
-    set_target_properties(${name} PROPERTIES
-                          CROSSCOMPILING_EMULATOR "${CMAKE_CURRENT_SOURCE_DIR}/lsan_retry.sh")
-  endif()
   set(properties TIMEOUT 600)
   if(ARG_LABELS)
     list(APPEND properties LABELS ${ARG_LABELS})

@@ -4,7 +4,9 @@ function(funnelras_add_test name)
   # catalogue's timeouts) do not start last and hold up the run.
   # HEAVY: tests of the suite that run once, in Release (label `heavy`, left out of the
   # sanitizer preset like the oracle): loops over many arenas that ASan would only slow down.
-  cmake_parse_arguments(ARG "" "LABELS;COST" "SOURCES;LIBS;HEAVY" ${ARGN})
+  # SANITIZER_ENVIRONMENT: the tests' environment in the sanitizer build (the asan preset's own
+  # otherwise).
+  cmake_parse_arguments(ARG "" "LABELS;COST;SANITIZER_ENVIRONMENT" "SOURCES;LIBS;HEAVY" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
                         funnelras_warnings)
@@ -24,6 +26,9 @@ function(funnelras_add_test name)
   endif()
   if(ARG_COST)
     list(APPEND properties COST ${ARG_COST})
+  endif()
+  if((FUNNELRAS_SANITIZE OR FUNNELRAS_BUILD_FUZZ) AND ARG_SANITIZER_ENVIRONMENT)
+    list(APPEND properties ENVIRONMENT "${ARG_SANITIZER_ENVIRONMENT}")
   endif()
   if(ARG_HEAVY)
     list(JOIN ARG_HEAVY ":" heavy)
@@ -93,9 +98,16 @@ if(FUNNELRAS_BUILD_BROWSER_TESTS AND TARGET funnelras)
 endif()
 
 if(FUNNELRAS_BUILD_RENDER)
+  # Under CTest, LeakSanitizer's own tracer crashes at exit after a render test has passed
+  # ("Tracer caught signal 11 ... LeakSanitizer has encountered a fatal error", every time for
+  # SizesFromOnePixelToTheBound/osmesa; never when the test is run by hand): the renderer's
+  # tests run under ASan and UBSan without the leak check. The preset's other options, as
+  # CMakePresets.json sets them.
   funnelras_add_test(render_tests
     SOURCES render_test.cpp test_util.cpp
-    LIBS funnelras::render)
+    LIBS funnelras::render
+    SANITIZER_ENVIRONMENT
+      "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1")
   # The backend test reaches the context factories (a library that cannot be loaded).
   target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/render/src)
 endif()

@@ -101,7 +101,15 @@ TEST(ScenarioTest, RoundBelowIsTwoDigitsStrictlyBelow) {
   EXPECT_EQ(RoundBelow(0.06), 0.059);
   EXPECT_EQ(RoundBelow(2.5), 2.4);
   EXPECT_EQ(RoundBelow(125.0), 120.0);
-  for (double upper : {1e-7, 0.0123456, 0.1, 1.0, 7.77, 1e6}) EXPECT_LT(RoundBelow(upper), upper);
+  for (double upper : {1e-7, 0.0123456, 0.1, 1.0, 7.77, 1e6, 1e-300, 1e300}) {
+    ASSERT_TRUE(RoundBelow(upper).has_value()) << upper;
+    EXPECT_LT(*RoundBelow(upper), upper);
+    EXPECT_GT(*RoundBelow(upper), 0.0);
+  }
+  // No round value to offer: not positive, not finite, subnormal (a fuzzer's find: 1e-320).
+  for (double upper : {0.0, -1.0, 1e-320, std::numeric_limits<double>::infinity()}) {
+    EXPECT_FALSE(RoundBelow(upper).has_value()) << upper;
+  }
 }
 
 // A value at a bound is refused with a fix; the fix is accepted.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "text.h"
@@ -74,12 +75,18 @@ std::vector<ArenaBound> ArenaBounds(const Scenario& scenario) {
   return bounds;
 }
 
-double RoundBelow(double upper) {
-  const double unit = std::pow(10.0, std::floor(std::log10(upper)) - 1.0);
-  double value = std::floor(upper / unit) * unit;
-  if (!(value < upper)) value -= unit;
-  // Printed as its two digits (0.059, not 0.059000000000000004).
-  return std::stod(Short(value, 2));
+std::optional<double> RoundBelow(double upper) {
+  if (!(upper > 0.0) || !std::isfinite(upper)) return std::nullopt;
+  // Two digits d times 10^e, made by one correctly rounded operation so that 0.059 is the
+  // double the literal 0.059 is (59 / 1000, not 59 × 0.001).
+  const double e = std::floor(std::log10(upper)) - 1.0;
+  const auto scaled = [e](double d) { return e < 0.0 ? d / std::pow(10.0, -e) : d * std::pow(10.0, e); };
+  double digits = std::floor(upper / std::pow(10.0, e));
+  double value = scaled(digits);
+  if (!(value < upper)) value = scaled(--digits);
+  // A subnormal bound: 10^-e overflows, and no such value is worth offering.
+  if (!(value > 0.0) || !std::isfinite(value) || !(value < upper)) return std::nullopt;
+  return value;
 }
 
 }  // namespace funnelras

@@ -299,10 +299,11 @@ std::vector<FieldError> ValidateArena(const Scenario& scenario) {
                                      ": move or shrink the obstacle (see " + bound.see + ")");
         continue;
       }
-      const double fix = RoundBelow(bound.upper);
+      const std::optional<double> fix = RoundBelow(bound.upper);
       check.Add(bound.pointer,
                 head + "it must be below " + Short(bound.upper, 4) + ", because " + bound.why +
-                    ". Set " + symbol + " = " + Short(fix) + " (see " + bound.see + ")",
+                    (fix ? ". Set " + symbol + " = " + Short(*fix) : std::string()) + " (see " +
+                    bound.see + ")",
                 fix);
     }
   }

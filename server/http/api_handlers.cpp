@@ -151,7 +151,7 @@ void ApiHandlers::Bounds(const httplib::Request& req, httplib::Response& res) co
   for (const ArenaBound& bound : ArenaBounds(scenario)) {
     Json entry = {{"pointer", bound.pointer}, {"below", bound.upper}, {"why", bound.why},
                   {"see", bound.see}};
-    if (bound.upper > 0.0) entry["fix"] = RoundBelow(bound.upper);
+    if (const auto fix = RoundBelow(bound.upper)) entry["fix"] = *fix;
     bounds.push_back(std::move(entry));
   }
   SendJson(res, {{"bounds", std::move(bounds)}});

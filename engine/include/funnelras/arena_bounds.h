@@ -3,6 +3,7 @@
 // eqn:perform) and μ (the opened funnel must fit beside each obstacle, Erratum 3). Validation
 // checks them; the server states them so the studio's sliders stop where validity ends.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,8 +33,9 @@ double RoomBeside(const Shape& shape, const Box& space, double margin_height);
 /// obstacles.
 std::vector<ArenaBound> ArenaBounds(const Scenario& scenario);
 
-/// A round value below `upper` > 0 (two significant digits, rounded down, strictly below), the
-/// quick fix a message offers: 0.0593 → 0.059, 3.25 → 3.2, 0.06 → 0.059.
-double RoundBelow(double upper);
+/// A round value below `upper` (two significant digits, rounded down, strictly below), the
+/// quick fix a message offers: 0.0593 → 0.059, 3.25 → 3.2, 0.06 → 0.059. None for a bound
+/// that is not positive and finite, or too small for one (a subnormal).
+std::optional<double> RoundBelow(double upper);
 
 }  // namespace funnelras

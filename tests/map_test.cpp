@@ -155,6 +155,9 @@ TEST(Map, AStoppedSweepKeepsTheCellsDoneAndMarksTheRestNotAttempted) {
   std::atomic<bool> cancel{false};
   SweepOptions options;
   options.threads = 2;
+  // Only the cancel may stop a cell: under ASan a cell can outlast the default 250 ms budget
+  // and be `stopped` by it (CI saw one).
+  options.cell_budget = std::chrono::milliseconds(60000);
   options.cancel = &cancel;
   options.progress_period = std::chrono::milliseconds(1);
   options.on_progress = [&cancel](std::size_t done, std::size_t) {

@@ -1,6 +1,7 @@
 # The server side, one folder per library:
 #   codec/     JSON <-> engine values (the only place the engine's values meet nlohmann_json)
 #   export/    one run's controller as a dependency-free C99 header
+#   sweep/     the where-it-works map over a grid of starts, and its format
 #   snapshot/  the snapshot request and result decoding over the renderer (when it is built)
 #   http/      the HTTP server (cpp-httplib): routes, OpenAPI document, problem+json errors
 #   cli/       the funnelras executable: synthesize | serve | snapshot | export
@@ -16,6 +17,7 @@ target_include_directories(funnelras_version INTERFACE
 
 add_subdirectory(codec)
 add_subdirectory(export)
+add_subdirectory(sweep)
 if(TARGET funnelras_render)
   add_subdirectory(snapshot)
 endif()

@@ -15,7 +15,7 @@
 #include "app.h"
 #include "funnelras/codec.h"
 #include "map_command.h"
-#include "map_sweep.h"
+#include "funnelras/map_sweep.h"
 #include "merge_command.h"
 #include "server_util.h"
 
@@ -24,6 +24,7 @@ namespace {
 
 using http_test::ReadText;
 using http_test::WriteText;
+using namespace funnelras::sweep;
 
 const std::string kPaperFig = std::string(FUNNELRAS_EXAMPLES_DIR) + "/paper-fig.json";
 

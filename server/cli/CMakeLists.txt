@@ -7,8 +7,6 @@ add_library(funnelras_cli STATIC
   export_command.cpp
   input.cpp
   map_command.cpp
-  map_json.cpp
-  map_sweep.cpp
   merge_command.cpp
   output.cpp
   progress.cpp
@@ -19,7 +17,7 @@ add_library(funnelras_cli STATIC
   validators.cpp
 )
 add_library(funnelras::cli ALIAS funnelras_cli)
-target_link_libraries(funnelras_cli PUBLIC funnelras::codec funnelras::export funnelras::http CLI11::CLI11
+target_link_libraries(funnelras_cli PUBLIC funnelras::codec funnelras::export funnelras::sweep funnelras::http CLI11::CLI11
                       PRIVATE funnelras::version funnelras_warnings)
 funnelras_precompile(funnelras_cli <nlohmann/json.hpp> <Eigen/Dense> <vector> <string>)
 if(TARGET funnelras_snapshot)

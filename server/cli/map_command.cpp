@@ -10,13 +10,24 @@
 
 #include "exit_codes.h"
 #include "input.h"
-#include "map_json.h"
-#include "map_sweep.h"
+#include "funnelras/map_json.h"
+#include "funnelras/map_sweep.h"
 #include "output.h"
 #include "progress.h"
 #include "validators.h"
 
 namespace funnelras::cli {
+
+using sweep::MapGrid;
+using sweep::MakeGrid;
+using sweep::SweepOptions;
+using sweep::MapCell;
+using sweep::Sweep;
+using sweep::MapJson;
+using sweep::CellToJson;
+using sweep::WriteMapJson;
+using sweep::MapHeader;
+
 namespace {
 
 // Set by SIGINT while a map runs; the sweep polls it (a lock-free atomic is safe in a handler).

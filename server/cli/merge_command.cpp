@@ -6,10 +6,14 @@
 
 #include "exit_codes.h"
 #include "input.h"
-#include "map_json.h"
+#include "funnelras/map_json.h"
 #include "output.h"
 
 namespace funnelras::cli {
+
+using sweep::MapJson;
+using sweep::WriteMapJson;
+
 namespace {
 
 struct ShardFile {

@@ -14,7 +14,7 @@
 #include "funnelras/problem.h"
 #include "funnelras/run_result.h"
 
-namespace funnelras::cli {
+namespace funnelras::sweep {
 
 /// The grid: `n` × `n` cells over constrained components `components` (indices into the
 /// model's constrained components, the arena's axes) spanning the state space. Cell c =
@@ -77,4 +77,4 @@ std::uint64_t CellSeed(std::uint64_t scenario_seed, std::size_t cell);
 /// model's state size (the codec's decoder refuses any other).
 std::vector<MapCell> Sweep(const Problem& problem, const MapGrid& grid, const SweepOptions& options);
 
-}  // namespace funnelras::cli
+}  // namespace funnelras::sweep

@@ -1,4 +1,4 @@
-#include "map_sweep.h"
+#include "funnelras/map_sweep.h"
 
 #include <condition_variable>
 #include <mutex>
@@ -8,7 +8,7 @@
 
 #include "funnelras/synthesize.h"
 
-namespace funnelras::cli {
+namespace funnelras::sweep {
 namespace {
 
 // One cell: a copy of the scenario with the cell's centre as its only start and the cell's
@@ -126,4 +126,4 @@ std::vector<MapCell> Sweep(const Problem& problem, const MapGrid& grid,
   return cells;
 }
 
-}  // namespace funnelras::cli
+}  // namespace funnelras::sweep

@@ -11,9 +11,9 @@
 
 #include "funnelras/codec.h"
 #include "funnelras/problem.h"
-#include "map_sweep.h"
+#include "funnelras/map_sweep.h"
 
-namespace funnelras::cli {
+namespace funnelras::sweep {
 
 using MapJson = nlohmann::ordered_json;
 
@@ -29,4 +29,4 @@ MapJson CellToJson(const MapCell& cell);
 /// one a line. @pre header holds neither "counts" nor "cells".
 std::string WriteMapJson(MapJson header, const std::vector<MapJson>& cells);
 
-}  // namespace funnelras::cli
+}  // namespace funnelras::sweep

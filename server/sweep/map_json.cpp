@@ -1,11 +1,11 @@
-#include "map_json.h"
+#include "funnelras/map_json.h"
 
 #include <cstdint>
 #include <cstdio>
 
 #include "funnelras/codec.h"
 
-namespace funnelras::cli {
+namespace funnelras::sweep {
 namespace {
 
 // FNV-1a, 64 bits, of the scenario as the codec writes it: two shards of one map name the same
@@ -77,4 +77,4 @@ std::string WriteMapJson(MapJson header, const std::vector<MapJson>& cells) {
   return text;
 }
 
-}  // namespace funnelras::cli
+}  // namespace funnelras::sweep

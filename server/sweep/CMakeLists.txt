@@ -1,0 +1,12 @@
+# The "where it works" map: Algorithm 1 from every cell of a grid on a pool of threads
+# (map_sweep.h) and its format funnel-ras-map/1 (map_json.h). Used by the command line (map,
+# merge) and by the server's map jobs.
+find_package(Threads REQUIRED)
+add_library(funnelras_sweep STATIC
+  map_json.cpp
+  map_sweep.cpp
+)
+add_library(funnelras::sweep ALIAS funnelras_sweep)
+target_include_directories(funnelras_sweep PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(funnelras_sweep PUBLIC funnelras::codec Threads::Threads
+                      PRIVATE funnelras_warnings)

@@ -1,6 +1,8 @@
 // The "where it works" map (funnelras map) and the merge of its shards, run in process through
 // the cli library: one result whatever the thread count, shards that merge into the unsharded
-// file byte for byte, and merges that cannot be made refused with a message naming why.
+// file byte for byte, and merges that cannot be made refused with a message naming why. And
+// the same map as the server's background job (POST /api/v1/map): its result, its cancel, its
+// queue bound and its refusals.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -192,6 +194,140 @@ TEST(Map, CellSeedsDifferByCell) {
   EXPECT_NE(CellSeed(1, 0), CellSeed(1, 1));
   EXPECT_NE(CellSeed(1, 0), CellSeed(2, 0));
   EXPECT_EQ(CellSeed(7, 12), CellSeed(7, 12));
+}
+
+// The server's map jobs, against a server of the examples.
+class MapJobTest : public ::testing::Test {
+ protected:
+  MapJobTest() : running_(http_test::ExamplesOptions()) {}
+
+  httplib::Result Post(const std::string& path, const nlohmann::json& body) {
+    auto client = running_.Client();
+    return client.Post(path.c_str(), body.dump(), "application/json");
+  }
+  nlohmann::json Get(const std::string& path, int status = 200) {
+    auto client = running_.Client();
+    const auto result = client.Get(path.c_str());
+    EXPECT_TRUE(result);
+    if (!result) return nullptr;
+    EXPECT_EQ(result->status, status) << path << ": " << result->body;
+    return nlohmann::json::parse(result->body);
+  }
+  // Posts a map of paper-fig; the job as the 202 describes it.
+  nlohmann::json Start(int grid, int cell_budget_ms = 2000) {
+    const auto result = Post("/api/v1/map", {{"scenario", http_test::PaperFig()},
+                                             {"grid", grid},
+                                             {"cell_budget_ms", cell_budget_ms}});
+    EXPECT_TRUE(result);
+    if (!result) return nullptr;
+    EXPECT_EQ(result->status, 202) << result->body;
+    const nlohmann::json job = nlohmann::json::parse(result->body);
+    EXPECT_EQ(result->get_header_value("Location"), job["url"]);
+    return job;
+  }
+  // Polls the job until it has finished; its last state.
+  nlohmann::json Finish(const nlohmann::json& job) {
+    nlohmann::json state;
+    EXPECT_TRUE(http_test::WaitFor([&] {
+      state = Get(job["url"].get<std::string>());
+      return state.is_object() && state["state"] != "queued" && state["state"] != "running";
+    }, std::chrono::milliseconds(120000)));
+    return state;
+  }
+
+  http_test::RunningServer running_;
+};
+
+// The job's result is the document the command line writes for the same map, byte for byte.
+TEST_F(MapJobTest, ItsResultIsTheCommandLinesMap) {
+  const nlohmann::json job = Start(5);
+  EXPECT_EQ(job["kind"], "map");
+  EXPECT_EQ(job["total"], 25);
+  const nlohmann::json state = Finish(job);
+  ASSERT_EQ(state["state"], "done") << state.dump();
+  EXPECT_EQ(state["done"], 25);
+  auto client = running_.Client();
+  const auto result = client.Get(state["result_url"].get<std::string>().c_str());
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200);
+
+  MapArgs args;
+  args.scenario_path = kPaperFig;
+  args.grid = 5;
+  args.threads = 2;
+  args.cell_budget_ms = 2000;
+  args.quiet = true;
+  args.output_path = (TempDir() / "cli.json").string();
+  std::ostringstream out, err;
+  ASSERT_EQ(RunMap(args, out, err), 0) << err.str();
+  EXPECT_EQ(result->body, ReadText(*args.output_path));
+}
+
+// A cancelled running job keeps its cells done; a cancelled queued one never starts, and has
+// no result to fetch. Unknown jobs are 404s, a result asked too early a 409.
+TEST_F(MapJobTest, CancelKeepsWhatIsDoneAndAQueuedJobNeverStarts) {
+  const nlohmann::json running = Start(100);
+  const nlohmann::json queued = Start(100);
+  ASSERT_TRUE(http_test::WaitFor([&] { return Get(running["url"].get<std::string>())["done"] > 0; }));
+  EXPECT_EQ(Get(running["url"].get<std::string>() + "/result", 409)["type"],
+            "urn:funnelras:problem:not-finished");
+  for (const auto& job : {queued, running}) {
+    const auto result = Post(job["url"].get<std::string>() + "/cancel", nlohmann::json::object());
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->status, 202) << result->body;
+  }
+  const nlohmann::json cancelled = Finish(running);
+  EXPECT_EQ(cancelled["state"], "cancelled");
+  const nlohmann::json map = Get(cancelled["result_url"].get<std::string>());
+  EXPECT_GT(map["counts"]["not_attempted"].get<int>(), 0) << map["counts"].dump();
+  EXPECT_LT(map["counts"]["not_attempted"].get<int>(), 10000);
+  EXPECT_EQ(map["cells"].size(), 10000u);
+
+  const nlohmann::json never = Get(queued["url"].get<std::string>());
+  EXPECT_EQ(never["state"], "failed");
+  EXPECT_EQ(never["done"], 0);
+  EXPECT_EQ(Get(queued["url"].get<std::string>() + "/result", 409)["type"],
+            "urn:funnelras:problem:job-failed");
+  EXPECT_EQ(Get("/api/v1/jobs/no-such-job", 404)["type"], "urn:funnelras:problem:not-found");
+}
+
+// One job runs and four may wait: the sixth is refused with 503 and Retry-After.
+TEST_F(MapJobTest, AFullQueueIsA503) {
+  std::vector<nlohmann::json> jobs{Start(100)};
+  // Only once the first has left the queue for the worker do four more fit in it.
+  ASSERT_TRUE(http_test::WaitFor(
+      [&] { return Get(jobs[0]["url"].get<std::string>())["state"] == "running"; }));
+  for (int k = 0; k < 4; ++k) jobs.push_back(Start(100));
+  const auto refused = Post("/api/v1/map", {{"scenario", http_test::PaperFig()}, {"grid", 2}});
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 503) << refused->body;
+  EXPECT_FALSE(refused->get_header_value("Retry-After").empty());
+  EXPECT_EQ(Get("/api/v1/health")["load"]["jobs"]["refused"], 1);
+  for (const auto& job : jobs) Post(job["url"].get<std::string>() + "/cancel", nlohmann::json::object());
+}
+
+// A bad body names each bad field; a bad scenario names its field under /scenario.
+TEST_F(MapJobTest, BadRequestsNameTheField) {
+  const auto pointers = [](const httplib::Result& result) {
+    std::vector<std::string> out;
+    EXPECT_TRUE(result);
+    if (!result) return out;
+    EXPECT_EQ(result->status, 422) << result->body;
+    const nlohmann::json problem = nlohmann::json::parse(result->body);
+    for (const auto& e : problem["errors"]) out.push_back(e["pointer"]);
+    return out;
+  };
+  using Pointers = std::vector<std::string>;
+  nlohmann::json body = {{"scenario", http_test::PaperFig()}, {"grid", 101}, {"extra", 1}};
+  EXPECT_EQ(pointers(Post("/api/v1/map", body)), (Pointers{"/extra", "/grid"}));
+  body = {{"scenario", http_test::PaperFig()}, {"grid", 4}, {"components", {0, 0}}};
+  EXPECT_EQ(pointers(Post("/api/v1/map", body)), (Pointers{"/components"}));
+  body = {{"scenario", http_test::PaperFig()}, {"grid", 4}, {"components", {0, 2}}};
+  EXPECT_EQ(pointers(Post("/api/v1/map", body)), (Pointers{"/components/1"}));
+  body = {{"scenario", http_test::PaperFig()}, {"grid", 4}};
+  body["scenario"]["params"]["controller"]["gain"] = -1;
+  EXPECT_EQ(pointers(Post("/api/v1/map", body)), (Pointers{"/scenario/params/controller/gain"}));
+  EXPECT_EQ(pointers(Post("/api/v1/map", {{"grid", 4}})), (Pointers{"/scenario"}));
 }
 
 }  // namespace

@@ -311,12 +311,29 @@ TEST_F(ServerTest, OpenApiDocumentIsWellFormed) {
 // status and content type.
 TEST_F(ServerTest, EveryRouteAnswersAsDocumented) {
   const Json& doc = openapi();
+  // A finished map job for the job routes ({id}).
+  const Json map_body = {{"scenario", PaperFig()}, {"grid", 2}, {"cell_budget_ms", 2000}};
+  const auto started = PostJson("/api/v1/map", map_body.dump());
+  ASSERT_TRUE(started);
+  ASSERT_EQ(started->status, 202) << started->body;
+  const std::string job = Json::parse(started->body)["id"];
+  ASSERT_TRUE(http_test::WaitFor([&] {
+    const auto state = Get("/api/v1/jobs/" + job);
+    return state && Json::parse(state->body)["state"] == "done";
+  }));
   for (const auto& route : running_.server().routes()) {
     std::string path = std::regex_replace(route.path, std::regex(R"(\{name\})"), "paper-fig");
+    path = std::regex_replace(path, std::regex(R"(\{id\})"), job);
     SCOPED_TRACE(route.method + " " + path);
-    httplib::Result result = route.method == "GET" ? Get(path) : PostJson(path, PaperFig().dump());
+    const bool starts_job = route.path == "/api/v1/map";
+    const bool cancels = route.path == "/api/v1/jobs/{id}/cancel";
+    httplib::Result result =
+        route.method == "GET" ? Get(path)
+                              : PostJson(path, (starts_job ? map_body : PaperFig()).dump());
     ASSERT_TRUE(result) << httplib::to_string(result.error());
-    EXPECT_EQ(result->status, route.path == "/api/v1/snapshot" ? SnapshotStatus() : 200)
+    EXPECT_EQ(result->status, route.path == "/api/v1/snapshot" ? SnapshotStatus()
+                              : starts_job || cancels         ? 202
+                                                              : 200)
         << result->body.substr(0, 400);
     std::string method = route.method == "GET" ? "get" : "post";
     const Json::json_pointer operation(

@@ -17,8 +17,10 @@ add_library(funnelras_http
   example_store.cpp
   export_route.cpp
   http_server.cpp
+  jobs.cpp
   httplib_workarounds.cpp
   json_body.cpp
+  map_route.cpp
   openapi.cpp
   printable.cpp
   problem_details.cpp
@@ -34,7 +36,7 @@ add_library(funnelras_http
 add_library(funnelras::http ALIAS funnelras_http)
 target_include_directories(funnelras_http PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(funnelras_http SYSTEM PUBLIC ${HTTPLIB_INCLUDE_DIR})
-target_link_libraries(funnelras_http PUBLIC funnelras::codec funnelras::export Threads::Threads
+target_link_libraries(funnelras_http PUBLIC funnelras::codec funnelras::export funnelras::sweep Threads::Threads
                       PRIVATE funnelras::version funnelras_warnings OpenSSL::Crypto ZLIB::ZLIB)
 target_link_libraries(funnelras_http PUBLIC PkgConfig::CPP_HTTPLIB)
 funnelras_precompile(funnelras_http <Eigen/Dense> <nlohmann/json.hpp> <httplib.h> <vector> <string>)

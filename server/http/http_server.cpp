@@ -23,7 +23,9 @@
 #include "error_answers.h"
 #include "funnelras/codec.h"
 #include "httplib_workarounds.h"
+#include "jobs.h"
 #include "json_body.h"
+#include "map_route.h"
 #include "problem_details.h"
 #include "request_guard.h"
 #include "request_limits.h"
@@ -66,7 +68,9 @@ struct HttpServer::Impl {
         exporter(owner.options_.limits, owner.stopping_),
         guard(ServedHosts(owner.options_), owner.options_.limits.max_body_bytes),
         files(owner.options_.web_dir),
-        cpu(static_cast<std::size_t>(owner.threads_), owner.options_.queue_wait) {}
+        cpu(static_cast<std::size_t>(owner.threads_), owner.options_.queue_wait),
+        jobs(cpu),
+        map(owner.options_.limits, jobs) {}
 
   /// Registers a route on the server and in its route list.
   void Add(const std::string& method, const std::string& path, http::RouteTable::Handler handler) {
@@ -114,7 +118,8 @@ struct HttpServer::Impl {
   /// What the server is carrying, for /api/v1/health.
   nlohmann::json Load() const {
     const http::ConnectionPool* pool = http::ConnectionPool::Current();
-    return {{"connections", pool ? pool->Stats() : nlohmann::json(nullptr)}, {"cpu", cpu.Stats()}};
+    return {{"connections", pool ? pool->Stats() : nlohmann::json(nullptr)}, {"cpu", cpu.Stats()},
+            {"jobs", jobs.Stats()}};
   }
 
   HttpServer& server;
@@ -126,6 +131,8 @@ struct HttpServer::Impl {
   http::RequestGuard guard;
   http::StaticFiles files;
   http::CpuSlots cpu;
+  http::JobStore jobs;  // after cpu: its worker holds a slot until it is stopped
+  http::MapRoute map;
 };
 
 HttpServer::HttpServer(ServerOptions options)
@@ -259,6 +266,20 @@ void HttpServer::Install() {
            impl.InCpuSlot([&impl](const httplib::Request& req, httplib::Response& res) {
              impl.snapshot.Answer(req, res);
            }));
+  impl.Add("POST", "/api/v1/map", [&impl](const httplib::Request& req, httplib::Response& res) {
+    impl.map.Answer(req, res);
+  });
+  impl.Add("GET", "/api/v1/jobs/{id}", [&impl](const httplib::Request& req, httplib::Response& res) {
+    http::AnswerJobStatus(impl.jobs, req, res);
+  });
+  impl.Add("GET", "/api/v1/jobs/{id}/result",
+           [&impl](const httplib::Request& req, httplib::Response& res) {
+             http::AnswerJobResult(impl.jobs, req, res);
+           });
+  impl.Add("POST", "/api/v1/jobs/{id}/cancel",
+           [&impl](const httplib::Request& req, httplib::Response& res) {
+             http::AnswerJobCancel(impl.jobs, req, res);
+           });
   impl.Add("POST", "/api/v1/export",
            impl.InCpuSlot([&impl](const httplib::Request& req, httplib::Response& res) {
              impl.exporter.Answer(req, res);
@@ -304,6 +325,7 @@ int HttpServer::Start() {
 void HttpServer::Stop() {
   stopping_.store(true);
   impl_->cpu.Close();
+  impl_->jobs.Stop();
   // cpp-httplib's stop() is a no-op until its accept loop runs; repeat it until Listen() is
   // out, so a Stop() that races the start of Listen() still ends it.
   while (listening_.load()) {

@@ -210,6 +210,75 @@ constexpr const char* kDocument = R"json({
         }
       }
     },
+    "/api/v1/map": {
+      "post": {
+        "operationId": "startMap",
+        "summary": "Start a where-it-works map as a background job: Algorithm 1 from every cell centre of an N × N grid",
+        "description": "The job runs on one CPU slot, one job at a time (a few may queue; a full queue is a 503 with Retry-After), so syntheses keep the other slots. Poll the job's URL for its progress; its result is the map (funnel-ras-map/1), the document `funnelras map SCENARIO --grid N --components i,j --cell-budget-ms B` writes. The other state components come from the scenario's first start; cells inside an obstacle come back rejected.",
+        "requestBody": {
+          "required": true,
+          "content": { "application/json": {
+            "schema": { "$ref": "#/components/schemas/MapRequest" } } }
+        },
+        "responses": {
+          "202": { "description": "The job, queued or running; Location is its URL",
+                   "headers": { "Location": { "schema": { "type": "string" } } },
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/Job" } } } },
+          "400": { "$ref": "#/components/responses/Problem" },
+          "411": { "$ref": "#/components/responses/Problem" },
+          "413": { "$ref": "#/components/responses/Problem" },
+          "415": { "$ref": "#/components/responses/Problem" },
+          "422": { "$ref": "#/components/responses/Problem" },
+          "431": { "$ref": "#/components/responses/Problem" },
+          "503": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
+    "/api/v1/jobs/{id}": {
+      "get": {
+        "operationId": "getJob",
+        "summary": "A job's state and progress (cells done of total, elapsed and estimated time left)",
+        "parameters": [ { "name": "id", "in": "path", "required": true, "schema": { "type": "string" } } ],
+        "responses": {
+          "200": { "description": "The job",
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/Job" } } } },
+          "404": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
+    "/api/v1/jobs/{id}/result": {
+      "get": {
+        "operationId": "getJobResult",
+        "summary": "A finished job's result: for a map job the map (funnel-ras-map/1); a cancelled job's cells not done are not_attempted",
+        "parameters": [ { "name": "id", "in": "path", "required": true, "schema": { "type": "string" } } ],
+        "responses": {
+          "200": { "description": "The result",
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/Map" } } } },
+          "404": { "$ref": "#/components/responses/Problem" },
+          "409": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
+    "/api/v1/jobs/{id}/cancel": {
+      "post": {
+        "operationId": "cancelJob",
+        "summary": "Stop a job: a running one keeps what it has done (its result then holds it), a queued one never starts",
+        "parameters": [ { "name": "id", "in": "path", "required": true, "schema": { "type": "string" } } ],
+        "responses": {
+          "202": { "description": "The job, as it is when the cancel was asked",
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/Job" } } } },
+          "404": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
     "/api/v1/export": {
       "post": {
         "operationId": "exportController",
@@ -247,12 +316,40 @@ constexpr const char* kDocument = R"json({
   "components": {
     "responses": {
       "Problem": {
-        "description": "An error (RFC 9457). 400 malformed JSON; 404 no such route or example; 405 wrong method (with an Allow header); 411 a chunked body (send Content-Length); 413 body over --max-body; 415 not application/json; 431 more than 100 header fields; 400 a bad query parameter (invalid-parameter, naming it); 422 invalid scenario or options, or a bound exceeded; 500 internal error; 501 not in this build; 503 no off-screen GL context on this server.",
+        "description": "An error (RFC 9457). 400 malformed JSON; 404 no such route, example or job; 405 wrong method (with an Allow header); 411 a chunked body (send Content-Length); 413 body over --max-body; 415 not application/json; 431 more than 100 header fields; 400 a bad query parameter (invalid-parameter, naming it); 409 a job not finished, or failed; 422 invalid scenario or options, or a bound exceeded; 500 internal error; 501 not in this build; 503 no off-screen GL context on this server, every CPU slot busy, or the job queue full.",
         "content": { "application/problem+json": {
           "schema": { "$ref": "#/components/schemas/Problem" } } }
       }
     },
     "schemas": {
+      "MapRequest": {
+        "type": "object",
+        "additionalProperties": false,
+        "required": ["scenario", "grid"],
+        "properties": {
+          "scenario": { "$ref": "#/components/schemas/Scenario" },
+          "grid": { "type": "integer", "minimum": 1, "maximum": 100, "description": "N: an N × N grid of cells over the two components' ranges in the state space" },
+          "components": { "type": "array", "minItems": 2, "maxItems": 2, "items": { "type": "integer", "minimum": 0 }, "default": [0, 1], "description": "the two constrained components the grid spans, from 0 (distinct)" },
+          "cell_budget_ms": { "type": "integer", "minimum": 1, "maximum": 2000, "default": 250, "description": "each cell's synthesis stops after this long (the cell is then stopped)" }
+        }
+      },
+      "Job": {
+        "type": "object",
+        "additionalProperties": false,
+        "required": ["id", "kind", "state", "done", "total", "url"],
+        "properties": {
+          "id": { "type": "string" },
+          "kind": { "const": "map" },
+          "state": { "enum": ["queued", "running", "done", "cancelled", "failed"] },
+          "done": { "type": "integer", "minimum": 0, "description": "cells done" },
+          "total": { "type": "integer", "minimum": 0, "description": "cells to do" },
+          "url": { "type": "string", "description": "this job: GET for its state, /result for its result, POST /cancel to stop it" },
+          "elapsed_s": { "type": "number", "description": "since it started (to its end once finished)" },
+          "eta_s": { "type": "number", "description": "estimated time left, while running" },
+          "result_url": { "type": "string", "description": "once done or cancelled" },
+          "error": { "type": "string", "description": "why it failed" }
+        }
+      },
       "Map": {
         "type": "object",
         "additionalProperties": false,
@@ -356,9 +453,9 @@ constexpr const char* kDocument = R"json({
           "renderer": { "type": "boolean" },
           "limits": { "$ref": "#/components/schemas/Limits" },
           "load": {
-            "type": "object", "required": ["connections", "cpu"],
-            "description": "what the server carries now: its connections (I/O threads busy, queued, closed when idlest for a new one (evicted), past their deadline (timed_out)) and its CPU slots for syntheses and renders (busy, waiting, refused with 503)",
-            "properties": { "connections": { "type": ["object", "null"] }, "cpu": { "type": "object" } }
+            "type": "object", "required": ["connections", "cpu", "jobs"],
+            "description": "what the server carries now: its connections (I/O threads busy, queued, closed when idlest for a new one (evicted), past their deadline (timed_out)), its CPU slots for syntheses and renders (busy, waiting, refused with 503) and its background jobs (running, queued, submitted, refused)",
+            "properties": { "connections": { "type": ["object", "null"] }, "cpu": { "type": "object" }, "jobs": { "type": "object" } }
           }
         }
       },

@@ -465,6 +465,144 @@ test('exports are named after the design; the arena PNG has no handles; the CSV 
   assert.deepEqual(consoleErrors, []);
 });
 
+// Shows the 3D tab and waits until the tube has drawn the result.
+async function showTube(page) {
+  await page.click('#tab-tube');
+  await page.waitForFunction(() => { const t = window.__funnelras.tube; return t && t.built && t.markers.length > 0; });
+}
+// Moves the scrubber to `t` as a user's drag would.
+const scrubTo = (page, t) => page.evaluate((v) => {
+  const r = document.getElementById('time'); r.value = String(v); r.dispatchEvent(new Event('input', { bubbles: true }));
+}, t);
+
+test('the 3D tube has axes with ticks and labels, a floor grid, and a time plane that follows the scrubber', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await showTube(page);
+  const labels = await page.evaluate(() => window.__funnelras.tube.labelTexts());
+  for (const name of ['x1', 'x2', 't [s]', '0', '1', '5']) assert.ok(labels.includes(name), `no label ${name} in ${labels}`);
+  // the t axis is numbered up to the longest run's end
+  const tMax = await page.evaluate(() => Number(document.getElementById('time').max));
+  const tTicks = await page.evaluate(() => window.__funnelras.tube.tLabels.filter((s) => s.visible).map((s) => Number(s.userData.text)));
+  assert.ok(tTicks.length >= 3 && tTicks[0] === 0 && tTicks.at(-1) <= tMax && tTicks.at(-1) > tMax / 2, `t ticks ${tTicks} for t ≤ ${tMax}`);
+  const plane = () => page.evaluate(() => {
+    const t = window.__funnelras.tube;
+    return { z: t.timePlane.position.z, expected: Number(document.getElementById('time').value) * t.tScale, visible: t.timePlane.visible };
+  });
+  for (const t of [tMax / 2, tMax, 0]) {
+    await scrubTo(page, t);
+    const p = await plane();
+    assert.ok(p.visible);
+    assert.ok(Math.abs(p.z - p.expected) < 1e-9 && (t === 0 || p.z > 0), `the time plane at z = ${p.z}, the scrubber's time at ${p.expected}`);
+  }
+  await scrubTo(page, tMax * 0.4);
+  await page.screenshot({ path: path.join(OUT, 'ui-tube-axes.png') });
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('the views pane maximises and resizes, and the 3D renderer follows it without stretching', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await showTube(page);
+  // the renderer's drawing buffer and the camera's aspect match the pane's box
+  const fits = () => page.evaluate(() => {
+    const t = window.__funnelras.tube, r = document.getElementById('tube').getBoundingClientRect(), c = t.renderer.domElement;
+    const dpr = t.renderer.getPixelRatio();
+    return { w: r.width, h: r.height, ok: Math.abs(c.width - Math.floor(r.width * dpr)) <= 1 && Math.abs(c.height - Math.floor(r.height * dpr)) <= 1 &&
+      Math.abs(t.camera.aspect - r.width / r.height) < 1e-6 && Math.abs(c.getBoundingClientRect().height - r.height) <= 1 };
+  });
+  const waitFits = () => page.waitForFunction(() => {
+    const t = window.__funnelras.tube, r = document.getElementById('tube').getBoundingClientRect();
+    return Math.abs(t.camera.aspect - r.width / r.height) < 1e-6;
+  });
+  const small = await fits();
+  assert.ok(small.ok);
+  await page.click('#btn-maximise');
+  assert.equal(await page.locator('#btn-maximise').getAttribute('aria-pressed'), 'true');
+  await page.waitForFunction((h) => document.getElementById('tube').getBoundingClientRect().height > 1.8 * h, small.h);
+  await waitFits();
+  assert.ok((await fits()).ok);
+  assert.equal(await page.locator('#arena').isVisible(), false);
+  await page.screenshot({ path: path.join(OUT, 'ui-tube-maximised.png') });
+  // M restores it
+  await page.locator('#tab-tube').focus();
+  await page.keyboard.press('m');
+  assert.equal(await page.locator('#btn-maximise').getAttribute('aria-pressed'), 'false');
+  await page.waitForFunction((h) => Math.abs(document.getElementById('tube').getBoundingClientRect().height - h) < 2, small.h);
+  assert.equal(await page.locator('#arena').isVisible(), true);
+  // the pane's top edge drags it taller, and ↓ on it makes it shorter
+  const edge = await page.locator('#pane-edge').boundingBox();
+  const from = { x: edge.x + edge.width / 2, y: edge.y + edge.height / 2 };
+  await drag(page, from, { x: from.x, y: from.y - 150 });
+  await page.waitForFunction((h) => document.getElementById('tube').getBoundingClientRect().height > h + 140, small.h);
+  await waitFits();
+  const tall = await fits();
+  assert.ok(tall.ok && Math.abs(tall.h - small.h - 150) < 3, `dragged 150 px: ${small.h} -> ${tall.h}`);
+  await page.locator('#pane-edge').focus();
+  await page.keyboard.press('ArrowDown');
+  await page.waitForFunction((h) => document.getElementById('tube').getBoundingClientRect().height < h - 20, tall.h);
+  await waitFits();
+  assert.ok((await fits()).ok);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+// A PNG file's size and how much of it is drawn: the share of pixels that are not near white,
+// and the box they fill as a share of the picture's width and height (decoded in the page).
+async function pngInk(page, file) {
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = 'data:image/png;base64,' + b64;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width; c.height = img.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    let ink = 0, x0 = c.width, x1 = 0, y0 = c.height, y1 = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (d[i] > 230 && d[i + 1] > 230 && d[i + 2] > 230) continue;
+      ink++;
+      const x = (i / 4) % c.width, y = Math.floor(i / 4 / c.width);
+      x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+    }
+    return { width: c.width, height: c.height, ink: ink / (c.width * c.height), boxW: (x1 - x0) / c.width, boxH: (y1 - y0) / c.height };
+  }, fs.readFileSync(file).toString('base64'));
+}
+
+test("Save PNG gives the 3D scene at the size picked, with the scene's content, and leaves the view as it was", async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await showTube(page);
+  const save = async (size) => {
+    await page.selectOption('#tube-png-size', size);
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#btn-tube-png')]);
+    assert.equal(dl.suggestedFilename(), 'paper-fig.tube.png');
+    const file = path.join(OUT, `ui-tube-${size}.png`);
+    await dl.saveAs(file);
+    return pngInk(page, file);
+  };
+  const png = await save('1600x1200');
+  assert.equal(png.width, 1600);
+  assert.equal(png.height, 1200);
+  // the scene fills the picture: not a strip of white with the tube small in its middle
+  assert.ok(png.ink > 0.1 && png.boxW > 0.5 && png.boxH > 0.7, JSON.stringify(png));
+  const shown = await page.evaluate(() => window.__funnelras.tube.shownSize());
+  const twice = await save('2x');
+  assert.equal(twice.width, Math.round(2 * shown.width));
+  assert.equal(twice.height, Math.round(2 * shown.height));
+  assert.ok(twice.ink > 0.05, JSON.stringify(twice));
+  // the view on the page is back at its own size and aspect
+  const after = await page.evaluate(() => {
+    const t = window.__funnelras.tube, r = document.getElementById('tube').getBoundingClientRect();
+    return { aspect: t.camera.aspect, want: r.width / r.height, canvas: t.renderer.domElement.width, px: Math.floor(r.width * t.renderer.getPixelRatio()) };
+  });
+  assert.ok(Math.abs(after.aspect - after.want) < 1e-6 && after.canvas === after.px, JSON.stringify(after));
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
 test("the ρ∞ slider stops below this arena's bound and says why; a refused value offers its fix in one click", async () => {
   const page = await openPage();
   await freshPaperFig(page);

@@ -1,10 +1,11 @@
 // FunnelRAS studio: wires the modules to the page and starts. State (state.js), synthesis
 // requests (scheduler.js) and their answers (results.js), edits and undo/redo (history.js),
 // persistence and share links (persistence.js), the panels (panels/), playback, tabs,
-// import/export (io.js), arena tools (tools.js) and keyboard shortcuts (keys.js).
+// import/export (io.js), arena tools (tools.js), keyboard shortcuts (keys.js) and the views
+// pane's size (pane.js).
 import { state } from './state.js';
-import { $, download } from './util.js';
-import { arena, createViews, presetTube, tubePng, tubeReady } from './views.js';
+import { $ } from './util.js';
+import { arena, createViews, presetTube } from './views.js';
 import { setStatus } from './status.js';
 import { redrawResult } from './results.js';
 import { afterChange, beginEdit, commit, endEdit, liveEdit, loadScenario, markLoaded, redo, scenarioName, undo } from './history.js';
@@ -13,10 +14,11 @@ import { select } from './panels/selection.js';
 import { buildParams } from './panels/parameters.js';
 import { togglePlay, setTime } from './playback.js';
 import { wireTabs } from './tabs.js';
-import { doExport, downloadController, importFile } from './io.js';
+import { doExport, downloadController, importFile, saveTubePng } from './io.js';
 import { addAt, addPolygon, deleteSelection, deleteVertex, setTool, snapValue } from './tools.js';
 import { setNote } from './note.js';
 import { wireKeys } from './keys.js';
+import { wirePane } from './pane.js';
 
 createViews({
   getScenario: () => state.scenario, getSelection: () => state.selection, beginEdit, liveEdit, endEdit, select,
@@ -42,10 +44,8 @@ $('btn-play').addEventListener('click', () => togglePlay());
 $('run-picker').addEventListener('change', (e) => { state.run = Number(e.target.value); state.iter = 0; redrawResult(); });
 wireTabs();
 document.querySelectorAll('[data-view]').forEach((b) => b.addEventListener('click', () => presetTube(b.dataset.view)));
-$('btn-tube-png').addEventListener('click', async () => {
-  if (!tubeReady()) return;
-  download(`${(state.scenario && state.scenario.name) || 'scenario'}.tube.png`, await tubePng());
-});
+$('btn-tube-png').addEventListener('click', saveTubePng);
+wirePane();
 $('example-picker').addEventListener('change', async (e) => {
   const name = e.target.value;
   if (!name) return;

@@ -2,7 +2,7 @@
 // with direct manipulation (drag bodies, corner / rim / vertex handles, Shift = one axis,
 // snapping, edits kept in the state space), the polygon tool, and a view that zooms about the
 // cursor (wheel) and pans (drag on empty space, or the middle button).
-import { COLORS, sampleAt } from './util.js';
+import { COLORS, niceStep, sampleAt } from './util.js';
 import { Camera } from './camera.js';
 import { boundsOf, clampPoint, clampShift, insidePoint, maxRadius } from './bounds.js';
 import { draftProblem, polygonProblem } from './polygon.js';
@@ -64,13 +64,14 @@ export class Arena {
   render() {
     const sc = this.h.getScenario();
     const svg = this.svg;
+    const r = svg.getBoundingClientRect();
+    if (!r.width || !r.height) return;  // hidden (the views pane maximised): its ResizeObserver draws it when shown
     while (svg.firstChild) svg.removeChild(svg.firstChild);
     if (!sc || !sc.state_space) return;
     if (sc.state_space.lower.length < 2) {
       el('text', { x: 20, y: 30, class: 'a-label' }, svg).textContent = 'the arena view needs at least two constrained components';
       return;
     }
-    const r = svg.getBoundingClientRect();
     const lo = sc.state_space.lower, hi = sc.state_space.upper;
     this.camera.layout(r.width, r.height, lo, hi);
     const S = this.camera.s;
@@ -484,9 +485,4 @@ export function round(v) { return Math.round(v * 1e6) / 1e6; }
 function robotRadius(sc) {
   const r = sc.params && sc.params.robot && sc.params.robot.radius;
   return typeof r === 'number' && r > 0 ? r : 0;
-}
-// The smallest of 1, 2 or 5 times a power of ten that is at least x.
-function niceStep(x) {
-  const p = Math.pow(10, Math.floor(Math.log10(x)));
-  return [1, 2, 5, 10].map((m) => m * p).find((v) => v >= x * (1 - 1e-9));
 }

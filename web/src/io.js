@@ -79,13 +79,19 @@ export async function doExport(kind) {
   } else if (kind === 'arena-png') download(`${name}.arena.png`, await arenaPng());
   else if (kind === 'plots-png') {
     if (!tabPicture(state.tab)) { setStatus('the Iterations tab is a log, not a picture: export the result JSON for it', true); return; }
-    if (state.tab === 'tube') {
-      if (tubeReady()) download(`${name}.tube.png`, await tubePng());
-      return;
-    }
+    if (state.tab === 'tube') { await saveTubePng(); return; }
     const c = plots.toCanvas($(`view-${state.tab}`));
     if (c) c.toBlob((b) => download(`${name}.${state.tab}.png`, b), 'image/png');
   }
+}
+// The 3D view as a PNG of the size picked beside its Save button; the status says when the
+// browser drew it smaller than asked (it caps WebGL's drawing buffer).
+export async function saveTubePng() {
+  if (!tubeReady()) return;
+  const size = $('tube-png-size').value;
+  const { blob, width, height } = await tubePng(size);
+  download(`${designName()}.tube.png`, blob);
+  if (!/x$/.test(size) && size !== `${width}x${height}`) setStatus(`the browser drew the 3D view at ${width}×${height}, not ${size.replace('x', '×')}`, true);
 }
 // The selected run's controller as a C99 header (POST /api/v1/export; the server synthesizes
 // the scenario again, deterministically, so the body stays small). A run that did not succeed

@@ -27,6 +27,7 @@ export const probe = window.__funnelras = {
   runsArrived: [],       // streamed run lines as they came: { version, index, at }
   partialDraws: 0,       // draws of a streamed result before its last line
   arenaBounds: null,     // the last bounds of POST /api/v1/bounds the sliders follow
+  tube: null,            // the 3D view (tube.js) once its tab was shown
 };
 
 // The last time of the result's longest run, 0 without a result.

@@ -1,8 +1,12 @@
 // The 3D tube view: (x1, x2, t) with t vertical (the paper's Fig. 1): the funnel of the chosen
-// run as a translucent tube, obstacles as prisms over the time range, every trajectory, markers.
+// run as a translucent tube, obstacles as prisms over the time range, every trajectory, markers;
+// axes with ticks and labels (x1, x2 in the scenario's units, t in seconds), a grid on the
+// floor, and a translucent plane at the scrubber's time. Saves the scene as a PNG of any size.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { COLORS, sampleAt } from './util.js';
+import { COLORS, sampleAt, ticks } from './util.js';
+
+const AXIS = 0x5d6673, GRID = 0xc9ced6, PLANE = 0xf59e0b;
 
 export function webglAvailable() {
   try {
@@ -59,7 +63,8 @@ export class Tube {
   clearStatic() {
     if (!this.statics) return;
     this.group.remove(this.statics);
-    this.statics.traverse((c) => { if (c.geometry) c.geometry.dispose(); if (c.material) c.material.dispose(); });
+    // (sprites share one geometry, and their textures are kept by text)
+    this.statics.traverse((c) => { if (c.geometry && !c.isSprite) c.geometry.dispose(); if (c.material) c.material.dispose(); });
     this.statics = null;
   }
 
@@ -76,6 +81,8 @@ export class Tube {
       new THREE.LineBasicMaterial({ color: 0xbbbbbb }));
     edges.position.set((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, H / 2);
     g.add(edges);
+    this.buildGroundAxes(g, lo, hi);
+    this.buildTimePlane(g, lo, hi);
     const prism = (geom, x, y, color, opacity) => {
       const m = new THREE.Mesh(geom, new THREE.MeshLambertMaterial({ color, transparent: true, opacity, depthWrite: opacity > 0.9 }));
       m.position.set(x, y, H / 2);
@@ -99,6 +106,111 @@ export class Tube {
         g.add(m);
       }
     }
+  }
+
+  // The floor's grid at the x1 and x2 ticks; the x1 axis along the front edge (x2 = lower) and
+  // the x2 axis along the right one (x1 = upper), each with tick marks, values and its name.
+  buildGroundAxes(g, lo, hi) {
+    const span = Math.max(hi[0] - lo[0], hi[1] - lo[1]), tick = span * 0.02, gap = span * 0.07;
+    const t0 = ticks(lo[0], hi[0], 6), t1 = ticks(lo[1], hi[1], 6);
+    const grid = [], marks = [];
+    for (const { v, label } of t0) {
+      grid.push(v, lo[1], 0, v, hi[1], 0);
+      marks.push(v, lo[1], 0, v, lo[1] - tick, 0);
+      g.add(this.label(label, v, lo[1] - gap, 0));
+    }
+    for (const { v, label } of t1) {
+      grid.push(lo[0], v, 0, hi[0], v, 0);
+      marks.push(hi[0], v, 0, hi[0] + tick, v, 0);
+      g.add(this.label(label, hi[0] + gap, v, 0));
+    }
+    g.add(this.label('x1', (lo[0] + hi[0]) / 2, lo[1] - 2.2 * gap, 0, 1.3), this.label('x2', hi[0] + 2.2 * gap, (lo[1] + hi[1]) / 2, 0, 1.3));
+    const segments = (points, color) => {
+      const geom = new THREE.BufferGeometry();
+      geom.setAttribute('position', new THREE.Float32BufferAttribute(points, 3));
+      return new THREE.LineSegments(geom, new THREE.LineBasicMaterial({ color }));
+    };
+    const gridLines = segments(grid, GRID);
+    gridLines.position.z = 1e-4 * span;  // above the floor, below everything else
+    g.add(gridLines, segments(marks, AXIS));
+  }
+
+  // The plane at the scrubber's time over the state space, with its outline; setTime moves it.
+  buildTimePlane(g, lo, hi) {
+    const w = hi[0] - lo[0], h = hi[1] - lo[1];
+    const p = this.timePlane = new THREE.Group();
+    const sheet = new THREE.Mesh(new THREE.PlaneGeometry(w, h), new THREE.MeshBasicMaterial({ color: PLANE, transparent: true, opacity: 0.1,
+      side: THREE.DoubleSide, depthWrite: false }));
+    sheet.position.z = 2e-4 * Math.max(w, h);  // at t = 0 above the floor, not fighting it
+    p.add(sheet);
+    p.add(new THREE.LineSegments(new THREE.EdgesGeometry(new THREE.PlaneGeometry(w, h)), new THREE.LineBasicMaterial({ color: PLANE })));
+    p.position.set((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, 0);
+    g.add(p);
+  }
+
+  // A text label at (x, y, z), facing the camera, its height a fraction of the arena's span (so
+  // a PNG of any size shows it alike); textures are kept by text (the t axis reuses them).
+  label(text, x, y, z, scale = 1) {
+    const s = new THREE.Sprite(new THREE.SpriteMaterial({ depthTest: false, transparent: true }));
+    s.renderOrder = 10;
+    this.setLabel(s, text, scale);
+    s.position.set(x, y, z);
+    return s;
+  }
+  setLabel(sprite, text, scale = 1) {
+    this.textures = this.textures || new Map();
+    let t = this.textures.get(text);
+    if (!t) {
+      const c = document.createElement('canvas'), px = 48, ctx = c.getContext('2d');
+      ctx.font = `${px}px system-ui, sans-serif`;
+      c.width = Math.ceil(ctx.measureText(text).width) + 8; c.height = Math.ceil(px * 1.3);
+      ctx.font = `${px}px system-ui, sans-serif`;
+      ctx.fillStyle = '#1d232b'; ctx.textAlign = 'center'; ctx.textBaseline = 'middle';
+      ctx.fillText(text, c.width / 2, c.height / 2);
+      const texture = new THREE.CanvasTexture(c);
+      texture.colorSpace = THREE.SRGBColorSpace;
+      t = { texture, aspect: c.width / c.height };
+      this.textures.set(text, t);
+    }
+    if (sprite.material.map !== t.texture) { sprite.material.map = t.texture; sprite.material.needsUpdate = true; }
+    const h = this.span * 0.045 * scale;
+    sprite.scale.set(h * t.aspect, h, 1);
+    sprite.userData.text = text;
+  }
+
+  // The t axis at the back left edge (x1, x2 = lower), ticks every nice step up to the longest
+  // run's end `T`: its marks in a buffer updated in place, its labels reused sprites.
+  updateTimeAxis(lo, T, Z) {
+    if (!this.tAxis) {
+      this.tAxis = new THREE.Group();
+      this.tMarks = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: AXIS }));
+      this.tMarks.frustumCulled = false;
+      this.tTitle = this.label('t [s]', 0, 0, 0, 1.3);
+      this.tAxis.add(this.tMarks, this.tTitle);
+      this.tLabels = [];
+      this.group.add(this.tAxis);
+    }
+    const tk = ticks(0, T, 5), tick = this.span * 0.02, gap = this.span * 0.06;
+    const [pos] = this.fitBuffers(this.tMarks, 2 + 2 * tk.length, ['position']);
+    pos.set([lo[0], lo[1], 0, lo[0], lo[1], Z(T)]);
+    tk.forEach(({ v, label }, i) => {
+      pos.set([lo[0], lo[1], Z(v), lo[0] - tick, lo[1] - tick, Z(v)], 6 + 6 * i);
+      if (!this.tLabels[i]) { this.tLabels[i] = this.label(label, 0, 0, 0); this.tAxis.add(this.tLabels[i]); }
+      const s = this.tLabels[i];
+      if (s.userData.text !== label || s.userData.span !== this.span) { this.setLabel(s, label); s.userData.span = this.span; }
+      s.visible = true;
+      s.position.set(lo[0] - gap, lo[1] - gap, Z(v));
+    });
+    for (let i = tk.length; i < this.tLabels.length; i++) this.tLabels[i].visible = false;
+    this.setLabel(this.tTitle, 't [s]', 1.3);
+    this.tTitle.position.set(lo[0] - gap, lo[1] - gap, Z(T) + 2 * gap);
+  }
+
+  // The texts of the labels shown (the tests read them).
+  labelTexts() {
+    const out = [];
+    this.scene.traverseVisible((o) => { if (o.isSprite) out.push(o.userData.text); });
+    return out;
   }
 
   // `object`'s geometry with room for `count` vertices of each named attribute (item size 3),
@@ -195,7 +307,7 @@ export class Tube {
     this.built = true;
     this.grown = this.grown || 0;
     const lo = sc.state_space.lower, hi = sc.state_space.upper;
-    const span = Math.max(hi[0] - lo[0], hi[1] - lo[1]);
+    const span = this.span = Math.max(hi[0] - lo[0], hi[1] - lo[1]);
     const T = tmax > 0 ? tmax : 1;
     this.tScale = span / T;
     const Z = (t) => t * this.tScale;
@@ -205,7 +317,8 @@ export class Tube {
     const runs = result ? result.runs : [];
     this.updateFunnel(runs[k], Z);
     this.updateRuns(runs, Z, span);
-    this.frame = { c: new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, H / 2), d: span * 2.9 };
+    this.updateTimeAxis(lo, T, Z);
+    this.frame = { c: new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, H / 2), d: span * 3.9 };
     if (first) this.preset('iso');
     this.setTime(this.time || 0);
   }
@@ -213,6 +326,7 @@ export class Tube {
   setTime(t) {
     this.time = t;
     if (!this.ok) return;
+    if (this.timePlane) this.timePlane.position.z = t * (this.tScale || 1);
     for (const m of this.markers) {
       const tj = m.userData.tj;
       const p = sampleAt(tj.t, tj.x, t);
@@ -234,5 +348,30 @@ export class Tube {
     this.draw();
   }
 
-  toDataURL() { if (!this.ok) return null; this.draw(); return this.renderer.domElement.toDataURL('image/png'); }
+  // The size the view is shown at, in CSS pixels.
+  shownSize() { const v = this.renderer.getSize(new THREE.Vector2()); return { width: v.x, height: v.y }; }
+
+  // The scene as a `width` × `height` PNG blob, seen by the camera as it is (its vertical field
+  // of view, the picture's own aspect): the renderer drawn at that size for one frame and
+  // copied, then put back, all before the page paints. The browser may cap the drawing buffer;
+  // `width` and `height` of the answer say what the picture holds.
+  async toPng(width, height) {
+    const r = this.renderer, shown = this.shownSize(), ratio = r.getPixelRatio();
+    r.setPixelRatio(1);
+    r.setSize(width, height, false);
+    this.camera.aspect = width / height;
+    this.camera.updateProjectionMatrix();
+    this.draw();
+    const gl = r.getContext();
+    const c = document.createElement('canvas');
+    c.width = gl.drawingBufferWidth; c.height = gl.drawingBufferHeight;
+    c.getContext('2d').drawImage(r.domElement, 0, 0);
+    r.setPixelRatio(ratio);
+    r.setSize(shown.width, shown.height, false);
+    this.camera.aspect = shown.width / shown.height;
+    this.camera.updateProjectionMatrix();
+    this.draw();
+    const blob = await new Promise((ok) => c.toBlob(ok, 'image/png'));
+    return { blob, width: c.width, height: c.height };
+  }
 }

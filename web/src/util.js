@@ -15,6 +15,20 @@ export function sampleAt(ts, xs, t) {
   return xs[lo].map((v, i) => v + a * (xs[hi][i] - v));
 }
 
+// The smallest of 1, 2 or 5 times a power of ten that is at least x.
+export function niceStep(x) {
+  const p = Math.pow(10, Math.floor(Math.log10(x)));
+  return [1, 2, 5, 10].map((m) => m * p).find((v) => v >= x * (1 - 1e-9));
+}
+// About `count` round values in [lo, hi] (a nice step apart), each with its label.
+export function ticks(lo, hi, count) {
+  const step = niceStep((hi - lo) / count || 1);
+  const digits = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
+  const out = [];
+  for (let i = Math.ceil(lo / step - 1e-9); i * step <= hi + step * 1e-9; i++) out.push({ v: i * step, label: String(+(i * step).toFixed(digits)) });
+  return out;
+}
+
 export function download(name, data, type) {
   const blob = data instanceof Blob ? data : new Blob([data], { type });
   const url = URL.createObjectURL(blob);

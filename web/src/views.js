@@ -2,7 +2,7 @@
 // first time its tab is shown and redrawn there only when it has missed a result.
 import { Arena } from './arena.js';
 import { Plots } from './plots.js';
-import { state, tMax } from './state.js';
+import { probe, state, tMax } from './state.js';
 import { $ } from './util.js';
 
 export let arena = null, plots = null;
@@ -15,7 +15,7 @@ export function createViews(callbacks) {
 }
 
 export async function showTube() {
-  if (!tube) { const { Tube } = await import('./tube.js'); tube = new Tube($('tube')); }
+  if (!tube) { const { Tube } = await import('./tube.js'); tube = probe.tube = new Tube($('tube')); }
   tube.resize();
   if (tubeDirty) { tube.update(state.scenario, state.result, state.run, tMax()); tubeDirty = false; }
   tube.setTime(state.time);
@@ -27,5 +27,10 @@ export function updateTube(tm) {
 export function setTubeTime(t) { if (tube && state.tab === 'tube') tube.setTime(t); }
 export function presetTube(view) { if (tube) tube.preset(view); }
 export function tubeReady() { return Boolean(tube && tube.ok); }
-// The tube as a PNG blob. @pre tubeReady()
-export async function tubePng() { return (await fetch(tube.toDataURL())).blob(); }
+// The tube as a PNG: { blob, width, height }. `size` is "2x" (the view as shown, twice the pixels
+// each way) or "1600x1200" (that picture, the camera's framing kept). @pre tubeReady()
+export function tubePng(size) {
+  const times = /^(\d+)x$/.exec(size), shown = tube.shownSize();
+  const [w, h] = times ? [shown.width * times[1], shown.height * times[1]] : size.split('x').map(Number);
+  return tube.toPng(Math.round(w), Math.round(h));
+}

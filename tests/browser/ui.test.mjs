@@ -481,6 +481,19 @@ test('the 3D tube has axes with ticks and labels, a floor grid, and a time plane
   await showTube(page);
   const labels = await page.evaluate(() => window.__funnelras.tube.labelTexts());
   for (const name of ['x1', 'x2', 't [s]', '0', '1', '5']) assert.ok(labels.includes(name), `no label ${name} in ${labels}`);
+  // in the short pane every label is still legible: its box, projected, at least 13 pixels tall
+  const smallest = await page.evaluate(() => {
+    const t = window.__funnelras.tube, h = t.renderer.getSize(new t.scratch.constructor()).y;
+    let least = Infinity;
+    t.scene.traverseVisible((o) => {
+      if (!o.isSprite) return;
+      const c = o.getWorldPosition(o.position.clone()), up = c.clone().setFromMatrixColumn(t.camera.matrixWorld, 1).multiplyScalar(o.scale.y);
+      const a = c.clone().project(t.camera), b = c.clone().add(up).project(t.camera);
+      least = Math.min(least, Math.hypot(b.x - a.x, b.y - a.y) * h / 2);
+    });
+    return least;
+  });
+  assert.ok(smallest >= 13, `a label ${smallest.toFixed(1)} pixels tall`);
   // the t axis is numbered up to the longest run's end
   const tMax = await page.evaluate(() => Number(document.getElementById('time').max));
   const tTicks = await page.evaluate(() => window.__funnelras.tube.tLabels.filter((s) => s.visible).map((s) => Number(s.userData.text)));

@@ -7,6 +7,7 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { COLORS, sampleAt, ticks } from './util.js';
 
 const AXIS = 0x5d6673, GRID = 0xc9ced6, PLANE = 0xf59e0b;
+const LABEL_PX = 14;  // the least height of a label's box, in pixels (its text about 11)
 
 export function webglAvailable() {
   try {
@@ -40,6 +41,7 @@ export class Tube {
     this.group = new THREE.Group();
     this.scene.add(this.group);
     this.markers = [];
+    this.scratch = new THREE.Vector3();
     this.frame = { c: new THREE.Vector3(2.5, 2.5, 2.5), d: 10 };
     new ResizeObserver(() => this.resize()).observe(container);
   }
@@ -54,7 +56,22 @@ export class Tube {
     this.draw();
   }
 
-  draw() { if (this.ok) this.renderer.render(this.scene, this.camera); }
+  draw() {
+    if (!this.ok) return;
+    this.keepLabelsLegible();
+    this.renderer.render(this.scene, this.camera);
+  }
+
+  // A label is as tall as setLabel made it, and at least LABEL_PX pixels tall however small the
+  // view or far the camera (a short pane would make the arena's share of it unreadable).
+  keepLabelsLegible() {
+    const perUnit = this.renderer.getSize(new THREE.Vector2()).y / (2 * Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2));
+    this.scene.traverseVisible((o) => {
+      if (!o.isSprite || !o.userData.h) return;
+      const h = Math.max(o.userData.h, LABEL_PX * this.camera.position.distanceTo(o.getWorldPosition(this.scratch)) / perUnit);
+      o.scale.set(h * o.userData.aspect, h, 1);
+    });
+  }
 
   // The scene in two parts. What the scenario fixes (floor, box, target and obstacle prisms) is
   // rebuilt only when the scenario's arena or the time scale changes; what a result draws (the
@@ -173,9 +190,9 @@ export class Tube {
       this.textures.set(text, t);
     }
     if (sprite.material.map !== t.texture) { sprite.material.map = t.texture; sprite.material.needsUpdate = true; }
-    const h = this.span * 0.045 * scale;
-    sprite.scale.set(h * t.aspect, h, 1);
     sprite.userData.text = text;
+    sprite.userData.h = this.span * 0.045 * scale;
+    sprite.userData.aspect = t.aspect;
   }
 
   // The t axis at the back left edge (x1, x2 = lower), ticks every nice step up to the longest

@@ -374,14 +374,7 @@ test('tabs follow the arrow keys, the 3D tube loads on first show, play runs the
 test('a failed run offers the other strategies, and one click reruns with it', async () => {
   const page = await openPage();
   await freshPaperFig(page);
-  const moved = JSON.parse(fs.readFileSync(path.join(path.dirname(new URL(import.meta.url).pathname), '..', '..', 'examples', 'paper-fig.json'), 'utf8'));
-  moved.name = 'target-behind-disc';
-  moved.target = { lower: [4.0, 4.25], upper: [4.5, 4.75] };
-  const file = path.join(OUT, 'target-behind-disc.json');
-  fs.writeFileSync(file, JSON.stringify(moved));
-  await page.setInputFiles('#import-file', file);
-  await page.waitForFunction(() => window.__funnelras.getScenario().name === 'target-behind-disc');
-  await settled(page, 60000);
+  await importVariant(page, 'paper-fig', 'target-behind-disc', (sc) => { sc.target = { lower: [4.0, 4.25], upper: [4.5, 4.75] }; });
   const statuses = () => page.evaluate(() => window.__funnelras.getResult().runs.map((r) => r.status));
   assert.ok((await statuses()).includes('failed'), String(await statuses()));
   assert.match(await page.locator('.try-strategy').textContent(), /failed with the paper strategy\. Try search or projection\./);
@@ -612,6 +605,59 @@ test("Save PNG gives the 3D scene at the size picked, with the scene's content, 
     return { aspect: t.camera.aspect, want: r.width / r.height, canvas: t.renderer.domElement.width, px: Math.floor(r.width * t.renderer.getPixelRatio()) };
   });
   assert.ok(Math.abs(after.aspect - after.want) < 1e-6 && after.canvas === after.px, JSON.stringify(after));
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+// A variant of an example, written to OUT and imported; waits until it is drawn.
+async function importVariant(page, example, name, change) {
+  const sc = JSON.parse(fs.readFileSync(path.join(path.dirname(new URL(import.meta.url).pathname), '..', '..', 'examples', `${example}.json`), 'utf8'));
+  sc.name = name;
+  change(sc);
+  const file = path.join(OUT, `${name}.json`);
+  fs.writeFileSync(file, JSON.stringify(sc));
+  await page.setInputFiles('#import-file', file);
+  await page.waitForFunction((n) => window.__funnelras.getScenario().name === n, name);
+  await settled(page, 60000);
+}
+// The runs table's warning signs: { testid: "role|what a screen reader hears|what hover shows" }.
+const runWarnings = (page) => page.evaluate(() => Object.fromEntries([...document.querySelectorAll('#runs .run-warn')]
+  .map((e) => [e.dataset.testid, `${e.getAttribute('role')}|${e.getAttribute('aria-label')}|${e.dataset.why}`])));
+
+test('the runs table flags an input peak over the limit or 100× the median input, and a clearance under 1% of the smallest obstacle', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  // paper-fig's inputs spike far above their medians (T1: 7507 against a median near 0.15); no
+  // path comes within 1% of the 0.25 wide walls
+  let warn = await runWarnings(page);
+  assert.deepEqual(Object.keys(warn).sort(), ['warn-input-0', 'warn-input-1', 'warn-input-2']);
+  assert.match(warn['warn-input-0'], /^img\|warning: input peak 7507 is \d+ times the run's median input 0\.15\d \(over 100×\): .*\|input peak 7507 is/);
+  assert.match(await page.locator('#runs tr[data-run="0"]').getAttribute('aria-label'), /^run T1: success, input peak 7507 is \d+ times/);
+  // the reason shows on hover, not only in a colour
+  await page.locator('#runs').scrollIntoViewIfNeeded();
+  await page.hover('[data-testid="warn-input-0"]');
+  assert.match(await page.$eval('[data-testid="warn-input-0"]', (e) => getComputedStyle(e, '::after').content), /input peak 7507/);
+  await page.screenshot({ path: path.join(OUT, 'ui-runs-warnings.png') });
+  // task 1 with an input limit of 0.5 the projection strategy cannot meet: its best peak, 4.6,
+  // is over it (and only 34 times its median); with a limit of 5 it is met and nothing is flagged
+  await importVariant(page, 'task1', 'limit-half', (sc) => { sc.params.algorithm.strategy = 'projection'; sc.params.controller.input_limit = 0.5; });
+  warn = await runWarnings(page);
+  assert.deepEqual(Object.keys(warn), ['warn-input-0']);
+  assert.match(warn['warn-input-0'], /warning: input peak 4\.61 is over the input limit 0\.5\|/);
+  await openParamGroup(page, 'controller');
+  await page.fill('#p-controller-input_limit', '5');
+  await page.press('#p-controller-input_limit', 'Enter');
+  await settled(page, 60000);
+  assert.equal((await page.evaluate(() => window.__funnelras.getResult().runs[0].status)), 'success');
+  assert.deepEqual(await runWarnings(page), {});
+  // a post 0.894 wide 0.006 left of task 1's start: 0.006 is under 1% of 0.894; 0.0095 is not
+  const post = (right) => (sc) => { sc.obstacles.push({ id: 'post', shape: 'box', lower: [0.1, 1], upper: [right, 3] }); };
+  await importVariant(page, 'task1', 'graze', post(0.994));
+  warn = await runWarnings(page);
+  assert.match(warn['warn-clearance-0'], /^img\|warning: clearance 0\.006 is under 1% of the smallest obstacle's size 0\.894 \(0\.00894\)/);
+  await importVariant(page, 'task1', 'near', post(0.9905));
+  assert.equal((await page.evaluate(() => window.__funnelras.getResult().runs[0].metrics.min_clearance)).toFixed(4), '0.0095');
+  assert.equal((await runWarnings(page))['warn-clearance-0'], undefined);
   await page.close();
   assert.deepEqual(consoleErrors, []);
 });

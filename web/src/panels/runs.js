@@ -44,6 +44,63 @@ function inputLimitBadge(limit) {
   return ` <span class="${limit.met ? 'limit-met' : 'limit-over'}" title="${title}">/ ${fmt(limit.limit)}</span>`;
 }
 
+// An obstacle's size: its smallest extent (a box's shortest side, a disc's diameter, a convex
+// polygon's width: the least over its edges of the farthest vertex from the edge's line).
+function obstacleSize(o) {
+  if (o.shape === 'box') return Math.min(...o.upper.map((u, i) => u - o.lower[i]));
+  if (o.shape === 'ball') return 2 * o.radius;
+  if (o.shape === 'polygon') {
+    const v = o.vertices;
+    return Math.min(...v.map((a, i) => {
+      const b = v[(i + 1) % v.length], len = Math.hypot(b[0] - a[0], b[1] - a[1]) || 1;
+      return Math.max(...v.map((p) => Math.abs((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])) / len));
+    }));
+  }
+  return Infinity;
+}
+// The median over the run's samples of the input's magnitude max_k |u_k| (what max_abs_input
+// is the largest of); null without inputs.
+function medianInput(tj) {
+  const mags = ((tj && tj.u) || []).filter((u) => u && u.length).map((u) => Math.max(...u.map(Math.abs))).sort((a, b) => a - b);
+  if (!mags.length) return null;
+  const h = mags.length >> 1;
+  return mags.length % 2 ? mags[h] : (mags[h - 1] + mags[h]) / 2;
+}
+const INPUT_OVER_MEDIAN = 100, CLEARANCE_OF_SIZE = 0.01;
+
+// Why a run's largest input and its clearance deserve a second look, in words: { input, clearance },
+// each '' when it does not. An input peak over the scenario's limit (when one is set) or above
+// 100 × the run's median input; a clearance under 1 % of the smallest obstacle's size.
+export function runWarnings(run, sc) {
+  const m = run.metrics || {}, out = { input: '', clearance: '' };
+  const set = sc && sc.params && sc.params.controller && sc.params.controller.input_limit;
+  const limit = run.input_limit ? run.input_limit.limit : set > 0 ? set : 0;
+  const peak = m.max_abs_input, median = medianInput(run.trajectory);
+  if (typeof peak === 'number') {
+    if (limit > 0 && peak > limit) out.input = `input peak ${fmt(peak)} is over the input limit ${fmt(limit)}`;
+    else if (median !== null && peak > INPUT_OVER_MEDIAN * median) {
+      out.input = `input peak ${fmt(peak)} is ${median > 0 ? `${fmt(peak / median)} times` : 'far above'} the run's median input ${fmt(median)} ` +
+        `(over ${INPUT_OVER_MEDIAN}×): a short spike a real actuator may not follow; a larger params.circumvent.smoothness or an input limit lowers it`;
+    }
+  }
+  const sizes = ((sc && sc.obstacles) || []).map(obstacleSize).filter(Number.isFinite);
+  if (typeof m.min_clearance === 'number' && sizes.length) {
+    const smallest = Math.min(...sizes);
+    if (m.min_clearance < CLEARANCE_OF_SIZE * smallest) {
+      out.clearance = `clearance ${fmt(m.min_clearance)} is under 1% of the smallest obstacle's size ${fmt(smallest)} ` +
+        `(${fmt(CLEARANCE_OF_SIZE * smallest)}): the path grazes an obstacle; a larger params.verify.clearance keeps it farther`;
+    }
+  }
+  return out;
+}
+// A warning sign with its reason shown on hover and focus (style.css) and read by screen
+// readers, '' without a reason.
+function warnIcon(why, key, k) {
+  if (!why) return '';
+  const text = why.replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;');
+  return ` <span class="run-warn" role="img" tabindex="0" aria-label="warning: ${text}" data-why="${text}" data-testid="warn-${key}-${k}">⚠</span>`;
+}
+
 export function renderRuns() {
   const box = $('runs');
   const res = state.result;
@@ -63,12 +120,14 @@ export function renderRuns() {
     if (k === state.run) tr.className = 'active';
     if (r.pending) tr.classList.add('pending');  // a streamed run still to come
     const m = r.metrics || {};
+    const warn = runWarnings(r, state.scenario);
     const cells = [`<span class="swatch" style="background:${COLORS[k % COLORS.length]}"></span>T${k + 1}`,
       `<span class="st-${r.status}">${r.status.replace('_', ' ')}</span>`, `${r.iterations}${r.attempts > 1 ? ` (${r.attempts})` : ''}`,
-      m.reach_time == null ? '—' : fmt(m.reach_time) + ' s', fmt(m.min_clearance),
-      fmt(m.max_abs_input) + inputLimitBadge(r.input_limit)];
+      m.reach_time == null ? '—' : fmt(m.reach_time) + ' s', fmt(m.min_clearance) + warnIcon(warn.clearance, 'clearance', k),
+      fmt(m.max_abs_input) + inputLimitBadge(r.input_limit) + warnIcon(warn.input, 'input', k)];
     tr.innerHTML = cells.map((c) => `<td>${c}</td>`).join('');
-    tr.setAttribute('aria-label', `run T${k + 1}: ${r.status}${r.reason ? ', ' + r.reason : ''}`);
+    const notes = [r.reason, warn.clearance, warn.input].filter(Boolean);
+    tr.setAttribute('aria-label', `run T${k + 1}: ${r.status}${notes.length ? ', ' + notes.join('; ') : ''}`);
     const pickRun = () => { state.run = k; state.iter = 0; redrawResult(); };
     tr.addEventListener('click', pickRun);
     tr.addEventListener('keydown', (e) => { if (e.key === 'Enter') pickRun(); });

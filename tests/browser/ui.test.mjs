@@ -286,16 +286,22 @@ test('export and re-import give the same scenario', async () => {
   assert.deepEqual(consoleErrors, []);
 });
 
-test('the URL reopens the same design', async () => {
-  const page = await openPage();
+// paper-fig with obstacle 1 dragged by (dx, dy) pixels, then shared: { design, url }.
+async function shareEdited(page, dx, dy) {
   await freshPaperFig(page);
   const c = await centerOf(page, 'obstacle-1');
-  await drag(page, c, { x: c.x - 30, y: c.y + 10 });
+  await drag(page, c, { x: c.x + dx, y: c.y + dy });
   await settled(page);
   const design = await scenario(page);
   await page.click('#btn-share');
-  await page.waitForFunction(() => location.hash.startsWith('#s='));
-  const url = page.url();
+  await page.waitForFunction(() => document.getElementById('share-note').textContent !== '');
+  assert.match(page.url(), /#s=/);
+  return { design, url: page.url() };
+}
+
+test('the URL reopens the same design', async () => {
+  const page = await openPage();
+  const { design, url } = await shareEdited(page, -30, 10);
   // a later edit changes what localStorage holds; the link must still give the shared design
   await pickExample(page, 'task3');
   await page.close();
@@ -312,14 +318,8 @@ test('the URL reopens the same design', async () => {
 
 test('a share link pasted into an open page loads its design, undoably', async () => {
   const page = await openPage();
-  await freshPaperFig(page);
-  const c = await centerOf(page, 'obstacle-1');
-  await drag(page, c, { x: c.x + 25, y: c.y - 15 });
-  await settled(page);
-  const design = await scenario(page);
-  await page.click('#btn-share');
-  await page.waitForFunction(() => document.getElementById('share-note').textContent !== '');
-  const hash = await page.evaluate(() => location.hash);
+  const { design, url } = await shareEdited(page, 25, -15);
+  const hash = new URL(url).hash;
   await pickExample(page, 'task3');
   const v = await page.evaluate(() => window.__funnelras.version);
   await page.evaluate((h) => { location.hash = h; }, hash);
@@ -659,6 +659,80 @@ test('the runs table flags an input peak over the limit or 100× the median inpu
   assert.equal((await page.evaluate(() => window.__funnelras.getResult().runs[0].metrics.min_clearance)).toFixed(4), '0.0095');
   assert.equal((await runWarnings(page))['warn-clearance-0'], undefined);
   await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+// The view shown: { tab, run, time, camera }, and whether the damaged-link warning is up.
+const viewOf = (page) => page.evaluate(() => ({ ...window.__funnelras.view(), warning: document.getElementById('link-warning').hidden ? '' : document.querySelector('#link-warning span').textContent }));
+// Opens `url` and waits until the view a link asked for is shown (its time set once the result
+// is drawn), or at most `timeout` ms for a link that asks for none.
+async function openLinkView(url, time) {
+  const page = await openPage(url);
+  if (time !== undefined) await page.waitForFunction((t) => Math.abs(window.__funnelras.view().time - t) < 1e-3, time);
+  return page;
+}
+
+test('Share puts the tab, the run, the time and the 3D camera in the link beside the design; opening it restores them; an older link opens as before', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await page.selectOption('#run-picker', '1');
+  await showTube(page);
+  await page.click('[data-view="top"]');
+  const canvas = await page.locator('#tube canvas').boundingBox();
+  const mid = { x: canvas.x + canvas.width / 2, y: canvas.y + canvas.height / 2 };
+  await drag(page, mid, { x: mid.x + 60, y: mid.y - 40 });
+  await scrubTo(page, 2.5);
+  await page.click('#btn-share');
+  await page.waitForFunction(() => /&tab=tube&run=T2&t=2\.(5|49[0-9]*)&cam=[-0-9.e,]+$/.test(location.hash));
+  const shared = await viewOf(page);
+  const design = await scenario(page);
+  const url = page.url();
+  assert.equal(shared.camera.length, 6); console.log("CAM", JSON.stringify(shared), url.replace(/#s=[^&]*/, ""));
+  // a later change elsewhere does not change what the link opens
+  await pickExample(page, 'task3');
+  await page.close();
+  const again = await openLinkView(url, shared.time);
+  await again.waitForFunction(() => { const t = window.__funnelras.tube; return t && t.built && t.markers.length > 0; });
+  assert.deepEqual(await scenario(again), design);
+  const restored = await viewOf(again);
+  assert.equal(restored.tab, 'tube');
+  assert.equal(restored.run, 1);
+  assert.equal(await again.locator('#run-picker').inputValue(), '1');
+  assert.equal(await again.locator('#tab-tube').getAttribute('aria-selected'), 'true');
+  assert.equal(await again.locator('#time-label').textContent(), 't = 2.50 s');
+  restored.camera.forEach((v, i) => assert.ok(Math.abs(v - shared.camera[i]) < 1e-3 * (1 + Math.abs(v)), `camera ${restored.camera} vs ${shared.camera}`));
+  assert.equal(restored.warning, '');
+  await again.screenshot({ path: path.join(OUT, 'ui-link-view.png') });
+  await again.close();
+  // the same link as before this change (the design alone) opens the design in the default view
+  const old = await openPage(url.replace(/&.*$/, ''));
+  assert.deepEqual(await scenario(old), design);
+  const plain = await viewOf(old);
+  assert.deepEqual({ tab: plain.tab, run: plain.run, time: plain.time, warning: plain.warning }, { tab: 'funnels', run: 0, time: 0, warning: '' });
+  await old.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('a damaged view part of a share link is ignored with a warning naming it; the design and the rest of the view still load', async () => {
+  const page = await openPage();
+  const { design, url } = await shareEdited(page, -20, 10);
+  const s = url.replace(/&.*$/, '');
+  await page.close();
+  const bad = await openLinkView(`${s}&tab=plots&run=T3&t=1.5&cam=1,2,oops`, 1.5);
+  assert.deepEqual(await scenario(bad), design);
+  const v = await viewOf(bad);
+  assert.equal(v.run, 2);
+  assert.equal(v.tab, 'funnels');
+  assert.match(v.warning, /^this share link's view is damaged: tab=plots is not a tab \(funnels, input, tube, iterations\); cam=1,2,oops is not a camera/);
+  assert.match(v.warning, /the design was loaded/);
+  await bad.screenshot({ path: path.join(OUT, 'ui-link-view-damaged.png') });
+  await bad.close();
+  // a run the result does not have is named once the result is in; the first run is shown
+  const none = await openPage(`${s}&run=T9&t=zz`);
+  await none.waitForFunction(() => /run=T9 is not in this design's result \(3 runs\)/.test(document.querySelector('#link-warning span').textContent));
+  assert.deepEqual(await scenario(none), design);
+  assert.equal((await viewOf(none)).run, 0);
+  await none.close();
   assert.deepEqual(consoleErrors, []);
 });
 

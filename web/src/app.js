@@ -10,6 +10,7 @@ import { setStatus } from './status.js';
 import { redrawResult } from './results.js';
 import { afterChange, beginEdit, commit, endEdit, liveEdit, loadScenario, markLoaded, redo, scenarioName, undo } from './history.js';
 import { followFragment, fromFragment, fromStorage, share, warnDamagedLink } from './persistence.js';
+import { restoreView } from './view-state.js';
 import { select } from './panels/selection.js';
 import { buildParams } from './panels/parameters.js';
 import { togglePlay, setTime } from './playback.js';
@@ -82,6 +83,7 @@ async function start() {
   if (!sc) { setStatus('could not load the paper-fig example', true); return; }
   state.scenario = sc;
   afterChange();
+  if (link && link.scenario) restoreView(link.view.view, link.view.damaged);
   await list;
 }
 start();

@@ -1,13 +1,14 @@
 // Persistence: the design in localStorage (the next page opens it) and in the URL fragment
-// #s=… (a share link).
+// #s=… (a share link), which Share follows with the view shown (view-state.js).
 import { state } from './state.js';
 import { $, b64encode, b64decode, notAScenario } from './util.js';
 import { loadScenario, loadedDesigns, restoreLoadedDesigns } from './history.js';
+import { readView, restoreView, viewParams } from './view-state.js';
 
 const STORE_KEY = 'funnelras.scenario.v1';
 const LOADED_KEY = 'funnelras.loaded.v1';  // the designs as loaded, which file names compare with
 
-function writeFragment(text) { history.replaceState(null, '', '#s=' + b64encode(text)); }
+function writeFragment(text, view = '') { history.replaceState(null, '', '#s=' + b64encode(text) + (view ? '&' + view : '')); }
 
 export function persist() {
   const text = JSON.stringify(state.scenario);
@@ -17,8 +18,9 @@ export function persist() {
   } catch { /* storage full or disabled */ }
   writeFragment(text);
 }
-// The design the share link in the address bar carries: null without one, else { scenario }, or
-// { damaged: why } for a link cut short, mistyped or not holding a scenario.
+// The design the share link in the address bar carries: null without one, else { scenario, view },
+// or { damaged: why } for a link cut short, mistyped or not holding a scenario; `view` is
+// readView's { view, damaged } of the parameters after it.
 export function fromFragment() {
   const m = location.hash.match(/[#&]s=([^&]*)/);
   if (!m) return null;
@@ -27,7 +29,7 @@ export function fromFragment() {
   try { text = b64decode(m[1]); } catch { return { damaged: 'its text does not decode (cut short?)' }; }
   try { sc = JSON.parse(text); } catch { return { damaged: 'it does not hold JSON (cut short?)' }; }
   const why = notAScenario(sc);
-  return why ? { damaged: why } : { scenario: sc };
+  return why ? { damaged: why } : { scenario: sc, view: readView(location.hash) };
 }
 export function fromStorage() {
   try {
@@ -42,16 +44,17 @@ export function warnDamagedLink(why, kept) {
   w.querySelector('span').textContent = `this share link is damaged: ${why}; ${kept}`;
   w.hidden = false;
 }
-// A fragment edited or pasted into the address bar loads its design.
+// A fragment edited or pasted into the address bar loads its design, then its view.
 export function followFragment() {
   const link = fromFragment();
   if (!link) return;
   if (link.damaged) { warnDamagedLink(link.damaged, 'your design was kept'); return; }
   $('link-warning').hidden = true;
   if (JSON.stringify(link.scenario) !== JSON.stringify(state.scenario)) loadScenario(link.scenario);
+  restoreView(link.view.view, link.view.damaged);
 }
 export async function share() {
-  writeFragment(JSON.stringify(state.scenario));
+  writeFragment(JSON.stringify(state.scenario), viewParams());
   let note = 'link in the address bar';
   try { await navigator.clipboard.writeText(location.href); note = 'link copied'; } catch { /* clipboard not allowed */ }
   $('share-note').textContent = note;

@@ -9,6 +9,7 @@ import { markPointer, showErrors } from './errors.js';
 import { renderRuns } from './panels/runs.js';
 import { renderIterations } from './panels/iterations.js';
 import { setTime } from './playback.js';
+import { viewOnResult } from './view-state.js';
 
 // Answers to requests sent before the last load are another scenario's: not drawn.
 const fromAnotherScenario = (version) => version < state.loadVersion;
@@ -83,6 +84,7 @@ export function onResult(result, version, rtt) {
     for (const k of probe.editAt.keys()) if (k <= version) probe.editAt.delete(k);
   }
   probe.draws++; probe.drawnVersion = version;
+  viewOnResult(result);
 }
 
 export function onProblem(json, status, text, version) {

@@ -5,11 +5,11 @@ import { arena, plots, showTube } from './views.js';
 import { renderIterations } from './panels/iterations.js';
 import { tabPicture } from './io.js';
 
-const tabs = ['funnels', 'input', 'tube', 'iterations'];
+export const TABS = ['funnels', 'input', 'tube', 'iterations'];
 
-async function showTab(name) {
+export async function showTab(name) {
   state.tab = name;
-  for (const t of tabs) {
+  for (const t of TABS) {
     const on = t === name;
     $('tab-' + t).setAttribute('aria-selected', String(on));
     $('tab-' + t).tabIndex = on ? 0 : -1;
@@ -27,13 +27,13 @@ async function showTab(name) {
 }
 
 export function wireTabs() {
-  for (const t of tabs) {
+  for (const t of TABS) {
     $('tab-' + t).addEventListener('click', () => showTab(t));
     $('tab-' + t).addEventListener('keydown', (e) => {
       if (e.key !== 'ArrowLeft' && e.key !== 'ArrowRight') return;
       e.preventDefault(); e.stopPropagation();
-      const k = (tabs.indexOf(t) + (e.key === 'ArrowRight' ? 1 : tabs.length - 1)) % tabs.length;
-      showTab(tabs[k]); $('tab-' + tabs[k]).focus();
+      const k = (TABS.indexOf(t) + (e.key === 'ArrowRight' ? 1 : TABS.length - 1)) % TABS.length;
+      showTab(TABS[k]); $('tab-' + TABS[k]).focus();
     });
   }
 }

@@ -365,6 +365,19 @@ export class Tube {
     this.draw();
   }
 
+  // The camera as [position, target] in six numbers, and back (a share link keeps it).
+  getCamera() { return [...this.camera.position.toArray(), ...this.controls.target.toArray()]; }
+  setCamera(c) {
+    if (!this.ok) return;
+    this.camera.position.fromArray(c, 0);
+    this.controls.target.fromArray(c, 3);
+    // looking straight along t (a link's rounded top view) leaves lookAt no side: tilt it a hair
+    const dir = this.camera.position.clone().sub(this.controls.target);
+    if (Math.hypot(dir.x, dir.y) < 1e-6 * dir.length()) this.camera.position.y -= 1e-3 * dir.length();
+    this.controls.update();
+    this.draw();
+  }
+
   // The size the view is shown at, in CSS pixels.
   shownSize() { const v = this.renderer.getSize(new THREE.Vector2()); return { width: v.x, height: v.y }; }
 

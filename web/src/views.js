@@ -6,7 +6,7 @@ import { probe, state, tMax } from './state.js';
 import { $ } from './util.js';
 
 export let arena = null, plots = null;
-let tube = null, tubeDirty = true;
+let tube = null, tubeDirty = true, pendingCamera = null;
 
 // `callbacks`: what the arena calls on an edit (see Arena).
 export function createViews(callbacks) {
@@ -18,6 +18,7 @@ export async function showTube() {
   if (!tube) { const { Tube } = await import('./tube.js'); tube = probe.tube = new Tube($('tube')); }
   tube.resize();
   if (tubeDirty) { tube.update(state.scenario, state.result, state.run, tMax()); tubeDirty = false; }
+  if (pendingCamera && tube.built) { tube.setCamera(pendingCamera); pendingCamera = null; }
   tube.setTime(state.time);
 }
 export function updateTube(tm) {
@@ -26,6 +27,10 @@ export function updateTube(tm) {
 }
 export function setTubeTime(t) { if (tube && state.tab === 'tube') tube.setTime(t); }
 export function presetTube(view) { if (tube) tube.preset(view); }
+// The 3D camera as six numbers (position, then target), null before the tube was first shown
+// unless one waits for it; a camera set before then is taken when it is.
+export function tubeCamera() { return tube && tube.built ? tube.getCamera() : pendingCamera; }
+export function setTubeCamera(cam) { if (tube && tube.built) tube.setCamera(cam); else pendingCamera = cam; }
 export function tubeReady() { return Boolean(tube && tube.ok); }
 // The tube as a PNG: { blob, width, height }. `size` is "2x" (the view as shown, twice the pixels
 // each way) or "1600x1200" (that picture, the camera's framing kept). @pre tubeReady()

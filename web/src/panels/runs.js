@@ -80,7 +80,7 @@ export function runWarnings(run, sc) {
     if (limit > 0 && peak > limit) out.input = `input peak ${fmt(peak)} is over the input limit ${fmt(limit)}`;
     else if (median !== null && peak > INPUT_OVER_MEDIAN * median) {
       out.input = `input peak ${fmt(peak)} is ${median > 0 ? `${fmt(peak / median)} times` : 'far above'} the run's median input ${fmt(median)} ` +
-        `(over ${INPUT_OVER_MEDIAN}×): a short spike a real actuator may not follow; a larger params.circumvent.smoothness or an input limit lowers it`;
+        `(over ${INPUT_OVER_MEDIAN}×): a short spike a real actuator may not follow; a larger smoothness (Circumvent) or an input limit (Controller) lowers it`;
     }
   }
   const sizes = ((sc && sc.obstacles) || []).map(obstacleSize).filter(Number.isFinite);
@@ -88,7 +88,7 @@ export function runWarnings(run, sc) {
     const smallest = Math.min(...sizes);
     if (m.min_clearance < CLEARANCE_OF_SIZE * smallest) {
       out.clearance = `clearance ${fmt(m.min_clearance)} is under 1% of the smallest obstacle's size ${fmt(smallest)} ` +
-        `(${fmt(CLEARANCE_OF_SIZE * smallest)}): the path grazes an obstacle; a larger params.verify.clearance keeps it farther`;
+        `(${fmt(CLEARANCE_OF_SIZE * smallest)}): the path grazes an obstacle; a larger clearance (Verdict) keeps it farther`;
     }
   }
   return out;

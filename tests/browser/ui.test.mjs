@@ -655,6 +655,8 @@ test('the runs table flags an input peak over the limit or 100× the median inpu
   await importVariant(page, 'task1', 'graze', post(0.994));
   warn = await runWarnings(page);
   assert.match(warn['warn-clearance-0'], /^img\|warning: clearance 0\.006 is under 1% of the smallest obstacle's size 0\.894 \(0\.00894\)/);
+  await page.hover('[data-testid="warn-clearance-0"]');
+  await page.screenshot({ path: path.join(OUT, 'ui-runs-clearance.png') });
   await importVariant(page, 'task1', 'near', post(0.9905));
   assert.equal((await page.evaluate(() => window.__funnelras.getResult().runs[0].metrics.min_clearance)).toFixed(4), '0.0095');
   assert.equal((await runWarnings(page))['warn-clearance-0'], undefined);

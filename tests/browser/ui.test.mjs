@@ -545,9 +545,12 @@ test('the views pane maximises and resizes, and the 3D renderer follows it witho
   await waitFits();
   const tall = await fits();
   assert.ok(tall.ok && Math.abs(tall.h - small.h - 150) < 3, `dragged 150 px: ${small.h} -> ${tall.h}`);
+  const now = () => page.evaluate(() => Number(document.getElementById('pane-edge').getAttribute('aria-valuenow')));
+  const paneTall = await now();
   await page.locator('#pane-edge').focus();
   await page.keyboard.press('ArrowDown');
   await page.waitForFunction((h) => document.getElementById('tube').getBoundingClientRect().height < h - 20, tall.h);
+  assert.equal(await now(), paneTall - 24);
   await waitFits();
   assert.ok((await fits()).ok);
   await page.close();

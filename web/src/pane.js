@@ -7,12 +7,23 @@ const MIN_PANE = 160, MIN_ARENA = 160, STEP = 24;
 
 function paneHeight() { return document.querySelector('.bottom').getBoundingClientRect().height; }
 
-// The pane `h` CSS pixels tall, within what leaves the arena room.
-function setPaneHeight(h) {
+// The tallest the pane may be: what leaves the arena room.
+function maxPane() {
   const fixed = document.querySelector('.toolbar').offsetHeight + document.querySelector('.scrubber').offsetHeight;
-  const px = Math.round(Math.max(MIN_PANE, Math.min(window.innerHeight - fixed - MIN_ARENA, h)));
+  return Math.max(MIN_PANE, window.innerHeight - fixed - MIN_ARENA);
+}
+// The edge's value for assistive technology: the pane's height within its range, in pixels.
+function announce(px) {
+  const edge = $('pane-edge');
+  edge.setAttribute('aria-valuemin', String(MIN_PANE));
+  edge.setAttribute('aria-valuemax', String(Math.round(maxPane())));
+  edge.setAttribute('aria-valuenow', String(Math.round(px)));
+}
+// The pane `h` CSS pixels tall, within its range.
+function setPaneHeight(h) {
+  const px = Math.round(Math.max(MIN_PANE, Math.min(maxPane(), h)));
   document.body.style.gridTemplateRows = `auto minmax(0, 1fr) ${px}px auto`;
-  $('pane-edge').setAttribute('aria-valuenow', String(px));
+  announce(px);
 }
 
 export function setMaximised(on) {
@@ -25,6 +36,7 @@ export const maximised = () => document.body.classList.contains('pane-max');
 export function wirePane() {
   $('btn-maximise').addEventListener('click', () => setMaximised(!maximised()));
   const edge = $('pane-edge');
+  announce(paneHeight());
   edge.addEventListener('pointerdown', (e) => {
     e.preventDefault();
     edge.setPointerCapture(e.pointerId);

@@ -286,16 +286,22 @@ test('export and re-import give the same scenario', async () => {
   assert.deepEqual(consoleErrors, []);
 });
 
-test('the URL reopens the same design', async () => {
-  const page = await openPage();
+// paper-fig with obstacle 1 dragged by (dx, dy) pixels, then shared: { design, url }.
+async function shareEdited(page, dx, dy) {
   await freshPaperFig(page);
   const c = await centerOf(page, 'obstacle-1');
-  await drag(page, c, { x: c.x - 30, y: c.y + 10 });
+  await drag(page, c, { x: c.x + dx, y: c.y + dy });
   await settled(page);
   const design = await scenario(page);
   await page.click('#btn-share');
-  await page.waitForFunction(() => location.hash.startsWith('#s='));
-  const url = page.url();
+  await page.waitForFunction(() => document.getElementById('share-note').textContent !== '');
+  assert.match(page.url(), /#s=/);
+  return { design, url: page.url() };
+}
+
+test('the URL reopens the same design', async () => {
+  const page = await openPage();
+  const { design, url } = await shareEdited(page, -30, 10);
   // a later edit changes what localStorage holds; the link must still give the shared design
   await pickExample(page, 'task3');
   await page.close();
@@ -312,14 +318,8 @@ test('the URL reopens the same design', async () => {
 
 test('a share link pasted into an open page loads its design, undoably', async () => {
   const page = await openPage();
-  await freshPaperFig(page);
-  const c = await centerOf(page, 'obstacle-1');
-  await drag(page, c, { x: c.x + 25, y: c.y - 15 });
-  await settled(page);
-  const design = await scenario(page);
-  await page.click('#btn-share');
-  await page.waitForFunction(() => document.getElementById('share-note').textContent !== '');
-  const hash = await page.evaluate(() => location.hash);
+  const { design, url } = await shareEdited(page, 25, -15);
+  const hash = new URL(url).hash;
   await pickExample(page, 'task3');
   const v = await page.evaluate(() => window.__funnelras.version);
   await page.evaluate((h) => { location.hash = h; }, hash);
@@ -374,14 +374,7 @@ test('tabs follow the arrow keys, the 3D tube loads on first show, play runs the
 test('a failed run offers the other strategies, and one click reruns with it', async () => {
   const page = await openPage();
   await freshPaperFig(page);
-  const moved = JSON.parse(fs.readFileSync(path.join(path.dirname(new URL(import.meta.url).pathname), '..', '..', 'examples', 'paper-fig.json'), 'utf8'));
-  moved.name = 'target-behind-disc';
-  moved.target = { lower: [4.0, 4.25], upper: [4.5, 4.75] };
-  const file = path.join(OUT, 'target-behind-disc.json');
-  fs.writeFileSync(file, JSON.stringify(moved));
-  await page.setInputFiles('#import-file', file);
-  await page.waitForFunction(() => window.__funnelras.getScenario().name === 'target-behind-disc');
-  await settled(page, 60000);
+  await importVariant(page, 'paper-fig', 'target-behind-disc', (sc) => { sc.target = { lower: [4.0, 4.25], upper: [4.5, 4.75] }; });
   const statuses = () => page.evaluate(() => window.__funnelras.getResult().runs.map((r) => r.status));
   assert.ok((await statuses()).includes('failed'), String(await statuses()));
   assert.match(await page.locator('.try-strategy').textContent(), /failed with the paper strategy\. Try search or projection\./);
@@ -462,6 +455,289 @@ test('exports are named after the design; the arena PNG has no handles; the CSV 
   await page.click('#tab-iterations');
   assert.ok(await png.evaluate((o) => o.disabled));
   await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+// Shows the 3D tab and waits until the tube has drawn the result.
+async function showTube(page) {
+  await page.click('#tab-tube');
+  await page.waitForFunction(() => { const t = window.__funnelras.tube; return t && t.built && t.markers.length > 0; });
+}
+// Moves the scrubber to `t` as a user's drag would.
+const scrubTo = (page, t) => page.evaluate((v) => {
+  const r = document.getElementById('time'); r.value = String(v); r.dispatchEvent(new Event('input', { bubbles: true }));
+}, t);
+
+test('the 3D tube has axes with ticks and labels, a floor grid, and a time plane that follows the scrubber', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await showTube(page);
+  const labels = await page.evaluate(() => window.__funnelras.tube.labelTexts());
+  for (const name of ['x1', 'x2', 't [s]', '0', '1', '5']) assert.ok(labels.includes(name), `no label ${name} in ${labels}`);
+  // in the short pane every label is still legible: its box, projected, at least 13 pixels tall
+  const smallest = await page.evaluate(() => {
+    const t = window.__funnelras.tube, h = t.renderer.getSize(new t.scratch.constructor()).y;
+    let least = Infinity;
+    t.scene.traverseVisible((o) => {
+      if (!o.isSprite) return;
+      const c = o.getWorldPosition(o.position.clone()), up = c.clone().setFromMatrixColumn(t.camera.matrixWorld, 1).multiplyScalar(o.scale.y);
+      const a = c.clone().project(t.camera), b = c.clone().add(up).project(t.camera);
+      least = Math.min(least, Math.hypot(b.x - a.x, b.y - a.y) * h / 2);
+    });
+    return least;
+  });
+  assert.ok(smallest >= 13, `a label ${smallest.toFixed(1)} pixels tall`);
+  // the t axis is numbered up to the longest run's end
+  const tMax = await page.evaluate(() => Number(document.getElementById('time').max));
+  const tTicks = await page.evaluate(() => window.__funnelras.tube.tLabels.filter((s) => s.visible).map((s) => Number(s.userData.text)));
+  assert.ok(tTicks.length >= 3 && tTicks[0] === 0 && tTicks.at(-1) <= tMax && tTicks.at(-1) > tMax / 2, `t ticks ${tTicks} for t ≤ ${tMax}`);
+  const plane = () => page.evaluate(() => {
+    const t = window.__funnelras.tube;
+    return { z: t.timePlane.position.z, expected: Number(document.getElementById('time').value) * t.tScale, visible: t.timePlane.visible };
+  });
+  for (const t of [tMax / 2, tMax, 0]) {
+    await scrubTo(page, t);
+    const p = await plane();
+    assert.ok(p.visible);
+    assert.ok(Math.abs(p.z - p.expected) < 1e-9 && (t === 0 || p.z > 0), `the time plane at z = ${p.z}, the scrubber's time at ${p.expected}`);
+  }
+  await scrubTo(page, tMax * 0.4);
+  await page.screenshot({ path: path.join(OUT, 'ui-tube-axes.png') });
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('the views pane maximises and resizes, and the 3D renderer follows it without stretching', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await showTube(page);
+  // the renderer's drawing buffer and the camera's aspect match the pane's box
+  const fits = () => page.evaluate(() => {
+    const t = window.__funnelras.tube, r = document.getElementById('tube').getBoundingClientRect(), c = t.renderer.domElement;
+    const dpr = t.renderer.getPixelRatio();
+    return { w: r.width, h: r.height, ok: Math.abs(c.width - Math.floor(r.width * dpr)) <= 1 && Math.abs(c.height - Math.floor(r.height * dpr)) <= 1 &&
+      Math.abs(t.camera.aspect - r.width / r.height) < 1e-6 && Math.abs(c.getBoundingClientRect().height - r.height) <= 1 };
+  });
+  const waitFits = () => page.waitForFunction(() => {
+    const t = window.__funnelras.tube, r = document.getElementById('tube').getBoundingClientRect();
+    return Math.abs(t.camera.aspect - r.width / r.height) < 1e-6;
+  });
+  const small = await fits();
+  assert.ok(small.ok);
+  await page.click('#btn-maximise');
+  assert.equal(await page.locator('#btn-maximise').getAttribute('aria-pressed'), 'true');
+  await page.waitForFunction((h) => document.getElementById('tube').getBoundingClientRect().height > 1.8 * h, small.h);
+  await waitFits();
+  assert.ok((await fits()).ok);
+  assert.equal(await page.locator('#arena').isVisible(), false);
+  await page.screenshot({ path: path.join(OUT, 'ui-tube-maximised.png') });
+  // M restores it
+  await page.locator('#tab-tube').focus();
+  await page.keyboard.press('m');
+  assert.equal(await page.locator('#btn-maximise').getAttribute('aria-pressed'), 'false');
+  await page.waitForFunction((h) => Math.abs(document.getElementById('tube').getBoundingClientRect().height - h) < 2, small.h);
+  assert.equal(await page.locator('#arena').isVisible(), true);
+  // the pane's top edge drags it taller, and ↓ on it makes it shorter
+  const edge = await page.locator('#pane-edge').boundingBox();
+  const from = { x: edge.x + edge.width / 2, y: edge.y + edge.height / 2 };
+  await drag(page, from, { x: from.x, y: from.y - 150 });
+  await page.waitForFunction((h) => document.getElementById('tube').getBoundingClientRect().height > h + 140, small.h);
+  await waitFits();
+  const tall = await fits();
+  assert.ok(tall.ok && Math.abs(tall.h - small.h - 150) < 3, `dragged 150 px: ${small.h} -> ${tall.h}`);
+  const now = () => page.evaluate(() => Number(document.getElementById('pane-edge').getAttribute('aria-valuenow')));
+  const paneTall = await now();
+  await page.locator('#pane-edge').focus();
+  await page.keyboard.press('ArrowDown');
+  await page.waitForFunction((h) => document.getElementById('tube').getBoundingClientRect().height < h - 20, tall.h);
+  assert.equal(await now(), paneTall - 24);
+  await waitFits();
+  assert.ok((await fits()).ok);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+// A PNG file's size and how much of it is drawn: the share of pixels that are not near white,
+// and the box they fill as a share of the picture's width and height (decoded in the page).
+async function pngInk(page, file) {
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = 'data:image/png;base64,' + b64;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width; c.height = img.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    let ink = 0, x0 = c.width, x1 = 0, y0 = c.height, y1 = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (d[i] > 230 && d[i + 1] > 230 && d[i + 2] > 230) continue;
+      ink++;
+      const x = (i / 4) % c.width, y = Math.floor(i / 4 / c.width);
+      x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+    }
+    return { width: c.width, height: c.height, ink: ink / (c.width * c.height), boxW: (x1 - x0) / c.width, boxH: (y1 - y0) / c.height };
+  }, fs.readFileSync(file).toString('base64'));
+}
+
+test("Save PNG gives the 3D scene at the size picked, with the scene's content, and leaves the view as it was", async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await showTube(page);
+  const save = async (size) => {
+    await page.selectOption('#tube-png-size', size);
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#btn-tube-png')]);
+    assert.equal(dl.suggestedFilename(), 'paper-fig.tube.png');
+    const file = path.join(OUT, `ui-tube-${size}.png`);
+    await dl.saveAs(file);
+    return pngInk(page, file);
+  };
+  const png = await save('1600x1200');
+  assert.equal(png.width, 1600);
+  assert.equal(png.height, 1200);
+  // the scene fills the picture: not a strip of white with the tube small in its middle
+  assert.ok(png.ink > 0.1 && png.boxW > 0.5 && png.boxH > 0.7, JSON.stringify(png));
+  const shown = await page.evaluate(() => window.__funnelras.tube.shownSize());
+  const twice = await save('2x');
+  assert.equal(twice.width, Math.round(2 * shown.width));
+  assert.equal(twice.height, Math.round(2 * shown.height));
+  assert.ok(twice.ink > 0.05, JSON.stringify(twice));
+  // the view on the page is back at its own size and aspect
+  const after = await page.evaluate(() => {
+    const t = window.__funnelras.tube, r = document.getElementById('tube').getBoundingClientRect();
+    return { aspect: t.camera.aspect, want: r.width / r.height, canvas: t.renderer.domElement.width, px: Math.floor(r.width * t.renderer.getPixelRatio()) };
+  });
+  assert.ok(Math.abs(after.aspect - after.want) < 1e-6 && after.canvas === after.px, JSON.stringify(after));
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+// A variant of an example, written to OUT and imported; waits until it is drawn.
+async function importVariant(page, example, name, change) {
+  const sc = JSON.parse(fs.readFileSync(path.join(path.dirname(new URL(import.meta.url).pathname), '..', '..', 'examples', `${example}.json`), 'utf8'));
+  sc.name = name;
+  change(sc);
+  const file = path.join(OUT, `${name}.json`);
+  fs.writeFileSync(file, JSON.stringify(sc));
+  await page.setInputFiles('#import-file', file);
+  await page.waitForFunction((n) => window.__funnelras.getScenario().name === n, name);
+  await settled(page, 60000);
+}
+// The runs table's warning signs: { testid: "role|what a screen reader hears|what hover shows" }.
+const runWarnings = (page) => page.evaluate(() => Object.fromEntries([...document.querySelectorAll('#runs .run-warn')]
+  .map((e) => [e.dataset.testid, `${e.getAttribute('role')}|${e.getAttribute('aria-label')}|${e.dataset.why}`])));
+
+test('the runs table flags an input peak over the limit or 100× the median input, and a clearance under 1% of the smallest obstacle', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  // paper-fig's inputs spike far above their medians (T1: 7507 against a median near 0.15); no
+  // path comes within 1% of the 0.25 wide walls
+  let warn = await runWarnings(page);
+  assert.deepEqual(Object.keys(warn).sort(), ['warn-input-0', 'warn-input-1', 'warn-input-2']);
+  assert.match(warn['warn-input-0'], /^img\|warning: input peak 7507 is \d+ times the run's median input 0\.15\d \(over 100×\): .*\|input peak 7507 is/);
+  assert.match(await page.locator('#runs tr[data-run="0"]').getAttribute('aria-label'), /^run T1: success, input peak 7507 is \d+ times/);
+  // the reason shows on hover, not only in a colour
+  await page.locator('#runs').scrollIntoViewIfNeeded();
+  await page.hover('[data-testid="warn-input-0"]');
+  assert.match(await page.$eval('[data-testid="warn-input-0"]', (e) => getComputedStyle(e, '::after').content), /input peak 7507/);
+  await page.screenshot({ path: path.join(OUT, 'ui-runs-warnings.png') });
+  // task 1 with an input limit of 0.5 the projection strategy cannot meet: its best peak, 4.6,
+  // is over it (and only 34 times its median); with a limit of 5 it is met and nothing is flagged
+  await importVariant(page, 'task1', 'limit-half', (sc) => { sc.params.algorithm.strategy = 'projection'; sc.params.controller.input_limit = 0.5; });
+  warn = await runWarnings(page);
+  assert.deepEqual(Object.keys(warn), ['warn-input-0']);
+  assert.match(warn['warn-input-0'], /warning: input peak 4\.61 is over the input limit 0\.5\|/);
+  await openParamGroup(page, 'controller');
+  await page.fill('#p-controller-input_limit', '5');
+  await page.press('#p-controller-input_limit', 'Enter');
+  await settled(page, 60000);
+  assert.equal((await page.evaluate(() => window.__funnelras.getResult().runs[0].status)), 'success');
+  assert.deepEqual(await runWarnings(page), {});
+  // a post 0.894 wide 0.006 left of task 1's start: 0.006 is under 1% of 0.894; 0.0095 is not
+  const post = (right) => (sc) => { sc.obstacles.push({ id: 'post', shape: 'box', lower: [0.1, 1], upper: [right, 3] }); };
+  await importVariant(page, 'task1', 'graze', post(0.994));
+  warn = await runWarnings(page);
+  assert.match(warn['warn-clearance-0'], /^img\|warning: clearance 0\.006 is under 1% of the smallest obstacle's size 0\.894 \(0\.00894\)/);
+  await page.hover('[data-testid="warn-clearance-0"]');
+  await page.screenshot({ path: path.join(OUT, 'ui-runs-clearance.png') });
+  await importVariant(page, 'task1', 'near', post(0.9905));
+  assert.equal((await page.evaluate(() => window.__funnelras.getResult().runs[0].metrics.min_clearance)).toFixed(4), '0.0095');
+  assert.equal((await runWarnings(page))['warn-clearance-0'], undefined);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+// The view shown: { tab, run, time, camera }, and whether the damaged-link warning is up.
+const viewOf = (page) => page.evaluate(() => ({ ...window.__funnelras.view(), warning: document.getElementById('link-warning').hidden ? '' : document.querySelector('#link-warning span').textContent }));
+// Opens `url` and waits until the view a link asked for is shown (its time set once the result
+// is drawn), or at most `timeout` ms for a link that asks for none.
+async function openLinkView(url, time) {
+  const page = await openPage(url);
+  if (time !== undefined) await page.waitForFunction((t) => Math.abs(window.__funnelras.view().time - t) < 1e-3, time);
+  return page;
+}
+
+test('Share puts the tab, the run, the time and the 3D camera in the link beside the design; opening it restores them; an older link opens as before', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await page.selectOption('#run-picker', '1');
+  await showTube(page);
+  await page.click('[data-view="top"]');
+  const canvas = await page.locator('#tube canvas').boundingBox();
+  const mid = { x: canvas.x + canvas.width / 2, y: canvas.y + canvas.height / 2 };
+  await drag(page, mid, { x: mid.x + 60, y: mid.y - 40 });
+  await scrubTo(page, 2.5);
+  await page.click('#btn-share');
+  await page.waitForFunction(() => /&tab=tube&run=T2&t=2\.(5|49[0-9]*)&cam=[-0-9.e,]+$/.test(location.hash));
+  const shared = await viewOf(page);
+  const design = await scenario(page);
+  const url = page.url();
+  assert.equal(shared.camera.length, 6); console.log("CAM", JSON.stringify(shared), url.replace(/#s=[^&]*/, ""));
+  // a later change elsewhere does not change what the link opens
+  await pickExample(page, 'task3');
+  await page.close();
+  const again = await openLinkView(url, shared.time);
+  await again.waitForFunction(() => { const t = window.__funnelras.tube; return t && t.built && t.markers.length > 0; });
+  assert.deepEqual(await scenario(again), design);
+  const restored = await viewOf(again);
+  assert.equal(restored.tab, 'tube');
+  assert.equal(restored.run, 1);
+  assert.equal(await again.locator('#run-picker').inputValue(), '1');
+  assert.equal(await again.locator('#tab-tube').getAttribute('aria-selected'), 'true');
+  assert.equal(await again.locator('#time-label').textContent(), 't = 2.50 s');
+  restored.camera.forEach((v, i) => assert.ok(Math.abs(v - shared.camera[i]) < 1e-3 * (1 + Math.abs(v)), `camera ${restored.camera} vs ${shared.camera}`));
+  assert.equal(restored.warning, '');
+  await again.screenshot({ path: path.join(OUT, 'ui-link-view.png') });
+  await again.close();
+  // the same link as before this change (the design alone) opens the design in the default view
+  const old = await openPage(url.replace(/&.*$/, ''));
+  assert.deepEqual(await scenario(old), design);
+  const plain = await viewOf(old);
+  assert.deepEqual({ tab: plain.tab, run: plain.run, time: plain.time, warning: plain.warning }, { tab: 'funnels', run: 0, time: 0, warning: '' });
+  await old.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('a damaged view part of a share link is ignored with a warning naming it; the design and the rest of the view still load', async () => {
+  const page = await openPage();
+  const { design, url } = await shareEdited(page, -20, 10);
+  const s = url.replace(/&.*$/, '');
+  await page.close();
+  const bad = await openLinkView(`${s}&tab=plots&run=T3&t=1.5&cam=1,2,oops`, 1.5);
+  assert.deepEqual(await scenario(bad), design);
+  const v = await viewOf(bad);
+  assert.equal(v.run, 2);
+  assert.equal(v.tab, 'funnels');
+  assert.match(v.warning, /^this share link's view is damaged: tab=plots is not a tab \(funnels, input, tube, iterations\); cam=1,2,oops is not a camera/);
+  assert.match(v.warning, /the design was loaded/);
+  await bad.screenshot({ path: path.join(OUT, 'ui-link-view-damaged.png') });
+  await bad.close();
+  // a run the result does not have is named once the result is in; the first run is shown
+  const none = await openPage(`${s}&run=T9&t=zz`);
+  await none.waitForFunction(() => /run=T9 is not in this design's result \(3 runs\)/.test(document.querySelector('#link-warning span').textContent));
+  assert.deepEqual(await scenario(none), design);
+  assert.equal((await viewOf(none)).run, 0);
+  await none.close();
   assert.deepEqual(consoleErrors, []);
 });
 

@@ -2,11 +2,11 @@
 // first time its tab is shown and redrawn there only when it has missed a result.
 import { Arena } from './arena.js';
 import { Plots } from './plots.js';
-import { state, tMax } from './state.js';
+import { probe, state, tMax } from './state.js';
 import { $ } from './util.js';
 
 export let arena = null, plots = null;
-let tube = null, tubeDirty = true;
+let tube = null, tubeDirty = true, pendingCamera = null;
 
 // `callbacks`: what the arena calls on an edit (see Arena).
 export function createViews(callbacks) {
@@ -15,9 +15,10 @@ export function createViews(callbacks) {
 }
 
 export async function showTube() {
-  if (!tube) { const { Tube } = await import('./tube.js'); tube = new Tube($('tube')); }
+  if (!tube) { const { Tube } = await import('./tube.js'); tube = probe.tube = new Tube($('tube')); }
   tube.resize();
   if (tubeDirty) { tube.update(state.scenario, state.result, state.run, tMax()); tubeDirty = false; }
+  if (pendingCamera && tube.built) { tube.setCamera(pendingCamera); pendingCamera = null; }
   tube.setTime(state.time);
 }
 export function updateTube(tm) {
@@ -26,6 +27,15 @@ export function updateTube(tm) {
 }
 export function setTubeTime(t) { if (tube && state.tab === 'tube') tube.setTime(t); }
 export function presetTube(view) { if (tube) tube.preset(view); }
+// The 3D camera as six numbers (position, then target), null before the tube was first shown
+// unless one waits for it; a camera set before then is taken when it is.
+export function tubeCamera() { return tube && tube.built ? tube.getCamera() : pendingCamera; }
+export function setTubeCamera(cam) { if (tube && tube.built) tube.setCamera(cam); else pendingCamera = cam; }
 export function tubeReady() { return Boolean(tube && tube.ok); }
-// The tube as a PNG blob. @pre tubeReady()
-export async function tubePng() { return (await fetch(tube.toDataURL())).blob(); }
+// The tube as a PNG: { blob, width, height }. `size` is "2x" (the view as shown, twice the pixels
+// each way) or "1600x1200" (that picture, the camera's framing kept). @pre tubeReady()
+export function tubePng(size) {
+  const times = /^(\d+)x$/.exec(size), shown = tube.shownSize();
+  const [w, h] = times ? [shown.width * times[1], shown.height * times[1]] : size.split('x').map(Number);
+  return tube.toPng(Math.round(w), Math.round(h));
+}

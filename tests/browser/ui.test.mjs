@@ -777,3 +777,56 @@ test("the ρ∞ slider stops below this arena's bound and says why; a refused va
   assert.ok(consoleErrors.every((e) => /status of 422/.test(e)), consoleErrors.join('\n'));
   consoleErrors.length = 0;
 });
+
+test('the where-it-works map colours each cell by the server\'s outcome, names it under the pointer, adds a start on a click and fades after an edit', async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await page.selectOption('#map-grid', '10');
+  await page.click('#btn-map');
+  await page.getByTestId('map-layer').waitFor({ timeout: 60000 });
+  const text = await page.getByTestId('map-status').textContent();
+  const shown = /where it works \(10 × 10\): (\d+) succeed, (\d+) fail/.exec(text);
+  assert.ok(shown, text);
+  // the server's own result for that job, fetched apart from the page's drawing
+  const doc = await page.evaluate(async () => (await fetch(document.getElementById('map-status').dataset.job + '/result')).json());
+  assert.equal(Number(shown[1]), doc.counts.success);
+  assert.equal(Number(shown[2]), doc.counts.failed);
+  const n = doc.grid.n;
+  // a success whose mirror image across the middle row is not one, so a flipped layer shows
+  const index = doc.cells.findIndex((c, k) => c.status === 'success'
+    && doc.cells[(n - 1 - Math.floor(k / n)) * n + (k % n)].status !== 'success');
+  assert.ok(index >= 0, 'paper-fig has a success cell whose mirror cell is not one');
+  const row = Math.floor(index / n), col = index % n;
+  // the layer's pixel for that cell is green (the image's rows run down, the arena's y up)
+  const pixel = await page.evaluate(async ([x, y]) => {
+    const img = new Image();
+    img.src = document.querySelector('[data-testid="map-layer"]').getAttribute('href');
+    await img.decode();
+    const c = document.createElement('canvas'); c.width = img.width; c.height = img.height;
+    const ctx = c.getContext('2d'); ctx.drawImage(img, 0, 0);
+    return Array.from(ctx.getImageData(x, y, 1, 1).data);
+  }, [col, n - 1 - row]);
+  assert.ok(pixel[1] > pixel[0] && pixel[1] > pixel[2] && pixel[3] > 0, `pixel ${pixel}`);
+  // the pointer over the cell's centre names it; a click adds a start there
+  const box = await page.getByTestId('map-layer').boundingBox();
+  const at = { x: box.x + (col + 0.5) / n * box.width, y: box.y + (n - 1 - row + 0.5) / n * box.height };
+  await page.mouse.move(at.x, at.y);
+  await page.waitForFunction((k) => document.getElementById('arena-readout').textContent.includes(`cell ${k}: success`), index);
+  const before = (await scenario(page)).starts.length;
+  await page.mouse.click(at.x, at.y);
+  await page.waitForFunction((k) => window.__funnelras.getScenario().starts.length === k, before + 1);
+  const added = (await scenario(page)).starts[before];
+  for (const [k, i] of [[0, col], [1, row]]) {
+    const centre = doc.grid.lower[k] + (i + 0.5) * (doc.grid.upper[k] - doc.grid.lower[k]) / n;
+    assert.ok(Math.abs(added[k] - centre) < 1e-6, `start ${added} against the cell centre ${centre}`);
+  }
+  await page.screenshot({ path: path.join(OUT, 'ui-map-layer.png') });
+  // an edit that changes what the map answers (wall-1 moved right: it stands on the floor)
+  // fades it and says so
+  const ob = await centerOf(page, 'obstacle-0');
+  await drag(page, ob, { x: ob.x + 30, y: ob.y + 20 });
+  await page.waitForFunction(() => document.querySelector('[data-testid="map-layer"]').classList.contains('stale'));
+  assert.match(await page.getByTestId('map-status').textContent(), /of an earlier design/);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});

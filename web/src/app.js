@@ -1,8 +1,8 @@
 // FunnelRAS studio: wires the modules to the page and starts. State (state.js), synthesis
 // requests (scheduler.js) and their answers (results.js), edits and undo/redo (history.js),
 // persistence and share links (persistence.js), the panels (panels/), playback, tabs,
-// import/export (io.js), arena tools (tools.js), keyboard shortcuts (keys.js) and the views
-// pane's size (pane.js).
+// import/export (io.js), arena tools (tools.js), keyboard shortcuts (keys.js), the views
+// pane's size (pane.js) and the where-it-works map (map-layer.js).
 import { state } from './state.js';
 import { $ } from './util.js';
 import { arena, createViews, presetTube } from './views.js';
@@ -20,12 +20,14 @@ import { addAt, addPolygon, deleteSelection, deleteVertex, setTool, snapValue } 
 import { setNote } from './note.js';
 import { wireKeys } from './keys.js';
 import { wirePane } from './pane.js';
+import { mapHooks, wireMap } from './map-layer.js';
 
 createViews({
   getScenario: () => state.scenario, getSelection: () => state.selection, beginEdit, liveEdit, endEdit, select,
   addAt, addPolygon, deleteVertex, snapValue, snapPoint: (p) => [snapValue(p[0]), snapValue(p[1])],
-  readout: (text) => { $('arena-readout').textContent = text; }, note: setNote,
+  readout: (text) => { $('arena-readout').textContent = text; }, note: setNote, ...mapHooks,
 });
+wireMap(() => arena.render());
 
 wireKeys();
 document.querySelectorAll('[data-tool]').forEach((b) => b.addEventListener('click', () => setTool(b.dataset.tool)));

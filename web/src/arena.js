@@ -18,7 +18,7 @@ function el(name, attrs = {}, parent = null) {
 export class Arena {
   // hooks: { getScenario, getSelection, beginEdit(), liveEdit(mutator), endEdit(), select(sel),
   //   addAt(tool, p), addPolygon(vertices), deleteVertex(sel, j), snapValue(v), snapPoint(p),
-  //   readout(text), note(text) }
+  //   readout(text), note(text), getMap(), mapText(p), mapClick(p) (map-layer.js) }
   constructor(svg, hooks) {
     this.svg = svg;
     this.h = hooks;
@@ -77,6 +77,12 @@ export class Arena {
     const S = this.camera.s;
     const g = el('g', {}, svg);
     el('rect', { class: 'a-space', x: this.X(lo[0]), y: this.Y(hi[1]), width: S * (hi[0] - lo[0]), height: S * (hi[1] - lo[1]) }, g);
+    const map = this.h.getMap ? this.h.getMap() : null;
+    if (map) {
+      el('image', { href: map.image, class: 'a-map' + (map.stale ? ' stale' : ''), x: this.X(map.lower[0]), y: this.Y(map.upper[1]),
+        width: S * (map.upper[0] - map.lower[0]), height: S * (map.upper[1] - map.lower[1]), preserveAspectRatio: 'none',
+        'data-testid': 'map-layer' }, g);
+    }
     this.drawGrid(g, lo, hi, r);
     el('rect', { class: 'a-space', x: this.X(lo[0]), y: this.Y(hi[1]), width: S * (hi[0] - lo[0]),
       height: S * (hi[1] - lo[1]), fill: 'none', style: 'fill:none' }, g);
@@ -286,7 +292,8 @@ export class Arena {
     }
     const d = this.drag;
     if (!d || e.pointerId !== d.id) {
-      this.h.readout(this.pointText(p));
+      const cell = this.h.getMap && this.h.getMap() ? this.h.mapText(p) : '';
+      this.h.readout(cell ? `${this.pointText(p)} · ${cell}` : this.pointText(p));
       if (this.draft) { this.hover = p; this.render(); }
       return;
     }
@@ -367,6 +374,11 @@ export class Arena {
       this.svg.classList.remove('panning');
       if (this.svg.hasPointerCapture(e.pointerId)) this.svg.releasePointerCapture(e.pointerId);
       if (!gs.moved && gs.kind === 'tool') this.toolClick(gs.at, [gs.x0, gs.y0]);
+      // a click on the where-it-works map (empty space, not a pan) adds a start in that cell
+      if (!gs.moved && gs.kind === 'pan' && e.button === 0 && this.h.getMap) {
+        const map = this.h.getMap();
+        if (map && !map.stale) this.h.mapClick(gs.at);
+      }
       return;
     }
     const d = this.drag;

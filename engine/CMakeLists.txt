@@ -20,6 +20,8 @@ add_library(funnelras_engine
   src/verify.cpp
   src/clearance.cpp
   src/thinning.cpp
+  src/robustness.cpp
+  src/statistics.cpp
 )
 add_library(funnelras::engine ALIAS funnelras_engine)
 target_include_directories(funnelras_engine

@@ -3,7 +3,6 @@
 // file byte for byte, and merges that cannot be made refused with a message naming why.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <filesystem>
@@ -27,14 +26,7 @@ using http_test::WriteText;
 
 const std::string kPaperFig = std::string(FUNNELRAS_EXAMPLES_DIR) + "/paper-fig.json";
 
-// A directory of the running test's own (CTest runs the tests side by side).
-std::filesystem::path TempDir() {
-  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("funnelras-map-test-" + std::to_string(getpid()) + "-" + test->name());
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path TempDir() { return http_test::TestDir("funnelras-map-test"); }
 
 // A map (by default 6 × 6 of paper-fig) written to `name` in the temp directory; its text.
 std::string Map(const std::string& name, int threads, const std::string& shard = "0/1",

@@ -24,6 +24,9 @@ inline constexpr const char* kSentinel = "SENTINEL-OUTSIDE-WEB-DIR";
 std::string ReadText(const std::filesystem::path& path);
 /// Writes `text` to `path`, creating its directories.
 void WriteText(const std::filesystem::path& path, const std::string& text);
+/// A directory of the running test's own, <tmp>/<prefix>-<pid>-<test name>, created (CTest
+/// runs the tests side by side).
+std::filesystem::path TestDir(const std::string& prefix);
 /// examples/paper-fig.json as parsed JSON.
 nlohmann::json PaperFig();
 /// A result without its "timing" (wall-clock, the one part that differs between runs).

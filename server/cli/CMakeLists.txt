@@ -6,15 +6,19 @@ add_library(funnelras_cli STATIC
   app.cpp
   export_command.cpp
   input.cpp
+  interrupt.cpp
   map_command.cpp
   map_json.cpp
   map_sweep.cpp
   merge_command.cpp
   output.cpp
+  parallel_for.cpp
   progress.cpp
   run_summary.cpp
   serve_command.cpp
+  shard.cpp
   snapshot_command.cpp
+  sweep_file.cpp
   synthesize_command.cpp
   validators.cpp
 )

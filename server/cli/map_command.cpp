@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <csignal>
 #include <iostream>
 #include <limits>
 #include <ostream>
@@ -10,6 +9,7 @@
 
 #include "exit_codes.h"
 #include "input.h"
+#include "interrupt.h"
 #include "map_json.h"
 #include "map_sweep.h"
 #include "output.h"
@@ -19,58 +19,12 @@
 namespace funnelras::cli {
 namespace {
 
-// Set by SIGINT while a map runs; the sweep polls it (a lock-free atomic is safe in a handler).
-std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-
-extern "C" void OnInterrupt(int /*signal*/) { g_interrupted.store(true); }
-
-// Installs OnInterrupt for SIGINT while it lives, then puts back what was there.
-class InterruptGuard {
- public:
-  InterruptGuard() : previous_(std::signal(SIGINT, OnInterrupt)) { g_interrupted.store(false); }
-  ~InterruptGuard() { std::signal(SIGINT, previous_); }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  void (*previous_)(int);
-};
-
-// "a,b" as two whole numbers, or nothing.
-std::optional<std::pair<int, int>> ParsePair(const std::string& text, char separator) {
-  const std::size_t at = text.find(separator);
-  if (at == std::string::npos || at == 0 || at + 1 == text.size()) return std::nullopt;
-  const auto whole = [](const std::string& part) -> std::optional<int> {
-    if (part.empty() || part.size() > 9 || part.find_first_not_of("0123456789") != std::string::npos) {
-      return std::nullopt;
-    }
-    return std::stoi(part);
-  };
-  const auto a = whole(text.substr(0, at));
-  const auto b = whole(text.substr(at + 1));
-  if (!a || !b) return std::nullopt;
-  return std::pair{*a, *b};
-}
-
 CLI::Validator ComponentPair() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
         const auto pair = ParsePair(text, ',');
         if (!pair || pair->first == pair->second) {
           return "takes two different component indices \"i,j\" (from 0), got \"" + text + "\"";
-        }
-        return "";
-      },
-      "");
-}
-
-CLI::Validator ShardSpec() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        const auto pair = ParsePair(text, '/');
-        if (!pair || pair->second < 1 || pair->first >= pair->second) {
-          return "takes K/N with 0 <= K < N (K counts from 0), got \"" + text + "\"";
         }
         return "";
       },
@@ -143,15 +97,14 @@ int RunMap(const MapArgs& args, std::ostream& out, std::ostream& err) {
     return kExitUsage;
   }
   const MapGrid grid = MakeGrid(problem, args.grid, first, second);
-  const auto [shard_index, shard_count] = *ParsePair(args.shard, '/');
 
   const InterruptGuard guard;
   SweepOptions options;
   options.cell_budget = std::chrono::milliseconds(args.cell_budget_ms);
   options.threads = args.threads > 0 ? static_cast<unsigned>(args.threads)
                                      : std::max(1u, std::thread::hardware_concurrency());
-  options.shard = {shard_index, shard_count};
-  options.cancel = &g_interrupted;
+  options.shard = *ParseShard(args.shard);
+  options.cancel = &InterruptGuard::interrupted();
   Progress progress(err, "map", StandardErrorIsTerminal() && &err == &std::cerr);
   if (!args.quiet) {
     options.on_progress = [&progress](std::size_t done, std::size_t total) {

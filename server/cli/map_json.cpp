@@ -1,25 +1,10 @@
 #include "map_json.h"
 
-#include <cstdint>
-#include <cstdio>
-
 #include "funnelras/codec.h"
+#include "sweep_file.h"
 
 namespace funnelras::cli {
 namespace {
-
-// FNV-1a, 64 bits, of the scenario as the codec writes it: two shards of one map name the same
-// scenario, whatever the files' spelling.
-std::string Digest(const Scenario& scenario) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (const char c : codec::ScenarioToJson(scenario).dump()) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 0x100000001b3ULL;
-  }
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  return std::string("fnv1a64:") + text;
-}
 
 constexpr RunStatus kStatuses[] = {RunStatus::kSuccess, RunStatus::kFailed, RunStatus::kStopped,
                                    RunStatus::kRejected, RunStatus::kNotAttempted};
@@ -30,7 +15,7 @@ MapJson MapHeader(const Problem& problem, const MapGrid& grid, const SweepOption
   const Scenario& scenario = problem.scenario();
   MapJson header;
   header["format"] = codec::kMapFormat;
-  header["scenario"] = {{"name", scenario.name}, {"digest", Digest(scenario)}};
+  header["scenario"] = {{"name", scenario.name}, {"digest", ScenarioDigest(scenario)}};
   header["grid"] = {{"components", {grid.components[0], grid.components[1]}},
                     {"n", grid.n},
                     {"lower", {grid.lower[0], grid.lower[1]}},
@@ -65,16 +50,7 @@ std::string WriteMapJson(MapJson header, const std::vector<MapJson>& cells) {
     count = count.get<int>() + 1;
   }
   header["counts"] = counts;
-  // The header indented, then the cells one a line in place of its closing brace.
-  std::string text = header.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-  text.resize(text.size() - 2);  // "\n}"
-  text += ",\n  \"cells\": [";
-  for (std::size_t k = 0; k < cells.size(); ++k) {
-    text += k == 0 ? "\n    " : ",\n    ";
-    text += cells[k].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  }
-  text += cells.empty() ? "]\n}\n" : "\n  ]\n}\n";
-  return text;
+  return WriteSweepFile(header, "cells", cells);
 }
 
 }  // namespace funnelras::cli

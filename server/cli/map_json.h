@@ -12,10 +12,11 @@
 #include "funnelras/codec.h"
 #include "funnelras/problem.h"
 #include "map_sweep.h"
+#include "sweep_file.h"
 
 namespace funnelras::cli {
 
-using MapJson = nlohmann::ordered_json;
+using MapJson = SweepJson;
 
 /// The header of a map of `problem` over `grid`: format, scenario (name and a digest of its
 /// JSON), grid, base state (the first start) and the options that shape the cells; "shard"

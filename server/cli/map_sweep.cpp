@@ -1,12 +1,11 @@
 #include "map_sweep.h"
 
-#include <condition_variable>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 #include <utility>
 
+#include "funnelras/splitmix.h"
 #include "funnelras/synthesize.h"
+#include "parallel_for.h"
 
 namespace funnelras::cli {
 namespace {
@@ -76,10 +75,7 @@ MapGrid MakeGrid(const Problem& problem, int n, int first, int second) {
 }
 
 std::uint64_t CellSeed(std::uint64_t scenario_seed, std::size_t cell) {
-  std::uint64_t z = scenario_seed + 0x9e3779b97f4a7c15ULL * (static_cast<std::uint64_t>(cell) + 1);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
+  return SplitMixSeed(scenario_seed, static_cast<std::uint64_t>(cell));
 }
 
 std::vector<MapCell> Sweep(const Problem& problem, const MapGrid& grid,
@@ -89,40 +85,9 @@ std::vector<MapCell> Sweep(const Problem& problem, const MapGrid& grid,
     if (options.shard.Owns(cell)) owned.push_back(cell);
   }
   std::vector<MapCell> cells(owned.size());
-  const auto cancelled = [&options] {
-    return options.cancel != nullptr && options.cancel->load();
-  };
-  std::atomic<std::size_t> next{0};
-  std::mutex mutex;  // guards `done`; `changed` wakes the reporter when a worker ends a cell
-  std::condition_variable changed;
-  std::size_t done = 0;
-  unsigned working = options.threads == 0 ? 1 : options.threads;
-  const auto work = [&] {
-    for (std::size_t k = next++; k < owned.size() && !cancelled(); k = next++) {
-      cells[k] = SynthesizeCell(problem, grid, owned[k], options);
-      const std::lock_guard lock(mutex);
-      ++done;
-      changed.notify_one();
-    }
-    const std::lock_guard lock(mutex);
-    --working;
-    changed.notify_one();
-  };
-  {
-    std::vector<std::jthread> pool;
-    for (unsigned t = working; t > 0; --t) pool.emplace_back(work);
-    std::unique_lock lock(mutex);
-    while (working > 0) {
-      if (options.on_progress) {
-        const std::size_t now = done;
-        lock.unlock();
-        options.on_progress(now, owned.size());
-        lock.lock();
-      }
-      changed.wait_for(lock, options.progress_period);
-    }
-  }  // the pool joins here
-  if (options.on_progress) options.on_progress(done, owned.size());
+  ParallelFor(owned.size(), options, [&](std::size_t k) {
+    cells[k] = SynthesizeCell(problem, grid, owned[k], options);
+  });
   return cells;
 }
 

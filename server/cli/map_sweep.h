@@ -13,6 +13,8 @@
 
 #include "funnelras/problem.h"
 #include "funnelras/run_result.h"
+#include "parallel_for.h"
+#include "shard.h"
 
 namespace funnelras::cli {
 
@@ -35,16 +37,6 @@ struct MapGrid {
 /// @pre n >= 1, both components distinct and below the model's constrained_size().
 MapGrid MakeGrid(const Problem& problem, int n, int first, int second);
 
-/// Which cells one machine computes: cells c with c mod count == index (index from 0). A
-/// stride rather than blocks, so each shard gets its share of the hard cells.
-struct Shard {
-  int index = 0;
-  int count = 1;
-  bool Owns(std::size_t cell) const {
-    return cell % static_cast<std::size_t>(count) == static_cast<std::size_t>(index);
-  }
-};
-
 /// One cell's outcome, compact: no trajectory, no controller.
 struct MapCell {
   RunStatus status = RunStatus::kNotAttempted;
@@ -55,18 +47,12 @@ struct MapCell {
   std::string reason;               // why a rejected start was rejected
 };
 
-struct SweepOptions {
+/// The pool (its threads, the cancel flag, progress) and the cells' own settings. A cancel
+/// stops the sweep: the cell in progress and the later ones come back kNotAttempted.
+struct SweepOptions : PoolOptions {
   /// Each cell's own bound (SynthesisOptions::run_budget): a cell it stops is kStopped.
   std::chrono::milliseconds cell_budget{250};
-  unsigned threads = 1;
-  Shard shard;
-  /// Stops the sweep when it turns true: the cell in progress and the later ones come back
-  /// kNotAttempted (what is done is kept).
-  const std::atomic<bool>* cancel = nullptr;
-  /// Called from the calling thread, every `progress_period` and once at the end, with the
-  /// cells done and the cells to do.
-  std::function<void(std::size_t done, std::size_t total)> on_progress;
-  std::chrono::milliseconds progress_period{100};
+  Shard shard;  // which cells: c with c mod count == index
 };
 
 /// The seed of cell `cell`'s synthesis: splitmix64 of the scenario's seed and the index.

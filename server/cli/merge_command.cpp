@@ -8,6 +8,7 @@
 #include "input.h"
 #include "map_json.h"
 #include "output.h"
+#include "shard.h"
 
 namespace funnelras::cli {
 namespace {
@@ -24,10 +25,6 @@ struct ShardFile {
 struct MergeError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-
-std::string ShardName(int index, int count) {
-  return std::to_string(index) + "/" + std::to_string(count);
-}
 
 ShardFile ReadShard(const std::string& path) {
   std::string error;

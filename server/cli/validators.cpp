@@ -7,6 +7,8 @@
 #include <limits>
 #include <system_error>
 
+#include "run_summary.h"
+
 namespace funnelras::cli {
 
 CLI::Validator WholeNumber(std::int64_t min, std::int64_t max) {
@@ -29,15 +31,54 @@ CLI::Validator WholeNumber(std::int64_t min, std::int64_t max) {
       "");
 }
 
+std::optional<std::pair<int, int>> ParsePair(const std::string& text, char separator) {
+  const std::size_t at = text.find(separator);
+  if (at == std::string::npos || at == 0 || at + 1 == text.size()) return std::nullopt;
+  const auto whole = [](const std::string& part) -> std::optional<int> {
+    if (part.empty() || part.size() > 9 || part.find_first_not_of("0123456789") != std::string::npos) {
+      return std::nullopt;
+    }
+    return std::stoi(part);
+  };
+  const auto a = whole(text.substr(0, at));
+  const auto b = whole(text.substr(at + 1));
+  if (!a || !b) return std::nullopt;
+  return std::pair{*a, *b};
+}
+
+namespace {
+
+// The whole of `text` as a finite number, or nothing.
+std::optional<double> FiniteNumber(const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || errno != 0 || !std::isfinite(value)) {
+    return std::nullopt;
+  }
+  return value;
+}
+
+}  // namespace
+
 CLI::Validator PositiveNumber() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        errno = 0;
-        char* end = nullptr;
-        const double value = std::strtod(text.c_str(), &end);
-        if (text.empty() || end != text.c_str() + text.size() || errno != 0 ||
-            !std::isfinite(value) || !(value > 0.0)) {
-          return "takes a positive number, got \"" + text + "\"";
+        const std::optional<double> value = FiniteNumber(text);
+        if (!value || !(*value > 0.0)) return "takes a positive number, got \"" + text + "\"";
+        return "";
+      },
+      "");
+}
+
+CLI::Validator NonNegativeNumber(std::optional<double> below) {
+  return CLI::Validator(
+      [below](std::string& text) -> std::string {
+        const std::optional<double> value = FiniteNumber(text);
+        if (!value || !(*value >= 0.0) || (below && !(*value < *below))) {
+          std::string range = "a number of at least 0";
+          if (below) range += " and below " + Short(*below);
+          return "takes " + range + ", got \"" + text + "\"";
         }
         return "";
       },

@@ -61,9 +61,10 @@ if(FUNNELRAS_BUILD_SERVER)
   endif()
 
   funnelras_add_test(server_tests
-    SOURCES server_test.cpp connection_test.cpp stream_test.cpp map_test.cpp server_util.cpp
+    SOURCES server_test.cpp connection_test.cpp stream_test.cpp map_test.cpp robustness_test.cpp
+            server_util.cpp
     LIBS funnelras::cli)
-  # map_test.cpp drives the map and merge subcommands through their headers.
+  # map_test.cpp and robustness_test.cpp drive their subcommands through their headers.
   target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/cli)
   # The contract test checks answers against the OpenAPI document's schemas with a real JSON
   # Schema 2020-12 validator: tests/validate_json.py on Debian's python3 and python3-jsonschema

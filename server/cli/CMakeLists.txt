@@ -1,4 +1,5 @@
-# The command-line tool: funnelras synthesize | serve | snapshot | export | map | merge, one CLI11 parser (app.cpp)
+# The command-line tool: funnelras synthesize | serve | snapshot | export | map | merge |
+# robustness, one CLI11 parser (app.cpp)
 # and a file per subcommand. The subcommands are a library so the tests can run them in
 # process; main.cpp only calls Main().
 find_package(CLI11 REQUIRED)
@@ -14,6 +15,9 @@ add_library(funnelras_cli STATIC
   output.cpp
   parallel_for.cpp
   progress.cpp
+  robustness_command.cpp
+  robustness_json.cpp
+  robustness_study.cpp
   run_summary.cpp
   serve_command.cpp
   shard.cpp

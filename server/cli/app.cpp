@@ -10,6 +10,7 @@
 #include "funnelras/version.h"
 #include "map_command.h"
 #include "merge_command.h"
+#include "robustness_command.h"
 #include "serve_command.h"
 #include "snapshot_command.h"
 #include "synthesize_command.h"
@@ -57,22 +58,24 @@ int Run(int argc, const char* const* argv) {
   ExportArgs export_args;
   MapArgs map;
   MergeArgs merge;
+  RobustnessArgs robustness;
   CLI::App& synthesize_command = AddSynthesizeCommand(app, &synthesize);
   CLI::App& serve_command = AddServeCommand(app, &serve);
   CLI::App& snapshot_command = AddSnapshotCommand(app, &snapshot);
   CLI::App& export_command = AddExportCommand(app, &export_args);
   CLI::App& map_command = AddMapCommand(app, &map);
   CLI::App& merge_command = AddMergeCommand(app, &merge);
+  CLI::App& robustness_command = AddRobustnessCommand(app, &robustness);
   for (CLI::App* command : {&synthesize_command, &serve_command, &snapshot_command,
-                            &export_command, &map_command, &merge_command}) {
+                            &export_command, &map_command, &merge_command,
+                            &robustness_command}) {
     command->allow_extras(!command->get_prefix_command());
   }
   app.footer(
       "funnelras SUBCOMMAND --help lists the subcommand's flags.\n"
       "Exit status: 0 done; 1 a run failed or was rejected (synthesize, export), the server could not\n"
-      "start (serve), interrupted (map); 2 bad arguments or unusable input; 3 not in this build, or\n"
-      "the port is taken (serve); 4 no GL context"
-      " or drawing failed (snapshot).\n");
+      "start (serve), interrupted (map, robustness); 2 bad arguments or unusable input; 3 not in\n"
+      "this build, or the port is taken (serve); 4 no GL context or drawing failed (snapshot).\n");
 
   try {
     app.parse(argc, argv);
@@ -95,6 +98,7 @@ int Run(int argc, const char* const* argv) {
   if (export_command) return RunExport(export_args, std::cout, std::cerr);
   if (map_command) return RunMap(map, std::cout, std::cerr);
   if (merge_command) return RunMerge(merge, std::cout, std::cerr);
+  if (robustness_command) return RunRobustness(robustness, std::cout, std::cerr);
   std::cerr << app.help();
   return kExitUsage;
 }

@@ -6,19 +6,35 @@
 
 #include "exit_codes.h"
 #include "input.h"
+#include "funnelras/codec.h"
 #include "map_json.h"
 #include "output.h"
+#include "robustness_json.h"
 #include "shard.h"
 
 namespace funnelras::cli {
 namespace {
 
+// The formats merge joins, and the array each holds its items in.
+struct Format {
+  const char* name;
+  const char* items;
+  /// The header keys that must agree between the shards of one file.
+  std::vector<const char*> same;
+};
+
+const Format kFormats[] = {
+    {codec::kMapFormat, "cells", {"scenario", "grid", "base_state", "options"}},
+    {kRobustnessFormat, "runs", {"scenario", "controller", "study", "starts"}},
+};
+
 struct ShardFile {
   std::string path;
-  MapJson header;  // without "shard", "counts" and "cells"
+  const Format* format = nullptr;
+  SweepJson header;  // without "shard", "counts" and the items
   int index = 0;
   int count = 1;
-  std::vector<MapJson> cells;
+  std::vector<SweepJson> items;
 };
 
 // A merge that cannot be made, with the message saying which file and field.
@@ -34,25 +50,31 @@ ShardFile ReadShard(const std::string& path) {
   shard.path = path;
   const std::string source = SourceName(path);
   try {
-    shard.header = MapJson::parse(*text);
-  } catch (const MapJson::parse_error& e) {
+    shard.header = SweepJson::parse(*text);
+  } catch (const SweepJson::parse_error& e) {
     throw MergeError(source + ": not JSON: " + e.what());
   }
-  MapJson& header = shard.header;
-  if (!header.is_object() || header.value("format", "") != std::string(codec::kMapFormat)) {
-    throw MergeError(source + ": /format: needs \"" + codec::kMapFormat + "\"");
+  SweepJson& header = shard.header;
+  const std::string format = header.is_object() ? header.value("format", "") : "";
+  for (const Format& known : kFormats) {
+    if (format == known.name) shard.format = &known;
   }
-  if (!header.contains("cells") || !header["cells"].is_array()) {
-    throw MergeError(source + ": /cells: needs an array");
+  if (shard.format == nullptr) {
+    throw MergeError(source + ": /format: needs \"" + codec::kMapFormat + "\" or \"" +
+                     kRobustnessFormat + "\"");
   }
-  for (MapJson& cell : header["cells"]) {
-    if (!cell.is_object() || !cell.contains("status") || !cell["status"].is_string()) {
-      throw MergeError(source + ": /cells: each cell needs a \"status\"");
+  const std::string items = shard.format->items;
+  if (!header.contains(items) || !header[items].is_array()) {
+    throw MergeError(source + ": /" + items + ": needs an array");
+  }
+  for (SweepJson& item : header[items]) {
+    if (!item.is_object() || !item.contains("status") || !item["status"].is_string()) {
+      throw MergeError(source + ": /" + items + ": each needs a \"status\"");
     }
-    shard.cells.push_back(std::move(cell));
+    shard.items.push_back(std::move(item));
   }
   if (header.contains("shard")) {
-    const MapJson& s = header["shard"];
+    const SweepJson& s = header["shard"];
     if (!s.is_object() || !s.contains("index") || !s.contains("count") ||
         !s["index"].is_number_integer() || !s["count"].is_number_integer() ||
         s["count"].get<int>() < 1 || s["index"].get<int>() < 0 ||
@@ -62,29 +84,32 @@ ShardFile ReadShard(const std::string& path) {
     shard.index = s["index"].get<int>();
     shard.count = s["count"].get<int>();
   }
-  for (const char* key : {"shard", "counts", "cells"}) header.erase(key);
+  for (const std::string key : {"shard", "counts", items.c_str()}) header.erase(key);
+  // A shard's summaries are of its own runs; the merge makes them again from all the runs.
+  if (header.contains("starts") && header["starts"].is_array()) {
+    for (SweepJson& start : header["starts"]) {
+      if (start.is_object()) start.erase("summary");
+    }
+  }
   return shard;
 }
 
-std::size_t GridCells(const ShardFile& shard) {
-  const MapJson n = shard.header.value("grid", MapJson::object()).value("n", MapJson());
-  if (!n.is_number_integer() || n.get<int>() < 1) {
-    throw MergeError(SourceName(shard.path) + ": /grid/n: needs a whole number of at least 1");
-  }
-  return static_cast<std::size_t>(n.get<int>()) * static_cast<std::size_t>(n.get<int>());
-}
-
-// The cells of the whole map, each from the shard that owns it, after checking that the shards
-// make one map.
-std::vector<MapJson> Join(const std::vector<ShardFile>& shards) {
+// The shards by index, after checking that they make one file: one format, the same header,
+// one count, each shard once, none missing.
+std::map<int, const ShardFile*> Check(const std::vector<ShardFile>& shards) {
   const ShardFile& first = shards.front();
   std::map<int, const ShardFile*> by_index;
   for (const ShardFile& shard : shards) {
     const std::string source = SourceName(shard.path);
-    for (const char* key : {"scenario", "grid", "base_state", "options"}) {
-      if (shard.header.value(key, MapJson()) != first.header.value(key, MapJson())) {
+    if (shard.format != first.format) {
+      throw MergeError(source + ": /format: " + shard.format->name + ", but " +
+                       SourceName(first.path) + " is " + first.format->name);
+    }
+    for (const char* key : first.format->same) {
+      if (shard.header.value(key, SweepJson()) != first.header.value(key, SweepJson())) {
         throw MergeError(source + ": /" + key + " differs from " + SourceName(first.path) +
-                         "'s: not a shard of the same map");
+                         "'s: not a shard of the same " +
+                         (first.format == &kFormats[0] ? "map" : "study"));
       }
     }
     if (shard.count != first.count) {
@@ -102,40 +127,111 @@ std::vector<MapJson> Join(const std::vector<ShardFile>& shards) {
     if (!by_index.contains(k)) missing += (missing.empty() ? "" : ", ") + ShardName(k, first.count);
   }
   if (!missing.empty()) throw MergeError("missing shards: " + missing);
-
-  const std::size_t total = GridCells(first);
-  const std::size_t count = static_cast<std::size_t>(first.count);
-  for (const ShardFile& shard : shards) {
-    const std::size_t index = static_cast<std::size_t>(shard.index);
-    const std::size_t owned = total / count + (index < total % count ? 1 : 0);
-    if (shard.cells.size() != owned) {
-      throw MergeError(SourceName(shard.path) + ": /cells: shard " +
-                       ShardName(shard.index, shard.count) + " holds " + std::to_string(owned) +
-                       " cells, got " + std::to_string(shard.cells.size()));
-    }
-  }
-  std::vector<MapJson> cells;
-  cells.reserve(total);
-  for (std::size_t c = 0; c < total; ++c) {
-    cells.push_back(by_index.at(static_cast<int>(c % count))->cells[c / count]);
-  }
-  return cells;
+  return by_index;
 }
 
+void CheckShare(const ShardFile& shard, std::size_t owned) {
+  if (shard.items.size() != owned) {
+    throw MergeError(SourceName(shard.path) + ": /" + shard.format->items + ": shard " +
+                     ShardName(shard.index, shard.count) + " holds " + std::to_string(owned) +
+                     ", got " + std::to_string(shard.items.size()));
+  }
+}
+
+// A whole number at `key` of `json` of at least `min`, or the error naming `where`.
+std::size_t Whole(const SweepJson& json, const char* key, int min, const std::string& where) {
+  const SweepJson value = json.is_object() ? json.value(key, SweepJson()) : SweepJson();
+  if (!value.is_number_integer() || value.get<long long>() < min) {
+    throw MergeError(where + ": needs a whole number of at least " + std::to_string(min));
+  }
+  return static_cast<std::size_t>(value.get<long long>());
+}
+
+// The map: every cell from the shard that owns it.
+std::string JoinMap(const std::vector<ShardFile>& shards) {
+  const std::map<int, const ShardFile*> by_index = Check(shards);
+  const ShardFile& first = shards.front();
+  const std::size_t n = Whole(first.header.value("grid", SweepJson::object()), "n", 1,
+                              SourceName(first.path) + ": /grid/n");
+  const std::size_t total = n * n;
+  for (const ShardFile& shard : shards) CheckShare(shard, Shard{shard.index, shard.count}.Share(total));
+  const auto count = static_cast<std::size_t>(first.count);
+  std::vector<SweepJson> cells;
+  cells.reserve(total);
+  for (std::size_t c = 0; c < total; ++c) {
+    cells.push_back(by_index.at(static_cast<int>(c % count))->items[c / count]);
+  }
+  return WriteMapJson(first.header, cells);
+}
+
+// The study: every run of every tested start from the shard that owns it, in (start, run)
+// order, each where its own "start" and "run" say.
+std::string JoinRobustness(const std::vector<ShardFile>& shards) {
+  Check(shards);
+  const ShardFile& first = shards.front();
+  const std::string source = SourceName(first.path);
+  const std::size_t runs =
+      Whole(first.header.value("study", SweepJson::object()), "runs", 1, source + ": /study/runs");
+  const SweepJson starts = first.header.value("starts", SweepJson());
+  if (!starts.is_array()) throw MergeError(source + ": /starts: needs an array");
+  std::vector<SweepJson> entries;
+  std::vector<std::size_t> tested;
+  for (const SweepJson& entry : starts) {
+    if (!entry.is_object()) throw MergeError(source + ": /starts: needs objects");
+    if (!entry.contains("skipped")) tested.push_back(entries.size());
+    entries.push_back(entry);
+  }
+  std::map<std::pair<std::size_t, std::size_t>, const SweepJson*> found;  // (start, run)
+  for (const ShardFile& shard : shards) {
+    const Shard owner{shard.index, shard.count};
+    for (std::size_t k = 0; k < shard.items.size(); ++k) {
+      const std::string where = SourceName(shard.path) + ": /runs/" + std::to_string(k);
+      const SweepJson& run = shard.items[k];
+      const std::size_t s = Whole(run, "start", 0, where + "/start");
+      const std::size_t r = Whole(run, "run", 0, where + "/run");
+      if (s >= entries.size() || entries[s].contains("skipped") || r >= runs) {
+        throw MergeError(where + ": not a run of this study");
+      }
+      if (!owner.Owns(s * runs + r)) {
+        throw MergeError(where + ": run " + std::to_string(r) + " of start " + std::to_string(s) +
+                         " is not shard " + ShardName(shard.index, shard.count) + "'s");
+      }
+      if (!found.emplace(std::pair{s, r}, &run).second) {
+        throw MergeError(where + ": run " + std::to_string(r) + " of start " + std::to_string(s) +
+                         " is there twice");
+      }
+    }
+  }
+  std::vector<SweepJson> all;
+  all.reserve(found.size());
+  for (const std::size_t s : tested) {
+    for (std::size_t r = 0; r < runs; ++r) {
+      const auto it = found.find({s, r});
+      if (it == found.end()) {
+        throw MergeError("missing run " + std::to_string(r) + " of start " + std::to_string(s) +
+                         " (shard " + ShardName(static_cast<int>((s * runs + r) % static_cast<std::size_t>(first.count)), first.count) +
+                         " cut short?)");
+      }
+      all.push_back(*it->second);
+    }
+  }
+  return WriteRobustnessJson(first.header, entries, all);
+}
 }  // namespace
 
 CLI::App& AddMergeCommand(CLI::App& app, MergeArgs* args) {
   CLI::App& command =
-      *app.add_subcommand("merge", "Join the shards of a map (map --shard K/N) into one map.");
+      *app.add_subcommand("merge", "Join the shards of a map or a robustness study (--shard K/N) into one file.");
   command.add_option("SHARD", args->shard_paths, "the shard files, in any order")
-      ->type_name("MAP.json")
+      ->type_name("FILE.json")
       ->required();
-  command.add_option("-o,--output", args->output_path, "write the map here")
-      ->type_name("MAP.json");
+  command.add_option("-o,--output", args->output_path, "write the merged file here")
+      ->type_name("FILE.json");
   command.footer(
-      "The merged map is byte-equal to the one an unsharded run writes. Shards of different\n"
-      "scenarios, grids or options, a shard given twice and a missing shard are errors.\n"
-      "Exit status: 0 written, 2 the files do not make one map.\n");
+      "The merged file is byte-equal to the one an unsharded run writes. Shards of different\n"
+      "formats, scenarios, grids, studies or options, a shard given twice and a missing shard\n"
+      "are errors.\n"
+      "Exit status: 0 written, 2 the files do not make one file.\n");
   return command;
 }
 
@@ -143,11 +239,9 @@ int RunMerge(const MergeArgs& args, std::ostream& out, std::ostream& err) {
   try {
     std::vector<ShardFile> shards;
     for (const std::string& path : args.shard_paths) shards.push_back(ReadShard(path));
-    const std::vector<MapJson> cells = Join(shards);
-    if (!WriteOutput(args.output_path, WriteMapJson(shards.front().header, cells), out, err)) {
-      return kExitUsage;
-    }
-    return kExitOk;
+    const std::string text = shards.front().format == &kFormats[0] ? JoinMap(shards)
+                                                                   : JoinRobustness(shards);
+    return WriteOutput(args.output_path, text, out, err) ? kExitOk : kExitUsage;
   } catch (const MergeError& e) {
     err << "funnelras merge: " << e.what() << "\n";
     return kExitUsage;

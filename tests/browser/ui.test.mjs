@@ -741,43 +741,7 @@ test('a damaged view part of a share link is ignored with a warning naming it; t
   assert.deepEqual(consoleErrors, []);
 });
 
-test("the ρ∞ slider stops below this arena's bound and says why; a refused value offers its fix in one click", async () => {
-  const page = await openPage();
-  await freshPaperFig(page);
-  await openParamGroup(page, 'funnel');
-  // paper-fig's target bounds ρ∞ below 0.25 / 4.25 = 0.0588 (POST /api/v1/bounds): the
-  // slider's right end is 0.058, not the table's 0.2
-  await page.waitForFunction(() => window.__funnelras.arenaBounds !== null);
-  const slider = page.locator('[data-param="funnel.rho_inf"] input[type=range]');
-  await page.waitForFunction(() => document.querySelector('[data-param="funnel.rho_inf"] input[type=range]').dataset.max === '0.058');
-  assert.match(await slider.getAttribute('title'), /stops it at 0\.058: it must stay below 0\.05882, because the funnel must end inside the target/);
-  await slider.focus();
-  await page.keyboard.press('End');
-  await settled(page);
-  assert.equal((await scenario(page)).params.funnel.rho_inf, 0.058);
-  assert.equal(await page.locator('[data-error-for="/params/funnel/rho_inf"]').textContent(), '');
-  // typed past the bound: refused, with the fix as a button; one click applies it, undoably
-  await page.fill('#p-funnel-rho_inf', '0.2');
-  await page.press('#p-funnel-rho_inf', 'Enter');
-  const fix = page.locator('[data-error-for="/params/funnel/rho_inf"] button.fix');
-  await fix.waitFor();
-  assert.equal(await fix.textContent(), 'set ρ∞ = 0.058');
-  assert.match(await page.locator('[data-error-for="/params/funnel/rho_inf"] .msg').textContent(), /^ρ∞ = 0\.2 cannot work here: it must be below 0\.05882/);
-  await page.screenshot({ path: path.join(OUT, 'param-fix.png') });
-  await fix.click();
-  await settled(page);
-  assert.equal((await scenario(page)).params.funnel.rho_inf, 0.058);
-  assert.equal(await page.locator('[data-error-for="/params/funnel/rho_inf"]').textContent(), '');
-  assert.ok(await page.locator('[data-testid^="traj-"]').count() > 0);
-  await page.click('#btn-undo');
-  await settled(page);
-  assert.equal((await scenario(page)).params.funnel.rho_inf, 0.2);
-  await page.close();
-  // the refused design's answers (422) are the only errors the page logged
-  assert.ok(consoleErrors.every((e) => /status of 422/.test(e)), consoleErrors.join('\n'));
-  consoleErrors.length = 0;
-});
-
+// (before the ρ∞ test, which leaves a refused design saved in the browser)
 test('the where-it-works map colours each cell by the server\'s outcome, names it under the pointer, adds a start on a click and fades after an edit', async () => {
   const page = await openPage();
   await freshPaperFig(page);
@@ -829,4 +793,41 @@ test('the where-it-works map colours each cell by the server\'s outcome, names i
   assert.match(await page.getByTestId('map-status').textContent(), /of an earlier design/);
   await page.close();
   assert.deepEqual(consoleErrors, []);
+});
+
+test("the ρ∞ slider stops below this arena's bound and says why; a refused value offers its fix in one click", async () => {
+  const page = await openPage();
+  await freshPaperFig(page);
+  await openParamGroup(page, 'funnel');
+  // paper-fig's target bounds ρ∞ below 0.25 / 4.25 = 0.0588 (POST /api/v1/bounds): the
+  // slider's right end is 0.058, not the table's 0.2
+  await page.waitForFunction(() => window.__funnelras.arenaBounds !== null);
+  const slider = page.locator('[data-param="funnel.rho_inf"] input[type=range]');
+  await page.waitForFunction(() => document.querySelector('[data-param="funnel.rho_inf"] input[type=range]').dataset.max === '0.058');
+  assert.match(await slider.getAttribute('title'), /stops it at 0\.058: it must stay below 0\.05882, because the funnel must end inside the target/);
+  await slider.focus();
+  await page.keyboard.press('End');
+  await settled(page);
+  assert.equal((await scenario(page)).params.funnel.rho_inf, 0.058);
+  assert.equal(await page.locator('[data-error-for="/params/funnel/rho_inf"]').textContent(), '');
+  // typed past the bound: refused, with the fix as a button; one click applies it, undoably
+  await page.fill('#p-funnel-rho_inf', '0.2');
+  await page.press('#p-funnel-rho_inf', 'Enter');
+  const fix = page.locator('[data-error-for="/params/funnel/rho_inf"] button.fix');
+  await fix.waitFor();
+  assert.equal(await fix.textContent(), 'set ρ∞ = 0.058');
+  assert.match(await page.locator('[data-error-for="/params/funnel/rho_inf"] .msg').textContent(), /^ρ∞ = 0\.2 cannot work here: it must be below 0\.05882/);
+  await page.screenshot({ path: path.join(OUT, 'param-fix.png') });
+  await fix.click();
+  await settled(page);
+  assert.equal((await scenario(page)).params.funnel.rho_inf, 0.058);
+  assert.equal(await page.locator('[data-error-for="/params/funnel/rho_inf"]').textContent(), '');
+  assert.ok(await page.locator('[data-testid^="traj-"]').count() > 0);
+  await page.click('#btn-undo');
+  await settled(page);
+  assert.equal((await scenario(page)).params.funnel.rho_inf, 0.2);
+  await page.close();
+  // the refused design's answers (422) are the only errors the page logged
+  assert.ok(consoleErrors.every((e) => /status of 422/.test(e)), consoleErrors.join('\n'));
+  consoleErrors.length = 0;
 });

@@ -775,7 +775,7 @@ test('the where-it-works map colours each cell by the server\'s outcome, names i
   const box = await page.getByTestId('map-layer').boundingBox();
   const at = { x: box.x + (col + 0.5) / n * box.width, y: box.y + (n - 1 - row + 0.5) / n * box.height };
   await page.mouse.move(at.x, at.y);
-  await page.waitForFunction((k) => document.getElementById('arena-readout').textContent.includes(`cell ${k}: success`), index);
+  await page.waitForFunction((k) => document.getElementById('arena-readout').textContent.includes(`cell ${k}: success with `), index);
   const before = (await scenario(page)).starts.length;
   await page.mouse.click(at.x, at.y);
   await page.waitForFunction((k) => window.__funnelras.getScenario().starts.length === k, before + 1);

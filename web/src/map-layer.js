@@ -80,7 +80,7 @@ export const mapHooks = {
     if (!at) return '';
     const cell = map.cells[at.index];
     const what = cell.status === 'success'
-      ? `success in ${cell.iterations} iteration${cell.iterations === 1 ? '' : 's'}, reach ${fmt(cell.reach_time)} s, clearance ${fmt(cell.clearance)}, max |u| ${fmt(cell.max_input, 4)}`
+      ? `success with ${cell.iterations || 'no'} circumvent${cell.iterations === 1 ? '' : 's'}, reach ${fmt(cell.reach_time)} s, clearance ${fmt(cell.clearance)}, max |u| ${fmt(cell.max_input, 4)}`
       : cell.status === 'rejected' ? `rejected: ${cell.reason || 'inside an obstacle'}` : cell.status.replace('_', ' ');
     return `cell ${at.index}: ${what} (click: add a start here)`;
   },

@@ -17,6 +17,7 @@
 #include "funnelras/codec.h"
 #include "map_command.h"
 #include "funnelras/map_sweep.h"
+#include "jobs.h"
 #include "merge_command.h"
 #include "server_util.h"
 
@@ -320,6 +321,30 @@ TEST_F(MapJobTest, BadRequestsNameTheField) {
   body["scenario"]["params"]["controller"]["gain"] = -1;
   EXPECT_EQ(pointers(Post("/api/v1/map", body)), (Pointers{"/scenario/params/controller/gain"}));
   EXPECT_EQ(pointers(Post("/api/v1/map", {{"grid", 4}})), (Pointers{"/scenario"}));
+}
+
+// A job taken off the queue while every CPU slot is busy waits for one; cancelled then, it ends
+// failed, never run, with nothing to fetch (not an empty result).
+TEST(JobStore, AJobCancelledWhileWaitingForASlotNeverRuns) {
+  http::CpuSlots cpu(1, std::chrono::milliseconds(20));
+  std::optional<http::CpuSlots::Lease> held = cpu.Acquire();
+  ASSERT_TRUE(held);
+  http::JobStore jobs(cpu);
+  std::atomic<bool> ran{false};
+  const auto id = jobs.Submit("map", 1, [&ran](http::JobControl&) {
+    ran.store(true);
+    return std::string("{}");
+  });
+  ASSERT_TRUE(id);
+  ASSERT_TRUE(http_test::WaitFor([&] { return (*jobs.Status(*id))["state"] == "running"; }));
+  ASSERT_TRUE(jobs.Cancel(*id));
+  ASSERT_TRUE(http_test::WaitFor([&] { return (*jobs.Status(*id))["state"] == "failed"; }));
+  EXPECT_EQ((*jobs.Status(*id))["error"], "cancelled before it started");
+  std::string text;
+  EXPECT_EQ(jobs.Result(*id, &text), http::JobStore::Fetch::kFailed);
+  EXPECT_FALSE(ran.load());
+  held.reset();
+  jobs.Stop();
 }
 
 }  // namespace

@@ -132,16 +132,14 @@ void JobStore::Work() {
       if (stopping_) return;
       job = queue_.front();
       queue_.pop_front();
+      // Off the queue it is running (a cancel now stops it), even while it waits for a slot.
+      job->state = "running";
+      job->started = Clock::now();
     }
     // One slot for the whole job: the sweep runs on this thread alone.
     std::optional<CpuSlots::Lease> slot;
     while (!slot && !job->cancel.load()) {
       if (auto got = cpu_.Acquire()) slot.emplace(std::move(*got));
-    }
-    {
-      std::lock_guard lock(mutex_);
-      job->state = "running";
-      job->started = Clock::now();
     }
     JobControl control{job->cancel, [this, job](std::size_t done, std::size_t total) {
                          std::lock_guard lock(mutex_);
@@ -150,7 +148,11 @@ void JobStore::Work() {
                        }};
     std::string result, error;
     try {
-      if (slot) result = job->work(control);
+      if (slot) {
+        result = job->work(control);
+      } else {
+        error = "cancelled before it started";
+      }
     } catch (const std::exception& e) {
       error = e.what();
     } catch (...) {

@@ -226,6 +226,8 @@ TEST(Cli, UsageErrors) {
 
 // paper-fig with its first start walled in and the paper's rule given work without end: the
 // run budget stops T1 alone, each run's line is printed as it ends, and T2 and T3 still run.
+// The budget is far above what T2 and T3 need even under a sanitizer on a loaded machine
+// (300 ms was not: CI saw T2 stopped).
 TEST(Cli, ARunBudgetStopsTheHopelessStartAndTheOthersStillRun) {
   json sc = json::parse(ReadFile(Example("paper-fig").string()));
   sc["params"]["algorithm"]["max_iterations"] = 200;
@@ -238,13 +240,13 @@ TEST(Cli, ARunBudgetStopsTheHopelessStartAndTheOthersStillRun) {
   const std::string path = ::testing::TempDir() + "funnelras-caged-start.json";
   std::ofstream(path) << sc.dump();
   const Outcome outcome =
-      RunCli("synthesize --run-budget-ms 300 -o /dev/null " + Quote(path), "run-budget");
+      RunCli("synthesize --run-budget-ms 2000 -o /dev/null " + Quote(path), "run-budget");
   EXPECT_EQ(outcome.status, 1) << outcome.err;
   const auto line0 = outcome.err.find("run 0: failed");
   const auto line1 = outcome.err.find("run 1: success");
   const auto line2 = outcome.err.find("run 2: success");
   ASSERT_NE(line0, std::string::npos) << outcome.err;
-  EXPECT_NE(outcome.err.find("its budget of 300 ms per start", line0), std::string::npos)
+  EXPECT_NE(outcome.err.find("its budget of 2000 ms per start", line0), std::string::npos)
       << outcome.err;
   ASSERT_NE(line1, std::string::npos) << outcome.err;
   ASSERT_NE(line2, std::string::npos) << outcome.err;

@@ -200,14 +200,16 @@ TEST(SynthesizeTest, SharedTimeLetsTheLaterStartsRunAfterAHopelessOne) {
             std::string::npos);
 }
 
-// A budget per start, without any deadline: the same, named as the budget.
+// A budget per start, without any deadline: the same, named as the budget. The budget is far
+// above what T2 and T3 need even under a sanitizer on a loaded machine (300 ms was not: CI saw
+// T2 stopped while verifying), as only the caged T1 may meet it.
 TEST(SynthesizeTest, ARunBudgetStopsOneStartAndTheOthersStillRun) {
   SynthesisOptions options;
-  options.run_budget = std::chrono::milliseconds(300);
+  options.run_budget = std::chrono::milliseconds(2000);
   const SynthesisResult r = Synthesize(FirstStartCaged(), options);
   ASSERT_EQ(r.runs.size(), 3u);
   EXPECT_EQ(r.runs[0].status, RunStatus::kStopped);
-  EXPECT_NE(r.runs[0].reason.find("its budget of 300 ms per start"), std::string::npos)
+  EXPECT_NE(r.runs[0].reason.find("its budget of 2000 ms per start"), std::string::npos)
       << r.runs[0].reason;
   EXPECT_EQ(r.runs[1].status, RunStatus::kSuccess) << r.runs[1].reason;
   EXPECT_EQ(r.runs[2].status, RunStatus::kSuccess) << r.runs[2].reason;

@@ -4,7 +4,8 @@
 // centre. A map answers the design it was asked for: after an edit it is drawn faded and the
 // status says so, until it is asked again.
 import { state } from './state.js';
-import { $ } from './util.js';
+import { $, clone, fmt } from './util.js';
+import { round } from './arena.js';
 import { commit } from './history.js';
 import { select } from './panels/selection.js';
 
@@ -62,8 +63,6 @@ function cellAt(p) {
   return { index: row * map.n + col, centre: [0, 1].map((k) => map.lower[k] + ((k ? row : col) + 0.5) * (map.upper[k] - map.lower[k]) / map.n) };
 }
 
-const fmt = (v, d = 3) => (v == null ? '–' : Number(v).toPrecision(d));
-
 /// The arena's hooks: the layer to draw, the text for the pointer at p, a click at p.
 export const mapHooks = {
   getMap() {
@@ -87,7 +86,7 @@ export const mapHooks = {
   mapClick(p) {
     const at = cellAt(p);
     if (!at) return false;
-    const start = [...at.centre.map((v) => Math.round(v * 1e6) / 1e6), ...map.base.slice(2)];
+    const start = [...at.centre.map(round), ...map.base.slice(2)];
     commit((s) => { s.starts.push(start); });
     select({ kind: 'start', index: state.scenario.starts.length - 1 });
     return true;
@@ -111,7 +110,7 @@ async function poll(url, current) {
 /// Asks the server for the map of the design shown over an n × n grid, and draws it.
 export async function computeMap(n) {
   if (job) await cancelMap();
-  const sc = JSON.parse(JSON.stringify(state.scenario));
+  const sc = clone(state.scenario);
   const key = designKey(sc);
   const current = { url: null, cancelled: false };
   job = current;

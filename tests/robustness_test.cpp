@@ -15,17 +15,22 @@
 #include "app.h"
 #include "funnelras/codec.h"
 #include "funnelras/robustness.h"
+#include "funnelras/robustness_study.h"
 #include "funnelras/statistics.h"
 #include "funnelras/synthesize.h"
 #include "merge_command.h"
 #include "robustness_command.h"
-#include "robustness_study.h"
 #include "server_util.h"
 
 namespace funnelras::cli {
 namespace {
 
 using http_test::ReadText;
+using sweep::RunStudy;
+using sweep::StartsFromSynthesis;
+using sweep::StudyOptions;
+using sweep::StudyRun;
+using sweep::StudyStart;
 
 const std::string kPaperFig = std::string(FUNNELRAS_EXAMPLES_DIR) + "/paper-fig.json";
 
@@ -246,6 +251,106 @@ TEST(Robustness, RunSeedsDifferByStartAndRun) {
   EXPECT_NE(RunSeed(1, 0, 1), RunSeed(1, 1, 0));
   EXPECT_NE(RunSeed(1, 0, 0), RunSeed(2, 0, 0));
   EXPECT_EQ(RunSeed(7, 2, 12), RunSeed(7, 2, 12));
+}
+
+// The body of the job SmallStudy's study is on the command line.
+nlohmann::json SmallStudyBody() {
+  return {{"scenario", http_test::PaperFig()},
+          {"runs", 6},
+          {"seed", 7},
+          {"perturbations",
+           {{"disturbance", 0.1}, {"noise", 0.002}, {"gain_error", 0.2}, {"start_error", 0.05}}}};
+}
+
+// The job's study is the command line's, byte for byte, and so is the replay of its worst run;
+// given a result, both read the controllers from it.
+TEST(RobustnessJob, ItsStudyAndReplayAreTheCommandLines) {
+  const http_test::JobServer server;
+  const std::string cli = Study(SmallStudy("cli.json", 2));
+  const nlohmann::json job = server.Start("/api/v1/robustness", SmallStudyBody());
+  EXPECT_EQ(job["kind"], "robustness");
+  EXPECT_EQ(job["total"], 18);
+  const nlohmann::json state = server.Finish(job);
+  ASSERT_EQ(state["state"], "done") << state.dump();
+  EXPECT_EQ(state["done"], 18);
+  ASSERT_EQ(server.ResultText(state), cli);
+
+  const nlohmann::json worst = nlohmann::json::parse(cli)["starts"][1]["summary"]["worst"];
+  const std::string seed = worst["seed"];
+  const std::string replay_path = (TempDir() / "replay.json").string();
+  const char* argv[] = {"funnelras", "robustness", kPaperFig.c_str(), "--disturbance", "0.1",
+                        "--noise", "0.002", "--gain-error", "0.2", "--start-error", "0.05",
+                        "--replay", seed.c_str(), "--start", "1", "-o", replay_path.c_str()};
+  ASSERT_EQ(Main(17, argv), 0);
+  nlohmann::json body = SmallStudyBody();
+  body.erase("runs");
+  body.erase("seed");
+  body["replay"] = {{"start", 1}, {"seed", seed}};
+  const nlohmann::json replay = server.Finish(server.Start("/api/v1/robustness", body));
+  ASSERT_EQ(replay["state"], "done") << replay.dump();
+  EXPECT_EQ(server.ResultText(replay), ReadText(replay_path));
+
+  // From a result: the CLI's --result and the body's result give the same document.
+  const std::string result_path = (TempDir() / "result.json").string();
+  const char* synthesize[] = {"funnelras", "synthesize", kPaperFig.c_str(), "-o",
+                              result_path.c_str()};
+  ASSERT_EQ(Main(5, synthesize), 0);
+  RobustnessArgs from_result = SmallStudy("from-result.json", 1);
+  from_result.result_path = result_path;
+  const std::string cli_from_result = Study(from_result);
+  EXPECT_EQ(nlohmann::json::parse(cli_from_result)["controller"]["source"], "result");
+  body = SmallStudyBody();
+  body["result"] = nlohmann::json::parse(ReadText(result_path));
+  EXPECT_EQ(server.ResultText(server.Finish(server.Start("/api/v1/robustness", body))),
+            cli_from_result);
+}
+
+// Each bad field is named; a replay of a start without a controller fails saying why.
+TEST(RobustnessJob, BadRequestsNameTheField) {
+  const http_test::JobServer server;
+  const auto pointers = [&server](const nlohmann::json& body) {
+    return server.ErrorPointers("/api/v1/robustness", body);
+  };
+  using Pointers = std::vector<std::string>;
+  nlohmann::json body = SmallStudyBody();
+  body["runs"] = 10001;
+  body["seed"] = "12x";
+  body["extra"] = true;
+  body["perturbations"]["gain_error"] = 1.0;
+  body["perturbations"]["wind"] = 1.0;
+  EXPECT_EQ(pointers(body), (Pointers{"/extra", "/perturbations/wind", "/perturbations/gain_error",
+                                      "/runs", "/seed"}));
+  body = SmallStudyBody();
+  body.erase("runs");
+  EXPECT_EQ(pointers(body), (Pointers{"/runs"}));
+  body["replay"] = {{"start", 3}, {"seed", "1"}};
+  EXPECT_EQ(pointers(body), (Pointers{"/replay/start"}));
+  body = SmallStudyBody();
+  body["runs"] = 10000;
+  for (int k = 0; k < 2; ++k) body["scenario"]["starts"].push_back(body["scenario"]["starts"][0]);
+  EXPECT_EQ(pointers(body), (Pointers{"/runs"}));  // 5 starts × 10,000 runs
+  body = SmallStudyBody();
+  body["scenario"]["params"]["controller"]["gain"] = -1;
+  EXPECT_EQ(pointers(body), (Pointers{"/scenario/params/controller/gain"}));
+  body = SmallStudyBody();
+  body["result"] = {{"runs", nlohmann::json::array()}};
+  EXPECT_EQ(pointers(body), (Pointers{"/result/runs"}));
+
+  // A start whose run did not succeed has no controller: its replay fails, saying so.
+  const std::string result_path = (TempDir() / "result.json").string();
+  const char* synthesize[] = {"funnelras", "synthesize", kPaperFig.c_str(), "-o",
+                              result_path.c_str()};
+  ASSERT_EQ(Main(5, synthesize), 0);
+  body = SmallStudyBody();
+  body.erase("runs");
+  body["result"] = nlohmann::json::parse(ReadText(result_path));
+  body["result"]["runs"][1]["status"] = "failed";
+  body["replay"] = {{"start", 1}, {"seed", 5}};
+  const nlohmann::json failed = server.Finish(server.Start("/api/v1/robustness", body));
+  EXPECT_EQ(failed["state"], "failed");
+  EXPECT_NE(failed.value("error", "").find("start 1 cannot be replayed: its run is failed"),
+            std::string::npos)
+      << failed.dump();
 }
 
 }  // namespace

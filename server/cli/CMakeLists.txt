@@ -13,8 +13,6 @@ add_library(funnelras_cli STATIC
   output.cpp
   progress.cpp
   robustness_command.cpp
-  robustness_json.cpp
-  robustness_study.cpp
   run_summary.cpp
   serve_command.cpp
   shard.cpp

@@ -8,14 +8,16 @@
 #include "input.h"
 #include "funnelras/codec.h"
 #include "funnelras/map_json.h"
+#include "funnelras/robustness_json.h"
 #include "output.h"
-#include "robustness_json.h"
 #include "shard.h"
 
 namespace funnelras::cli {
 
+using sweep::kRobustnessFormat;
 using sweep::SweepJson;
 using sweep::WriteMapJson;
+using sweep::WriteRobustnessJson;
 
 namespace {
 

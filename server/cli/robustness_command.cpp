@@ -8,16 +8,25 @@
 
 #include "exit_codes.h"
 #include "funnelras/codec.h"
+#include "funnelras/robustness_json.h"
+#include "funnelras/robustness_study.h"
 #include "funnelras/synthesize.h"
 #include "input.h"
 #include "interrupt.h"
 #include "output.h"
 #include "progress.h"
-#include "robustness_json.h"
-#include "robustness_study.h"
+#include "shard.h"
 #include "validators.h"
 
 namespace funnelras::cli {
+
+using sweep::StartsFromResult;
+using sweep::ReplayAndWrite;
+using sweep::RunAndWriteStudy;
+using sweep::StartsFromSynthesis;
+using sweep::StudyOptions;
+using sweep::StudyStart;
+
 namespace {
 
 constexpr const char* kSpeaker = "funnelras robustness: ";
@@ -166,14 +175,12 @@ int RunRobustness(const RobustnessArgs& args, std::ostream& out, std::ostream& e
           << "\n";
       return kExitUsage;
     }
-    StudyOptions replay = options;
-    replay.shard = {};
-    const StudyRun run =
-        ReplayRun(problem, start, static_cast<std::size_t>(args.start), *args.replay, replay);
-    SweepJson header = RobustnessHeader(problem, replay, source);
-    header["study"].erase("runs");
-    return WriteOutput(args.output_path, WriteReplayJson(header, run), out, err) ? kExitOk
-                                                                               : kExitUsage;
+    return WriteOutput(args.output_path,
+                       ReplayAndWrite(problem, start, static_cast<std::size_t>(args.start),
+                                      *args.replay, options, source),
+                       out, err)
+               ? kExitOk
+               : kExitUsage;
   }
 
   const InterruptGuard guard;
@@ -184,21 +191,10 @@ int RunRobustness(const RobustnessArgs& args, std::ostream& out, std::ostream& e
       progress.Update(done, total);
     };
   }
-  const std::vector<StudyRun> runs = RunStudy(problem, *starts, options);
-  progress.Finish();
-  std::vector<SweepJson> json;
-  json.reserve(runs.size());
   bool complete = true;
-  for (const StudyRun& run : runs) {
-    json.push_back(RunToJson(run));
-    if (!run.attempted) complete = false;
-  }
-  if (!WriteOutput(args.output_path,
-                   WriteRobustnessJson(RobustnessHeader(problem, options, source),
-                                       StartEntries(*starts), json),
-                   out, err)) {
-    return kExitUsage;
-  }
+  const std::string study = RunAndWriteStudy(problem, *starts, options, source, &complete);
+  progress.Finish();
+  if (!WriteOutput(args.output_path, study, out, err)) return kExitUsage;
   if (!complete) {
     err << kSpeaker << "interrupted; the runs not done are not_attempted\n";
     return kExitRunFailed;

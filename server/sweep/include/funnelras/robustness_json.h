@@ -9,12 +9,11 @@
 #include <vector>
 
 #include "funnelras/problem.h"
-#include "robustness_study.h"
+#include "funnelras/robustness_study.h"
 #include "funnelras/sweep_file.h"
 
-namespace funnelras::cli {
+namespace funnelras::sweep {
 
-using sweep::SweepJson;
 
 inline constexpr const char* kRobustnessFormat = "funnel-ras-robustness/1";
 /// Bins of every histogram in the summaries.
@@ -43,4 +42,16 @@ std::string WriteRobustnessJson(SweepJson header, std::vector<SweepJson> starts,
 /// "trajectory". @pre run.result.trajectory is kept.
 std::string WriteReplayJson(SweepJson header, const StudyRun& run);
 
-}  // namespace funnelras::cli
+/// The study run (RunStudy) and written (RobustnessHeader, StartEntries, the runs) as one
+/// document; `*complete` (when given) says whether every run the shard owns was attempted.
+std::string RunAndWriteStudy(const Problem& problem, const std::vector<StudyStart>& starts,
+                             const StudyOptions& options, const std::string& source,
+                             bool* complete = nullptr);
+
+/// One run replayed from its seed (ReplayRun) and written (WriteReplayJson), the header
+/// without the runs per start. @pre start.tested.
+std::string ReplayAndWrite(const Problem& problem, const StudyStart& start,
+                           std::size_t start_index, std::uint64_t seed, StudyOptions options,
+                           const std::string& source);
+
+}  // namespace funnelras::sweep

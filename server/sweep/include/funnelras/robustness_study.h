@@ -15,11 +15,10 @@
 #include "funnelras/robustness.h"
 #include "funnelras/synthesize.h"
 #include "funnelras/parallel_for.h"
-#include "shard.h"
+#include "funnelras/shard.h"
 
-namespace funnelras::cli {
+namespace funnelras::sweep {
 
-using sweep::PoolOptions;
 
 /// One start of the scenario and the controller its run found, if any.
 struct StudyStart {
@@ -66,4 +65,4 @@ std::vector<StudyRun> RunStudy(const Problem& problem, const std::vector<StudySt
 StudyRun ReplayRun(const Problem& problem, const StudyStart& start, std::size_t start_index,
                    std::uint64_t seed, const StudyOptions& options);
 
-}  // namespace funnelras::cli
+}  // namespace funnelras::sweep

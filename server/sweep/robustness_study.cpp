@@ -1,10 +1,9 @@
-#include "robustness_study.h"
+#include "funnelras/robustness_study.h"
 
 #include "funnelras/export.h"
 
-namespace funnelras::cli {
+namespace funnelras::sweep {
 
-using sweep::ParallelFor;
 namespace {
 
 std::string NotTested(const std::string& status, const std::string& reason) {
@@ -118,4 +117,4 @@ StudyRun ReplayRun(const Problem& problem, const StudyStart& start, std::size_t 
   return run;
 }
 
-}  // namespace funnelras::cli
+}  // namespace funnelras::sweep

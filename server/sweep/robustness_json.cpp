@@ -1,14 +1,12 @@
-#include "robustness_json.h"
+#include "funnelras/robustness_json.h"
 
 #include <algorithm>
 #include <map>
 
 #include "funnelras/statistics.h"
 
-namespace funnelras::cli {
+namespace funnelras::sweep {
 
-using sweep::ScenarioDigest;
-using sweep::WriteSweepFile;
 namespace {
 
 SweepJson Numbers(const Vector& v) {
@@ -210,4 +208,30 @@ std::string WriteReplayJson(SweepJson header, const StudyRun& run) {
   return WriteSweepFile(header, "trajectory", samples);
 }
 
-}  // namespace funnelras::cli
+std::string RunAndWriteStudy(const Problem& problem, const std::vector<StudyStart>& starts,
+                             const StudyOptions& options, const std::string& source,
+                             bool* complete) {
+  const std::vector<StudyRun> runs = RunStudy(problem, starts, options);
+  std::vector<SweepJson> json;
+  json.reserve(runs.size());
+  bool all = true;
+  for (const StudyRun& run : runs) {
+    json.push_back(RunToJson(run));
+    if (!run.attempted) all = false;
+  }
+  if (complete != nullptr) *complete = all;
+  return WriteRobustnessJson(RobustnessHeader(problem, options, source), StartEntries(starts),
+                             json);
+}
+
+std::string ReplayAndWrite(const Problem& problem, const StudyStart& start,
+                           std::size_t start_index, std::uint64_t seed, StudyOptions options,
+                           const std::string& source) {
+  options.shard = {};
+  const StudyRun run = ReplayRun(problem, start, start_index, seed, options);
+  SweepJson header = RobustnessHeader(problem, options, source);
+  header["study"].erase("runs");
+  return WriteReplayJson(header, run);
+}
+
+}  // namespace funnelras::sweep

@@ -192,43 +192,21 @@ TEST(Map, CellSeedsDifferByCell) {
 // The server's map jobs, against a server of the examples.
 class MapJobTest : public ::testing::Test {
  protected:
-  MapJobTest() : running_(http_test::ExamplesOptions()) {}
-
   httplib::Result Post(const std::string& path, const nlohmann::json& body) {
-    auto client = running_.Client();
-    return client.Post(path.c_str(), body.dump(), "application/json");
+    return server_.Post(path, body);
   }
   nlohmann::json Get(const std::string& path, int status = 200) {
-    auto client = running_.Client();
-    const auto result = client.Get(path.c_str());
-    EXPECT_TRUE(result);
-    if (!result) return nullptr;
-    EXPECT_EQ(result->status, status) << path << ": " << result->body;
-    return nlohmann::json::parse(result->body);
+    return server_.Get(path, status);
   }
   // Posts a map of paper-fig; the job as the 202 describes it.
   nlohmann::json Start(int grid, int cell_budget_ms = 2000) {
-    const auto result = Post("/api/v1/map", {{"scenario", http_test::PaperFig()},
-                                             {"grid", grid},
-                                             {"cell_budget_ms", cell_budget_ms}});
-    EXPECT_TRUE(result);
-    if (!result) return nullptr;
-    EXPECT_EQ(result->status, 202) << result->body;
-    const nlohmann::json job = nlohmann::json::parse(result->body);
-    EXPECT_EQ(result->get_header_value("Location"), job["url"]);
-    return job;
+    return server_.Start("/api/v1/map", {{"scenario", http_test::PaperFig()},
+                                         {"grid", grid},
+                                         {"cell_budget_ms", cell_budget_ms}});
   }
-  // Polls the job until it has finished; its last state.
-  nlohmann::json Finish(const nlohmann::json& job) {
-    nlohmann::json state;
-    EXPECT_TRUE(http_test::WaitFor([&] {
-      state = Get(job["url"].get<std::string>());
-      return state.is_object() && state["state"] != "queued" && state["state"] != "running";
-    }, std::chrono::milliseconds(120000)));
-    return state;
-  }
+  nlohmann::json Finish(const nlohmann::json& job) { return server_.Finish(job); }
 
-  http_test::RunningServer running_;
+  http_test::JobServer server_;
 };
 
 // The job's result is the document the command line writes for the same map, byte for byte.
@@ -239,10 +217,7 @@ TEST_F(MapJobTest, ItsResultIsTheCommandLinesMap) {
   const nlohmann::json state = Finish(job);
   ASSERT_EQ(state["state"], "done") << state.dump();
   EXPECT_EQ(state["done"], 25);
-  auto client = running_.Client();
-  const auto result = client.Get(state["result_url"].get<std::string>().c_str());
-  ASSERT_TRUE(result);
-  ASSERT_EQ(result->status, 200);
+  const std::string result = server_.ResultText(state);
 
   MapArgs args;
   args.scenario_path = kPaperFig;
@@ -253,7 +228,7 @@ TEST_F(MapJobTest, ItsResultIsTheCommandLinesMap) {
   args.output_path = (TempDir() / "cli.json").string();
   std::ostringstream out, err;
   ASSERT_EQ(RunMap(args, out, err), 0) << err.str();
-  EXPECT_EQ(result->body, ReadText(*args.output_path));
+  EXPECT_EQ(result, ReadText(*args.output_path));
 }
 
 // A cancelled running job keeps its cells done; a cancelled queued one never starts, and has
@@ -301,26 +276,17 @@ TEST_F(MapJobTest, AFullQueueIsA503) {
 
 // A bad body names each bad field; a bad scenario names its field under /scenario.
 TEST_F(MapJobTest, BadRequestsNameTheField) {
-  const auto pointers = [](const httplib::Result& result) {
-    std::vector<std::string> out;
-    EXPECT_TRUE(result);
-    if (!result) return out;
-    EXPECT_EQ(result->status, 422) << result->body;
-    const nlohmann::json problem = nlohmann::json::parse(result->body);
-    for (const auto& e : problem["errors"]) out.push_back(e["pointer"]);
-    return out;
-  };
   using Pointers = std::vector<std::string>;
   nlohmann::json body = {{"scenario", http_test::PaperFig()}, {"grid", 101}, {"extra", 1}};
-  EXPECT_EQ(pointers(Post("/api/v1/map", body)), (Pointers{"/extra", "/grid"}));
+  EXPECT_EQ(server_.ErrorPointers("/api/v1/map", body), (Pointers{"/extra", "/grid"}));
   body = {{"scenario", http_test::PaperFig()}, {"grid", 4}, {"components", {0, 0}}};
-  EXPECT_EQ(pointers(Post("/api/v1/map", body)), (Pointers{"/components"}));
+  EXPECT_EQ(server_.ErrorPointers("/api/v1/map", body), (Pointers{"/components"}));
   body = {{"scenario", http_test::PaperFig()}, {"grid", 4}, {"components", {0, 2}}};
-  EXPECT_EQ(pointers(Post("/api/v1/map", body)), (Pointers{"/components/1"}));
+  EXPECT_EQ(server_.ErrorPointers("/api/v1/map", body), (Pointers{"/components/1"}));
   body = {{"scenario", http_test::PaperFig()}, {"grid", 4}};
   body["scenario"]["params"]["controller"]["gain"] = -1;
-  EXPECT_EQ(pointers(Post("/api/v1/map", body)), (Pointers{"/scenario/params/controller/gain"}));
-  EXPECT_EQ(pointers(Post("/api/v1/map", {{"grid", 4}})), (Pointers{"/scenario"}));
+  EXPECT_EQ(server_.ErrorPointers("/api/v1/map", body), (Pointers{"/scenario/params/controller/gain"}));
+  EXPECT_EQ(server_.ErrorPointers("/api/v1/map", {{"grid", 4}}), (Pointers{"/scenario"}));
 }
 
 // A job taken off the queue while every CPU slot is busy waits for one; cancelled then, it ends

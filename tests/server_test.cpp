@@ -325,11 +325,13 @@ TEST_F(ServerTest, EveryRouteAnswersAsDocumented) {
     std::string path = std::regex_replace(route.path, std::regex(R"(\{name\})"), "paper-fig");
     path = std::regex_replace(path, std::regex(R"(\{id\})"), job);
     SCOPED_TRACE(route.method + " " + path);
-    const bool starts_job = route.path == "/api/v1/map";
+    const bool starts_job = route.path == "/api/v1/map" || route.path == "/api/v1/robustness";
     const bool cancels = route.path == "/api/v1/jobs/{id}/cancel";
-    httplib::Result result =
-        route.method == "GET" ? Get(path)
-                              : PostJson(path, (starts_job ? map_body : PaperFig()).dump());
+    const Json robustness_body = {{"scenario", PaperFig()}, {"runs", 2}};
+    const Json& post_body = route.path == "/api/v1/map"          ? map_body
+                            : route.path == "/api/v1/robustness" ? robustness_body
+                                                                 : PaperFig();
+    httplib::Result result = route.method == "GET" ? Get(path) : PostJson(path, post_body.dump());
     ASSERT_TRUE(result) << httplib::to_string(result.error());
     EXPECT_EQ(result->status, route.path == "/api/v1/snapshot" ? SnapshotStatus()
                               : starts_job || cancels         ? 202
@@ -358,6 +360,41 @@ TEST_F(ServerTest, EveryRouteAnswersAsDocumented) {
     const auto problems = SchemaProblems(schema, body, doc);
     EXPECT_TRUE(problems.empty()) << Join(problems);
   }
+}
+
+// A robustness job's result, a study or a replay, validates against its schema (a real JSON
+// Schema validator, tests/validate_json.py).
+TEST_F(ServerTest, RobustnessResultsMatchTheirSchemas) {
+  const Json perturbations = {{"disturbance", 0.1}, {"noise", 0.002}, {"gain_error", 0.2}};
+  const Json study_body = {{"scenario", PaperFig()}, {"runs", 4}, {"perturbations", perturbations}};
+  const auto finished = [this](const Json& body) {
+    const auto started = PostJson("/api/v1/robustness", body.dump());
+    EXPECT_TRUE(started);
+    if (!started || started->status != 202) return Json();
+    const std::string url = Json::parse(started->body)["url"];
+    Json state;
+    EXPECT_TRUE(http_test::WaitFor([&] {
+      const auto got = Get(url);
+      state = got ? Json::parse(got->body) : Json();
+      return state.value("state", "") == "done";
+    }, std::chrono::milliseconds(60000))) << state.dump();
+    const auto result = Get(url + "/result");
+    return result && result->status == 200 ? Json::parse(result->body) : Json();
+  };
+  const Json study = finished(study_body);
+  ASSERT_TRUE(study.is_object());
+  EXPECT_TRUE(SchemaProblems("/components/schemas/Robustness", study, openapi()).empty())
+      << Join(SchemaProblems("/components/schemas/Robustness", study, openapi()));
+  const Json& worst = study["starts"][0]["summary"]["worst"];
+  ASSERT_TRUE(worst.is_object()) << study["starts"].dump();
+  const Json replay = finished({{"scenario", PaperFig()},
+                                {"perturbations", perturbations},
+                                {"replay", {{"start", 0}, {"seed", worst["seed"]}}}});
+  ASSERT_TRUE(replay.is_object());
+  EXPECT_TRUE(SchemaProblems("/components/schemas/RobustnessReplay", replay, openapi()).empty())
+      << Join(SchemaProblems("/components/schemas/RobustnessReplay", replay, openapi()));
+  // Each is only its own: a study is not a replay.
+  EXPECT_FALSE(SchemaProblems("/components/schemas/RobustnessReplay", study, openapi()).empty());
 }
 
 // The streamed answer (Accept: application/x-ndjson) is documented as the 200's second media

@@ -106,6 +106,70 @@ nlohmann::json Health(const RunningServer& running) {
   return nlohmann::json::parse(answer->body);
 }
 
+JobServer::JobServer() : running_(ExamplesOptions()) {}
+
+httplib::Result JobServer::Post(const std::string& path, const nlohmann::json& body) const {
+  auto client = running_.Client();
+  return client.Post(path.c_str(), body.dump(), "application/json");
+}
+
+nlohmann::json JobServer::Get(const std::string& path, int status) const {
+  auto client = running_.Client();
+  const auto result = client.Get(path.c_str());
+  EXPECT_TRUE(result) << path;
+  if (!result) return nullptr;
+  EXPECT_EQ(result->status, status) << path << ": " << result->body;
+  return nlohmann::json::parse(result->body);
+}
+
+nlohmann::json JobServer::Start(const std::string& path, const nlohmann::json& body) const {
+  const auto result = Post(path, body);
+  EXPECT_TRUE(result) << path;
+  if (!result) return nullptr;
+  EXPECT_EQ(result->status, 202) << result->body;
+  if (result->status != 202) return nullptr;
+  const nlohmann::json job = nlohmann::json::parse(result->body);
+  EXPECT_EQ(result->get_header_value("Location"), job["url"]);
+  return job;
+}
+
+nlohmann::json JobServer::Finish(const nlohmann::json& job) const {
+  nlohmann::json state;
+  if (!job.is_object()) return state;
+  EXPECT_TRUE(WaitFor(
+      [&] {
+        state = Get(job["url"].get<std::string>());
+        return state.is_object() && state["state"] != "queued" && state["state"] != "running";
+      },
+      std::chrono::milliseconds(120000)));
+  return state;
+}
+
+std::vector<std::string> JobServer::ErrorPointers(const std::string& path,
+                                                  const nlohmann::json& body) const {
+  std::vector<std::string> out;
+  const auto result = Post(path, body);
+  EXPECT_TRUE(result) << path;
+  if (!result) return out;
+  EXPECT_EQ(result->status, 422) << result->body;
+  const nlohmann::json problem = nlohmann::json::parse(result->body);
+  for (const auto& e : problem["errors"]) out.push_back(e["pointer"]);
+  return out;
+}
+
+std::string JobServer::ResultText(const nlohmann::json& state) const {
+  if (!state.is_object() || !state.contains("result_url")) {
+    ADD_FAILURE() << "the job has no result: " << state.dump();
+    return "";
+  }
+  auto client = running_.Client();
+  const auto result = client.Get(state["result_url"].get<std::string>().c_str());
+  EXPECT_TRUE(result);
+  if (!result) return "";
+  EXPECT_EQ(result->status, 200) << result->body.substr(0, 300);
+  return result->body;
+}
+
 int ConnectLoopback(int port) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
   if (fd < 0) return -1;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "funnelras/http_server.h"
 
@@ -86,6 +87,29 @@ bool WaitFor(Ready ready, std::chrono::milliseconds wait = std::chrono::millisec
   }
   return ready();
 }
+
+/// A server of the examples and the calls a job test makes of it: post a body, get a JSON
+/// answer (expecting a status), poll a job until it has finished.
+class JobServer {
+ public:
+  JobServer();
+  httplib::Result Post(const std::string& path, const nlohmann::json& body) const;
+  /// The answer's JSON (null if it does not answer); a failure unless its status is `status`.
+  nlohmann::json Get(const std::string& path, int status = 200) const;
+  /// Posts a job to `path`: the job as the 202 describes it (a failure unless 202 with its
+  /// URL in Location).
+  nlohmann::json Start(const std::string& path, const nlohmann::json& body) const;
+  /// Polls the job (every 20 ms, for up to 120 s) until it has finished; its last state.
+  nlohmann::json Finish(const nlohmann::json& job) const;
+  /// The pointers a 422 answer to posting `body` names, in order (a failure unless 422).
+  std::vector<std::string> ErrorPointers(const std::string& path, const nlohmann::json& body) const;
+  /// The text of a finished job's result (a failure unless 200).
+  std::string ResultText(const nlohmann::json& state) const;
+  RunningServer& running() { return running_; }
+
+ private:
+  RunningServer running_;
+};
 
 /// A TCP connection to 127.0.0.1:`port`, or -1.
 int ConnectLoopback(int port);

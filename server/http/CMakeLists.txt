@@ -17,6 +17,7 @@ add_library(funnelras_http
   example_store.cpp
   export_route.cpp
   http_server.cpp
+  job_routes.cpp
   jobs.cpp
   httplib_workarounds.cpp
   json_body.cpp
@@ -27,6 +28,7 @@ add_library(funnelras_http
   request_guard.cpp
   request_limits.cpp
   request_log.cpp
+  robustness_route.cpp
   route_table.cpp
   sampling_query.cpp
   snapshot_route.cpp

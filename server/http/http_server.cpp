@@ -25,7 +25,9 @@
 #include "httplib_workarounds.h"
 #include "jobs.h"
 #include "json_body.h"
+#include "job_routes.h"
 #include "map_route.h"
+#include "robustness_route.h"
 #include "problem_details.h"
 #include "request_guard.h"
 #include "request_limits.h"
@@ -70,7 +72,8 @@ struct HttpServer::Impl {
         files(owner.options_.web_dir),
         cpu(static_cast<std::size_t>(owner.threads_), owner.options_.queue_wait),
         jobs(cpu),
-        map(owner.options_.limits, jobs) {}
+        map(owner.options_.limits, jobs),
+        robustness(owner.options_.limits, jobs) {}
 
   /// Registers a route on the server and in its route list.
   void Add(const std::string& method, const std::string& path, http::RouteTable::Handler handler) {
@@ -133,6 +136,7 @@ struct HttpServer::Impl {
   http::CpuSlots cpu;
   http::JobStore jobs;  // after cpu: its worker holds a slot until it is stopped
   http::MapRoute map;
+  http::RobustnessRoute robustness;
 };
 
 HttpServer::HttpServer(ServerOptions options)
@@ -269,6 +273,10 @@ void HttpServer::Install() {
   impl.Add("POST", "/api/v1/map", [&impl](const httplib::Request& req, httplib::Response& res) {
     impl.map.Answer(req, res);
   });
+  impl.Add("POST", "/api/v1/robustness",
+           [&impl](const httplib::Request& req, httplib::Response& res) {
+             impl.robustness.Answer(req, res);
+           });
   impl.Add("GET", "/api/v1/jobs/{id}", [&impl](const httplib::Request& req, httplib::Response& res) {
     http::AnswerJobStatus(impl.jobs, req, res);
   });

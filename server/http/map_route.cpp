@@ -1,18 +1,15 @@
 #include "map_route.h"
 
-#include <exception>
 #include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 
-#include "funnelras/codec.h"
 #include "funnelras/error.h"
 #include "funnelras/map_json.h"
 #include "funnelras/map_sweep.h"
-#include "json_body.h"
+#include "job_routes.h"
 #include "problem_details.h"
-#include "request_limits.h"
 
 // After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would
 // rewrite a parameter name inside Eigen's headers.
@@ -30,13 +27,6 @@ struct MapRequest {
   int components[2] = {0, 1};
   int cell_budget_ms = 250;
 };
-
-std::optional<int> WholeIn(const Json& value, int lowest, int highest) {
-  if (!value.is_number_integer()) return std::nullopt;
-  const long long v = value.get<long long>();
-  if (v < lowest || v > highest) return std::nullopt;
-  return static_cast<int>(v);
-}
 
 // @throws ScenarioError naming each bad field.
 MapRequest DecodeMapRequest(const Json& body) {
@@ -82,44 +72,20 @@ MapRequest DecodeMapRequest(const Json& body) {
   return request;
 }
 
-// The id in the path, /api/v1/jobs/{id}/…
-std::string JobId(const httplib::Request& req) { return req.matches[1].str(); }
-
-void SendUnknownJob(httplib::Response& res, const std::string& id) {
-  SendProblem(res, {404, "not-found", "",
-                    "no job \"" + id + "\" (finished jobs are kept only for a while)", {}});
-}
-
 }  // namespace
 
 void MapRoute::Answer(const httplib::Request& req, httplib::Response& res) const {
-  const std::optional<Json> body = ReadJsonBody(req, res, "/api/v1/map");
+  const std::optional<Json> body = ReadJobBody(req, res, "/api/v1/map", limits_);
   if (!body) return;
-  const Json& doc = *body;
-  if (!doc.is_object() || !doc.contains("scenario")) {
-    SendProblem(res, {422, "invalid-options", "", "the body needs a scenario and a grid",
-                      {{"/scenario", "required: the scenario (funnel-ras/1) to map"}}});
-    return;
-  }
-  if (RefusedOverSizeLimits(doc, limits_, res)) return;
   MapRequest request;
   try {
-    request = DecodeMapRequest(doc);
+    request = DecodeMapRequest(*body);
   } catch (const ScenarioError& e) {
     SendProblem(res, {422, "invalid-options", "", e.what(), e.errors()});
     return;
   }
-  std::shared_ptr<Problem> problem;
-  try {
-    problem = std::make_shared<Problem>(codec::ProblemFromJson(doc["scenario"]));
-  } catch (const ScenarioError& e) {
-    SendProblem(res, {422, "invalid-scenario", "", e.what(), Prefixed("/scenario", e.errors())});
-    return;
-  } catch (...) {
-    SendProblem(res, UndecodableBody(std::current_exception()));
-    return;
-  }
-  if (RefusedOverWorkLimits(*problem, limits_, "/scenario", res)) return;
+  const std::shared_ptr<const Problem> problem = JobProblem(*body, limits_, res);
+  if (!problem) return;
   const int constrained = problem->model().constrained_size();
   for (std::size_t k = 0; k < 2; ++k) {
     if (request.components[k] >= constrained) {
@@ -153,47 +119,7 @@ void MapRoute::Answer(const httplib::Request& req, httplib::Response& res) const
         for (const sweep::MapCell& cell : cells) json.push_back(sweep::CellToJson(cell));
         return sweep::WriteMapJson(sweep::MapHeader(*problem, grid, run), json);
       });
-  if (!id) {
-    res.set_header("Retry-After", "10");
-    SendProblem(res, {503, "busy", "", "the job queue is full: try again when a job has finished",
-                      {}});
-    return;
-  }
-  res.set_header("Location", "/api/v1/jobs/" + *id);
-  res.status = 202;
-  res.set_content(jobs_.Status(*id)->dump(), kJson);
-}
-
-void AnswerJobStatus(const JobStore& jobs, const httplib::Request& req, httplib::Response& res) {
-  const std::string id = JobId(req);
-  const auto status = jobs.Status(id);
-  if (!status) return SendUnknownJob(res, id);
-  SendJson(res, *status);
-}
-
-void AnswerJobResult(const JobStore& jobs, const httplib::Request& req, httplib::Response& res) {
-  const std::string id = JobId(req);
-  std::string text;
-  switch (jobs.Result(id, &text)) {
-    case JobStore::Fetch::kUnknown:
-      return SendUnknownJob(res, id);
-    case JobStore::Fetch::kNotFinished:
-      return SendProblem(res, {409, "not-finished", "",
-                               "job \"" + id + "\" has not finished: poll /api/v1/jobs/" + id, {}});
-    case JobStore::Fetch::kFailed:
-      return SendProblem(res, {409, "job-failed", "",
-                               "job \"" + id + "\" failed: " + jobs.Status(id)->value("error", ""),
-                               {}});
-    case JobStore::Fetch::kReady:
-      return SendJsonText(res, text);
-  }
-}
-
-void AnswerJobCancel(JobStore& jobs, const httplib::Request& req, httplib::Response& res) {
-  const std::string id = JobId(req);
-  if (!jobs.Cancel(id)) return SendUnknownJob(res, id);
-  res.status = 202;
-  res.set_content(jobs.Status(id)->dump(), kJson);
+  SendSubmitted(jobs_, id, res);
 }
 
 }  // namespace funnelras::http

@@ -25,9 +25,4 @@ class MapRoute {
   JobStore& jobs_;
 };
 
-/// GET /api/v1/jobs/{id}, GET /api/v1/jobs/{id}/result and POST /api/v1/jobs/{id}/cancel.
-void AnswerJobStatus(const JobStore& jobs, const httplib::Request& req, httplib::Response& res);
-void AnswerJobResult(const JobStore& jobs, const httplib::Request& req, httplib::Response& res);
-void AnswerJobCancel(JobStore& jobs, const httplib::Request& req, httplib::Response& res);
-
 }  // namespace funnelras::http

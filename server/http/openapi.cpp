@@ -236,6 +236,32 @@ constexpr const char* kDocument = R"json({
         }
       }
     },
+    "/api/v1/robustness": {
+      "post": {
+        "operationId": "startRobustness",
+        "summary": "Start a robustness study as a background job: each start's controller held fixed and simulated N times under seeded perturbations",
+        "description": "The controllers are the successful runs of `result` (a funnel-ras-result/1 document of this scenario, read as /api/v1/export reads it), or, without one, synthesized once in the job under the request budget. Run r of start s draws its disturbance, noise, gain error and start from splitmix64 of (seed, s, r), so the result is the document `funnelras robustness SCENARIO --runs N --seed S ...` writes (funnel-ras-robustness/1) and any run can be replayed: with `replay` instead of `runs` the job runs that one run and its result holds its trajectory (RobustnessReplay). The job runs on one CPU slot, queued like a map job.",
+        "requestBody": {
+          "required": true,
+          "content": { "application/json": {
+            "schema": { "$ref": "#/components/schemas/RobustnessRequest" } } }
+        },
+        "responses": {
+          "202": { "description": "The job, queued or running; Location is its URL",
+                   "headers": { "Location": { "schema": { "type": "string" } } },
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/Job" } } } },
+          "400": { "$ref": "#/components/responses/Problem" },
+          "411": { "$ref": "#/components/responses/Problem" },
+          "413": { "$ref": "#/components/responses/Problem" },
+          "415": { "$ref": "#/components/responses/Problem" },
+          "422": { "$ref": "#/components/responses/Problem" },
+          "431": { "$ref": "#/components/responses/Problem" },
+          "503": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
     "/api/v1/jobs/{id}": {
       "get": {
         "operationId": "getJob",
@@ -253,12 +279,15 @@ constexpr const char* kDocument = R"json({
     "/api/v1/jobs/{id}/result": {
       "get": {
         "operationId": "getJobResult",
-        "summary": "A finished job's result: for a map job the map (funnel-ras-map/1); a cancelled job's cells not done are not_attempted",
+        "summary": "A finished job's result: for a map job the map (funnel-ras-map/1), for a robustness job the study (funnel-ras-robustness/1) or the replayed run; a cancelled job's cells or runs not done are not_attempted",
         "parameters": [ { "name": "id", "in": "path", "required": true, "schema": { "type": "string" } } ],
         "responses": {
           "200": { "description": "The result",
                    "content": { "application/json": {
-                     "schema": { "$ref": "#/components/schemas/Map" } } } },
+                     "schema": { "oneOf": [
+                       { "$ref": "#/components/schemas/Map" },
+                       { "$ref": "#/components/schemas/Robustness" },
+                       { "$ref": "#/components/schemas/RobustnessReplay" } ] } } } },
           "404": { "$ref": "#/components/responses/Problem" },
           "409": { "$ref": "#/components/responses/Problem" },
           "default": { "$ref": "#/components/responses/Problem" }
@@ -339,10 +368,10 @@ constexpr const char* kDocument = R"json({
         "required": ["id", "kind", "state", "done", "total", "url"],
         "properties": {
           "id": { "type": "string" },
-          "kind": { "const": "map" },
+          "kind": { "enum": ["map", "robustness"] },
           "state": { "enum": ["queued", "running", "done", "cancelled", "failed"] },
-          "done": { "type": "integer", "minimum": 0, "description": "cells done" },
-          "total": { "type": "integer", "minimum": 0, "description": "cells to do" },
+          "done": { "type": "integer", "minimum": 0, "description": "cells (map) or runs (robustness) done" },
+          "total": { "type": "integer", "minimum": 0, "description": "cells or runs to do" },
           "url": { "type": "string", "description": "this job: GET for its state, /result for its result, POST /cancel to stop it" },
           "elapsed_s": { "type": "number", "description": "since it started (to its end once finished)" },
           "eta_s": { "type": "number", "description": "estimated time left, while running" },
@@ -391,6 +420,149 @@ constexpr const char* kDocument = R"json({
           "max_input": { "type": "number", "minimum": 0 }
         }
       },
+      "RobustnessRequest": {
+        "type": "object",
+        "additionalProperties": false,
+        "required": ["scenario"],
+        "description": "Either runs (a study) or replay (one run of a study, by its seed).",
+        "properties": {
+          "scenario": { "$ref": "#/components/schemas/Scenario" },
+          "result": { "$ref": "#/components/schemas/Result" },
+          "runs": { "type": "integer", "minimum": 1, "maximum": 10000, "description": "N perturbed runs per start; runs × starts at most 40000" },
+          "seed": { "oneOf": [ { "type": "integer", "minimum": 0 }, { "type": "string", "pattern": "^[0-9]+$" } ], "default": 1, "description": "the study's seed (64 bits: decimal digits as a string for more than 53)" },
+          "perturbations": { "$ref": "#/components/schemas/Perturbations" },
+          "to_horizon": { "type": "boolean", "default": false, "description": "simulate every run to the horizon (by default a run without measurement noise ends once certified)" },
+          "replay": { "type": "object", "additionalProperties": false, "required": ["seed"],
+            "properties": { "start": { "type": "integer", "minimum": 0, "default": 0 },
+                            "seed": { "oneOf": [ { "type": "integer", "minimum": 0 }, { "type": "string", "pattern": "^[0-9]+$" } ], "description": "a run's seed, as the study writes it (a summary's worst.seed)" } } }
+        }
+      },
+      "Perturbations": {
+        "type": "object",
+        "additionalProperties": false,
+        "properties": {
+          "disturbance": { "type": "number", "minimum": 0, "default": 0, "description": "D: a smooth random additive disturbance, |d_i(t)| <= D on every state component" },
+          "noise": { "type": "number", "minimum": 0, "default": 0, "description": "σ: Gaussian measurement noise on every state component, held over noise_hold" },
+          "noise_hold": { "type": "number", "exclusiveMinimum": 0, "default": 0.02, "description": "s: the noise is redrawn this often" },
+          "gain_error": { "type": "number", "minimum": 0, "exclusiveMaximum": 1, "default": 0, "description": "E: the plant's g is (1 + e) g, e uniform in [-E, E] per run" },
+          "start_error": { "type": "number", "minimum": 0, "default": 0, "description": "R: the start uniform in the box of half-side R around it (constrained components)" }
+        }
+      },
+      "RobustnessHeader": {
+        "type": "object",
+        "required": ["format", "scenario", "controller", "study"],
+        "properties": {
+          "format": { "const": "funnel-ras-robustness/1" },
+          "scenario": { "type": "object", "additionalProperties": false, "required": ["name", "digest"],
+            "properties": { "name": { "type": "string" },
+                            "digest": { "type": "string", "pattern": "^fnv1a64:[0-9a-f]{16}$" } } },
+          "controller": { "type": "object", "additionalProperties": false, "required": ["source"],
+            "properties": { "source": { "enum": ["result", "synthesized"] } } },
+          "study": { "type": "object", "additionalProperties": false, "required": ["seed", "horizon", "perturbations", "integration"],
+            "properties": {
+              "runs": { "type": "integer", "minimum": 1, "description": "per start (absent in a replay)" },
+              "seed": { "type": "string", "pattern": "^[0-9]+$" },
+              "horizon": { "type": "number" },
+              "perturbations": { "$ref": "#/components/schemas/Perturbations" },
+              "integration": { "type": "object", "additionalProperties": false,
+                "required": ["method", "rel_tol", "abs_tol", "max_step", "max_steps", "stop_when_certified"],
+                "properties": { "method": { "const": "dopri5" }, "rel_tol": { "type": "number" }, "abs_tol": { "type": "number" },
+                                "max_step": { "type": "number" }, "max_steps": { "type": "integer" },
+                                "stop_when_certified": { "type": "boolean" } } } } },
+          "shard": { "type": "object", "additionalProperties": false, "required": ["index", "count"],
+            "properties": { "index": { "type": "integer", "minimum": 0 }, "count": { "type": "integer", "minimum": 2 } } }
+        }
+      },
+      "Robustness": {
+        "description": "Robustness format v1 (funnelras robustness; README.md, How robust: perturbed runs): per start its summary, then every run in (start, run) order.",
+        "allOf": [ { "$ref": "#/components/schemas/RobustnessHeader" } ],
+        "unevaluatedProperties": false,
+        "required": ["starts", "runs"],
+        "properties": {
+          "starts": { "type": "array", "items": { "$ref": "#/components/schemas/RobustnessStart" } },
+          "runs": { "type": "array", "items": { "$ref": "#/components/schemas/RobustnessRun" } }
+        }
+      },
+      "RobustnessReplay": {
+        "description": "One run of a study replayed from its seed, with its trajectory (the true state x, the measured state, the input u and the funnel's bounds).",
+        "allOf": [ { "$ref": "#/components/schemas/RobustnessHeader" } ],
+        "unevaluatedProperties": false,
+        "required": ["replay", "trajectory"],
+        "properties": {
+          "replay": { "$ref": "#/components/schemas/RobustnessRun" },
+          "trajectory": { "type": "array", "items": { "type": "object", "additionalProperties": false,
+            "required": ["t", "x", "measured", "u", "lower", "upper"],
+            "properties": { "t": { "type": "number" },
+                            "x": { "type": "array", "items": { "type": "number" } },
+                            "measured": { "type": "array", "items": { "type": "number" } },
+                            "u": { "type": "array", "items": { "type": "number" } },
+                            "lower": { "type": "array", "items": { "type": "number" } },
+                            "upper": { "type": "array", "items": { "type": "number" } } } } }
+        }
+      },
+      "RobustnessStart": {
+        "type": "object",
+        "additionalProperties": false,
+        "required": ["index", "start"],
+        "properties": {
+          "index": { "type": "integer", "minimum": 0 },
+          "start": { "type": "array", "items": { "type": "number" } },
+          "circumvents": { "type": "integer", "minimum": 0, "description": "the size of the controller perturbed" },
+          "skipped": { "type": "string", "description": "why this start has no controller to perturb" },
+          "summary": { "type": "object", "additionalProperties": false,
+            "required": ["runs", "attempted", "success", "success_rate", "wilson95", "failures", "reach_time", "clearance", "max_input", "worst"],
+            "properties": {
+              "runs": { "type": "integer", "minimum": 0 },
+              "attempted": { "type": "integer", "minimum": 0 },
+              "success": { "type": "integer", "minimum": 0 },
+              "success_rate": { "type": ["number", "null"], "minimum": 0, "maximum": 1 },
+              "wilson95": { "type": "array", "items": { "type": "number", "minimum": 0, "maximum": 1 }, "minItems": 2, "maxItems": 2, "description": "Wilson 95% interval of the success rate" },
+              "failures": { "type": "object", "propertyNames": { "enum": ["start", "left_funnel", "collision", "left_state_space", "not_in_target", "numerical"] },
+                            "additionalProperties": { "type": "integer", "minimum": 1 } },
+              "reach_time": { "$ref": "#/components/schemas/Distribution" },
+              "clearance": { "$ref": "#/components/schemas/Distribution" },
+              "max_input": { "$ref": "#/components/schemas/Distribution" },
+              "worst": { "oneOf": [ { "type": "null" }, { "allOf": [ { "$ref": "#/components/schemas/RobustnessRun" } ],
+                "required": ["why", "replay"],
+                "properties": { "why": { "enum": ["the first failed run", "the lowest clearance"] }, "replay": { "type": "string" } } } ] } } }
+        }
+      },
+      "Distribution": {
+        "type": ["object", "null"],
+        "additionalProperties": false,
+        "required": ["count", "quantiles", "histogram"],
+        "properties": {
+          "count": { "type": "integer", "minimum": 1 },
+          "quantiles": { "type": "object", "additionalProperties": false,
+            "required": ["min", "p05", "p25", "median", "p75", "p95", "max"],
+            "properties": { "min": { "type": "number" }, "p05": { "type": "number" }, "p25": { "type": "number" },
+                            "median": { "type": "number" }, "p75": { "type": "number" }, "p95": { "type": "number" },
+                            "max": { "type": "number" } } },
+          "histogram": { "type": "object", "additionalProperties": false, "required": ["edges", "counts"],
+            "properties": { "edges": { "type": "array", "items": { "type": "number" } },
+                            "counts": { "type": "array", "items": { "type": "integer", "minimum": 0 } } } }
+        }
+      },
+      "RobustnessRun": {
+        "type": "object",
+        "required": ["start", "seed", "status"],
+        "properties": {
+          "start": { "type": "integer", "minimum": 0 },
+          "run": { "type": "integer", "minimum": 0 },
+          "seed": { "type": "string", "pattern": "^[0-9]+$", "description": "replays the run (decimal: 64 bits do not fit a JavaScript number)" },
+          "status": { "enum": ["success", "failed", "not_attempted"] },
+          "failure": { "enum": ["start", "left_funnel", "collision", "left_state_space", "not_in_target", "numerical"] },
+          "reason": { "type": "string" },
+          "end": { "enum": ["certified", "horizon"] },
+          "end_time": { "type": "number" },
+          "steps": { "type": "integer", "minimum": 0 },
+          "reach_time": { "type": "number" },
+          "clearance": { "type": "number" },
+          "max_input": { "type": "number", "minimum": 0 },
+          "initial": { "type": "array", "items": { "type": "number" } },
+          "gain_error": { "type": "number" }
+        }
+      },
       "SnapshotOptions": {
         "type": "object",
         "additionalProperties": false,
@@ -409,7 +581,7 @@ constexpr const char* kDocument = R"json({
         "type": "object",
         "required": ["type", "title", "status", "detail", "errors"],
         "properties": {
-          "type": { "type": "string", "description": "urn:funnelras:problem:<kind>, e.g. invalid-scenario, limit-exceeded, invalid-json, invalid-parameter, not-found, method-not-allowed, unsupported-media-type, body-too-large, internal-error, invalid-options, not-exportable, render-failed, renderer-not-built, renderer-unavailable" },
+          "type": { "type": "string", "description": "urn:funnelras:problem:<kind>, e.g. invalid-scenario, limit-exceeded, invalid-json, invalid-parameter, not-found, method-not-allowed, unsupported-media-type, body-too-large, internal-error, invalid-options, invalid-result, not-exportable, render-failed, renderer-not-built, renderer-unavailable" },
           "title": { "type": "string" },
           "status": { "type": "integer", "minimum": 400, "maximum": 599 },
           "detail": { "type": "string" },

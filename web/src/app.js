@@ -2,7 +2,8 @@
 // requests (scheduler.js) and their answers (results.js), edits and undo/redo (history.js),
 // persistence and share links (persistence.js), the panels (panels/), playback, tabs,
 // import/export (io.js), arena tools (tools.js), keyboard shortcuts (keys.js), the views
-// pane's size (pane.js) and the where-it-works map (map-layer.js).
+// pane's size (pane.js), the where-it-works map (map-layer.js) and the robustness study
+// (robustness-panel.js).
 import { state } from './state.js';
 import { $ } from './util.js';
 import { arena, createViews, presetTube } from './views.js';
@@ -21,13 +22,15 @@ import { setNote } from './note.js';
 import { wireKeys } from './keys.js';
 import { wirePane } from './pane.js';
 import { mapHooks, wireMap } from './map-layer.js';
+import { getOverlay, wireRobustness } from './robustness-panel.js';
 
 createViews({
   getScenario: () => state.scenario, getSelection: () => state.selection, beginEdit, liveEdit, endEdit, select,
   addAt, addPolygon, deleteVertex, snapValue, snapPoint: (p) => [snapValue(p[0]), snapValue(p[1])],
-  readout: (text) => { $('arena-readout').textContent = text; }, note: setNote, ...mapHooks,
+  readout: (text) => { $('arena-readout').textContent = text; }, note: setNote, ...mapHooks, getOverlay,
 });
 wireMap(() => arena.render());
+wireRobustness(() => arena.render());
 
 wireKeys();
 document.querySelectorAll('[data-tool]').forEach((b) => b.addEventListener('click', () => setTool(b.dataset.tool)));

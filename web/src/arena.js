@@ -18,7 +18,8 @@ function el(name, attrs = {}, parent = null) {
 export class Arena {
   // hooks: { getScenario, getSelection, beginEdit(), liveEdit(mutator), endEdit(), select(sel),
   //   addAt(tool, p), addPolygon(vertices), deleteVertex(sel, j), snapValue(v), snapPoint(p),
-  //   readout(text), note(text), getMap(), mapText(p), mapClick(p) (map-layer.js) }
+  //   readout(text), note(text), getMap(), mapText(p), mapClick(p) (map-layer.js),
+  //   getOverlay() (robustness-panel.js: a replayed run { t, x, start, seed, status, stale }) }
   constructor(svg, hooks) {
     this.svg = svg;
     this.h = hooks;
@@ -149,6 +150,14 @@ export class Arena {
       const p = sampleAt(tj.t, tj.x, this.time);
       if (p) el('circle', { class: 'a-marker', cx: this.X(p[0]), cy: this.Y(p[1]), r: 5, fill: col, 'data-testid': `marker-${k}` }, tg);
     });
+
+    // a replayed perturbed run (the robustness panel's), dotted in its start's colour
+    const overlay = this.h.getOverlay ? this.h.getOverlay() : null;
+    if (overlay && overlay.t.length > 1) {
+      const line = el('polyline', { class: 'a-replay' + (overlay.stale ? ' stale' : ''), stroke: COLORS[overlay.start % COLORS.length],
+        points: this.pathPoints(overlay), 'data-testid': 'replay-path', 'data-samples': overlay.t.length }, g);
+      el('title', {}, line).textContent = `T${overlay.start + 1}, perturbed run of seed ${overlay.seed}: ${overlay.status}`;
+    }
 
     // starts, each with the robot's disc when it has a radius
     (sc.starts || []).forEach((s, i) => {

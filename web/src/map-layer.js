@@ -8,9 +8,9 @@ import { $, clone, fmt } from './util.js';
 import { round } from './arena.js';
 import { commit } from './history.js';
 import { select } from './panels/selection.js';
+import { cancelJob, etaText, runJob } from './jobs.js';
 
 const RGBA = { success: [46, 160, 67, 120], failed: [214, 39, 40, 120], stopped: [130, 130, 130, 110] };
-const POLL_MS = 250;
 
 let map = null;   // { n, lower, upper, cells, base, key, image, counts }
 let job = null;   // the job being computed: { url, cancelled }
@@ -93,20 +93,6 @@ export const mapHooks = {
   },
 };
 
-async function poll(url, current) {
-  while (!current.cancelled) {
-    const res = await fetch(url);
-    if (!res.ok) throw new Error(`the job answered HTTP ${res.status}`);
-    const s = await res.json();
-    if (s.state === 'done' || s.state === 'cancelled') return s;
-    if (s.state === 'failed') throw new Error(s.error || 'the job failed');
-    const left = s.eta_s != null ? `, about ${Math.ceil(s.eta_s)} s left` : '';
-    show(`where it works: ${s.done} of ${s.total} cells${left}`);
-    await new Promise((r) => setTimeout(r, POLL_MS));
-  }
-  return null;
-}
-
 /// Asks the server for the map of the design shown over an n × n grid, and draws it.
 export async function computeMap(n) {
   if (job) await cancelMap();
@@ -117,18 +103,13 @@ export async function computeMap(n) {
   $('btn-map-cancel').hidden = false;
   show(`where it works: starting a ${n} × ${n} map…`);
   try {
-    const res = await fetch('/api/v1/map', { method: 'POST', headers: { 'Content-Type': 'application/json' },
-      body: JSON.stringify({ scenario: sc, grid: n, components: [0, 1] }) });
-    const body = await res.json();
-    if (res.status !== 202) {
-      const e = (body.errors || [])[0];
-      throw new Error(e ? `${e.pointer ? e.pointer + ': ' : ''}${e.message}` : body.detail || `HTTP ${res.status}`);
-    }
-    current.url = body.url;
-    $('map-status').dataset.job = body.url;
-    const done = await poll(body.url, current);
+    const done = await runJob('/api/v1/map', { scenario: sc, grid: n, components: [0, 1] }, current, (s) => {
+      $('map-status').dataset.job = current.url;
+      show(`where it works: ${s.done} of ${s.total} cells${etaText(s)}`);
+    });
     if (!done) return;
-    const doc = await (await fetch(done.result_url)).json();
+    $('map-status').dataset.job = current.url;
+    const doc = done.result;
     map = { n: doc.grid.n, lower: doc.grid.lower, upper: doc.grid.upper, cells: doc.cells, base: doc.base_state,
       key, stale: false, counts: doc.counts, image: imageOf(doc.grid.n, doc.cells),
       text: `where it works (${n} × ${n}${done.state === 'cancelled' ? ', cancelled' : ''}): ${countsText(doc.counts)}` };
@@ -146,11 +127,10 @@ export async function computeMap(n) {
 export async function cancelMap() {
   const current = job;
   if (!current) return;
-  current.cancelled = true;
   job = null;
   $('btn-map-cancel').hidden = true;
   show('where it works: cancelled');
-  if (current.url) await fetch(`${current.url}/cancel`, { method: 'POST' }).catch(() => {});
+  await cancelJob(current);
 }
 
 export function hideMap() {

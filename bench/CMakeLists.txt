@@ -20,6 +20,13 @@ add_executable(strategy_report strategy_report.cpp ${PROJECT_SOURCE_DIR}/tests/a
 target_include_directories(strategy_report PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(strategy_report PRIVATE funnelras::engine funnelras_warnings)
 
+# The map set against a SCOTS-style winning domain on the same cells:
+# `build/bench/winning_domain SCENARIO.json MAP.json [SPEED] [TAU]`.
+if(TARGET funnelras_codec)
+  add_executable(winning_domain winning_domain.cpp)
+  target_link_libraries(winning_domain PRIVATE funnelras::codec funnelras_warnings)
+endif()
+
 # Renderer: a 1024 × 768 snapshot of paper-fig per GL backend, `build/bench/render_bench`.
 if(TARGET funnelras_render)
   add_executable(render_bench render_bench.cpp ${PROJECT_SOURCE_DIR}/tests/test_util.cpp)

@@ -111,8 +111,19 @@ if(FUNNELRAS_BUILD_RENDER)
     LIBS funnelras::render
     SANITIZER_ENVIRONMENT
       "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1")
-  # The backend test reaches the context factories (a library that cannot be loaded).
+  # The backend test reaches the context factories (a library that cannot be loaded), the text
+  # test the font's sizes; the text test's own FreeType draws the words the legend should hold.
   target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/render/src)
+  target_link_libraries(render_tests PRIVATE PkgConfig::FUNNELRAS_FREETYPE)
+  if(TARGET funnelras_snapshot)
+    # `funnelras snapshot --map` and the font's absence through the command, in process.
+    funnelras_add_test(snapshot_tests
+      SOURCES snapshot_map_test.cpp server_util.cpp
+      LIBS funnelras::cli
+      SANITIZER_ENVIRONMENT
+        "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1")
+    target_include_directories(snapshot_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/cli)
+  endif()
 endif()
 
 # The independent oracle (tests/oracle/) the engine is checked against, with the seeded arena

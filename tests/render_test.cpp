@@ -3,6 +3,8 @@
 // the PNG codec, on every GL backend that starts here. No display is used: the tests must pass
 // with DISPLAY unset.
 
+#include <ft2build.h>
+#include FT_FREETYPE_H
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,6 +24,7 @@
 #include "funnelras/render.h"
 #include "funnelras/synthesize.h"
 #include "gl_context.h"
+#include "pen.h"
 #include "test_util.h"
 
 namespace funnelras {
@@ -108,6 +111,99 @@ int ChannelDistance(const std::array<std::uint8_t, 4>& pixel, const int rgb[3]) 
   int worst = 0;
   for (std::size_t c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int{pixel[c]} - rgb[c]));
   return worst;
+}
+
+// Sets FUNNELRAS_FONT for a scope (CTest runs each test in its own process).
+class FontVariable {
+ public:
+  explicit FontVariable(const std::string& path) { setenv("FUNNELRAS_FONT", path.c_str(), 1); }
+  ~FontVariable() { unsetenv("FUNNELRAS_FONT"); }
+  FontVariable(const FontVariable&) = delete;
+  FontVariable& operator=(const FontVariable&) = delete;
+};
+
+// Which pixels are ink: a row-major mask.
+struct Ink {
+  int width = 0;
+  int height = 0;
+  std::vector<char> on;
+  bool at(int x, int y) const { return on[static_cast<std::size_t>(y * width + x)] != 0; }
+};
+
+// `text` as FreeType draws it with this test's own library and face (the same font file, at
+// `em` pixels): the glyphs side by side at their advances, coverage of half or more as ink.
+Ink FreeTypeInk(const std::u32string& text, int em) {
+  FT_Library library = nullptr;
+  FT_Face face = nullptr;
+  EXPECT_EQ(FT_Init_FreeType(&library), 0);
+  EXPECT_EQ(FT_New_Face(library, render::FontPath().c_str(), 0, &face), 0) << render::FontPath();
+  if (face == nullptr) return {};
+  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(em));
+  struct Placed {
+    int x, y, width, rows;
+    std::vector<unsigned char> coverage;
+  };
+  std::vector<Placed> glyphs;
+  long pen = 0;
+  for (const char32_t c : text) {
+    EXPECT_EQ(FT_Load_Char(face, c, FT_LOAD_RENDER | FT_LOAD_TARGET_LIGHT), 0);
+    const FT_Bitmap& b = face->glyph->bitmap;
+    Placed g{static_cast<int>((pen + 32) >> 6) + face->glyph->bitmap_left, -face->glyph->bitmap_top,
+             static_cast<int>(b.width), static_cast<int>(b.rows), {}};
+    for (int r = 0; r < g.rows; ++r) {
+      g.coverage.insert(g.coverage.end(), b.buffer + r * b.pitch, b.buffer + r * b.pitch + g.width);
+    }
+    glyphs.push_back(std::move(g));
+    pen += face->glyph->advance.x;
+  }
+  FT_Done_Face(face);
+  FT_Done_FreeType(library);
+  int x0 = 1 << 20, y0 = 1 << 20, x1 = -(1 << 20), y1 = -(1 << 20);
+  for (const Placed& g : glyphs) {
+    if (g.width == 0) continue;
+    x0 = std::min(x0, g.x);
+    y0 = std::min(y0, g.y);
+    x1 = std::max(x1, g.x + g.width);
+    y1 = std::max(y1, g.y + g.rows);
+  }
+  Ink ink{x1 - x0, y1 - y0, {}};
+  ink.on.assign(static_cast<std::size_t>(ink.width * ink.height), 0);
+  for (const Placed& g : glyphs) {
+    for (int r = 0; r < g.rows; ++r) {
+      for (int c = 0; c < g.width; ++c) {
+        if (g.coverage[static_cast<std::size_t>(r * g.width + c)] >= 128) {
+          ink.on[static_cast<std::size_t>((g.y - y0 + r) * ink.width + g.x - x0 + c)] = 1;
+        }
+      }
+    }
+  }
+  return ink;
+}
+
+// The best intersection over union of `word` placed anywhere in the rectangle [x0, x1) ×
+// [y0, y1) of `image`, dark pixels there (every channel below 140 on the white) being ink.
+double BestMatch(const Image& image, const Ink& word, int x0, int y0, int x1, int y1) {
+  int word_count = 0;
+  for (char c : word.on) word_count += c;
+  auto dark = [&](int x, int y) {
+    const auto p = image.Pixel(x, y);
+    return p[0] < 140 && p[1] < 140 && p[2] < 140;
+  };
+  double best = 0.0;
+  for (int oy = y0; oy + word.height <= y1; ++oy) {
+    for (int ox = x0; ox + word.width <= x1; ++ox) {
+      int both = 0, image_count = 0;
+      for (int y = 0; y < word.height; ++y) {
+        for (int x = 0; x < word.width; ++x) {
+          const bool d = dark(ox + x, oy + y);
+          image_count += d ? 1 : 0;
+          both += d && word.at(x, y) ? 1 : 0;
+        }
+      }
+      best = std::max(best, static_cast<double>(both) / (word_count + image_count - both));
+    }
+  }
+  return best;
 }
 
 class RenderTest : public ::testing::TestWithParam<GlBackend> {
@@ -330,6 +426,39 @@ TEST_P(RenderTest, AStopThatHasFiredDrawsNothing) {
   EXPECT_LT(renderer_->ExpectedDuration(160, 120), renderer_->ExpectedDuration(4096, 4096));
 }
 
+// The legend's title is the scenario's name as written (lower case, Greek), in the font: the
+// ink at the top of the legend column is the ink of FreeType's own drawing of that name.
+TEST_P(RenderTest, TheLegendWritesTheNameAsFreeTypeDrawsIt) {
+  Scenario scenario = PaperFig();
+  scenario.name = "ρ-funnel Hgx";  // UTF-8
+  SnapshotOptions options;
+  const Image image = Render(scenario, PaperFigResult(), options);
+  const int em = render::internal::SizesFor(options.width, options.height).em;
+  // The title's row: above the first run's row, right of the arena.
+  const int x0 = image.width * 6 / 10, y1 = 56;
+  const double written = BestMatch(image, FreeTypeInk(U"ρ-funnel Hgx", em), x0, 0, image.width, y1);
+  EXPECT_GT(written, 0.85);
+  // The comparison tells words apart: the name in capitals (what the bitmap font drew) is
+  // not there.
+  const double capitals = BestMatch(image, FreeTypeInk(U"Ρ-FUNNEL HGX", em), x0, 0, image.width, y1);
+  EXPECT_LT(capitals, 0.6);
+}
+
+// A font that is not there fails the snapshot with the error, and the process goes on.
+TEST_P(RenderTest, AMissingFontFailsTheSnapshotWithItsPath) {
+  const std::string missing = ::testing::TempDir() + "funnelras-no-such-font.ttf";
+  const FontVariable variable(missing);
+  SnapshotOptions options;
+  options.width = 160;
+  options.height = 120;
+  try {
+    Render(PaperFig(), PaperFigResult(), options);
+    ADD_FAILURE() << "drew without its font";
+  } catch (const render::RenderError& e) {
+    EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, RenderTest,
                          ::testing::Values(GlBackend::kOsMesa, GlBackend::kEgl),
                          [](const ::testing::TestParamInfo<GlBackend>& param_info) {
@@ -357,6 +486,34 @@ TEST(RenderOptionsTest, BoundsNameTheirField) {
   EXPECT_TRUE(has("/run", "3 run"));
   EXPECT_TRUE(has("/elevation", "-90"));
   EXPECT_TRUE(render::CheckOptions(SnapshotOptions{}, PaperFig(), PaperFigResult()).empty());
+}
+
+// The font comes from FUNNELRAS_FONT when it is set, else the build's default; one that is not
+// there, or is not a font, is an error naming the path, the package and the variable, before
+// anything is drawn (ImagePosition measures the legend).
+TEST(RenderFontTest, AMissingFontIsAnErrorNamingThePathAndThePackage) {
+  EXPECT_TRUE(fs::exists(render::FontPath())) << render::FontPath();
+  EXPECT_NO_THROW(render::CheckFont());
+  for (const std::string& path : {::testing::TempDir() + "funnelras-no-such-font.ttf",
+                                  std::string(FUNNELRAS_TEST_DATA_DIR) + "/paper-fig-top.png"}) {
+    SCOPED_TRACE(path);
+    const FontVariable variable(path);
+    EXPECT_EQ(render::FontPath(), path);
+    try {
+      render::CheckFont();
+      ADD_FAILURE() << "no error";
+    } catch (const render::RenderError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find("fonts-dejavu-core"), std::string::npos) << what;
+      EXPECT_NE(what.find("FUNNELRAS_FONT"), std::string::npos) << what;
+      EXPECT_NE(what.find(fs::exists(path) ? "cannot be read as a font" : "is not there"),
+                std::string::npos) << what;
+    }
+    EXPECT_THROW(render::ImagePosition(PaperFigProblem(), PaperFigResult(), SnapshotOptions{},
+                                       1.0, 1.0, 0.0),
+                 render::RenderError);
+  }
 }
 
 TEST(RenderOptionsTest, NamesParse) {

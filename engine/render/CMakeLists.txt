@@ -10,6 +10,7 @@ add_library(funnelras_render
   src/camera.cpp
   src/pen.cpp
   src/world.cpp
+  src/map_layer.cpp
   src/axes.cpp
   src/legend.cpp
   src/scene.cpp
@@ -22,13 +23,21 @@ add_library(funnelras_render
   src/renderer.cpp
 )
 add_library(funnelras::render ALIAS funnelras_render)
+# Text: FreeType (libfreetype-dev) and DejaVu Sans (fonts-dejavu-core), read at run time from
+# FUNNELRAS_DEFAULT_FONT unless $FUNNELRAS_FONT names another file.
+pkg_check_modules(FUNNELRAS_FREETYPE REQUIRED IMPORTED_TARGET GLOBAL freetype2)
+set(FUNNELRAS_DEFAULT_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf" CACHE FILEPATH
+    "The TrueType font snapshots write with (fonts-dejavu-core); $FUNNELRAS_FONT overrides it")
+target_compile_definitions(funnelras_render PRIVATE
+                           FUNNELRAS_DEFAULT_FONT="${FUNNELRAS_DEFAULT_FONT}")
 target_include_directories(funnelras_render
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(funnelras_render SYSTEM PRIVATE ${FUNNELRAS_GLCOREARB_DIR})
 target_compile_features(funnelras_render PUBLIC cxx_std_20)
 target_link_libraries(funnelras_render PUBLIC funnelras::engine
-                      PRIVATE PNG::PNG ${CMAKE_DL_LIBS} funnelras_warnings)
+                      PRIVATE PNG::PNG PkgConfig::FUNNELRAS_FREETYPE ${CMAKE_DL_LIBS}
+                              funnelras_warnings)
 foreach(backend OSMESA EGL)
   if(FUNNELRAS_${backend}_FOUND)
     target_include_directories(funnelras_render SYSTEM PRIVATE

@@ -12,6 +12,7 @@
 #include "funnelras/codec.h"
 #include "funnelras/error.h"
 #include "funnelras/snapshot.h"
+#include "funnelras/sweep_file.h"
 #include "input.h"
 #include "run_summary.h"
 #include "validators.h"
@@ -22,6 +23,9 @@ namespace funnelras::cli {
 #ifdef FUNNELRAS_HAVE_RENDER
 
 namespace {
+
+// Where CheckOptions names the map's fields ("/map/grid/n" is the file's "/grid/n").
+constexpr std::string_view kMapPointer = "/map";
 
 // The option a CheckOptions pointer concerns, for messages.
 std::string FlagFor(const std::string& pointer) {
@@ -45,6 +49,10 @@ CLI::App& AddSnapshotCommand(CLI::App& app, SnapshotArgs* args) {
       ->required();
   command.add_option("--result", args->result_path, "draw this result instead of synthesizing")
       ->type_name("RESULT.json");
+  command.add_option("--map", args->map_path,
+                     "draw this where-it-works map (funnel-ras-map/1, from funnelras map) "
+                     "on the floor under the arena")
+      ->type_name("MAP.json");
   command.add_option("--width", options.width, "pixels, up to 4096")
       ->type_name("W")
       ->capture_default_str();
@@ -88,8 +96,12 @@ CLI::App& AddSnapshotCommand(CLI::App& app, SnapshotArgs* args) {
   command.footer(
       "Draws the result as given, or a synthesis of SCENARIO. --components picks two\n"
       "constrained components (indices into the model's).\n"
+      "--map draws a map of SCENARIO over the components drawn (the map's grid.components\n"
+      "and bounds must be theirs) on the floor, t = 0, in every view: cells that succeed\n"
+      "green, fail red, stopped grey; cells with no usable start (in obstacles) left clear.\n"
+      "Text is DejaVu Sans (fonts-dejavu-core); FUNNELRAS_FONT names another font file.\n"
       "Exit status: 0 written (failed runs are drawn as failed), 2 unusable input or options,\n"
-      "4 no GL context or drawing failed.\n");
+      "4 no GL context, no font or drawing failed.\n");
   return command;
 }
 
@@ -98,6 +110,36 @@ int RunSnapshot(const SnapshotArgs& args, std::ostream& out, std::ostream& err) 
   if (!read) return kExitUsage;
   const Problem& problem = *read;
   const Scenario& scenario = problem.scenario();
+  render::SnapshotOptions options = args.options;
+  if (args.map_path) {
+    std::string error;
+    const auto map_text = ReadAll(*args.map_path, &error);
+    if (!map_text) {
+      err << "funnelras: " << error << "\n";
+      return kExitUsage;
+    }
+    try {
+      snapshot::MapFile map = snapshot::MapFromJson(codec::ParseJson(*map_text));
+      if (!args.quiet && !map.scenario_digest.empty() &&
+          map.scenario_digest != sweep::ScenarioDigest(scenario)) {
+        err << "funnelras snapshot: note: " << *args.map_path << " is a map of "
+            << (map.scenario_name.empty() ? "another scenario" : "\"" + map.scenario_name + "\"")
+            << " as it was when mapped (digest " << map.scenario_digest
+            << "), not of this scenario; drawn as it is\n";
+      }
+      options.map = std::move(map.layer);
+    } catch (const ScenarioError& e) {
+      PrintErrors(err, *args.map_path, e.errors());
+      return kExitUsage;
+    }
+  }
+  // A missing font is found before a synthesis that may take a while.
+  try {
+    render::CheckFont();
+  } catch (const render::RenderError& e) {
+    err << "funnelras snapshot: " << e.what() << "\n";
+    return kExitRenderFailed;
+  }
   SynthesisResult result;
   if (args.result_path) {
     std::string error;
@@ -117,10 +159,16 @@ int RunSnapshot(const SnapshotArgs& args, std::ostream& out, std::ostream& err) 
   // one run per start.
   SynthesisResult shape;
   shape.runs.resize(args.result_path ? result.runs.size() : scenario.starts.size());
-  const auto option_errors = render::CheckOptions(args.options, scenario, shape);
+  const auto option_errors = render::CheckOptions(options, scenario, shape);
   if (!option_errors.empty()) {
     for (const auto& e : option_errors) {
-      err << "funnelras snapshot: " << FlagFor(e.pointer) << ": " << e.message << "\n";
+      if (e.pointer.rfind(std::string(kMapPointer) + "/", 0) == 0) {
+        // The map's own fields, named as in its file.
+        err << "funnelras snapshot: " << *args.map_path << ": "
+            << e.pointer.substr(kMapPointer.size()) << ": " << e.message << "\n";
+      } else {
+        err << "funnelras snapshot: " << FlagFor(e.pointer) << ": " << e.message << "\n";
+      }
     }
     return kExitUsage;
   }
@@ -135,7 +183,7 @@ int RunSnapshot(const SnapshotArgs& args, std::ostream& out, std::ostream& err) 
   try {
     const auto start = std::chrono::steady_clock::now();
     render::Renderer renderer(args.backend);
-    const render::Image image = renderer.Render(problem, result, args.options);
+    const render::Image image = renderer.Render(problem, result, options);
     const auto png = render::EncodePng(image);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)

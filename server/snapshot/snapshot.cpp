@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <utility>
@@ -81,7 +82,113 @@ std::optional<T> Whole(const json& value, const std::string& pointer, FieldError
   return std::nullopt;
 }
 
+// A number, finite. Returns nothing (and says so) otherwise.
+std::optional<double> Finite(const json& value, const std::string& pointer, FieldErrors* errors) {
+  if (value.is_number() && std::isfinite(value.get<double>())) return value.get<double>();
+  errors->Add(pointer, "expected a finite number, got " + std::string(value.type_name()));
+  return std::nullopt;
+}
+
+// Cells per side a map may have: the renderer draws two triangles a cell.
+constexpr long kMaxMapSide = 1000;
+
+void GridFromJson(const json& grid, render::MapLayer* layer, FieldErrors* errors) {
+  if (!grid.is_object()) {
+    errors->Add("/grid", "expected the grid {components, n, lower, upper}");
+    return;
+  }
+  const json& components = grid.contains("components") ? grid["components"] : json();
+  if (!components.is_array() || components.size() != 2) {
+    errors->Add("/grid/components", "expected two component indices, e.g. [0, 1]");
+  } else {
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (auto v = Whole<long>(components[k], "/grid/components/" + std::to_string(k), errors)) {
+        layer->components[k] = static_cast<int>(*v);
+      }
+    }
+  }
+  if (!grid.contains("n")) {
+    errors->Add("/grid/n", "is missing: the cells per side");
+  } else if (auto n = Whole<long>(grid["n"], "/grid/n", errors)) {
+    if (*n < 1 || *n > kMaxMapSide) {
+      errors->Add("/grid/n", "must be from 1 to " + std::to_string(kMaxMapSide) + ", got " +
+                                 std::to_string(*n));
+    } else {
+      layer->n = static_cast<int>(*n);
+    }
+  }
+  for (const auto& [key, bounds] : {std::pair{"lower", &layer->lower}, std::pair{"upper", &layer->upper}}) {
+    const std::string at = std::string("/grid/") + key;
+    const json& value = grid.contains(key) ? grid[key] : json();
+    if (!value.is_array() || value.size() != 2) {
+      errors->Add(at, "expected the state space's two bounds in the grid's components");
+      continue;
+    }
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (auto v = Finite(value[k], at + "/" + std::to_string(k), errors)) (*bounds)[k] = *v;
+    }
+  }
+}
+
 }  // namespace
+
+MapFile MapFromJson(const nlohmann::json& document) {
+  FieldErrors errors(kMaxErrors);
+  MapFile map;
+  if (!document.is_object()) {
+    errors.Add("", std::string("expected a map (") + codec::kMapFormat + "), got " +
+                       document.type_name());
+    errors.ThrowIfAny();
+  }
+  const json& format = document.contains("format") ? document["format"] : json();
+  if (format != codec::kMapFormat) {
+    errors.Add("/format", std::string("expected \"") + codec::kMapFormat + "\" (a map made by " +
+                              "funnelras map), got " + format.dump().substr(0, 60));
+    errors.ThrowIfAny();
+  }
+  if (document.contains("shard")) {
+    errors.Add("/shard", "this file is one shard of a map, a stride of its cells: join the "
+                         "shards with funnelras merge first");
+  }
+  if (document.contains("scenario")) {
+    const json& scenario = document["scenario"];
+    for (const auto& [key, into] : {std::pair{"name", &map.scenario_name},
+                                    std::pair{"digest", &map.scenario_digest}}) {
+      if (!scenario.is_object() || !scenario.contains(key)) continue;
+      if (scenario[key].is_string()) {
+        *into = scenario[key].get<std::string>();
+      } else {
+        errors.Add(std::string("/scenario/") + key, "expected a string");
+      }
+    }
+  }
+  GridFromJson(document.contains("grid") ? document["grid"] : json(), &map.layer, &errors);
+  const json& cells = document.contains("cells") ? document["cells"] : json();
+  if (!cells.is_array()) {
+    errors.Add("/cells", "expected the cells, an array");
+  } else {
+    constexpr RunStatus kStatuses[] = {RunStatus::kSuccess, RunStatus::kFailed,
+                                       RunStatus::kStopped, RunStatus::kRejected,
+                                       RunStatus::kNotAttempted};
+    map.layer.cells.reserve(cells.size());
+    for (std::size_t k = 0; k < cells.size() && !errors.full(); ++k) {
+      const json& cell = cells[k];
+      const std::string at = "/cells/" + std::to_string(k) + "/status";
+      const json& status = cell.is_object() && cell.contains("status") ? cell["status"] : json();
+      const auto found = std::find_if(std::begin(kStatuses), std::end(kStatuses), [&](RunStatus s) {
+        return status.is_string() && status.get_ref<const std::string&>() == ToString(s);
+      });
+      if (found == std::end(kStatuses)) {
+        errors.Add(at, "expected \"success\", \"failed\", \"stopped\", \"rejected\" or "
+                       "\"not_attempted\", got " + status.dump().substr(0, 40));
+        continue;
+      }
+      map.layer.cells.push_back(*found);
+    }
+  }
+  errors.ThrowIfAny();
+  return map;
+}
 
 SynthesisResult ResultFromJson(const nlohmann::json& document, const Problem& problem,
                                const std::string& pointer) {

@@ -79,18 +79,19 @@ class Axes {
       pen_.Ribbon(&geometry_.screen_opaque, {s, Vector3d(tip.x(), tip.y(), s.z())}, sizes_.axis,
                   kInk, 2.0 * kBias);
       if (!label_origin && std::fabs(v - lo) < 1e-9 * step) continue;
-      const std::string label = TickLabel(v, step);
+      const RichText label = Plain(TickLabel(v, step));
       const double w = pen_.TextWidth(label), h = pen_.TextHeight();
       const double extent = 0.5 * (std::fabs(away.x()) * w + std::fabs(away.y()) * h);
       label_extent = std::max(label_extent, 2.0 * extent);
       const Vector2d centre = tip + away * (0.5 * sizes_.tick + extent);
-      pen_.Text(&geometry_.overlay, centre.x() - 0.5 * w, centre.y() - 0.5 * h, label, kInk);
+      pen_.Text(&geometry_.text, centre.x() - 0.5 * w, centre.y() - 0.5 * h, label, kInk);
     }
-    const double w = pen_.TextWidth(name), h = pen_.TextHeight();
+    const RichText label = Math(name);
+    const double w = pen_.TextWidth(label), h = pen_.TextHeight();
     const double extent = 0.5 * (std::fabs(away.x()) * w + std::fabs(away.y()) * h);
     const Vector2d centre = 0.5 * (a.head<2>() + b.head<2>()) +
-                            away * (1.5 * sizes_.tick + label_extent + 0.8 * h + extent);
-    pen_.Text(&geometry_.overlay, centre.x() - 0.5 * w, centre.y() - 0.5 * h, name, kInk);
+                            away * (1.5 * sizes_.tick + label_extent + 1.1 * h + extent);
+    pen_.Text(&geometry_.text, centre.x() - 0.5 * w, centre.y() - 0.5 * h, label, kInk);
   }
 
   Vector3d W(double xi, double xj, double t) const { return frame_.World(xi, xj, t); }

@@ -10,7 +10,8 @@
 
 namespace funnelras::render::internal {
 
-/// `names` are the constrained components' names, by constrained component.
+/// `names` are the constrained components' names, by constrained component, in Math()'s
+/// notation ("x_{1}").
 void DrawAxes(const Frame& frame, const std::vector<std::string>& names, const Pen& pen,
               SceneGeometry* geometry);
 

@@ -31,6 +31,13 @@ inline constexpr Color kInk = {0.10F, 0.10F, 0.12F, 1.0F};
 inline constexpr Color kFailed = {0.88F, 0.08F, 0.08F, 1.0F};
 inline constexpr Color kWhite = {1.0F, 1.0F, 1.0F, 1.0F};
 inline constexpr float kTubeAlpha = 0.16F;
+// A map's cells by outcome: the studio's colours (web/src/map-layer.js), drawn over the floor.
+inline constexpr Color kMapSuccess = {46 / 255.0F, 160 / 255.0F, 67 / 255.0F, 120 / 255.0F};
+inline constexpr Color kMapFailed = {214 / 255.0F, 39 / 255.0F, 40 / 255.0F, 120 / 255.0F};
+inline constexpr Color kMapStopped = {130 / 255.0F, 130 / 255.0F, 130 / 255.0F, 110 / 255.0F};
+
+/// `c` as it shows over an opaque `under`, opaque.
+inline Color Over(Color c, Color under) { return WithAlpha(Mix(under, c, c.a), under.a); }
 
 inline Color RunColor(std::size_t index) {
   return kRunColors[index % (sizeof kRunColors / sizeof kRunColors[0])];

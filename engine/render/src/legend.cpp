@@ -2,10 +2,12 @@
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <cctype>
+#include <iomanip>
+#include <sstream>
 #include <string>
 
 #include "font.h"
+#include "map_layer.h"
 
 namespace funnelras::render::internal {
 namespace {
@@ -13,50 +15,83 @@ namespace {
 using Eigen::Vector3d;
 
 struct LegendEntry {
-  enum Kind { kRun, kSwatch, kTitle } kind;
-  std::string text;
+  enum Kind { kRun, kSwatch, kTitle, kNote } kind;
+  RichText text;
   Color color;
   std::size_t run = 0;
   bool failed = false;
 };
 
+// At most `count` characters of `text` (UTF-8), so a long name cannot take the image.
+std::string Truncated(const std::string& text, std::size_t count) {
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < count && at < text.size(); ++k) {
+    ++at;
+    while (at < text.size() && (static_cast<unsigned char>(text[at]) & 0xC0U) == 0x80U) ++at;
+  }
+  return text.substr(0, at);
+}
+
+std::string Number(double value) {
+  std::ostringstream out;
+  out << std::setprecision(4) << value;
+  return out.str();
+}
+
 std::vector<LegendEntry> LegendEntries(const Scenario& scenario, const SynthesisResult& result,
-                                       const std::vector<std::size_t>& runs, bool has_target) {
+                                       const std::vector<std::size_t>& runs,
+                                       const std::optional<MapLayer>& map) {
   std::vector<LegendEntry> entries;
   if (!scenario.name.empty()) {
-    std::string title = scenario.name.substr(0, 24);
-    // Capitals throughout: the font's lowercase x and t are for the axis names.
-    for (char& c : title) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    entries.push_back({LegendEntry::kTitle, title, kInk});
+    entries.push_back({LegendEntry::kTitle, Plain(Truncated(scenario.name, 28)), kInk});
   }
   for (std::size_t k : runs) {
     const RunResult& run = result.runs[k];
-    std::string text = "RUN " + std::to_string(k) + " ";
+    std::string text = "run " + std::to_string(k) + ": ";
     switch (run.status) {
-      case RunStatus::kSuccess: text += "SUCCESS"; break;
+      case RunStatus::kSuccess: text += "success"; break;
       case RunStatus::kFailed:
-      case RunStatus::kStopped: text += "FAILED"; break;
-      case RunStatus::kRejected: text += "REJECTED"; break;
-      case RunStatus::kNotAttempted: text += "NOT ATTEMPTED"; break;
+      case RunStatus::kStopped: text += "failed"; break;
+      case RunStatus::kRejected: text += "rejected"; break;
+      case RunStatus::kNotAttempted: text += "not attempted"; break;
     }
-    entries.push_back({LegendEntry::kRun, text, RunColor(k), k, run.status != RunStatus::kSuccess});
+    entries.push_back(
+        {LegendEntry::kRun, Plain(text), RunColor(k), k, run.status != RunStatus::kSuccess});
   }
-  entries.push_back(
-      {LegendEntry::kSwatch, "FUNNEL", WithAlpha(RunColor(runs.empty() ? 0 : runs[0]), 0.35F)});
-  if (has_target) entries.push_back({LegendEntry::kSwatch, "TARGET", kTarget});
-  if (!scenario.obstacles.empty()) entries.push_back({LegendEntry::kSwatch, "OBSTACLE", kObstacle});
+  // The tube drawn is the funnel after its circumvents, [γ_L, γ_U] (eqn:bump1), about the
+  // reach funnel ρ of eqn:ppc.
+  entries.push_back({LegendEntry::kSwatch, Math("funnel [γ_L, γ_U]"),
+                     WithAlpha(RunColor(runs.empty() ? 0 : runs[0]), 0.35F)});
+  const FunnelParams& funnel = scenario.params.funnel;
+  entries.push_back({LegendEntry::kNote,
+                     Math("ρ_∞ = " + Number(funnel.rho_inf) + ", l = " + Number(funnel.decay)),
+                     kInk});
+  entries.push_back({LegendEntry::kSwatch, Plain("target"), kTarget});
+  if (!scenario.obstacles.empty()) {
+    entries.push_back({LegendEntry::kSwatch, Plain("obstacle"), kObstacle});
+  }
+  if (map) {
+    // The outcomes the map holds, as its cells show them.
+    for (const RunStatus status : {RunStatus::kSuccess, RunStatus::kFailed, RunStatus::kStopped}) {
+      if (std::find(map->cells.begin(), map->cells.end(), status) == map->cells.end()) continue;
+      entries.push_back({LegendEntry::kSwatch,
+                         Plain(std::string("map: ") + ToString(status)), *MapCellColor(status)});
+    }
+  }
   return entries;
 }
 
-constexpr double kSwatchColumns = 16.0;  // font pixels of the sample line or box before text
+// Lengths in the legend are in units of a seventh of a capital's height.
+constexpr double kSwatchUnits = 16.0;  // the sample line or box before the text
 
-double LegendWidth(const std::vector<LegendEntry>& entries, int glyph) {
-  int columns = 0;
+double LegendWidth(const std::vector<LegendEntry>& entries, const Font& font, int em) {
+  const double unit = font.CapHeight(em) / 7.0;
+  double width = 0;
   for (const auto& entry : entries) {
-    const double extra = entry.kind == LegendEntry::kTitle ? 0.0 : kSwatchColumns + 3.0;
-    columns = std::max(columns, static_cast<int>(extra) + TextColumns(entry.text));
+    const double before = entry.kind == LegendEntry::kTitle ? 0.0 : (kSwatchUnits + 3.0) * unit;
+    width = std::max(width, before + font.Width(entry.text, em));
   }
-  return (columns + 8.0) * glyph;
+  return width + 12.0 * unit;  // 2 units before the column, 10 after it
 }
 
 }  // namespace
@@ -64,7 +99,7 @@ double LegendWidth(const std::vector<LegendEntry>& entries, int glyph) {
 double LegendWidthFor(const Scenario& scenario, const SynthesisResult& result,
                       const std::vector<std::size_t>& runs, const SnapshotOptions& options) {
   const Sizes m = SizesFor(options.width, options.height);
-  const double width = LegendWidth(LegendEntries(scenario, result, runs, true), m.glyph);
+  const double width = LegendWidth(LegendEntries(scenario, result, runs, options.map), SnapshotFont(), m.em);
   if (width > 0.4 * options.width) return 0.0;
   return width;
 }
@@ -74,17 +109,18 @@ void DrawLegend(const Scenario& scenario, const SynthesisResult& result,
                 const Pen& pen, SceneGeometry* geometry) {
   if (width <= 0) return;
   const Sizes& sizes = pen.sizes();
-  const auto entries = LegendEntries(scenario, result, runs, true);
-  const double g = sizes.glyph;
+  const auto entries = LegendEntries(scenario, result, runs, options.map);
+  const double g = pen.TextHeight() / 7.0;
   const double x0 = options.width - width + 2.0 * g;
   double y = 0.5 * sizes.margin;
   const double row = 2.0 * pen.TextHeight();
-  const double swatch = kSwatchColumns * g;
+  const double swatch = kSwatchUnits * g;
   for (const auto& entry : entries) {
     const double text_x = entry.kind == LegendEntry::kTitle ? x0 : x0 + swatch + 3.0 * g;
     const double cy = y + 0.5 * pen.TextHeight();
     switch (entry.kind) {
-      case LegendEntry::kTitle: break;
+      case LegendEntry::kTitle:
+      case LegendEntry::kNote: break;
       case LegendEntry::kRun: {
         const std::vector<Vector3d> line = {{x0, cy, 0}, {x0 + swatch, cy, 0}};
         if (entry.failed) {
@@ -105,7 +141,7 @@ void DrawLegend(const Scenario& scenario, const SynthesisResult& result,
                  cy + 0.45 * pen.TextHeight(), entry.color);
         break;
     }
-    pen.Text(&geometry->overlay, text_x, y, entry.text, kInk);
+    pen.Text(&geometry->text, text_x, y, entry.text, kInk);
     y += row;
   }
 }

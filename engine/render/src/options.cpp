@@ -1,7 +1,10 @@
 // Options, their names and their checks: no GL here.
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <string>
+#include <tuple>
 
 #include "funnelras/render.h"
 #include "scene.h"
@@ -39,6 +42,55 @@ std::optional<ViewPreset> ParseViewPreset(std::string_view name) {
   if (name == "side") return ViewPreset::kSide;
   return std::nullopt;
 }
+
+namespace {
+
+std::string Pair(double a, double b) {
+  std::ostringstream out;
+  out << std::setprecision(17) << "[" << a << ", " << b << "]";
+  return out.str();
+}
+
+// A map belongs under this snapshot when its grid is the state space over the components drawn.
+void CheckMap(const MapLayer& map, const std::array<int, 2>& components, const Box& space,
+              std::vector<FieldError>* errors) {
+  if (map.components != components) {
+    errors->push_back({"/map/grid/components",
+                       "the map spans components " + Pair(map.components[0], map.components[1]) +
+                           " but the snapshot draws " + Pair(components[0], components[1]) +
+                           ": draw it over the map's components, or make a map over these"});
+    return;
+  }
+  if (map.n < 1) {
+    errors->push_back({"/map/grid/n", "must be at least 1, got " + std::to_string(map.n)});
+    return;
+  }
+  const std::size_t expected = static_cast<std::size_t>(map.n) * static_cast<std::size_t>(map.n);
+  if (map.cells.size() != expected) {
+    errors->push_back({"/map/cells", "has " + std::to_string(map.cells.size()) +
+                                         " cells; a grid of n = " + std::to_string(map.n) +
+                                         " has " + std::to_string(expected)});
+  }
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto c = static_cast<Eigen::Index>(components[k]);
+    const double width = space.upper[c] - space.lower[c];
+    const double tolerance = 1e-9 * std::max(1.0, std::fabs(width));
+    for (const auto& [ours, theirs, key] :
+         {std::tuple{map.lower[k], space.lower[c], "lower"},
+          std::tuple{map.upper[k], space.upper[c], "upper"}}) {
+      if (!(std::fabs(ours - theirs) <= tolerance)) {
+        std::ostringstream message;
+        message << std::setprecision(17) << "is " << ours << " but the scenario's state space "
+                << (std::string(key) == "lower" ? "starts" : "ends") << " at " << theirs
+                << " in component " << components[k] << ": the map is of another arena";
+        errors->push_back({std::string("/map/grid/") + key + "/" + std::to_string(k),
+                           message.str()});
+      }
+    }
+  }
+}
+
+}  // namespace
 
 std::vector<FieldError> CheckOptions(const SnapshotOptions& options, const Scenario& scenario,
                                      const SynthesisResult& result) {
@@ -78,6 +130,7 @@ std::vector<FieldError> CheckOptions(const SnapshotOptions& options, const Scena
     if (options.components[0] == options.components[1]) {
       errors.push_back({"/components/1", "the two components drawn must differ"});
     }
+    if (options.map) CheckMap(*options.map, options.components, scenario.state_space, &errors);
   }
   return errors;
 }

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "font.h"
-
 namespace funnelras::render::internal {
 namespace {
 
@@ -34,13 +32,14 @@ std::vector<Vector2d> MarkerOutline(std::size_t shape) {
 Sizes SizesFor(int width, int height) {
   Sizes m;
   const int size = std::min(width, height);
-  m.glyph = std::max(1, static_cast<int>(std::lround(size / 384.0)));
+  // 18 px at the default 768 rows: capitals 13 px tall; never below 11 px, still legible.
+  m.em = std::max(11, static_cast<int>(std::lround(18.0 * size / 768.0)));
   const double k = std::max(0.5, size / 768.0);
   m.line = std::max(1.5, 3.0 * k);
   m.thin = std::max(1.0, 1.2 * k);
   m.axis = std::max(1.0, 1.6 * k);
   m.tick = std::max(3.0, 7.0 * k);
-  m.margin = 4.0 * kGlyphRows * m.glyph;
+  m.margin = 3.2 * m.em;
   return m;
 }
 
@@ -198,25 +197,13 @@ void Pen::Rect(std::vector<Vertex>* out, double x0, double y0, double x1, double
   Triangle(out, ClipVertex(x0, y0, 0, c), ClipVertex(x1, y1, 0, c), ClipVertex(x0, y1, 0, c));
 }
 
-void Pen::Text(std::vector<Vertex>* out, double x, double y, const std::string& text,
+void Pen::Text(std::vector<TextBitmap>* out, double x, double y, const RichText& text,
                Color c) const {
-  const double g = sizes_.glyph;
-  for (std::size_t k = 0; k < text.size(); ++k) {
-    const Glyph& glyph = GlyphFor(text[k]);
-    const double left = x + static_cast<double>(k) * kGlyphAdvance * g;
-    for (int row = 0; row < kGlyphRows; ++row) {
-      const unsigned bits = glyph[static_cast<std::size_t>(row)];
-      for (int col = 0; col < kGlyphColumns; ++col) {
-        if ((bits >> static_cast<unsigned>(kGlyphColumns - 1 - col)) & 1U) {
-          Rect(out, left + col * g, y + row * g, left + (col + 1) * g, y + (row + 1) * g, c);
-        }
-      }
-    }
-  }
+  out->push_back(font_.Draw(text, x, y + TextHeight(), sizes_.em, c));
 }
 
-double Pen::TextWidth(const std::string& text) const { return TextColumns(text) * sizes_.glyph; }
+double Pen::TextWidth(const RichText& text) const { return font_.Width(text, sizes_.em); }
 
-double Pen::TextHeight() const { return kGlyphRows * sizes_.glyph; }
+double Pen::TextHeight() const { return font_.CapHeight(sizes_.em); }
 
 }  // namespace funnelras::render::internal

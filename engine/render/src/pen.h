@@ -9,6 +9,7 @@
 
 #include "camera.h"
 #include "color.h"
+#include "font.h"
 
 namespace funnelras::render::internal {
 
@@ -22,7 +23,7 @@ struct Vertex {
 
 // Text and line sizes grow with the image so a 4096-pixel snapshot reads like a small one.
 struct Sizes {
-  int glyph = 2;           // screen pixels per font pixel
+  int em = 18;             // text size, pixels per em (a capital is 0.73 em)
   double line = 3.0;       // trajectory width, px
   double thin = 1.2;       // grid, frame, tube edges, px
   double axis = 1.6;       // axis lines, px
@@ -38,8 +39,9 @@ inline constexpr double kBias = 0.0015;
 /// Screen points are (column, row from the top, NDC depth); every method appends to `out`.
 class Pen {
  public:
-  /// @pre `camera` outlives the pen.
-  Pen(const Camera& camera, const Sizes& sizes) : camera_(camera), sizes_(sizes) {}
+  /// @pre `camera` and `font` outlive the pen.
+  Pen(const Camera& camera, const Sizes& sizes, const Font& font)
+      : camera_(camera), sizes_(sizes), font_(font) {}
 
   const Camera& camera() const { return camera_; }
   const Sizes& sizes() const { return sizes_; }
@@ -76,10 +78,12 @@ class Pen {
   /// A flat pixel rectangle.
   void Rect(std::vector<Vertex>* out, double x0, double y0, double x1, double y1, Color c) const;
 
-  /// Text with its top-left corner at (x, y) pixels.
-  void Text(std::vector<Vertex>* out, double x, double y, const std::string& text,
+  /// Text with the top of its capitals at row y and its pen starting at column x (pixels);
+  /// descenders and subscripts hang below TextHeight().
+  void Text(std::vector<TextBitmap>* out, double x, double y, const RichText& text,
             Color c) const;
-  double TextWidth(const std::string& text) const;
+  double TextWidth(const RichText& text) const;
+  /// The height of a capital or a digit, px.
   double TextHeight() const;
 
  private:
@@ -88,6 +92,7 @@ class Pen {
 
   const Camera& camera_;
   Sizes sizes_;
+  const Font& font_;
 };
 
 }  // namespace funnelras::render::internal

@@ -1,6 +1,6 @@
 // The GL side of a snapshot: a 3.3 core program, one vertex buffer per frame, a multisample
 // framebuffer object resolved into a single-sample one with glBlitFramebuffer, then
-// glReadPixels and a row flip into PNG order.
+// glReadPixels, a row flip into PNG order and the text blended on.
 
 #include <malloc.h>
 
@@ -17,6 +17,7 @@
 #include "funnelras/render.h"
 #include "gl_context.h"
 #include "gl_functions.h"
+#include "font.h"
 #include "scene.h"
 
 namespace funnelras::render {
@@ -343,6 +344,8 @@ struct Renderer::Impl {
       std::memcpy(image.rgba.data() + static_cast<std::size_t>(y) * row,
                   bottom_up.data() + static_cast<std::size_t>(height - 1 - y) * row, row);
     }
+    // Text last, over everything: FreeType's coverage blended onto the pixels.
+    for (const auto& text : scene.text) internal::Composite(text, width, height, image.rgba.data());
     return image;
   }
 };

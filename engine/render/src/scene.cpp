@@ -9,6 +9,7 @@
 #include "axes.h"
 #include "funnelras/model.h"
 #include "legend.h"
+#include "map_layer.h"
 #include "world.h"
 
 namespace funnelras::render::internal {
@@ -29,8 +30,9 @@ std::vector<std::string> ComponentNames(const ControlAffineModel& model, int con
   std::vector<std::string> names;
   for (int k = 0; k < constrained; ++k) {
     const int index = k < static_cast<int>(indices.size()) ? indices[static_cast<std::size_t>(k)] : k;
-    std::string name = "x";  // appended, not "x" + …: GCC 12 warns falsely (-Wrestrict) on that
+    std::string name = "x_{";  // appended, not "x" + …: GCC 12 warns falsely (-Wrestrict) on that
     name += std::to_string(index + 1);
+    name += '}';
     names.push_back(std::move(name));
   }
   return names;
@@ -69,8 +71,9 @@ std::optional<SceneGeometry> BuildScene(const Problem& problem, const SynthesisR
   Frame frame;
   Layout(problem, result, options, &frame, &geometry.camera);
   const std::vector<std::size_t> runs = DrawnRuns(result, options);
-  const Pen pen(geometry.camera, SizesFor(options.width, options.height));
+  const Pen pen(geometry.camera, SizesFor(options.width, options.height), SnapshotFont());
   DrawArena(scenario, frame, pen, &geometry);
+  if (options.map) DrawMap(*options.map, frame, pen, &geometry);
   const int xi = StateIndex(problem.model(), frame.ci), xj = StateIndex(problem.model(), frame.cj);
   for (std::size_t k : runs) {
     if (stop.ShouldStop()) return std::nullopt;  // a run's tube is as long as its trajectory

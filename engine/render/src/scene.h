@@ -20,6 +20,7 @@ struct SceneGeometry {
   std::vector<Vertex> lit_translucent;   // world, lit, blended, depth-tested, not written
   std::vector<Vertex> screen_translucent;// clip, blended, depth-tested, not written
   std::vector<Vertex> overlay;           // clip, blended, on top of everything
+  std::vector<TextBitmap> text;          // blended onto the image after the draw
   std::array<float, 4> background = {1.0F, 1.0F, 1.0F, 1.0F};
 };
 

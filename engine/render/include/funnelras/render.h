@@ -39,6 +39,21 @@ const char* ToString(ViewPreset view);
 /// "iso" | "top" | "side", or nothing.
 std::optional<ViewPreset> ParseViewPreset(std::string_view name);
 
+/// A where-it-works map (funnel-ras-map/1, `funnelras map`) drawn on the floor of the arena,
+/// under everything else: a cell per grid square, coloured by its outcome as the studio's layer
+/// colours it. Cells whose centre is no usable start (rejected: inside an obstacle grown by the
+/// robot's radius, or too near the edge) and cells not attempted are left as the floor, where
+/// the obstacles stand.
+struct MapLayer {
+  /// The constrained components the grid spans: the column runs along the first, the row
+  /// along the second. They must be the snapshot's components.
+  std::array<int, 2> components = {0, 1};
+  int n = 0;                                  // cells per side
+  std::array<double, 2> lower = {0.0, 0.0};   // the state space's bounds in those components
+  std::array<double, 2> upper = {0.0, 0.0};
+  std::vector<RunStatus> cells;               // n², cell c = row · n + column
+};
+
 struct SnapshotOptions {
   int width = 1024;   // pixels, 1 … kMaxImageSize
   int height = 768;   // pixels, 1 … kMaxImageSize
@@ -54,16 +69,20 @@ struct SnapshotOptions {
   /// The two constrained components drawn as the horizontal axes (indices into the model's
   /// constrained components, i ≠ j).
   std::array<int, 2> components = {0, 1};
+  /// A map to draw under the arena; its grid must be the state space's over `components`.
+  std::optional<MapLayer> map;
 };
 
 /// Everything wrong with `options` for this scenario and result, each error's pointer naming
-/// the option ("/width", "/components/1", "/run", …). Empty when the options are usable.
+/// the option ("/width", "/components/1", "/run", …; a map's fields under "/map", as in its
+/// file: "/map/grid/lower/0", "/map/cells"). Empty when the options are usable.
 std::vector<FieldError> CheckOptions(const SnapshotOptions& options, const Scenario& scenario,
                                      const SynthesisResult& result);
 
 /// Where the point (x_i, x_j, t) lands in a snapshot taken with `options`: pixel column and
 /// row from the top-left corner (the centre of pixel (c, r) is (c + 0.5, r + 0.5)).
-/// @throws ScenarioError with CheckOptions' errors.
+/// @throws ScenarioError with CheckOptions' errors; RenderError when the font cannot be opened
+/// (the legend's width depends on it).
 std::array<double, 2> ImagePosition(const Problem& problem, const SynthesisResult& result,
                                     const SnapshotOptions& options, double xi, double xj,
                                     double t);
@@ -78,11 +97,20 @@ struct Image {
   std::array<std::uint8_t, 4> Pixel(int x, int y) const;
 };
 
-/// A GL context could not be created, or a GL call failed; the message says which and why.
+/// A GL context could not be created, a GL call failed, or the font cannot be opened; the
+/// message says which and why.
 class RenderError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// The font file the snapshots' text is written with: $FUNNELRAS_FONT when set, else the
+/// build's default (CMake's FUNNELRAS_DEFAULT_FONT: DejaVu Sans of Debian's fonts-dejavu-core).
+std::string FontPath();
+/// Opens that font now, as the first snapshot would (it is kept for the process), so a
+/// missing font is found before a long synthesis. @throws RenderError naming the path and
+/// the package to install.
+void CheckFont();
 
 /// Owns one off-screen GL context. Render() may be called from any thread: calls are
 /// serialised by a mutex and the context is made current for the call and released after it.
@@ -107,7 +135,7 @@ class Renderer {
   /// Draws `result` over the problem's arena (the user's scenario). Runs with an empty
   /// trajectory are listed in the legend but not drawn.
   /// @throws ScenarioError with CheckOptions' errors when the options do not fit;
-  /// RenderError when GL fails (e.g. out of memory).
+  /// RenderError when GL fails (e.g. out of memory) or the font cannot be opened.
   Image Render(const Problem& problem, const SynthesisResult& result,
                const SnapshotOptions& options);
   /// Render() under a stop condition, polled before each run's geometry, while waiting for

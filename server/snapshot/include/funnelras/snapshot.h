@@ -27,6 +27,19 @@ SynthesisResult ResultFromJson(const nlohmann::json& json, const Problem& proble
 /// against a scenario are CheckOptions'. @throws ScenarioError, pointers under `pointer`.
 render::SnapshotOptions OptionsFromJson(const nlohmann::json& json, const std::string& pointer);
 
+/// A where-it-works map file (funnel-ras-map/1, `funnelras map`) as a snapshot draws it.
+struct MapFile {
+  render::MapLayer layer;      // the grid and each cell's status
+  std::string scenario_name;   // "scenario.name", "" when absent
+  std::string scenario_digest; // "scenario.digest", "" when absent
+};
+
+/// Decodes a map file: its grid and each cell's status (the numbers a cell carries are not
+/// read). A shard is refused (its cells are a stride of the grid: merge the shards first).
+/// Whether the map fits a scenario is CheckOptions' (pointers under "/map").
+/// @throws ScenarioError with every problem found (at most 50), pointers into the file.
+MapFile MapFromJson(const nlohmann::json& document);
+
 struct Request {
   std::optional<Problem> problem;  // the scenario, checked once; set when DecodeRequest returns
   std::optional<SynthesisResult> result;  // absent: synthesize first

@@ -3,6 +3,7 @@ FROM debian:bookworm-slim
 RUN apt-get update && apt-get install -y --no-install-recommends \
       cmake g++ make pkg-config libeigen3-dev libboost-dev nlohmann-json3-dev \
       libcpp-httplib-dev libcli11-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev libpng-dev \
+      libfreetype-dev fonts-dejavu-core \
       libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libegl-mesa0 libgl1-mesa-dri \
       curl python3 python3-jsonschema nodejs npm \
     && rm -rf /var/lib/apt/lists/*

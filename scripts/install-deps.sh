@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libcpp-httplib-dev libcli11-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev zlib1g-dev
+  libfreetype-dev fonts-dejavu-core  # the snapshots' text: FreeType and DejaVu Sans
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev
   libegl-mesa0 libgl1-mesa-dri
   clang libclang-rt-14-dev

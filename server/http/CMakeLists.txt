@@ -19,6 +19,7 @@ add_library(funnelras_http
   http_server.cpp
   jobs.cpp
   httplib_workarounds.cpp
+  iterations_route.cpp
   json_body.cpp
   map_route.cpp
   openapi.cpp

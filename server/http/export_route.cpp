@@ -1,6 +1,5 @@
 #include "export_route.h"
 
-#include <exception>
 #include <optional>
 #include <string>
 #include <utility>
@@ -37,12 +36,8 @@ Wanted DecodeWanted(const Json& body) {
     const std::string at = JsonPointerAppend("", key);
     if (key == "scenario" || key == "result") continue;
     if (key == "run") {
-      if (!value.is_number_integer() || value.get<long long>() < 0 ||
-          value.get<long long>() > 1 << 20) {
-        errors.Add(at, "expected the index of a run, a whole number from 0");
-      } else {
-        wanted.run = value.get<int>();
-      }
+      wanted.run = RunIndexOf(value);
+      if (!wanted.run) errors.Add(at, kNotARunIndex);
     } else if (key == "prefix") {
       const std::string why =
           value.is_string() ? exporter::PrefixProblem(value.get<std::string>()) : "expected a string";
@@ -73,8 +68,6 @@ void ExportRoute::Answer(const httplib::Request& req, httplib::Response& res) co
   const Json& doc = *body;
   const std::string scenario_at = ScenarioPointer(doc);
   const bool wrapped = !scenario_at.empty();
-  if (RefusedOverSizeLimits(doc, limits_, res)) return;
-  std::optional<Problem> problem;
   Wanted wanted;
   try {
     if (wrapped) wanted = DecodeWanted(doc);
@@ -82,15 +75,8 @@ void ExportRoute::Answer(const httplib::Request& req, httplib::Response& res) co
     SendProblem(res, {422, "invalid-options", "", e.what(), e.errors()});
     return;
   }
-  try {
-    problem.emplace(codec::ProblemFromJson(wrapped ? doc["scenario"] : doc));
-  } catch (const ScenarioError& e) {
-    SendProblem(res, {422, "invalid-scenario", "", e.what(), Prefixed(scenario_at, e.errors())});
-    return;
-  } catch (...) {
-    SendProblem(res, UndecodableBody(std::current_exception()));
-    return;
-  }
+  const std::optional<Problem> problem = ProblemWithinSizeLimits(doc, limits_, res);
+  if (!problem) return;
   // "no run succeeded" concerns the whole body unless a run was named.
   const std::string run_at = wanted.run ? "/run" : "";
   exporter::ExportRun run;

@@ -33,6 +33,7 @@
 #include "route_table.h"
 #include "printable.h"
 #include "export_route.h"
+#include "iterations_route.h"
 #include "snapshot_route.h"
 #include "static_files.h"
 
@@ -66,6 +67,7 @@ struct HttpServer::Impl {
         api(owner.options_, owner.threads_, owner.stopping_),
         snapshot(owner.options_.limits, owner.stopping_),
         exporter(owner.options_.limits, owner.stopping_),
+        iterations(owner.options_.limits, owner.stopping_),
         guard(ServedHosts(owner.options_), owner.options_.limits.max_body_bytes),
         files(owner.options_.web_dir),
         cpu(static_cast<std::size_t>(owner.threads_), owner.options_.queue_wait),
@@ -128,6 +130,7 @@ struct HttpServer::Impl {
   http::ApiHandlers api;
   http::SnapshotRoute snapshot;
   http::ExportRoute exporter;
+  http::IterationsRoute iterations;
   http::RequestGuard guard;
   http::StaticFiles files;
   http::CpuSlots cpu;
@@ -283,6 +286,10 @@ void HttpServer::Install() {
   impl.Add("POST", "/api/v1/export",
            impl.InCpuSlot([&impl](const httplib::Request& req, httplib::Response& res) {
              impl.exporter.Answer(req, res);
+           }));
+  impl.Add("POST", "/api/v1/iterations",
+           impl.InCpuSlot([&impl](const httplib::Request& req, httplib::Response& res) {
+             impl.iterations.Answer(req, res);
            }));
 }
 

@@ -311,6 +311,36 @@ constexpr const char* kDocument = R"json({
           "default": { "$ref": "#/components/responses/Problem" }
         }
       }
+    },
+    "/api/v1/iterations": {
+      "post": {
+        "operationId": "inspectIterations",
+        "summary": "Each iteration of one run: its log entry with the closed loop it simulated (trajectory, input, funnel)",
+        "description": "The body is a scenario (run 0) or {scenario, run?}. Algorithm 1 runs again for the start `run` alone (synthesis is deterministic and a run depends only on its start, so its log is the one the result of /api/v1/synthesize holds), keeping every iteration's trajectory: iteration k is the closed loop with the circumvents in place when it was simulated, and its hit, choice and outcome say which circumvent it then added. Under the same bounds, budget and CPU slots as /api/v1/synthesize; the samples are thinned as a result's are (the response cap counts all iterations together). A run cut short by the budget answers the iterations it reached, with stopped true and a warning.",
+        "requestBody": {
+          "required": true,
+          "content": { "application/json": {
+            "schema": { "anyOf": [
+              { "$ref": "#/components/schemas/Scenario" },
+              { "type": "object", "required": ["scenario"], "additionalProperties": false,
+                "properties": { "scenario": { "$ref": "#/components/schemas/Scenario" },
+                                "run": { "type": "integer", "minimum": 0, "default": 0, "description": "the run (the start's index) to inspect" } } } ] } } }
+        },
+        "responses": {
+          "200": { "description": "The run's iterations",
+                   "content": { "application/json": {
+                     "schema": { "$ref": "#/components/schemas/Iterations" } } } },
+          "400": { "$ref": "#/components/responses/Problem" },
+          "411": { "$ref": "#/components/responses/Problem" },
+          "413": { "$ref": "#/components/responses/Problem" },
+          "415": { "$ref": "#/components/responses/Problem" },
+          "431": { "$ref": "#/components/responses/Problem" },
+          "422": { "$ref": "#/components/responses/Problem" },
+          "500": { "$ref": "#/components/responses/Problem" },
+          "503": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
     }
   },
   "components": {
@@ -719,6 +749,26 @@ constexpr const char* kDocument = R"json({
           "center": { "type": "number" }, "radius": { "type": "number" },
           "height": { "type": "number" }, "base": { "type": "number" },
           "smoothness": { "type": "number" }
+        }
+      },
+      "Iterations": {
+        "type": "object",
+        "required": ["format", "run", "status", "reason", "pointer", "circumvents", "stopped", "iterations", "warnings"],
+        "properties": {
+          "format": { "const": "funnel-ras-iterations/1" },
+          "run": { "type": "integer", "minimum": 0 },
+          "status": { "$ref": "#/components/schemas/Run/properties/status" },
+          "reason": { "type": ["string", "null"] },
+          "pointer": { "type": ["string", "null"], "description": "for a rejected start, the field it concerns (e.g. /starts/1); its iterations are empty" },
+          "circumvents": { "type": "array", "items": { "$ref": "#/components/schemas/Circumvent" }, "description": "the run's controller, as the result holds it" },
+          "stopped": { "type": "boolean" },
+          "iterations": { "type": "array", "items": { "allOf": [
+            { "$ref": "#/components/schemas/IterationRecord" },
+            { "type": "object", "required": ["trajectory", "funnel"],
+              "properties": {
+                "trajectory": { "anyOf": [ { "type": "null" }, { "$ref": "#/components/schemas/Run/properties/trajectory" } ] },
+                "funnel": { "anyOf": [ { "type": "null" }, { "$ref": "#/components/schemas/Run/properties/funnel" } ] } } } ] } },
+          "warnings": { "type": "array", "items": { "type": "string" } }
         }
       },
       "IterationRecord": {

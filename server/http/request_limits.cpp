@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <stdexcept>
 #include <utility>
 
 #include "funnelras/stop.h"
+#include "json_body.h"
 #include "problem_details.h"
 
 // After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would
@@ -151,6 +153,29 @@ std::vector<FieldError> Prefixed(const std::string& at, std::vector<FieldError> 
 
 std::string ScenarioPointer(const nlohmann::json& body) {
   return body.is_object() && body.contains("scenario") ? "/scenario" : "";
+}
+
+std::optional<Problem> ProblemWithinSizeLimits(const nlohmann::json& body,
+                                               const ServerLimits& limits,
+                                               httplib::Response& res) {
+  if (RefusedOverSizeLimits(body, limits, res)) return std::nullopt;
+  const std::string at = ScenarioPointer(body);
+  try {
+    return codec::ProblemFromJson(at.empty() ? body : body["scenario"]);
+  } catch (const ScenarioError& e) {
+    SendProblem(res, {422, "invalid-scenario", "", e.what(), Prefixed(at, e.errors())});
+  } catch (...) {
+    SendProblem(res, UndecodableBody(std::current_exception()));
+  }
+  return std::nullopt;
+}
+
+std::optional<int> RunIndexOf(const nlohmann::json& value) {
+  if (!value.is_number_integer() || value.get<long long>() < 0 ||
+      value.get<long long>() > 1 << 20) {
+    return std::nullopt;
+  }
+  return value.get<int>();
 }
 
 bool RefusedOverSizeLimits(const nlohmann::json& body, const ServerLimits& limits,

@@ -13,6 +13,7 @@
 #include "funnelras/codec.h"
 #include "funnelras/error.h"
 #include "funnelras/http_server.h"
+#include "funnelras/problem.h"
 #include "funnelras/scenario.h"
 #include "funnelras/stop.h"
 #include "funnelras/synthesize.h"
@@ -39,6 +40,18 @@ std::string ScenarioPointer(const nlohmann::json& body);
 /// ScenarioPointer) has more obstacles or starts than the limits allow.
 bool RefusedOverSizeLimits(const nlohmann::json& body, const ServerLimits& limits,
                            httplib::Response& res);
+
+/// The Problem of a body's scenario (the body itself, or its "scenario" at ScenarioPointer), or
+/// nothing after answering 422: more obstacles or starts than the limits allow
+/// (limit-exceeded), or a scenario that does not decode (invalid-scenario, each field's pointer
+/// in the body).
+std::optional<Problem> ProblemWithinSizeLimits(const nlohmann::json& body,
+                                               const ServerLimits& limits,
+                                               httplib::Response& res);
+
+/// A request's "run": the index of a run, a whole number from 0 (at most 2^20), or nothing.
+std::optional<int> RunIndexOf(const nlohmann::json& value);
+inline constexpr const char* kNotARunIndex = "expected the index of a run, a whole number from 0";
 
 /// The wall-clock budget of one request (--budget-ms), from when its handler began: its whole
 /// answer (parsing, synthesis, then encoding or drawing) is due by the deadline. A stop

@@ -26,7 +26,7 @@ export class Arena {
     this.draft = null;             // the polygon tool's vertices placed so far
     this.hover = null;             // the pointer in world units (the polygon tool's preview)
     this.highlight = { obstacles: new Set(), starts: new Set() };
-    this.iterHit = null;
+    this.inspect = null;           // the inspector's iteration: { run, trajectory, hit, choice, window } (iterations.js)
     this.result = null;
     this.time = 0;
     this.drag = null;              // an object or handle being dragged
@@ -97,7 +97,7 @@ export class Arena {
 
     // obstacles
     (sc.obstacles || []).forEach((o, i) => {
-      const cls = 'a-obst' + (this.highlight.obstacles.has(i) ? ' hl' : '') + (this.iterHit === o.id ? ' iter-hit' : '')
+      const cls = 'a-obst' + (this.highlight.obstacles.has(i) ? ' hl' : '') + (this.inspect && this.inspect.hit === o.id ? ' iter-hit' : '')
         + (sel && sel.kind === 'obstacle' && sel.index === i ? ' a-sel' : '');
       let shape;
       if (o.shape === 'box') {
@@ -121,7 +121,7 @@ export class Arena {
     // on demand, the robot's disc swept along each path
     const runs = this.result ? this.result.runs : [];
     const radius = robotRadius(sc);
-    const runsLayer = el('g', { class: 'a-runs' }, g);
+    const runsLayer = el('g', { class: 'a-runs' + (this.inspect ? ' a-dimmed' : ''), 'data-testid': 'runs-layer' }, g);
     runs.forEach((run, k) => {
       const col = COLORS[k % COLORS.length];
       const failed = run.status !== 'success' && run.status !== 'pending';
@@ -149,6 +149,8 @@ export class Arena {
       const p = sampleAt(tj.t, tj.x, this.time);
       if (p) el('circle', { class: 'a-marker', cx: this.X(p[0]), cy: this.Y(p[1]), r: 5, fill: col, 'data-testid': `marker-${k}` }, tg);
     });
+
+    if (this.inspect) this.drawIteration(g, sc);
 
     // starts, each with the robot's disc when it has a radius
     (sc.starts || []).forEach((s, i) => {
@@ -195,6 +197,38 @@ export class Arena {
       const y = i * step;
       el('line', { class: 'a-grid', y1: this.Y(y), y2: this.Y(y), x1: this.X(lo[0]), x2: this.X(hi[0]) }, g);
       el('text', { class: 'a-axis', x: labelX, y: this.Y(y) + 4, 'text-anchor': 'end' }, g).textContent = +y.toFixed(digits);
+    }
+  }
+
+  // The inspector's iteration over the dimmed result: its trajectory, the stretch of it in the
+  // window of the circumvent it added, its marker at the scrubber time, and an arrow from the
+  // obstacle it hit to the side its choice sends the path (a lower-side circumvent raises the
+  // lower bound of its component over the obstacle: the path passes on the obstacle's high side).
+  drawIteration(g, sc) {
+    const it = this.inspect, tj = it.trajectory, col = COLORS[it.run % COLORS.length];
+    const layer = el('g', { class: 'a-iteration', 'data-testid': 'iteration-layer' }, g);
+    const head = el('marker', { id: 'iter-arrow', viewBox: '0 0 8 8', refX: 6, refY: 4, markerWidth: 7, markerHeight: 7, orient: 'auto' }, el('defs', {}, layer));
+    el('path', { d: 'M0,0 L8,4 L0,8 z', class: 'a-iter-arrowhead' }, head);
+    if (tj && tj.t && tj.t.length > 1) {
+      el('polyline', { class: 'a-iter-traj', stroke: col, points: this.pathPoints(tj), 'data-testid': 'iter-traj' }, layer);
+      if (it.window) {
+        const wp = [];
+        for (let j = 0; j < tj.t.length; j++) if (tj.t[j] >= it.window[0] && tj.t[j] <= it.window[1]) wp.push(`${this.X(tj.x[j][0]).toFixed(1)},${this.Y(tj.x[j][1]).toFixed(1)}`);
+        if (wp.length > 1) el('polyline', { class: 'a-iter-window', points: wp.join(' '), 'data-testid': 'iter-window' }, layer);
+      }
+      const p = sampleAt(tj.t, tj.x, this.time);
+      if (p) el('circle', { class: 'a-marker', cx: this.X(p[0]), cy: this.Y(p[1]), r: 5, fill: col, 'data-testid': 'iter-marker' }, layer);
+    }
+    const o = it.hit && (sc.obstacles || []).find((ob) => ob.id === it.hit);
+    if (o && it.choice && it.choice.dim < 2) {
+      const c = centerOf(o), d = it.choice.dim, up = it.choice.side === 'lower';
+      const from = [this.X(c[0]), this.Y(c[1])], len = 46;
+      const dir = d === 0 ? [up ? 1 : -1, 0] : [0, up ? -1 : 1];  // screen y points down
+      const to = [from[0] + dir[0] * len, from[1] + dir[1] * len];
+      el('line', { class: 'a-iter-side', x1: from[0], y1: from[1], x2: to[0], y2: to[1], 'marker-end': 'url(#iter-arrow)', 'data-testid': 'iter-side',
+        'data-dim': d, 'data-side': it.choice.side }, layer);
+      el('text', { class: 'a-iter-side-label', x: to[0] + dir[0] * 6 + (d === 1 ? 6 : 0), y: to[1] + dir[1] * 6 + (d === 0 ? -6 : 4),
+        'text-anchor': d === 0 ? (up ? 'start' : 'end') : 'start' }, layer).textContent = `x${d + 1} ${up ? '↑ above' : '↓ below'}`;
     }
   }
 

@@ -1,6 +1,7 @@
 // Keyboard shortcuts: undo and redo, Delete, Space to play, arrows to scrub, Esc, tool keys; the
 // polygon tool's Enter (finish), Escape (cancel) and Backspace (take the last vertex back); the
-// arena's view: + and - zoom about its middle, F fits; M maximises the views pane or restores it.
+// arena's view: + and - zoom about its middle, F fits; M maximises the views pane or restores it;
+// [ and ] step the iteration inspector (the Iterations tab).
 import { state, tMax } from './state.js';
 import { redo, undo } from './history.js';
 import { select } from './panels/selection.js';
@@ -8,6 +9,7 @@ import { setTime, togglePlay } from './playback.js';
 import { deleteSelection, setTool } from './tools.js';
 import { arena } from './views.js';
 import { maximised, setMaximised } from './pane.js';
+import { stepIteration } from './panels/iterations.js';
 
 function isTyping(e) {
   const t = e.target;
@@ -37,6 +39,7 @@ export function wireKeys() {
     if (e.key === 'f' && e.target.tagName !== 'INPUT') { arena.fitView(); return; }
     if (e.key === 'm' && e.target.tagName !== 'INPUT') { setMaximised(!maximised()); return; }
     if ((e.key === '+' || e.key === '=' || e.key === '-') && e.target.tagName !== 'INPUT') { arena.zoomBy(e.key === '-' ? 1 / 1.25 : 1.25); return; }
+    if ((e.key === '[' || e.key === ']') && state.tab === 'iterations') { e.preventDefault(); stepIteration(e.key === '[' ? -1 : 1); return; }
     const toolKeys = { b: 'box', d: 'disc', p: 'polygon', s: 'start', t: 'target' };
     if (toolKeys[e.key] && e.target.tagName !== 'INPUT') setTool(toolKeys[e.key]);
   });

@@ -2,6 +2,7 @@
 import { state, tMax } from './state.js';
 import { $ } from './util.js';
 import { arena, plots, setTubeTime } from './views.js';
+import { iterationPlotsTime } from './panels/iterations.js';
 
 export function setTime(t) {
   const tm = tMax();
@@ -11,6 +12,7 @@ export function setTime(t) {
   arena.time = state.time;
   arena.render();
   plots.setTime(state.time);
+  iterationPlotsTime(state.time);
   setTubeTime(state.time);
 }
 let playHandle = 0, playLast = 0;

@@ -4,9 +4,10 @@
 import uPlot from 'uplot';
 import { COLORS } from './util.js';
 
-const NAMES = ['x₁', 'x₂', 'x₃', 'x₄', 'x₅', 'x₆', 'x₇', 'x₈'];
+// Components named as the runs table, the log and the 3D axes name them.
+const name = (i) => `x${i + 1}`;
 
-function shadePlugin(windows) {
+function shadePlugin(windows, strong = false) {
   return {
     hooks: {
       drawClear: (u) => {
@@ -14,7 +15,7 @@ function shadePlugin(windows) {
         ctx.save();
         for (const w of windows) {
           const a = u.valToPos(w[0], 'x', true), b = u.valToPos(w[1], 'x', true);
-          ctx.fillStyle = w[2] === 'lower' ? 'rgba(230,126,34,0.16)' : 'rgba(155,89,182,0.16)';
+          ctx.fillStyle = w[2] === 'lower' ? `rgba(230,126,34,${strong ? 0.32 : 0.16})` : `rgba(155,89,182,${strong ? 0.32 : 0.16})`;
           ctx.fillRect(a, u.bbox.top, Math.max(1, b - a), u.bbox.height);
         }
         ctx.restore();
@@ -36,6 +37,14 @@ function resample(ts, rows, k, tq) {
     out[q] = rows[j][k] + a * (rows[j + 1][k] - rows[j][k]);
   }
   return out;
+}
+
+// Column k of rows (at times ts) on the times tq, null outside [ts[0], ts[last]] (so a run that
+// ended earlier stops there instead of running flat).
+function onGrid(ts, rows, k, tq) {
+  const inside = resample(ts, rows, k, tq);
+  const first = ts[0], last = ts[ts.length - 1];
+  return inside.map((v, q) => (tq[q] < first || tq[q] > last ? null : v));
 }
 
 export class Plots {
@@ -95,9 +104,13 @@ export class Plots {
   }
 
   // result: the API result; k: index of the run shown; tmax: shared time range
-  update(result, k, tmax) {
+  update(result, k, tmax) { this.draw(result && result.runs[k], k, tmax); }
+
+  // One run's plots. `ghost`: another run drawn dimmed behind it (the inspector's final result);
+  // `focus`: one window [t0, t1, side, dim] shaded strongly instead of the run's circumvents (the
+  // circumvent an iteration added). Without a ghost the samples are drawn on the run's own times.
+  draw(run, k, tmax, { ghost = null, focus = null } = {}) {
     this.destroy();
-    const run = result && result.runs[k];
     if (!run || !run.funnel || !run.funnel.t || run.funnel.t.length < 2) {
       const msg = run ? `run T${k + 1}: ${run.status}${run.reason ? ' — ' + run.reason : ''} (no trajectory)` : 'no result yet';
       this.fEl.innerHTML = `<p class="hint"></p>`; this.fEl.firstChild.textContent = msg;
@@ -108,23 +121,36 @@ export class Plots {
     const f = run.funnel, tj = run.trajectory;
     const nc = f.lower[0].length;
     const same = f.t.length === tj.t.length && f.t.every((v, i) => v === tj.t[i]);
+    const shown = ghost && ghost.funnel && ghost.funnel.t.length > 1 ? ghost : null;
+    const grid = shown ? [...new Set([...f.t, ...shown.funnel.t])].sort((a, b) => a - b) : f.t;
     for (let i = 0; i < nc; i++) {
-      const lower = f.lower.map((r) => r[i]);
-      const upper = f.upper.map((r) => r[i]);
-      const xs = same ? tj.x.map((r) => r[i]) : resample(tj.t, tj.x, i, f.t);
-      const windows = (run.circumvents || []).filter((c) => c.dim === i).map((c) => [c.center - c.radius, c.center + c.radius, c.side]);
-      this.make(this.fEl, `funnel on ${NAMES[i] || 'x' + (i + 1)} (shaded: circumvent windows)`, {
-        plugins: [shadePlugin(windows)],
-        series: [
-          { label: 't [s]', value: (u, v) => v == null ? '—' : v.toFixed(3) },
-          { label: 'lower', stroke: 'rgba(31,111,235,0.8)', width: 1, value: (u, v) => v == null ? '—' : v.toFixed(3) },
-          { label: 'upper', stroke: 'rgba(31,111,235,0.8)', width: 1, value: (u, v) => v == null ? '—' : v.toFixed(3) },
-          { label: NAMES[i] || `x${i + 1}`, stroke: col, width: 2, value: (u, v) => v == null ? '—' : v.toFixed(3) },
-        ],
+      const lower = shown ? onGrid(f.t, f.lower, i, grid) : f.lower.map((r) => r[i]);
+      const upper = shown ? onGrid(f.t, f.upper, i, grid) : f.upper.map((r) => r[i]);
+      const xs = shown ? onGrid(tj.t, tj.x, i, grid) : same ? tj.x.map((r) => r[i]) : resample(tj.t, tj.x, i, f.t);
+      const windows = focus ? (focus[3] === i ? [focus] : [])
+        : (run.circumvents || []).filter((c) => c.dim === i).map((c) => [c.center - c.radius, c.center + c.radius, c.side]);
+      const value = (d) => (u, v) => v == null ? '—' : v.toFixed(d);
+      const series = [
+        { label: 't [s]', value: value(3) },
+        { label: 'lower', stroke: 'rgba(31,111,235,0.8)', width: 1, value: value(3) },
+        { label: 'upper', stroke: 'rgba(31,111,235,0.8)', width: 1, value: value(3) },
+        { label: name(i), stroke: col, width: 2, value: value(3) },
+      ];
+      const data = [grid, lower, upper, xs];
+      if (shown) {
+        const g = shown.funnel, gt = shown.trajectory;
+        series.push({ label: 'final lower', stroke: 'rgba(100,110,120,0.35)', width: 1, dash: [4, 3], value: value(3) },
+          { label: 'final upper', stroke: 'rgba(100,110,120,0.35)', width: 1, dash: [4, 3], value: value(3) },
+          { label: `final ${name(i)}`, stroke: 'rgba(100,110,120,0.45)', width: 1.5, value: value(3) });
+        data.push(onGrid(g.t, g.lower, i, grid), onGrid(g.t, g.upper, i, grid), onGrid(gt.t, gt.x, i, grid));
+      }
+      this.make(this.fEl, `funnel on ${name(i)} (shaded: ${focus ? 'the window of the circumvent added' : 'circumvent windows'})`, {
+        plugins: [shadePlugin(windows, Boolean(focus))],
+        series,
         bands: [{ series: [2, 1], fill: 'rgba(31,111,235,0.12)' }],
-        scales: { x: { time: false } },
+        scales: { x: { time: false, ...(shown && tmax > 0 ? { range: () => [0, tmax] } : {}) } },
         axes: [{ label: 't [s]', labelSize: 18 }, { size: 50 }],
-      }, [f.t, lower, upper, xs], nc);
+      }, data, nc);
     }
     const m = tj.u[0] ? tj.u[0].length : 0;
     for (let j = 0; j < m; j++) {

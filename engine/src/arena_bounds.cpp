@@ -53,7 +53,7 @@ std::vector<ArenaBound> ArenaBounds(const Scenario& scenario) {
           << "must stay below " << Short(to_face) << " (η's distance to the target's nearest face)";
     }
     bounds.push_back({"/params/funnel/rho_inf", bound, why.str(),
-                      "docs/MATH.md, \"Reach funnel\" (eqn:perform)"});
+                      "docs/MATH.md, \"Reach funnel\""});
   }
   const Obstacle* narrowest = nullptr;
   double room = 0.0;

@@ -132,7 +132,7 @@ std::vector<ParamField> MakeTable() {
            .name = "smoothness",
            .label = "smoothness k",
            .lower = kPositive,
-           .help = "bump shape k of eqn:bump1: small k gives a nearly rectangular bump with "
+           .help = "shape k of the circumvent's bump: small k gives a nearly rectangular bump with "
                    "steep edges (≈ 4.5 k r s) and large inputs",
            .slider = {0.0001, 1.0, 0.0001, true}}),
       Field<&Params::circumvent, &CircumventParams::margin_height>(
@@ -183,7 +183,7 @@ std::vector<ParamField> MakeTable() {
            .label = "sign sharpness",
            .lower = kPositive,
            .unit = "1/state unit",
-           .help = "sharpness s of sign ψ ≈ tanh(s ψ) (MATH.md Erratum 6)",
+           .help = "sharpness s of sign ψ ≈ tanh(s ψ) (README, \"The paper's errata\", Erratum 6)",
            .slider = {1.0, 200.0, 0.5, true}}),
       Field<&Params::smooth_max, &SmoothMaxParams::nu>(
           {.group = "smooth_max",

@@ -33,7 +33,8 @@ std::string ReachStayProblem(const Scenario& scenario, const std::vector<int>& c
   }
   return "reaches the target, but by the horizon (t = " + Fmt(tr.t_end()) +
          " s) the funnel does not lie inside it, so staying is not guaranteed (α has not "
-         "decayed: see MATH.md Erratum 6; a longer horizon or sharper sign may help)";
+         "decayed: see the README, \"The paper's errata\", Erratum 6; a longer horizon or sharper "
+         "sign may help)";
 }
 
 }  // namespace

@@ -267,8 +267,8 @@ std::vector<FieldError> ValidateArena(const Scenario& scenario) {
           check.Add(where, std::string(scenario.target.eta ? "η" : "the target's centre (the "
                                                                    "default η)") +
                                " lies in obstacle \"" + obstacle.id +
-                               "\": η must lie in int(T \\ U); move the obstacle or give "
-                               "target.eta");
+                               "\": η must lie inside the target and outside every "
+                               "obstacle; move the obstacle or give target.eta");
         }
       }
     }

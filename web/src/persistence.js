@@ -1,5 +1,7 @@
 // Persistence: the design in localStorage (the next page opens it) and in the URL fragment
-// #s=… (a share link), which Share follows with the view shown (view-state.js).
+// #s=… (a share link) with the view shown (view-state.js): the address bar follows every edit
+// and view change a moment after the last (one replaceState, never a history entry), and Share
+// writes it at once and copies it.
 import { state } from './state.js';
 import { $, b64encode, b64decode, notAScenario } from './util.js';
 import { loadScenario, loadedDesigns, restoreLoadedDesigns } from './history.js';
@@ -16,8 +18,21 @@ export function persist() {
     localStorage.setItem(STORE_KEY, text);
     localStorage.setItem(LOADED_KEY, JSON.stringify(loadedDesigns()));
   } catch { /* storage full or disabled */ }
-  writeFragment(text);
+  keepAddress(!state.editBase);  // a drag's or a slide's frames: once it rests
 }
+// The address bar rewritten now, or ADDRESS_MS after the last call (a drag, a slide or a
+// playback calls it every frame).
+const ADDRESS_MS = 250;
+let addressTimer = 0;
+export function keepAddress(now = false) {
+  clearTimeout(addressTimer);
+  if (now) writeAddress(); else addressTimer = setTimeout(writeAddress, ADDRESS_MS);
+}
+function writeAddress() {
+  clearTimeout(addressTimer); addressTimer = 0;
+  if (state.scenario) writeFragment(JSON.stringify(state.scenario), viewParams());
+}
+window.addEventListener('pagehide', () => { if (addressTimer) writeAddress(); });
 // The design the share link in the address bar carries: null without one, else { scenario, view },
 // or { damaged: why } for a link cut short, mistyped or not holding a scenario; `view` is
 // readView's { view, damaged } of the parameters after it.
@@ -54,7 +69,7 @@ export function followFragment() {
   restoreView(link.view.view, link.view.damaged);
 }
 export async function share() {
-  writeFragment(JSON.stringify(state.scenario), viewParams());
+  writeAddress();
   let note = 'link in the address bar';
   try { await navigator.clipboard.writeText(location.href); note = 'link copied'; } catch { /* clipboard not allowed */ }
   $('share-note').textContent = note;

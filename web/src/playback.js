@@ -3,6 +3,7 @@ import { state, tMax } from './state.js';
 import { $ } from './util.js';
 import { arena, plots, setTubeTime } from './views.js';
 import { iterationPlotsTime } from './panels/iterations.js';
+import { keepAddress } from './persistence.js';
 
 export function setTime(t) {
   const tm = tMax();
@@ -14,6 +15,7 @@ export function setTime(t) {
   plots.setTime(state.time);
   iterationPlotsTime(state.time);
   setTubeTime(state.time);
+  keepAddress();
 }
 let playHandle = 0, playLast = 0;
 export function togglePlay(force) {

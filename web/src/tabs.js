@@ -4,6 +4,7 @@ import { $ } from './util.js';
 import { arena, plots, showTube } from './views.js';
 import { renderIterations } from './panels/iterations.js';
 import { tabPicture } from './io.js';
+import { keepAddress } from './persistence.js';
 
 export const TABS = ['funnels', 'input', 'tube', 'iterations'];
 
@@ -24,6 +25,7 @@ export async function showTab(name) {
   if (name === 'funnels' || name === 'input') { plots.resize(); plots.setTime(state.time); }
   renderIterations();
   arena.render();
+  keepAddress();
 }
 
 export function wireTabs() {

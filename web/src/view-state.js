@@ -9,14 +9,17 @@ import { TABS, showTab } from './tabs.js';
 import { setTime } from './playback.js';
 import { redrawResult } from './results.js';
 import { setTubeCamera, tubeCamera } from './views.js';
+import { keepAddress } from './persistence.js';
 
 // Digits kept: a time to the scrubber's step, a camera close enough that the straight-down view
 // (the top preset is 0.001 rad off it) stays off it.
 const digits = (n) => (v) => +v.toPrecision(n);
 
 // The view shown now, as fragment parameters.
+// While a link's view waits for its result, its time is the one shown.
 export function viewParams() {
-  const p = [`tab=${state.tab}`, `run=T${state.run + 1}`, `t=${digits(5)(state.time)}`];
+  const time = pending && pending.time !== undefined ? pending.time : state.time;
+  const p = [`tab=${state.tab}`, `run=T${state.run + 1}`, `t=${digits(5)(time)}`];
   const cam = tubeCamera();
   if (cam) p.push(`cam=${cam.map(digits(7)).join(',')}`);
   return p.join('&');
@@ -58,6 +61,7 @@ export function restoreView(view, damaged) {
   if (view.camera) setTubeCamera(view.camera);
   pending = view;
   if (view.tab) showTab(view.tab);
+  keepAddress(true);  // the address keeps the link's view while its result is on the way
   if (state.result && !state.result.partial && state.resultVersion === state.version) viewOnResult(state.result);
 }
 // A whole result drawn: the time the link asked for, and a word if its run is not in it.

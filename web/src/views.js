@@ -4,6 +4,7 @@ import { Arena } from './arena.js';
 import { Plots } from './plots.js';
 import { probe, state, tMax } from './state.js';
 import { $ } from './util.js';
+import { keepAddress } from './persistence.js';
 
 export let arena = null, plots = null;
 let tube = null, tubeDirty = true, pendingCamera = null;
@@ -15,7 +16,11 @@ export function createViews(callbacks) {
 }
 
 export async function showTube() {
-  if (!tube) { const { Tube } = await import('./tube.js'); tube = probe.tube = new Tube($('tube')); }
+  if (!tube) {
+    const { Tube } = await import('./tube.js');
+    tube = probe.tube = new Tube($('tube'));
+    tube.controls.addEventListener('change', () => keepAddress());  // the camera is part of the view in the address
+  }
   tube.resize();
   if (tubeDirty) { tube.update(state.scenario, state.result, state.run, tMax()); tubeDirty = false; }
   if (pendingCamera && tube.built) { tube.setCamera(pendingCamera); pendingCamera = null; }

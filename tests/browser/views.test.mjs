@@ -1,0 +1,92 @@
+// The address bar that keeps the design and the view.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { base, centerOf, context, consoleErrors, drag, openPage, pickExample, scenario, settled, useServerAndBrowser } from './harness.mjs';
+
+useServerAndBrowser();
+
+// The address bar's link read here, not by the page's own parser: { design, tab, run, time }.
+function readAddress(url) {
+  const hash = new URL(url).hash.slice(1), out = {};
+  for (const part of hash.split('&')) {
+    const [k, v] = [part.slice(0, part.indexOf('=')), part.slice(part.indexOf('=') + 1)];
+    if (k === 's') out.design = JSON.parse(Buffer.from(v, 'base64url').toString('utf8'));
+    if (k === 'tab') out.tab = v;
+    if (k === 'run') out.run = Number(v.slice(1)) - 1;
+    if (k === 't') out.time = Number(v);
+  }
+  return out;
+}
+// Waits (at most 10 s) until the address bar holds `want` ({ design, tab, run, time }).
+async function addressShows(page, want) {
+  let got;
+  for (let i = 0; i < 100; i++) {
+    got = readAddress(page.url());
+    const ok = Object.entries(want).every(([k, x]) => (k === 'time' ? Math.abs(got.time - x) < 1e-3
+      : k === 'design' ? JSON.stringify(got.design) === JSON.stringify(x) : got[k] === x));
+    if (ok) return got;
+    await page.waitForTimeout(100);
+  }
+  assert.fail(`the address bar holds ${JSON.stringify({ ...got, design: got.design && got.design.name })}, not ${JSON.stringify({ ...want, design: want.design && want.design.name })}`);
+}
+
+test('the address bar keeps the design and the view after edits and view changes, one history entry for all, undo and redo followed', async () => {
+  const page = await openPage();
+  await pickExample(page, 'paper-fig');
+  const entries = await page.evaluate(() => history.length);
+  // an edit: the design in the address, and the view beside it
+  const c = await centerOf(page, 'obstacle-1');
+  await drag(page, c, { x: c.x - 30, y: c.y + 10 });
+  await settled(page);
+  const edited = await scenario(page);
+  await addressShows(page, { design: edited, tab: 'funnels', run: 0, time: 0 });
+  // view changes: the tab, the run, the time
+  await page.click('#tab-input');
+  await page.selectOption('#run-picker', '2');
+  await page.$eval('#time', (r) => { r.value = '1.5'; r.dispatchEvent(new Event('input', { bubbles: true })); });
+  await addressShows(page, { design: edited, tab: 'input', run: 2, time: 1.5 });
+  // a drag of many frames and the view changes made no history entries
+  assert.equal(await page.evaluate(() => history.length), entries);
+  // undo: the address follows the design back; redo: forward again
+  await page.locator('#arena').focus();
+  await page.keyboard.press('Control+z');
+  await settled(page);
+  const undone = await scenario(page);
+  assert.notDeepEqual(undone, edited);
+  await addressShows(page, { design: undone, tab: 'input', run: 2 });
+  await page.keyboard.press('Control+Shift+z');
+  await settled(page);
+  assert.deepEqual(await scenario(page), edited);
+  await addressShows(page, { design: edited, tab: 'input', run: 2, time: 1.5 });
+  // the address bar's link reopens the design and the view, without a warning
+  const url = page.url();
+  await page.close();
+  const again = await openPage(url);
+  await again.waitForFunction(() => Math.abs(window.__funnelras.view().time - 1.5) < 1e-3);
+  assert.deepEqual(await scenario(again), edited);
+  const v = await again.evaluate(() => window.__funnelras.view());
+  assert.deepEqual([v.tab, v.run], ['input', 2]);
+  assert.equal(await again.locator('#link-warning').isVisible(), false);
+  await again.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('a link\'s time is kept in the address bar while its result is on the way', async () => {
+  const page = await openPage();
+  await pickExample(page, 'paper-fig');
+  await addressShows(page, { design: await scenario(page) });
+  const s = new URL(page.url()).hash.match(/#s=[^&]*/)[0];
+  await page.close();
+  // the answer held back a second: the page writes its address (adding tab=) before the view is applied
+  const link = await context.newPage();
+  await link.route('**/api/v1/synthesize*', async (route) => { await new Promise((r) => setTimeout(r, 1500)); await route.continue(); });
+  await link.goto(`${base}/${s}&run=T2&t=2.25`);
+  const early = await addressShows(link, { tab: 'funnels' });
+  assert.equal(await link.evaluate(() => window.__funnelras.drawnVersion), -1, 'the result came before the address was written');
+  assert.deepEqual([early.run, early.time], [1, 2.25]);
+  await settled(link);
+  await link.waitForFunction(() => Math.abs(window.__funnelras.view().time - 2.25) < 1e-3);
+  await addressShows(link, { run: 1, time: 2.25 });
+  await link.close();
+  assert.deepEqual(consoleErrors, []);
+});

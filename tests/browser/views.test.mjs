@@ -1,7 +1,8 @@
-// The address bar that keeps the design and the view.
+// The address bar that keeps the design and the view, and the 3D labels in a short pane.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { base, centerOf, context, consoleErrors, drag, openPage, pickExample, scenario, settled, useServerAndBrowser } from './harness.mjs';
+import path from 'node:path';
+import { OUT, base, centerOf, context, consoleErrors, drag, openPage, pickExample, scenario, settled, useServerAndBrowser } from './harness.mjs';
 
 useServerAndBrowser();
 
@@ -88,5 +89,52 @@ test('a link\'s time is kept in the address bar while its result is on the way',
   await link.waitForFunction(() => Math.abs(window.__funnelras.view().time - 2.25) < 1e-3);
   await addressShows(link, { run: 1, time: 2.25 });
   await link.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+// The labels' boxes on the screen that overlap another's, as "a / b".
+const overlaps = (page) => page.evaluate(() => {
+  const r = window.__funnelras.tube.labelRects(), out = [];
+  for (let i = 0; i < r.length; i++) {
+    for (let j = i + 1; j < r.length; j++) {
+      const a = r[i], b = r[j];
+      if (a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1) out.push(`${a.text} / ${b.text}`);
+    }
+  }
+  return { out, shown: r.length };
+});
+
+test('in a short pane the 3D tick labels are thinned until no two overlap; a tall pane shows them all', async () => {
+  const page = await openPage();
+  await pickExample(page, 'paper-fig');
+  await page.click('#tab-tube');
+  await page.waitForFunction(() => { const t = window.__funnelras.tube; return t && t.built && t.markers.length > 0; });
+  const all = await page.evaluate(() => { const t = window.__funnelras.tube; return t.x1Labels.length + t.x2Labels.length + t.tUsed + 3; });
+  for (const h of [160, 200, 260]) {
+    // the pane as short as it goes, then a little taller
+    await page.evaluate((px) => { document.body.style.gridTemplateRows = `auto minmax(0, 1fr) ${px}px auto`; }, h);
+    await page.waitForTimeout(150);
+    for (const view of ['iso', 'side', 'top']) {
+      await page.click(`[data-view="${view}"]`);
+      await page.waitForTimeout(50);
+      const { out, shown } = await overlaps(page);
+      assert.deepEqual(out, [], `pane ${h} px, ${view} view: overlapping labels`);
+      assert.ok(shown >= 5, `pane ${h} px, ${view} view: only ${shown} labels shown`);  // the names and some ticks
+    }
+  }
+  await page.click('[data-view="iso"]');
+  await page.evaluate(() => { document.body.style.gridTemplateRows = 'auto minmax(0, 1fr) 160px auto'; });
+  await page.waitForTimeout(150);
+  const short = await overlaps(page);
+  assert.ok(short.shown < all, `the short pane shows ${short.shown} of ${all} labels: none thinned`);
+  await page.screenshot({ path: path.join(OUT, 'ui-tube-short-labels.png') });
+  // maximised, there is room for every label
+  await page.keyboard.press('m');
+  await page.waitForTimeout(200);
+  const tall = await overlaps(page);
+  assert.deepEqual(tall.out, []);
+  assert.equal(tall.shown, all);
+  await page.screenshot({ path: path.join(OUT, 'ui-tube-tall-labels.png') });
+  await page.close();
   assert.deepEqual(consoleErrors, []);
 });

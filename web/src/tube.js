@@ -59,14 +59,59 @@ export class Tube {
   draw() {
     if (!this.ok) return;
     this.keepLabelsLegible();
+    this.thinLabels();
     this.renderer.render(this.scene, this.camera);
+  }
+
+  // A label's box on the screen, in pixels (y down): null when it is behind the camera.
+  screenRect(sprite) {
+    const size = this.renderer.getSize(new THREE.Vector2());
+    const p = sprite.getWorldPosition(new THREE.Vector3());
+    const d = this.camera.position.distanceTo(p);
+    const q = p.clone().project(this.camera);
+    if (!(q.z > -1 && q.z < 1)) return null;
+    const perUnit = size.y / (2 * Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2));
+    const hh = (sprite.scale.y * perUnit) / d / 2, hw = (sprite.scale.x * perUnit) / d / 2;
+    const x = (q.x + 1) / 2 * size.x, y = (1 - q.y) / 2 * size.y;
+    return { x0: x - hw, x1: x + hw, y0: y - hh, y1: y + hh };
+  }
+
+  // Tick labels thinned by the room on the screen (a short pane, a far camera): each axis keeps
+  // every second, fourth, … label until its own no longer overlap, and a label that would
+  // overlap one kept before it (the axes' names first, then t, x1 and x2) is hidden.
+  thinLabels() {
+    const axes = [(this.tLabels || []).slice(0, this.tUsed || 0), this.x1Labels || [], this.x2Labels || []];
+    const titles = [...(this.titles || []), ...(this.tTitle ? [this.tTitle] : [])];
+    const overlap = (a, b) => a && b && a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+    const kept = titles.map((s) => this.screenRect(s)).filter(Boolean);
+    for (const labels of axes) {
+      const rects = labels.map((s) => this.screenRect(s));
+      const clashes = (stride) => {
+        const shown = rects.filter((r, i) => i % stride === 0 && r);
+        return shown.some((r, i) => shown.slice(i + 1).some((o) => overlap(r, o)));
+      };
+      let stride = 1;
+      while (stride < labels.length && clashes(stride)) stride *= 2;
+      labels.forEach((s, i) => {
+        const r = rects[i], show = Boolean(r) && i % stride === 0 && !kept.some((k) => overlap(k, r));
+        s.visible = show;
+        if (show) kept.push(r);
+      });
+    }
+  }
+
+  // The screen boxes of the labels shown (the tests read them).
+  labelRects() {
+    const out = [];
+    this.scene.traverseVisible((o) => { if (o.isSprite) { const r = this.screenRect(o); if (r) out.push({ text: o.userData.text, ...r }); } });
+    return out;
   }
 
   // A label is as tall as setLabel made it, and at least LABEL_PX pixels tall however small the
   // view or far the camera (a short pane would make the arena's share of it unreadable).
   keepLabelsLegible() {
     const perUnit = this.renderer.getSize(new THREE.Vector2()).y / (2 * Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2));
-    this.scene.traverseVisible((o) => {
+    this.scene.traverse((o) => {  // hidden ones too: thinLabels measures them
       if (!o.isSprite || !o.userData.h) return;
       const h = Math.max(o.userData.h, LABEL_PX * this.camera.position.distanceTo(o.getWorldPosition(this.scratch)) / perUnit);
       o.scale.set(h * o.userData.aspect, h, 1);
@@ -131,17 +176,19 @@ export class Tube {
     const span = Math.max(hi[0] - lo[0], hi[1] - lo[1]), tick = span * 0.02, gap = span * 0.07;
     const t0 = ticks(lo[0], hi[0], 6), t1 = ticks(lo[1], hi[1], 6);
     const grid = [], marks = [];
+    this.x1Labels = []; this.x2Labels = [];
     for (const { v, label } of t0) {
       grid.push(v, lo[1], 0, v, hi[1], 0);
       marks.push(v, lo[1], 0, v, lo[1] - tick, 0);
-      g.add(this.label(label, v, lo[1] - gap, 0));
+      this.x1Labels.push(this.label(label, v, lo[1] - gap, 0));
     }
     for (const { v, label } of t1) {
       grid.push(lo[0], v, 0, hi[0], v, 0);
       marks.push(hi[0], v, 0, hi[0] + tick, v, 0);
-      g.add(this.label(label, hi[0] + gap, v, 0));
+      this.x2Labels.push(this.label(label, hi[0] + gap, v, 0));
     }
-    g.add(this.label('x1', (lo[0] + hi[0]) / 2, lo[1] - 2.2 * gap, 0, 1.3), this.label('x2', hi[0] + 2.2 * gap, (lo[1] + hi[1]) / 2, 0, 1.3));
+    this.titles = [this.label('x1', (lo[0] + hi[0]) / 2, lo[1] - 2.2 * gap, 0, 1.3), this.label('x2', hi[0] + 2.2 * gap, (lo[1] + hi[1]) / 2, 0, 1.3)];
+    g.add(...this.x1Labels, ...this.x2Labels, ...this.titles);
     const segments = (points, color) => {
       const geom = new THREE.BufferGeometry();
       geom.setAttribute('position', new THREE.Float32BufferAttribute(points, 3));
@@ -219,6 +266,7 @@ export class Tube {
       s.position.set(lo[0] - gap, lo[1] - gap, Z(v));
     });
     for (let i = tk.length; i < this.tLabels.length; i++) this.tLabels[i].visible = false;
+    this.tUsed = tk.length;
     this.setLabel(this.tTitle, 't [s]', 1.3);
     this.tTitle.position.set(lo[0] - gap, lo[1] - gap, Z(T) + 2 * gap);
   }

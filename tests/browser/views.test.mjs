@@ -18,11 +18,12 @@ function readAddress(url) {
   }
   return out;
 }
-// Waits (at most 10 s) until the address bar holds `want` ({ design, tab, run, time }).
+// Waits (at most 10 s) until the address bar holds `want` ({ design, tab, run, time }). Read in
+// the page (page.url() follows each replaceState by an event of its own, and may be one behind).
 async function addressShows(page, want) {
   let got;
   for (let i = 0; i < 100; i++) {
-    got = readAddress(page.url());
+    got = readAddress(await page.evaluate(() => location.href));
     const ok = Object.entries(want).every(([k, x]) => (k === 'time' ? Math.abs(got.time - x) < 1e-3
       : k === 'design' ? JSON.stringify(got.design) === JSON.stringify(x) : got[k] === x));
     if (ok) return got;
@@ -60,7 +61,7 @@ test('the address bar keeps the design and the view after edits and view changes
   assert.deepEqual(await scenario(page), edited);
   await addressShows(page, { design: edited, tab: 'input', run: 2, time: 1.5 });
   // the address bar's link reopens the design and the view, without a warning
-  const url = page.url();
+  const url = await page.evaluate(() => location.href);
   await page.close();
   const again = await openPage(url);
   await again.waitForFunction(() => Math.abs(window.__funnelras.view().time - 1.5) < 1e-3);
@@ -76,7 +77,7 @@ test('a link\'s time is kept in the address bar while its result is on the way',
   const page = await openPage();
   await pickExample(page, 'paper-fig');
   await addressShows(page, { design: await scenario(page) });
-  const s = new URL(page.url()).hash.match(/#s=[^&]*/)[0];
+  const s = new URL(await page.evaluate(() => location.href)).hash.match(/#s=[^&]*/)[0];
   await page.close();
   // the answer held back a second: the page writes its address (adding tab=) before the view is applied
   const link = await context.newPage();

@@ -20,6 +20,7 @@ add_library(funnelras_http
   job_routes.cpp
   jobs.cpp
   httplib_workarounds.cpp
+  iterations_route.cpp
   json_body.cpp
   map_route.cpp
   openapi.cpp

@@ -54,6 +54,34 @@ TEST(SynthesizeTest, Task3WithSeedOne) {
   EXPECT_TRUE(Verify(Problem::Make(s), r.runs[0]).ok());
 }
 
+bool SameRun(const RunResult& a, const RunResult& b) {
+  if (a.status != b.status || a.circumvents.size() != b.circumvents.size()) return false;
+  for (std::size_t k = 0; k < a.circumvents.size(); ++k) {
+    const Circumvent &x = a.circumvents[k], &y = b.circumvents[k];
+    if (x.dim != y.dim || x.side != y.side || x.center != y.center || x.radius != y.radius) return false;
+  }
+  return true;
+}
+
+// only_start gives a start the run the whole synthesis gives it: its random choices come from
+// its own index's stream (one start copied four times draws differently each time).
+TEST(SynthesizeTest, OnlyStartIsThatStartsRunOfTheWholeSynthesis) {
+  Scenario s = testing::Task3();
+  s.params.algorithm.strategy = Strategy::kPaper;
+  s.starts = {s.starts[0], s.starts[0], s.starts[0], s.starts[0]};
+  const SynthesisResult whole = Synthesize(s);
+  bool streams_differ = false;
+  for (std::size_t k = 0; k < s.starts.size(); ++k) {
+    SynthesisOptions options;
+    options.only_start = k;
+    const SynthesisResult one = Synthesize(s, options);
+    ASSERT_EQ(one.runs.size(), 1u);
+    EXPECT_TRUE(SameRun(one.runs[0], whole.runs[k])) << "start " << k;
+    streams_differ = streams_differ || !SameRun(whole.runs[k], whole.runs[0]);
+  }
+  EXPECT_TRUE(streams_differ) << "every copy drew the same: the test cannot tell the streams apart";
+}
+
 TEST(SynthesizeTest, NoObstacleNeedsNoCircumvent) {
   const Scenario s = testing::EmptyArena(Vec({4.0, 3.5}), Vec({4.5, 4.0}), Vec({1.0, 1.0, 0.5}));
   const SynthesisResult r = Synthesize(s);

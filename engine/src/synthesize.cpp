@@ -81,10 +81,14 @@ SynthesisResult Synthesize(const Problem& problem, const SynthesisOptions& optio
   const auto strategy = internal::MakeStrategy(scenario.params.algorithm.strategy);
   SynthesisResult result;
   std::size_t waiting = 0;  // accepted starts not yet run
-  for (std::size_t s = 0; s < scenario.starts.size(); ++s) waiting += !problem.start_problem(s);
+  const auto chosen = [&options](std::size_t s) { return !options.only_start || *options.only_start == s; };
+  for (std::size_t s = 0; s < scenario.starts.size(); ++s) {
+    waiting += chosen(s) && !problem.start_problem(s);
+  }
   bool out_of_time = false;  // `stop` itself stopped a run
   int stopped_by_share = 0;
   for (std::size_t s = 0; s < scenario.starts.size(); ++s) {
+    if (!chosen(s)) continue;
     RunResult run;
     std::string sooner;
     const StopCondition own =

@@ -82,15 +82,16 @@ void IterationsRoute::Answer(const httplib::Request& req, httplib::Response& res
     SendProblem(res, {422, "invalid-options", "", why, {{"/run", why}}});
     return;
   }
-  // The one start alone: a run depends only on its own start, and the request's whole budget
-  // goes to it.
+  // The one start only, as the whole synthesis runs it (its own random stream), the request's
+  // whole budget going to it; encoded as a scenario of that start alone.
   Scenario one = problem->scenario();
   one.starts = {one.starts[static_cast<std::size_t>(run)]};
   const Problem alone = Problem::Make(std::move(one));
   if (RefusedOverWorkLimits(alone, limits_, scenario_at, res)) return;
   SynthesisOptions options;
   options.keep_iteration_trajectories = true;
-  SynthesisResult result = Synthesize(alone, options, budget.Leaving(EncodingReserve(limits_)));
+  options.only_start = static_cast<std::size_t>(run);
+  SynthesisResult result = Synthesize(*problem, options, budget.Leaving(EncodingReserve(limits_)));
   WarnIfStopped(result, limits_, stopping_.load());
 
   const codec::ResultJsonOptions encoding = AnswerOptions(limits_);

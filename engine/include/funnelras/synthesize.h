@@ -29,6 +29,10 @@ struct SynthesisOptions {
   bool share_time = false;
   /// A bound of each start's own, whatever the deadline (none: only the deadline and the share).
   std::optional<std::chrono::milliseconds> run_budget;
+  /// Only this start (an index into the scenario's starts): the result holds its run alone,
+  /// the run the whole synthesis would give it (its random choices are drawn from its own
+  /// index's stream, so a scenario cut down to that start would not do).
+  std::optional<std::size_t> only_start;
 };
 
 /// Runs Algorithm 1 (params.algorithm.strategy) for every accepted start; a rejected start's

@@ -15,6 +15,7 @@ add_library(funnelras_engine
   src/paper.cpp
   src/projection.cpp
   src/search.cpp
+  src/guide.cpp
   src/input_limit.cpp
   src/synthesize.cpp
   src/verify.cpp

@@ -48,6 +48,10 @@ funnelras_add_test(engine_tests
           arenas.cpp test_util.cpp oracle/oracle.cpp
   LIBS funnelras::engine Boost::boost)
 
+# The guide is private to the engine: its test reads engine/src.
+funnelras_add_test(guide_tests SOURCES guide_test.cpp LIBS funnelras::engine)
+target_include_directories(guide_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+
 if(FUNNELRAS_BUILD_SERVER)
   funnelras_add_test(codec_tests
     SOURCES codec_test.cpp examples_test.cpp result_write_test.cpp test_util.cpp

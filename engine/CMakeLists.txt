@@ -16,6 +16,8 @@ add_library(funnelras_engine
   src/projection.cpp
   src/search.cpp
   src/guide.cpp
+  src/guided.cpp
+  src/leg.cpp
   src/input_limit.cpp
   src/synthesize.cpp
   src/verify.cpp

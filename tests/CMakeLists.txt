@@ -49,12 +49,13 @@ funnelras_add_test(engine_tests
   LIBS funnelras::engine Boost::boost)
 
 # The guide is private to the engine: its test reads engine/src.
-funnelras_add_test(guide_tests SOURCES guide_test.cpp LIBS funnelras::engine)
+funnelras_add_test(guide_tests SOURCES guide_test.cpp guided_test.cpp arenas.cpp test_util.cpp
+                   LIBS funnelras::engine)
 target_include_directories(guide_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 
 if(FUNNELRAS_BUILD_SERVER)
   funnelras_add_test(codec_tests
-    SOURCES codec_test.cpp examples_test.cpp result_write_test.cpp test_util.cpp
+    SOURCES codec_test.cpp examples_test.cpp result_write_test.cpp legs_codec_test.cpp test_util.cpp
     LIBS funnelras::codec funnelras::http)
   target_compile_definitions(codec_tests PRIVATE FUNNELRAS_CLI="$<TARGET_FILE:funnelras>"
                              FUNNELRAS_PROJECT_VERSION="${PROJECT_VERSION}")

@@ -274,6 +274,107 @@ Scenario PropertyArena(SplitMix64& rng, int index) {
   return s;
 }
 
+namespace {
+
+/// The maze families' common arena: 10 × 10, start (0.5, 0.5), target [8.6, 9.6]².
+Scenario MazeBase() {
+  Scenario s = testing::EmptyArena(Vec({8.6, 8.6}), Vec({9.6, 9.6}), Vec({0.5, 0.5, 0.0}));
+  s.state_space = {Vec({0, 0}), Vec({10, 10})};
+  s.params.algorithm.strategy = Strategy::kSearch;
+  return s;
+}
+
+constexpr double kWall = 0.2;
+
+void AddWall(Scenario& s, double x0, double y0, double x1, double y1) {
+  s.obstacles.push_back(testing::BoxObstacle(Id("wall-", static_cast<int>(s.obstacles.size()) + 1),
+                                             Vec({x0, y0}), Vec({x1, y1})));
+}
+
+Scenario MazeCorridors(SplitMix64& rng) {
+  Scenario s = MazeBase();
+  const int count = static_cast<int>(rng.Uniform(4, 8));
+  const double step = 9.0 / (count + 1);
+  for (int j = 0; j < count; ++j) {
+    const double x = 0.8 + step * (j + 1) + rng.Uniform(-0.2, 0.2);
+    const double gap = rng.Uniform(0.8, 2.0);
+    if (j % 2 == 0) {
+      AddWall(s, x, 0.0, x + kWall, 10.0 - gap);
+    } else {
+      AddWall(s, x, gap, x + kWall, 10.0);
+    }
+  }
+  const int stubs = static_cast<int>(rng.Uniform(0, 7));
+  for (int j = 0; j < stubs; ++j) {
+    const double x = rng.Uniform(1.5, 8.0);
+    const double y = rng.Uniform(1.5, 8.0);
+    AddWall(s, x, y, x + rng.Uniform(0.5, 1.0), y + kWall);
+  }
+  return s;
+}
+
+Scenario MazeRooms(SplitMix64& rng) {
+  Scenario s = MazeBase();
+  const double side = 10.0 / 3.0;
+  // Walls along x = side·i (vertical) and y = side·i (horizontal), one segment per room edge.
+  for (int i = 1; i <= 2; ++i) {
+    for (int cell = 0; cell < 3; ++cell) {
+      for (bool vertical : {true, false}) {
+        const double at = side * i - 0.5 * kWall;
+        const double from = side * cell;
+        const double to = side * (cell + 1);
+        const bool closed = rng.Unit() < 0.2;
+        const double door = rng.Uniform(0.6, 1.2);
+        const double where = rng.Uniform(from + 0.3, to - 0.3 - door);
+        const auto segment = [&](double a, double b) {
+          if (b - a < 1e-9) return;
+          if (vertical) {
+            AddWall(s, at, a, at + kWall, b);
+          } else {
+            AddWall(s, a, at, b, at + kWall);
+          }
+        };
+        if (closed) {
+          segment(from, to);
+        } else {
+          segment(from, where);
+          segment(where + door, to);
+        }
+      }
+    }
+  }
+  return s;
+}
+
+Scenario MazeRandom(SplitMix64& rng) {
+  Scenario s = MazeBase();
+  while (s.obstacles.size() < 15) {
+    const double length = rng.Uniform(1.5, 5.0);
+    const bool vertical = rng.Unit() < 0.5;
+    const double x = rng.Uniform(0.0, 10.0 - (vertical ? kWall : length));
+    const double y = rng.Uniform(0.0, 10.0 - (vertical ? length : kWall));
+    const double x1 = x + (vertical ? kWall : length), y1 = y + (vertical ? length : kWall);
+    // Off the start's and the target's squares.
+    const auto meets = [&](double ax, double ay, double bx, double by) {
+      return x < bx && ax < x1 && y < by && ay < y1;
+    };
+    if (meets(0.0, 0.0, 1.2, 1.2) || meets(8.3, 8.3, 10.0, 10.0)) continue;
+    AddWall(s, x, y, x1, y1);
+  }
+  return s;
+}
+
+}  // namespace
+
+const std::vector<Family>& MazeFamilies() {
+  static const std::vector<Family> families = {
+      {"maze-corridors", MazeCorridors},
+      {"maze-rooms", MazeRooms},
+      {"maze-random", MazeRandom},
+  };
+  return families;
+}
+
 const std::vector<Family>& Families() {
   static const std::vector<Family> families = {
       {"boxes", Boxes},

@@ -51,6 +51,18 @@ struct Family {
 ///    to 2e-2 from that solution's trajectory where a circumvent's steep edge moves it fastest.
 const std::vector<Family>& Families();
 
+/// The maze families of issue 19, each arena the size of bench/maze-15.json (a 10 × 10 arena,
+/// the paper's omnidirectional robot, the start near (0.5, 0.5), a 1 × 1 target in the far
+/// corner), walls 0.2 thick:
+///  - maze-corridors: 4 to 7 walls across the arena, alternately from the lower and the upper
+///    face, each leaving a gap of 0.8 to 2 at its end, plus 0 to 6 short stubs;
+///  - maze-rooms: a 3 × 3 grid of rooms, each inner wall with one door of 0.6 to 1.2 at a random
+///    place, about one wall in five closed (so some starts have no path at all);
+///  - maze-random: 15 walls of random length (1.5 to 5) and direction, kept off the start and
+///    the target (some starts have no path).
+/// They are not in Families(): the oracle's soundness suite stays as it was.
+const std::vector<Family>& MazeFamilies();
+
 /// The family of that name. @throws std::invalid_argument for an unknown name.
 const Family& FamilyNamed(const std::string& name);
 

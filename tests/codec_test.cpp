@@ -531,7 +531,7 @@ TEST(ParamTable, TheRangesAreTheFormatsContract) {
       {"/params/adaptation/theta0", "must be positive"},
       {"/params/adaptation/sign_sharpness", "must be positive"},
       {"/params/smooth_max/nu", "must be positive"},
-      {"/params/algorithm/strategy", "must be one of: paper, projection, search"},
+      {"/params/algorithm/strategy", "must be one of: paper, projection, search, guided"},
       // 0: the plain funnel controller, no circumvent (the engine's tests use it).
       {"/params/algorithm/max_iterations", "must not be negative"},
       {"/params/algorithm/restarts", "must not be negative"},

@@ -37,7 +37,7 @@ void SetStrategy(Params& params, const ParamValue& value) {
 
 std::vector<std::string_view> StrategyNames() {
   std::vector<std::string_view> names;
-  for (Strategy strategy : {Strategy::kPaper, Strategy::kProjection, Strategy::kSearch}) {
+  for (Strategy strategy : kStrategies) {
     names.emplace_back(ToString(strategy));
   }
   return names;
@@ -199,7 +199,8 @@ std::vector<ParamField> MakeTable() {
        .help = "how Algorithm 1 picks each circumvent. paper: first-entry component, side forced "
                "for walls and random otherwise; projection: deterministic windows while the "
                "other components are inside the obstacle's projection, merged per obstacle "
-               "(the paper's rule if that fails); search: best-first search over both",
+               "(the paper's rule if that fails); search: best-first search over both; guided: a grid "
+               "A* through the free space, one funnel per leg between its waypoints",
        .choices = StrategyNames(),
        .get = &GetStrategy,
        .set = &SetStrategy},

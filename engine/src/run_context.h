@@ -75,6 +75,8 @@ class RunContext {
   const CircumventParams& circumvent() const { return circumvent_; }
   const AlgorithmParams& algorithm() const { return arena().params.algorithm; }
   const Vector& start() const { return start_; }
+  const SynthesisOptions& options() const { return options_; }
+  const StopCondition& stop() const { return stop_; }
   Rng& rng() { return rng_; }
 
   /// Simulates the controller these circumvents define and judges its trajectory. Cut short

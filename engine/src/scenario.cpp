@@ -67,6 +67,8 @@ const char* ToString(Strategy strategy) {
       return "projection";
     case Strategy::kSearch:
       return "search";
+    case Strategy::kGuided:
+      return "guided";
   }
   return "unknown";
 }
@@ -85,7 +87,7 @@ std::vector<CircumventTuning> InputTuningGrid(const CircumventParams& circumvent
 }
 
 std::optional<Strategy> StrategyFromString(const std::string& name) {
-  for (Strategy s : {Strategy::kPaper, Strategy::kProjection, Strategy::kSearch}) {
+  for (Strategy s : kStrategies) {
     if (name == ToString(s)) return s;
   }
   return std::nullopt;

@@ -20,6 +20,7 @@ class SynthesisStrategy {
 std::unique_ptr<SynthesisStrategy> MakePaperStrategy();       // paper.cpp
 std::unique_ptr<SynthesisStrategy> MakeProjectionStrategy();  // projection.cpp
 std::unique_ptr<SynthesisStrategy> MakeSearchStrategy();      // search.cpp
+std::unique_ptr<SynthesisStrategy> MakeGuidedStrategy();      // guided.cpp
 std::unique_ptr<SynthesisStrategy> MakeStrategy(Strategy strategy);
 
 }  // namespace funnelras::internal

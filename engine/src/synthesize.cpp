@@ -21,6 +21,8 @@ const char* ToString(RunStatus status) {
       return "stopped";
     case RunStatus::kNotAttempted:
       return "not_attempted";
+    case RunStatus::kNoPath:
+      return "no_path";
   }
   return "unknown";
 }
@@ -35,6 +37,8 @@ std::unique_ptr<SynthesisStrategy> MakeStrategy(Strategy strategy) {
       return MakeProjectionStrategy();
     case Strategy::kSearch:
       return MakeSearchStrategy();
+    case Strategy::kGuided:
+      return MakeGuidedStrategy();
   }
   return MakePaperStrategy();
 }

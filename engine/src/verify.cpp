@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "clearance.h"
+#include "leg.h"
 #include "text.h"
 
 namespace funnelras {
@@ -93,6 +94,7 @@ Metrics ComputeMetrics(const Problem& problem, const Trajectory& trajectory,
 }
 
 Verification Verify(const Problem& problem, const RunResult& run, const StopCondition& stop) {
+  if (!run.legs.empty()) return internal::VerifyLegs(problem, run, stop);
   return Verify(problem, run.circumvents, run.trajectory, stop);
 }
 

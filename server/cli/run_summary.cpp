@@ -38,6 +38,9 @@ std::string RunSummary(std::size_t index, const RunResult& run) {
     case RunStatus::kNotAttempted:
       line += run.reason;  // "not attempted: …"
       break;
+    case RunStatus::kNoPath:
+      line += run.reason;  // "no path in the free space: …"
+      break;
   }
   if (run.status == RunStatus::kStopped) line += " (stopped early)";
   return line;

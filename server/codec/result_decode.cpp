@@ -1,6 +1,7 @@
 // Result documents (funnel-ras-result/1) back to what a result's runs draw: status, reason,
 // trajectory and funnel, each checked against the scenario's sizes.
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -13,6 +14,9 @@ namespace funnelras::codec {
 namespace {
 
 using nlohmann::json;
+
+constexpr const char* kStatuses =
+    "expected \"success\", \"failed\", \"rejected\", \"not_attempted\" or \"no_path\"";
 
 // A result document with thousands of bad samples would otherwise answer with a longer list.
 constexpr std::size_t kMaxErrors = 50;
@@ -91,6 +95,79 @@ std::vector<double> Times(const json& object, const std::string& pointer, FieldE
   return times;
 }
 
+// A box {lower, upper} of `size` numbers each, or nothing (with the problem recorded).
+std::optional<Box> BoxFromJson(const json& value, std::size_t size, const std::string& pointer,
+                               FieldErrors* errors) {
+  if (!value.is_object() || !value.contains("lower") || !value.contains("upper")) {
+    errors->Add(pointer, "expected a box (an object with lower and upper)");
+    return std::nullopt;
+  }
+  auto lower = NumberRow(value["lower"], size, At(pointer, "lower"), "a lower corner", errors);
+  auto upper = NumberRow(value["upper"], size, At(pointer, "upper"), "an upper corner", errors);
+  if (!lower || !upper) return std::nullopt;
+  return Box{std::move(*lower), std::move(*upper)};
+}
+
+// A finite number under `key`, or nothing (with the problem recorded).
+std::optional<double> NumberAt(const json& object, const char* key, const std::string& pointer,
+                               FieldErrors* errors) {
+  if (!object.contains(key) || !object[key].is_number() ||
+      !std::isfinite(object[key].get<double>())) {
+    errors->Add(At(pointer, key), "expected a finite number");
+    return std::nullopt;
+  }
+  return object[key].get<double>();
+}
+
+// A guided run's legs (absent from other runs and from results written before legs existed).
+// Each leg's samples are found from its times in the (perhaps thinned) trajectory; the
+// circumvents are not read back, as the run's own are not.
+std::vector<Leg> LegsFromJson(const json& value, std::size_t constrained,
+                              const std::vector<double>& t, const std::string& pointer,
+                              FieldErrors* errors) {
+  std::vector<Leg> legs;
+  if (!value.is_array()) {
+    errors->Add(pointer, "expected the legs (an array)");
+    return legs;
+  }
+  for (std::size_t k = 0; k < value.size() && !errors->full(); ++k) {
+    const std::string here = At(pointer, k);
+    const json& item = value[k];
+    if (!item.is_object()) {
+      errors->Add(here, "expected a leg (an object)");
+      continue;
+    }
+    const std::size_t before = errors->count();
+    const auto space = BoxFromJson(item.contains("state_space") ? item["state_space"] : json(),
+                                   constrained, At(here, "state_space"), errors);
+    const auto target = BoxFromJson(item.contains("target") ? item["target"] : json(),
+                                    constrained, At(here, "target"), errors);
+    const auto rho_inf = NumberAt(item, "rho_inf", here, errors);
+    const auto begin = NumberAt(item, "t_begin", here, errors);
+    const auto end = NumberAt(item, "t_switch", here, errors);
+    if (errors->count() != before) continue;
+    if (*end < *begin) {
+      errors->Add(At(here, "t_switch"), "expected a time not before t_begin");
+      continue;
+    }
+    Leg leg;
+    leg.state_space = *space;
+    leg.target = *target;
+    leg.rho_inf = *rho_inf;
+    leg.t_begin = *begin;
+    leg.t_switch = *end;
+    // The leg's first sample is the last one at its start (a switching state is written twice,
+    // the earlier leg's first), its last the first one at its switching time.
+    const auto first = std::upper_bound(t.begin(), t.end(), *begin);
+    leg.first_sample = first == t.begin() ? 0 : static_cast<std::size_t>(first - t.begin()) - 1;
+    const auto last = std::lower_bound(t.begin(), t.end(), *end);
+    leg.last_sample = last == t.end() ? (t.empty() ? 0 : t.size() - 1)
+                                      : static_cast<std::size_t>(last - t.begin());
+    legs.push_back(std::move(leg));
+  }
+  return legs;
+}
+
 RunResult RunFromJson(const json& value, std::size_t state_size, std::size_t constrained,
                       const std::string& pointer, FieldErrors* errors) {
   RunResult run;
@@ -100,8 +177,7 @@ RunResult RunFromJson(const json& value, std::size_t state_size, std::size_t con
   }
   const std::string status_at = At(pointer, "status");
   if (!value.contains("status") || !value["status"].is_string()) {
-    errors->Add(status_at,
-                "expected \"success\", \"failed\", \"rejected\" or \"not_attempted\"");
+    errors->Add(status_at, kStatuses);
   } else {
     const auto& status = value["status"].get_ref<const std::string&>();
     if (status == "success") {
@@ -112,19 +188,20 @@ RunResult RunFromJson(const json& value, std::size_t state_size, std::size_t con
       run.status = RunStatus::kRejected;
     } else if (status == "not_attempted") {
       run.status = RunStatus::kNotAttempted;
+    } else if (status == "no_path") {
+      run.status = RunStatus::kNoPath;
     } else {
-      errors->Add(status_at,
-                  "expected \"success\", \"failed\", \"rejected\" or \"not_attempted\", got \"" +
-                      status.substr(0, 40) + "\"");
+      errors->Add(status_at, std::string(kStatuses) + ", got \"" + status.substr(0, 40) + "\"");
     }
   }
   if (value.contains("reason") && value["reason"].is_string()) {
     run.reason = value["reason"].get<std::string>();
   }
-  // A rejected run, or one never attempted, has nothing to draw; its trajectory may be empty or
-  // absent.
+  // A rejected run, one never attempted, or one the guide found no path for has nothing to
+  // draw; its trajectory may be empty or absent.
   if (!value.contains("trajectory") &&
-      (run.status == RunStatus::kRejected || run.status == RunStatus::kNotAttempted)) {
+      (run.status == RunStatus::kRejected || run.status == RunStatus::kNotAttempted ||
+       run.status == RunStatus::kNoPath)) {
     return run;
   }
   const std::string trajectory_at = At(pointer, "trajectory");
@@ -152,6 +229,9 @@ RunResult RunFromJson(const json& value, std::size_t state_size, std::size_t con
   }
   run.trajectory.lower = Rows(funnel, "lower", constrained, n, funnel_at, "lower bounds", errors);
   run.trajectory.upper = Rows(funnel, "upper", constrained, n, funnel_at, "upper bounds", errors);
+  if (value.contains("legs")) {
+    run.legs = LegsFromJson(value["legs"], constrained, run.trajectory.t, At(pointer, "legs"), errors);
+  }
   return run;
 }
 

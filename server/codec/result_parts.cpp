@@ -331,6 +331,22 @@ json EncodeInputLimit(const InputLimitReport& r) {
           {"succeeded", r.succeeded}};
 }
 
+json EncodeLegs(const std::vector<Leg>& legs) {
+  json out = json::array();
+  const auto box = [](const Box& b, const char* what) {
+    return json{{"lower", EncodeVector(b.lower, what)}, {"upper", EncodeVector(b.upper, what)}};
+  };
+  for (const Leg& leg : legs) {
+    out.push_back({{"state_space", box(leg.state_space, "leg state space")},
+                   {"target", box(leg.target, "leg target")},
+                   {"rho_inf", Finite(leg.rho_inf, "leg rho_inf")},
+                   {"circumvents", EncodeCircumvents(leg.circumvents)},
+                   {"t_begin", Finite(leg.t_begin, "leg t_begin")},
+                   {"t_switch", Finite(leg.t_switch, "leg t_switch")}});
+  }
+  return out;
+}
+
 json EncodeLog(const std::vector<IterationRecord>& log, const ResultJsonOptions& options,
                const Publishing& publishing) {
   json out = json::array();

@@ -131,6 +131,8 @@ bool WasStopped(const RunResult& run);
 nlohmann::json EncodeCircumvents(const std::vector<Circumvent>& circumvents);
 nlohmann::json EncodeMetrics(const Metrics& metrics);
 nlohmann::json EncodeInputLimit(const InputLimitReport& report);
+/// A `guided` run's legs: each its state space, target, circumvents and switching time.
+nlohmann::json EncodeLegs(const std::vector<Leg>& legs);
 nlohmann::json EncodeLog(const std::vector<IterationRecord>& log, const ResultJsonOptions& options,
                          const Publishing& publishing);
 

@@ -79,6 +79,10 @@ void WriteRun(JsonWriter& w, const RunResult& run, const ResultJsonOptions& opti
   }
   w.Key("iterations");
   w.Integer(run.iterations);
+  if (!run.legs.empty()) {
+    w.Key("legs");
+    w.Value(internal::EncodeLegs(run.legs));
+  }
   w.Key("log");
   w.Value(internal::EncodeLog(run.log, options, publishing));
   w.Key("metrics");

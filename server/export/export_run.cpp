@@ -48,7 +48,7 @@ int Pick(std::optional<int> k, std::size_t runs, const std::vector<RunStatus>& s
 
 // The statuses the result format writes (a stopped run is written failed).
 constexpr RunStatus kWritten[] = {RunStatus::kSuccess, RunStatus::kFailed, RunStatus::kRejected,
-                                  RunStatus::kNotAttempted};
+                                  RunStatus::kNotAttempted, RunStatus::kNoPath};
 
 std::optional<RunStatus> ParseStatus(const std::string& text) {
   for (RunStatus s : kWritten) {
@@ -56,6 +56,11 @@ std::optional<RunStatus> ParseStatus(const std::string& text) {
   }
   return std::nullopt;
 }
+
+// A guided run is a chain of funnels, one per leg: one funnel's C code cannot run it.
+constexpr const char* kGuidedNotExported =
+    "the run is a guided one (its legs each have their own funnel): the exporter writes a "
+    "single funnel's controller and cannot export it yet";
 
 std::string WrittenStatuses() {
   std::string list;
@@ -83,6 +88,7 @@ ExportRun ChooseRun(const SynthesisResult& result, std::optional<int> k,
   }
   const int index = Pick(k, result.runs.size(), statuses, reasons, pointer);
   const RunResult& run = result.runs[static_cast<std::size_t>(index)];
+  if (!run.legs.empty()) Refuse(pointer, kGuidedNotExported);
   return {index, run.status, run.reason, run.circumvents};
 }
 
@@ -123,6 +129,7 @@ ExportRun ChooseRun(const json& result, const Problem& problem, std::optional<in
   const int index = Pick(k, runs.size(), statuses, reasons, run_pointer);
   const std::string here = JsonPointerAppend(runs_at, static_cast<std::size_t>(index));
   const json& run = runs[static_cast<std::size_t>(index)];
+  if (run.contains("legs")) Refuse(JsonPointerAppend(here, "legs"), kGuidedNotExported);
   const std::string list_at = JsonPointerAppend(here, "circumvents");
   if (!run.contains("circumvents") || !run["circumvents"].is_array()) {
     Refuse(list_at, "expected the run's circumvents, an array");

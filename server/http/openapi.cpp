@@ -662,7 +662,7 @@ constexpr const char* kDocument = R"json({
                      "circumvents", "trajectory", "funnel", "metrics", "log"],
         "properties": {
           "start": { "$ref": "#/components/schemas/Numbers" },
-          "status": { "enum": ["success", "failed", "rejected", "not_attempted"] },
+          "status": { "enum": ["success", "failed", "rejected", "not_attempted", "no_path"], "description": "no_path: the guided strategy's guide found no path through the free space from the start to the target (the obstacles grown by the robot's radius and the clearance, on its finest grid); reason says at which cell size" },
           "reason": { "type": ["string", "null"] },
           "pointer": { "type": "string", "description": "the field a rejection concerns, e.g. /starts/1" },
           "iterations": { "type": "integer", "minimum": 0 },
@@ -695,6 +695,16 @@ constexpr const char* kDocument = R"json({
                             "min_funnel_margin": { "type": "number" } }
           },
           "log": { "type": "array", "items": { "$ref": "#/components/schemas/IterationRecord" } },
+          "legs": {
+            "type": "array", "description": "present only for the guided strategy: the legs the run is made of, in order. The trajectory and funnel are the legs' back to back (the switching state appears twice, at the same time, once per leg), and circumvents is empty: each leg holds its own. A leg is the scenario's reach-and-stay problem with its own state space, its own target and the obstacles near it",
+            "items": { "type": "object", "required": ["state_space", "target", "rho_inf", "circumvents", "t_begin", "t_switch"],
+                       "properties": { "state_space": { "$ref": "#/components/schemas/Box" },
+                                       "target": { "$ref": "#/components/schemas/Box", "description": "a box around the waypoint; for the last leg the scenario's target or a part of it (to reach and stay in a part of T is to reach and stay in T)" },
+                                       "rho_inf": { "type": "number", "description": "ρ∞ of the leg's funnel: the scenario's, or half of eqn:perform's bound when that is smaller" },
+                                       "circumvents": { "type": "array", "items": { "$ref": "#/components/schemas/Circumvent" }, "description": "the leg's controller, times from the leg's start" },
+                                       "t_begin": { "type": "number", "description": "run time at which the leg starts" },
+                                       "t_switch": { "type": "number", "description": "run time at which the next leg takes over, inside this leg's target" } } }
+          },
           "input_limit": {
             "type": "object", "description": "present when the scenario sets params.controller.input_limit",
             "required": ["limit", "met", "peak", "smoothness", "margin_time", "tried", "succeeded"],

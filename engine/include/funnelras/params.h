@@ -51,8 +51,15 @@ struct SmoothMaxParams {
 ///  - kSearch: deterministic best-first search over the candidates of both rules, scored by
 ///    the next trajectory's first-hit time, then by control effort; the first verified
 ///    success is returned.
-enum class Strategy { kPaper, kProjection, kSearch };
-/// Parses "paper" | "projection" | "search".
+///  - kGuided: a grid A* through the free space (the obstacles grown by the radius and the
+///    clearance) from the start to the target, simplified into free boxes; each box a leg
+///    with its own funnel to a box around the next waypoint, solved by the search strategy,
+///    the legs chained at their switching times. A start the guide cannot connect ends as
+///    kNoPath.
+enum class Strategy { kPaper, kProjection, kSearch, kGuided };
+inline constexpr Strategy kStrategies[] = {Strategy::kPaper, Strategy::kProjection,
+                                           Strategy::kSearch, Strategy::kGuided};
+/// Parses "paper" | "projection" | "search" | "guided".
 std::optional<Strategy> StrategyFromString(const std::string& name);
 const char* ToString(Strategy strategy);
 

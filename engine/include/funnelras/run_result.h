@@ -14,8 +14,9 @@ namespace funnelras {
 
 /// How a run ended: a controller found (reach, avoid and stay verified), none found, the start
 /// rejected before any work (`pointer` names it), cut short by the stop condition, or never
-/// begun because the stop condition had fired during an earlier start.
-enum class RunStatus { kSuccess, kFailed, kRejected, kStopped, kNotAttempted };
+/// begun because the stop condition had fired during an earlier start; or (the `guided`
+/// strategy) the guide found no path through the free space from the start to the target.
+enum class RunStatus { kSuccess, kFailed, kRejected, kStopped, kNotAttempted, kNoPath };
 const char* ToString(RunStatus status);
 
 /// The first obstacle a trajectory enters, with [t̲, t̄] (eqn:firstobs, Erratum 4).
@@ -64,6 +65,25 @@ struct InputLimitReport {
   int succeeded = 0;        // of those, how many reached, avoided and stayed
 };
 
+/// One leg of a `guided` run: a reach-and-stay problem of its own, solved by the funnel
+/// controller from where the previous leg switched. Its problem is the scenario with the state
+/// space `state_space`, the target `target` (η its centre), its own ρ∞ and the obstacles near
+/// the leg (LegScenario); the last leg's target lies in the scenario's.
+struct Leg {
+  Box state_space;                      // the leg's X, in the scenario's coordinates
+  Box target;                           // a box around the waypoint; in T for the last leg
+  /// ρ∞ of the leg's funnel: the scenario's, or less where eqn:perform asks for it (a long box
+  /// closing on a small target).
+  double rho_inf = 0.0;
+  std::vector<Circumvent> circumvents;  // the leg's controller, times from the leg's start
+  double t_begin = 0.0;                 // run time at which the leg starts
+  double t_switch = 0.0;                // run time at which the next leg takes over (its end)
+  /// The leg's samples in the run's trajectory, [first_sample, last_sample]; the switching
+  /// state appears twice, as the last sample of one leg and the first of the next.
+  std::size_t first_sample = 0;
+  std::size_t last_sample = 0;
+};
+
 struct RunResult {
   Vector start;
   RunStatus status = RunStatus::kFailed;
@@ -77,6 +97,9 @@ struct RunResult {
   Metrics metrics;
   std::vector<IterationRecord> log;
   std::optional<InputLimitReport> input_limit;  // only with params.controller.input_limit
+  /// The `guided` strategy's legs (empty otherwise): `trajectory` is theirs back to back, and
+  /// `circumvents` the last leg's (its times from that leg's start).
+  std::vector<Leg> legs;
 };
 
 struct SynthesisResult {

@@ -1,7 +1,11 @@
 // Strategy report: the seeded arena families of tests/arenas.h, each solved by every strategy, with
 // success rate, mean iterations, median synthesis time, median largest input and the number
-// of successes the independent verifier rejects.
-//   build/bench/strategy_report [ARENAS_PER_FAMILY [FAMILY]]   (default 50, every family)
+// of successes the independent verifier rejects; then the maze families (issue 19), with per
+// strategy the successes, the starts the guide finds no path for, the failures, the unsound
+// successes and the median time per start.
+//   build/bench/strategy_report [ARENAS_PER_FAMILY [FAMILY [MAZES_PER_FAMILY [BUDGET_MS]]]]
+// (defaults 50, every family, 20, 2000: a maze run of paper, projection or search is stopped
+// after BUDGET_MS and counted failed; FAMILY "-" is every family, "none" none of them).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -18,6 +22,7 @@ namespace funnelras {
 namespace {
 
 struct Outcome {
+  RunStatus status = RunStatus::kFailed;
   bool success = false;
   bool verifier_rejects = false;
   int iterations = 0;
@@ -26,16 +31,18 @@ struct Outcome {
 };
 
 /// Every strategy as the paper has it: no restarts (Algorithm 1 has none), 50 iterations.
-Outcome Solve(Scenario s, Strategy strategy, std::uint64_t seed) {
+Outcome Solve(Scenario s, Strategy strategy, std::uint64_t seed,
+              const SynthesisOptions& options = {}) {
   s.params.algorithm.strategy = strategy;
   s.params.algorithm.restarts = 0;
   s.params.algorithm.seed = seed;
   const auto t0 = std::chrono::steady_clock::now();
   const Problem problem = Problem::Make(s);
-  const SynthesisResult r = Synthesize(problem);
+  const SynthesisResult r = Synthesize(problem, options);
   Outcome o;
   o.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const RunResult& run = r.runs[0];
+  o.status = run.status;
   o.success = run.status == RunStatus::kSuccess;
   o.iterations = run.iterations;
   o.max_input = run.metrics.max_abs_input;
@@ -49,19 +56,84 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+/// The maze families: every strategy on each maze; the guide's "no path" answers whether the
+/// maze can be solved at all (at its grid's resolution).
+void MazeReport(int per_family, int budget_ms) {
+  const std::vector<Strategy> strategies(std::begin(kStrategies), std::end(kStrategies));
+  arenas::SplitMix64 rng(20261217);
+  struct Tally {
+    int runs = 0, successes = 0, no_path = 0, failed = 0, unsound = 0;
+    int successes_with_path = 0;  // successes on mazes the guide connects
+    std::vector<double> ms;
+  };
+  SynthesisOptions budgeted;
+  budgeted.run_budget = std::chrono::milliseconds(budget_ms);
+  std::printf("\nmaze families: %d mazes each, paper/projection/search stopped after %d ms a "
+              "start\n\n",
+              per_family, budget_ms);
+  std::printf("| family | mazes | guide finds a path | strategy | success | success where a path "
+              "exists | no path | failed | unsound | median ms |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  std::map<Strategy, Tally> overall;
+  int all_mazes = 0, all_paths = 0;
+  for (const auto& family : arenas::MazeFamilies()) {
+    std::map<Strategy, Tally> tallies;
+    int paths = 0;
+    for (int made = 0; made < per_family; ++made) {
+      const Scenario s = arenas::DrawValid(family, rng);
+      std::map<Strategy, Outcome> outcomes;
+      for (Strategy strategy : strategies) {
+        outcomes[strategy] =
+            Solve(s, strategy, 1, strategy == Strategy::kGuided ? SynthesisOptions{} : budgeted);
+      }
+      const bool path = outcomes[Strategy::kGuided].status != RunStatus::kNoPath;
+      paths += path ? 1 : 0;
+      for (Strategy strategy : strategies) {
+        const Outcome& o = outcomes[strategy];
+        for (Tally* t : {&tallies[strategy], &overall[strategy]}) {
+          ++t->runs;
+          t->ms.push_back(o.ms);
+          t->successes += o.success ? 1 : 0;
+          t->successes_with_path += o.success && path ? 1 : 0;
+          t->no_path += o.status == RunStatus::kNoPath ? 1 : 0;
+          t->failed += !o.success && o.status != RunStatus::kNoPath ? 1 : 0;
+          t->unsound += o.verifier_rejects ? 1 : 0;
+        }
+      }
+    }
+    all_mazes += per_family;
+    all_paths += paths;
+    for (Strategy strategy : strategies) {
+      const Tally& t = tallies[strategy];
+      std::printf("| %s | %d | %d | %s | %d | %.0f%% | %d | %d | %d | %.1f |\n",
+                  family.name.c_str(), per_family, paths, ToString(strategy), t.successes,
+                  100.0 * t.successes_with_path / std::max(1, paths), t.no_path, t.failed,
+                  t.unsound, Median(t.ms));
+    }
+  }
+  for (Strategy strategy : strategies) {
+    const Tally& t = overall[strategy];
+    std::printf("| all | %d | %d | %s | %d | %.0f%% | %d | %d | %d | %.1f |\n", all_mazes,
+                all_paths, ToString(strategy), t.successes,
+                100.0 * t.successes_with_path / std::max(1, all_paths), t.no_path, t.failed,
+                t.unsound, Median(t.ms));
+  }
+}
+
 }  // namespace
 }  // namespace funnelras
 
 int main(int argc, char** argv) {
   using namespace funnelras;
   const int per_family = argc > 1 ? std::atoi(argv[1]) : 50;
-  const std::string only = argc > 2 ? argv[2] : "";
+  const std::string only = argc > 2 ? argv[2] : "-";
+  const int mazes = argc > 3 ? std::atoi(argv[3]) : 20;
+  const int budget_ms = argc > 4 ? std::atoi(argv[4]) : 2000;
   std::vector<arenas::Family> families = arenas::Families();
-  if (!only.empty()) {
+  if (only != "-") {
     std::erase_if(families, [&](const auto& f) { return f.name != only; });
   }
-  const std::vector<Strategy> strategies = {Strategy::kPaper, Strategy::kProjection,
-                                            Strategy::kSearch};
+  const std::vector<Strategy> strategies(std::begin(kStrategies), std::end(kStrategies));
   arenas::SplitMix64 rng(20261213);
   struct Tally {
     int runs = 0, successes = 0, rejected = 0, iterations = 0;
@@ -142,5 +214,6 @@ int main(int argc, char** argv) {
         100.0 * solved_of_solvable[strategy] / std::max(1, total_solvable),
         Median(overall[strategy].ms) / std::max(1e-9, Median(overall[Strategy::kPaper].ms)));
   }
+  if (mazes > 0) MazeReport(mazes, budget_ms);
   return 0;
 }

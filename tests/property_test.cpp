@@ -54,6 +54,9 @@ TEST(PropertyTest, EverySuccessPassesTheVerifier) {
       case RunStatus::kNotAttempted:
         ADD_FAILURE() << s.name << ": stopped, with no stop condition given";
         break;
+      case RunStatus::kNoPath:  // only the guided strategy answers it; these arenas use paper
+        ADD_FAILURE() << s.name << ": no path, from a strategy that has no guide";
+        break;
     }
     EXPECT_TRUE(Finite(run.metrics)) << s.name;
     for (const auto& u : run.trajectory.u) ASSERT_TRUE(u.allFinite()) << s.name;

@@ -54,6 +54,7 @@ std::vector<LegendEntry> LegendEntries(const Scenario& scenario, const Synthesis
       case RunStatus::kStopped: text += "failed"; break;
       case RunStatus::kRejected: text += "rejected"; break;
       case RunStatus::kNotAttempted: text += "not attempted"; break;
+      case RunStatus::kNoPath: text += "no path"; break;
     }
     entries.push_back(
         {LegendEntry::kRun, Plain(text), RunColor(k), k, run.status != RunStatus::kSuccess});

@@ -93,6 +93,32 @@ TEST(Map, PaperFigCellsAndTheirStatuses) {
   EXPECT_EQ(map["counts"]["not_attempted"], 0);
 }
 
+// With the guided strategy and the target walled in, the cells outside the walls have no path
+// in the free space: no_path with the guide's reason and no run's figures, counted as such.
+TEST(Map, GuidedCellsWithNoPathSayWhy) {
+  nlohmann::json scenario = http_test::PaperFig();
+  scenario["params"]["algorithm"]["strategy"] = "guided";
+  const auto wall = [](const char* id, double x0, double y0, double x1, double y1) {
+    return nlohmann::json{{"id", id}, {"shape", "box"}, {"lower", {x0, y0}}, {"upper", {x1, y1}}};
+  };
+  scenario["obstacles"] = {wall("left", 3.5, 0.0, 3.6, 1.6), wall("top", 3.5, 1.5, 5.0, 1.6)};
+  const std::filesystem::path path = TempDir() / "walled.json";
+  http_test::WriteText(path, scenario.dump());
+  const nlohmann::json map = nlohmann::json::parse(Map("walled-map.json", 2, "0/1", 5, path.string()));
+  int no_path = 0;
+  for (const auto& cell : map["cells"]) {
+    if (cell["status"] != "no_path") continue;
+    ++no_path;
+    EXPECT_NE(cell["reason"].get<std::string>().find("no path in the free space"), std::string::npos)
+        << cell.dump();
+    EXPECT_FALSE(cell.contains("iterations")) << cell.dump();
+  }
+  EXPECT_GT(no_path, 10);
+  EXPECT_EQ(map["counts"]["no_path"], no_path);
+  // The cell walled in with the target, (4.5, 0.5), has its path.
+  EXPECT_EQ(map["cells"][4]["status"], "success") << map["cells"][4].dump();
+}
+
 // On task3, whose cells draw their sides at random (paper-fig's 6 × 6 cells all succeed on the
 // deterministic first attempt, so seeding a cell from its thread would pass there unseen; here
 // it fails, as was checked by doing so, on this 4 × 4 grid too). Not `heavy`: the release

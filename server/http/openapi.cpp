@@ -430,9 +430,10 @@ constexpr const char* kDocument = R"json({
           "shard": { "type": "object", "additionalProperties": false, "required": ["index", "count"],
             "properties": { "index": { "type": "integer", "minimum": 0 }, "count": { "type": "integer", "minimum": 2 } } },
           "counts": { "type": "object", "additionalProperties": false,
-            "required": ["success", "failed", "stopped", "rejected", "not_attempted"],
+            "required": ["success", "failed", "stopped", "rejected", "no_path", "not_attempted"],
             "properties": { "success": { "type": "integer", "minimum": 0 }, "failed": { "type": "integer", "minimum": 0 },
                             "stopped": { "type": "integer", "minimum": 0 }, "rejected": { "type": "integer", "minimum": 0 },
+                            "no_path": { "type": "integer", "minimum": 0 },
                             "not_attempted": { "type": "integer", "minimum": 0 } } },
           "cells": { "type": "array", "items": { "$ref": "#/components/schemas/MapCell" } }
         }
@@ -442,8 +443,8 @@ constexpr const char* kDocument = R"json({
         "additionalProperties": false,
         "required": ["status"],
         "properties": {
-          "status": { "enum": ["success", "failed", "stopped", "rejected", "not_attempted"] },
-          "reason": { "type": "string", "description": "rejected only: why the centre is not a usable start" },
+          "status": { "enum": ["success", "failed", "stopped", "rejected", "no_path", "not_attempted"] },
+          "reason": { "type": "string", "description": "rejected: why the centre is not a usable start; no_path (the guided strategy): why the guide found no way to the target" },
           "iterations": { "type": "integer", "minimum": 0 },
           "reach_time": { "type": "number" },
           "clearance": { "type": "number" },

@@ -169,7 +169,7 @@ MapFile MapFromJson(const nlohmann::json& document) {
   } else {
     constexpr RunStatus kStatuses[] = {RunStatus::kSuccess, RunStatus::kFailed,
                                        RunStatus::kStopped, RunStatus::kRejected,
-                                       RunStatus::kNotAttempted};
+                                       RunStatus::kNoPath,  RunStatus::kNotAttempted};
     map.layer.cells.reserve(cells.size());
     for (std::size_t k = 0; k < cells.size() && !errors.full(); ++k) {
       const json& cell = cells[k];
@@ -179,8 +179,8 @@ MapFile MapFromJson(const nlohmann::json& document) {
         return status.is_string() && status.get_ref<const std::string&>() == ToString(s);
       });
       if (found == std::end(kStatuses)) {
-        errors.Add(at, "expected \"success\", \"failed\", \"stopped\", \"rejected\" or "
-                       "\"not_attempted\", got " + status.dump().substr(0, 40));
+        errors.Add(at, "expected \"success\", \"failed\", \"stopped\", \"rejected\", "
+                       "\"no_path\" or \"not_attempted\", got " + status.dump().substr(0, 40));
         continue;
       }
       map.layer.cells.push_back(*found);

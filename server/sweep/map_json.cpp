@@ -6,8 +6,9 @@
 namespace funnelras::sweep {
 namespace {
 
-constexpr RunStatus kStatuses[] = {RunStatus::kSuccess, RunStatus::kFailed, RunStatus::kStopped,
-                                   RunStatus::kRejected, RunStatus::kNotAttempted};
+constexpr RunStatus kStatuses[] = {RunStatus::kSuccess,  RunStatus::kFailed,
+                                   RunStatus::kStopped,  RunStatus::kRejected,
+                                   RunStatus::kNoPath,   RunStatus::kNotAttempted};
 
 }  // namespace
 
@@ -33,8 +34,12 @@ MapJson MapHeader(const Problem& problem, const MapGrid& grid, const SweepOption
 MapJson CellToJson(const MapCell& cell) {
   MapJson json;
   json["status"] = ToString(cell.status);
-  if (cell.status == RunStatus::kRejected) json["reason"] = cell.reason;
-  if (cell.status == RunStatus::kRejected || cell.status == RunStatus::kNotAttempted) return json;
+  // A rejected centre, or one the guide cannot connect to the target, says why and has no run.
+  if (cell.status == RunStatus::kRejected || cell.status == RunStatus::kNoPath) {
+    json["reason"] = cell.reason;
+    return json;
+  }
+  if (cell.status == RunStatus::kNotAttempted) return json;
   json["iterations"] = cell.iterations;
   if (cell.reach_time) json["reach_time"] = *cell.reach_time;
   if (cell.clearance) json["clearance"] = *cell.clearance;

@@ -34,7 +34,7 @@ MapCell SynthesizeCell(const Problem& problem, const MapGrid& grid, std::size_t 
   const bool cancelled = options.cancel != nullptr && options.cancel->load();
   out.status = cancelled && run.status == RunStatus::kStopped ? RunStatus::kNotAttempted
                                                                : run.status;
-  if (out.status == RunStatus::kRejected) {
+  if (out.status == RunStatus::kRejected || out.status == RunStatus::kNoPath) {
     out.reason = run.reason;
     return out;
   }

@@ -10,7 +10,7 @@ import { commit } from './history.js';
 import { select } from './panels/selection.js';
 import { cancelJob, etaText, runJob } from './jobs.js';
 
-const RGBA = { success: [46, 160, 67, 120], failed: [214, 39, 40, 120], stopped: [130, 130, 130, 110] };
+const RGBA = { success: [46, 160, 67, 120], failed: [214, 39, 40, 120], stopped: [130, 130, 130, 110], no_path: [60, 40, 110, 120] };
 
 let map = null;   // { n, lower, upper, cells, base, key, image, counts }
 let job = null;   // the job being computed: { url, cancelled }
@@ -34,6 +34,7 @@ function countsText(c) {
   const n = (k) => c[k] || 0;
   const parts = [`${n('success')} succeed`, `${n('failed')} fail`];
   if (n('stopped')) parts.push(`${n('stopped')} stopped by the cell budget`);
+  if (n('no_path')) parts.push(`${n('no_path')} with no path in the free space`);
   if (n('rejected')) parts.push(`${n('rejected')} inside an obstacle`);
   if (n('not_attempted')) parts.push(`${n('not_attempted')} not attempted`);
   return parts.join(', ');
@@ -80,7 +81,8 @@ export const mapHooks = {
     const cell = map.cells[at.index];
     const what = cell.status === 'success'
       ? `success with ${cell.iterations || 'no'} circumvent${cell.iterations === 1 ? '' : 's'}, reach ${fmt(cell.reach_time)} s, clearance ${fmt(cell.clearance)}, max |u| ${fmt(cell.max_input, 4)}`
-      : cell.status === 'rejected' ? `rejected: ${cell.reason || 'inside an obstacle'}` : cell.status.replace('_', ' ');
+      : cell.status === 'rejected' ? `rejected: ${cell.reason || 'inside an obstacle'}`
+        : cell.status === 'no_path' ? cell.reason : cell.status.replace('_', ' ');
     return `cell ${at.index}: ${what} (click: add a start here)`;
   },
   mapClick(p) {

@@ -35,6 +35,7 @@ inline constexpr float kTubeAlpha = 0.16F;
 inline constexpr Color kMapSuccess = {46 / 255.0F, 160 / 255.0F, 67 / 255.0F, 120 / 255.0F};
 inline constexpr Color kMapFailed = {214 / 255.0F, 39 / 255.0F, 40 / 255.0F, 120 / 255.0F};
 inline constexpr Color kMapStopped = {130 / 255.0F, 130 / 255.0F, 130 / 255.0F, 110 / 255.0F};
+inline constexpr Color kMapNoPath = {60 / 255.0F, 40 / 255.0F, 110 / 255.0F, 120 / 255.0F};
 
 /// `c` as it shows over an opaque `under`, opaque.
 inline Color Over(Color c, Color under) { return WithAlpha(Mix(under, c, c.a), under.a); }

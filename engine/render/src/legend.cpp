@@ -73,10 +73,12 @@ std::vector<LegendEntry> LegendEntries(const Scenario& scenario, const Synthesis
   }
   if (map) {
     // The outcomes the map holds, as its cells show them.
-    for (const RunStatus status : {RunStatus::kSuccess, RunStatus::kFailed, RunStatus::kStopped}) {
+    for (const RunStatus status :
+         {RunStatus::kSuccess, RunStatus::kFailed, RunStatus::kStopped, RunStatus::kNoPath}) {
       if (std::find(map->cells.begin(), map->cells.end(), status) == map->cells.end()) continue;
-      entries.push_back({LegendEntry::kSwatch,
-                         Plain(std::string("map: ") + ToString(status)), *MapCellColor(status)});
+      std::string name = ToString(status);
+      std::replace(name.begin(), name.end(), '_', ' ');
+      entries.push_back({LegendEntry::kSwatch, Plain("map: " + name), *MapCellColor(status)});
     }
   }
   return entries;

@@ -10,6 +10,7 @@ std::optional<Color> MapCellColor(RunStatus status) {
     case RunStatus::kSuccess: return Over(kMapSuccess, kFloor);
     case RunStatus::kFailed: return Over(kMapFailed, kFloor);
     case RunStatus::kStopped: return Over(kMapStopped, kFloor);
+    case RunStatus::kNoPath: return Over(kMapNoPath, kFloor);
     case RunStatus::kRejected:
     case RunStatus::kNotAttempted: break;
   }

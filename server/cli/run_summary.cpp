@@ -21,8 +21,15 @@ std::string RunSummary(std::size_t index, const RunResult& run) {
   std::string line = "run " + std::to_string(index) + ": ";
   switch (run.status) {
     case RunStatus::kSuccess: {
-      line += "success in " + std::to_string(run.iterations) +
-              (run.iterations == 1 ? " iteration" : " iterations");
+      if (run.legs.empty()) {
+        line += "success in " + std::to_string(run.iterations) +
+                (run.iterations == 1 ? " iteration" : " iterations");
+      } else {
+        std::size_t circumvents = 0;
+        for (const Leg& leg : run.legs) circumvents += leg.circumvents.size();
+        line += "success in " + std::to_string(run.legs.size()) + " legs with " +
+                std::to_string(circumvents) + (circumvents == 1 ? " circumvent" : " circumvents");
+      }
       if (run.metrics.reach_time) line += ", reach " + Short(*run.metrics.reach_time) + " s";
       if (run.metrics.min_clearance) line += ", clearance " + Short(*run.metrics.min_clearance);
       line += ", max |u| " + Short(run.metrics.max_abs_input);

@@ -29,6 +29,7 @@ export class Arena {
     this.highlight = { obstacles: new Set(), starts: new Set() };
     this.inspect = null;           // the inspector's iteration: { run, trajectory, hit, choice, window } (iterations.js)
     this.result = null;
+    this.run = 0;                  // the picked run (the run picker's): its legs are drawn
     this.time = 0;
     this.drag = null;              // an object or handle being dragged
     this.gesture = null;           // a press on empty space or with an adding tool: a click, or a pan
@@ -151,6 +152,8 @@ export class Arena {
       if (p) el('circle', { class: 'a-marker', cx: this.X(p[0]), cy: this.Y(p[1]), r: 5, fill: col, 'data-testid': `marker-${k}` }, tg);
     });
 
+    this.drawLegs(runsLayer);
+
     // a replayed perturbed run (the robustness panel's), dotted in its start's colour
     const overlay = this.h.getOverlay ? this.h.getOverlay() : null;
     if (overlay && overlay.t.length > 1) {
@@ -206,6 +209,31 @@ export class Arena {
       el('line', { class: 'a-grid', y1: this.Y(y), y2: this.Y(y), x1: this.X(lo[0]), x2: this.X(hi[0]) }, g);
       el('text', { class: 'a-axis', x: labelX, y: this.Y(y) + 4, 'text-anchor': 'end' }, g).textContent = +y.toFixed(digits);
     }
+  }
+
+  // The picked run's legs (the guided strategy's, issue 19): each leg's intermediate target as a
+  // thin dashed outline in the run's colour, and a small ring where the run switches from a leg to
+  // the next (the trajectory's state at the leg's t_switch; the last leg has no switch). The
+  // picked run's only: an 18-leg maze stays readable.
+  drawLegs(layer) {
+    const k = this.run || 0;
+    const run = this.result && this.result.runs[k];
+    const legs = run && run.legs;
+    if (!legs || !legs.length) return;
+    const col = COLORS[k % COLORS.length], S = this.camera.s, n = legs.length;
+    const lg = el('g', { class: 'a-legs', 'data-testid': 'legs-layer' }, layer);
+    const tj = run.trajectory;
+    legs.forEach((leg, i) => {
+      const b = leg.target;
+      const box = el('rect', { class: 'a-leg-target', stroke: col, x: this.X(b.lower[0]), y: this.Y(b.upper[1]),
+        width: Math.max(0, S * (b.upper[0] - b.lower[0])), height: Math.max(0, S * (b.upper[1] - b.lower[1])), 'data-testid': `leg-target-${i}` }, lg);
+      el('title', {}, box).textContent = `leg ${i + 1} of ${n}: its target`;
+      if (i === n - 1 || !tj || !tj.t || tj.t.length < 2) return;
+      const p = sampleAt(tj.t, tj.x, leg.t_switch);
+      if (!p) return;
+      const m = el('circle', { class: 'a-leg-switch', stroke: col, cx: this.X(p[0]), cy: this.Y(p[1]), r: 3.5, 'data-testid': `leg-switch-${i}` }, lg);
+      el('title', {}, m).textContent = `leg ${i + 1} of ${n}: switches at t = ${leg.t_switch.toFixed(2)} s`;
+    });
   }
 
   // The inspector's iteration over the dimmed result: its trajectory, the stretch of it in the
@@ -510,9 +538,10 @@ export class Arena {
 }
 
 const FAILED = '#c62828';
-// "T2 failed: the reason" (or the status alone when the run gives no reason).
+// "T2 failed: the reason" (or the status alone when the run gives no reason); a run not
+// attempted or with no path says so in its reason ("T2 no path in the free space: …").
 function runSummary(run, k) {
-  if (run.status === 'not_attempted') return `T${k + 1} ${run.reason || 'not attempted'}`;
+  if (run.status === 'not_attempted' || run.status === 'no_path') return `T${k + 1} ${run.reason || run.status.replace('_', ' ')}`;
   return `T${k + 1} ${run.status}${run.reason ? ': ' + run.reason : ''}`;
 }
 // The run was synthesized from this start (a result drawn for an older version may not be).

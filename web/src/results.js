@@ -105,6 +105,7 @@ export function onProblem(json, status, text, version) {
 export function redrawResult() {
   markShownPending();
   arena.result = state.result;
+  arena.run = state.run;
   const tm = tMax();
   const slider = $('time');
   slider.max = String(tm || 1);

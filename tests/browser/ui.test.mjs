@@ -377,7 +377,7 @@ test('a failed run offers the other strategies, and one click reruns with it', a
   await importVariant(page, 'paper-fig', 'target-behind-disc', (sc) => { sc.target = { lower: [4.0, 4.25], upper: [4.5, 4.75] }; });
   const statuses = () => page.evaluate(() => window.__funnelras.getResult().runs.map((r) => r.status));
   assert.ok((await statuses()).includes('failed'), String(await statuses()));
-  assert.match(await page.locator('.try-strategy').textContent(), /failed with the paper strategy\. Try search or projection\./);
+  assert.match(await page.locator('.try-strategy').textContent(), /failed with the paper strategy\. Try search, projection or guided\./);
   await page.getByTestId('try-strategy-search').click();
   await settled(page, 60000);
   assert.equal((await scenario(page)).params.algorithm.strategy, 'search');

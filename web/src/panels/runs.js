@@ -20,7 +20,7 @@ function otherStrategies(res) {
   p.className = 'try-strategy';
   p.append(`${failed} run${failed > 1 ? 's' : ''} failed with the ${current} strategy. Try `);
   others.forEach((name, i) => {
-    if (i) p.append(' or ');
+    if (i) p.append(i === others.length - 1 ? ' or ' : ', ');
     const b = document.createElement('button');
     b.type = 'button';
     b.textContent = name;
@@ -101,6 +101,14 @@ function warnIcon(why, key, k) {
   return ` <span class="run-warn" role="img" tabindex="0" aria-label="warning: ${text}" data-why="${text}" data-testid="warn-${key}-${k}">⚠</span>`;
 }
 
+// "· 18 legs" after a guided run's iterations (its chain of legs, issue 19), '' for a run without.
+function legsBadge(run, k) {
+  const n = run.legs ? run.legs.length : 0;
+  if (!n) return '';
+  return ` <span class="run-legs" title="guided: a chain of ${n} leg${n > 1 ? 's' : ''}, each a funnel problem of its own" ` +
+    `data-testid="legs-${k}">· ${n} leg${n > 1 ? 's' : ''}</span>`;
+}
+
 export function renderRuns() {
   const box = $('runs');
   const res = state.result;
@@ -122,7 +130,7 @@ export function renderRuns() {
     const m = r.metrics || {};
     const warn = runWarnings(r, state.scenario);
     const cells = [`<span class="swatch" style="background:${COLORS[k % COLORS.length]}"></span>T${k + 1}`,
-      `<span class="st-${r.status}">${r.status.replace('_', ' ')}</span>`, `${r.iterations}${r.attempts > 1 ? ` (${r.attempts})` : ''}`,
+      `<span class="st-${r.status}">${r.status.replace('_', ' ')}</span>`, `${r.iterations}${r.attempts > 1 ? ` (${r.attempts})` : ''}${legsBadge(r, k)}`,
       m.reach_time == null ? '—' : fmt(m.reach_time) + ' s', fmt(m.min_clearance) + warnIcon(warn.clearance, 'clearance', k),
       fmt(m.max_abs_input) + inputLimitBadge(r.input_limit) + warnIcon(warn.input, 'input', k)];
     tr.innerHTML = cells.map((c) => `<td>${c}</td>`).join('');

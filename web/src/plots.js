@@ -24,6 +24,32 @@ function shadePlugin(windows, strong = false) {
   };
 }
 
+// Vertical lines at the times a guided run switches from one leg to the next (each leg's t_switch
+// but the last's): the funnel jumps there, to the next leg's.
+function switchPlugin(times) {
+  return {
+    hooks: {
+      draw: (u) => {
+        const ctx = u.ctx;
+        ctx.save();
+        ctx.strokeStyle = 'rgba(90,90,90,0.55)';
+        ctx.lineWidth = Math.max(1, devicePixelRatio);
+        ctx.setLineDash([4 * devicePixelRatio, 3 * devicePixelRatio]);
+        ctx.beginPath();
+        for (const t of times) {
+          const x = Math.round(u.valToPos(t, 'x', true)) + 0.5;
+          if (x < u.bbox.left || x > u.bbox.left + u.bbox.width) continue;
+          ctx.moveTo(x, u.bbox.top);
+          ctx.lineTo(x, u.bbox.top + u.bbox.height);
+        }
+        ctx.stroke();
+        ctx.restore();
+      },
+    },
+  };
+}
+const switchTimes = (run) => (run.legs || []).slice(0, -1).map((l) => l.t_switch);
+
 // Resample ys (rows) from ts onto grid tq (both increasing).
 function resample(ts, rows, k, tq) {
   const out = new Array(tq.length);
@@ -122,6 +148,7 @@ export class Plots {
     const nc = f.lower[0].length;
     const same = f.t.length === tj.t.length && f.t.every((v, i) => v === tj.t[i]);
     const shown = ghost && ghost.funnel && ghost.funnel.t.length > 1 ? ghost : null;
+    const switches = switchTimes(run);
     const grid = shown ? [...new Set([...f.t, ...shown.funnel.t])].sort((a, b) => a - b) : f.t;
     for (let i = 0; i < nc; i++) {
       const lower = shown ? onGrid(f.t, f.lower, i, grid) : f.lower.map((r) => r[i]);
@@ -144,8 +171,8 @@ export class Plots {
           { label: `final ${name(i)}`, stroke: 'rgba(100,110,120,0.45)', width: 1.5, value: value(3) });
         data.push(onGrid(g.t, g.lower, i, grid), onGrid(g.t, g.upper, i, grid), onGrid(gt.t, gt.x, i, grid));
       }
-      this.make(this.fEl, `funnel on ${name(i)} (shaded: ${focus ? 'the window of the circumvent added' : 'circumvent windows'})`, {
-        plugins: [shadePlugin(windows, Boolean(focus))],
+      this.make(this.fEl, `funnel on ${name(i)} (shaded: ${focus ? 'the window of the circumvent added' : 'circumvent windows'}${switches.length ? '; dashed: leg switches' : ''})`, {
+        plugins: [shadePlugin(windows, Boolean(focus)), switchPlugin(switches)],
         series,
         bands: [{ series: [2, 1], fill: 'rgba(31,111,235,0.12)' }],
         scales: { x: { time: false, ...(shown && tmax > 0 ? { range: () => [0, tmax] } : {}) } },

@@ -13,6 +13,7 @@ let tube = null, tubeDirty = true, pendingCamera = null;
 export function createViews(callbacks) {
   arena = new Arena($('arena'), callbacks);
   plots = new Plots($('view-funnels'), $('view-input'));
+  probe.funnelPlots = () => plots.plots.filter((p) => p.container === plots.fEl).map((p) => p.u);
 }
 
 export async function showTube() {

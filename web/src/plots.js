@@ -138,7 +138,7 @@ export class Plots {
   draw(run, k, tmax, { ghost = null, focus = null } = {}) {
     this.destroy();
     if (!run || !run.funnel || !run.funnel.t || run.funnel.t.length < 2) {
-      const msg = run ? `run T${k + 1}: ${run.status}${run.reason ? ' — ' + run.reason : ''} (no trajectory)` : 'no result yet';
+      const msg = run ? `run T${k + 1}: ${run.status.replace('_', ' ')}${run.reason ? ' — ' + run.reason : ''} (no trajectory)` : 'no result yet';
       this.fEl.innerHTML = `<p class="hint"></p>`; this.fEl.firstChild.textContent = msg;
       this.iEl.innerHTML = `<p class="hint"></p>`; this.iEl.firstChild.textContent = msg;
       return;

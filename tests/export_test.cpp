@@ -170,7 +170,7 @@ static void put(FILE *out, double v) { fwrite(&v, sizeof v, 1, out); }
  * x(0) through the K2 times: status, x, u, α, bounds, ẋ; last the count of refusals in it.
  * The loop: RK4 with step doubling (local error <= LOOP_TOL (1 + |x|), steps <= max_step),
  * α at the stages from the header's step(); a stage outside the funnel rejects the step. */
-#define CASE(P, U)                                                                         \
+#define LOOP(P, U)                                                                         \
   /* One RK4 step of size h from (t, x) with α at t, t + h/2, t + h; 0 when every stage   \
    * was inside the funnel. */                                                            \
   static int rk4_##P(const P##state *a0, const P##state *ah, const P##state *a1, real t,    \
@@ -193,6 +193,53 @@ static void put(FILE *out, double v) { fwrite(&v, sizeof v, 1, out); }
       x1[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);                      \
     return bad;                                                                            \
   }                                                                                        \
+  /* Integrates x and the controller's state s from *t to `to` (adaptive RK4, steps of at  \
+   * most max_step, *h the next one): the count of refused steps, or -1 when stalled. */   \
+  static int advance_##P(P##state *s, real *x, double *t, double *h, double to,            \
+                         double max_step, long *steps) {                                   \
+    int i, failures = 0;                                                                   \
+    while (*t < to) {                                                                      \
+      const int last = *t + *h >= to;                                                      \
+      const double step = last ? to - *t : *h;                                             \
+      P##state q1 = *s, q2, q3, q4;                                                        \
+      real full[U##STATE_SIZE], half[U##STATE_SIZE], two[U##STATE_SIZE];                   \
+      double error = 0, factor;                                                            \
+      int bad = 0;                                                                         \
+      bad |= P##step(&q1, (real)*t, x, (real)(step / 4));                                  \
+      q2 = q1;                                                                             \
+      bad |= P##step(&q2, (real)(*t + step / 4), x, (real)(step / 4));                     \
+      q3 = q2;                                                                             \
+      bad |= P##step(&q3, (real)(*t + step / 2), x, (real)(step / 4));                     \
+      q4 = q3;                                                                             \
+      bad |= P##step(&q4, (real)(*t + 3 * step / 4), x, (real)(step / 4));                 \
+      bad |= rk4_##P(s, &q2, &q4, (real)*t, (real)step, x, full);                          \
+      bad |= rk4_##P(s, &q1, &q2, (real)*t, (real)(step / 2), x, half);                    \
+      bad |= rk4_##P(&q2, &q3, &q4, (real)(*t + step / 2), (real)(step / 2), half, two);   \
+      for (i = 0; i < U##STATE_SIZE; ++i) {                                                \
+        const double e = fabs((double)two[i] - (double)full[i]) / 15 /                     \
+                         (1 + fabs((double)two[i]));                                       \
+        if (e > error) error = e;                                                          \
+      }                                                                                    \
+      if (bad) error = 1e30;                                                               \
+      factor = error > 0 ? 0.9 * pow(LOOP_TOL / error, 0.2) : 4;                           \
+      if (factor > 4) factor = 4;                                                          \
+      if (factor < 0.1) factor = 0.1;                                                      \
+      if (++*steps > MAX_LOOP_STEPS) return -1; /* stalled (a broken law) */               \
+      if (error <= LOOP_TOL || step < 1e-12) {                                             \
+        failures += bad != 0;                                                              \
+        for (i = 0; i < U##STATE_SIZE; ++i) x[i] = two[i];                                 \
+        *s = q4;                                                                           \
+        *t = last ? to : *t + step;                                                        \
+        if (!last || factor < 1) *h = step * factor;                                       \
+      } else {                                                                             \
+        *h = step * factor;                                                                \
+      }                                                                                    \
+      if (*h > max_step) *h = max_step;                                                    \
+    }                                                                                      \
+    return failures;                                                                       \
+  }
+#define CASE(P, U)                                                                         \
+  LOOP(P, U)                                                                               \
   static int case_##P(FILE *in, FILE *out, double max_step) {                              \
     long K = (long)get(in), k, i;                                                          \
     double *ts = (double *)malloc(sizeof(double) * (size_t)(K > 0 ? K : 1));               \
@@ -232,47 +279,14 @@ static void put(FILE *out, double v) { fwrite(&v, sizeof v, 1, out); }
         real u[U##INPUT_SIZE], lo[U##CONSTRAINED_SIZE], hi[U##CONSTRAINED_SIZE];           \
         real xdot[U##STATE_SIZE];                                                          \
         int status;                                                                        \
-        while (t < ts[k]) {                                                                \
-          const int last = t + h >= ts[k];                                                 \
-          const double step = last ? ts[k] - t : h;                                        \
-          P##state q1 = s, q2, q3, q4;                                                     \
-          real full[U##STATE_SIZE], half[U##STATE_SIZE], two[U##STATE_SIZE];              \
-          double error = 0, factor;                                                        \
-          int bad = 0;                                                                     \
-          bad |= P##step(&q1, (real)t, x, (real)(step / 4));                               \
-          q2 = q1;                                                                         \
-          bad |= P##step(&q2, (real)(t + step / 4), x, (real)(step / 4));                  \
-          q3 = q2;                                                                         \
-          bad |= P##step(&q3, (real)(t + step / 2), x, (real)(step / 4));                  \
-          q4 = q3;                                                                         \
-          bad |= P##step(&q4, (real)(t + 3 * step / 4), x, (real)(step / 4));              \
-          bad |= rk4_##P(&s, &q2, &q4, (real)t, (real)step, x, full);                      \
-          bad |= rk4_##P(&s, &q1, &q2, (real)t, (real)(step / 2), x, half);                \
-          bad |= rk4_##P(&q2, &q3, &q4, (real)(t + step / 2), (real)(step / 2), half, two); \
-          for (i = 0; i < U##STATE_SIZE; ++i) {                                            \
-            const double e = fabs((double)two[i] - (double)full[i]) / 15 /                 \
-                             (1 + fabs((double)two[i]));                                   \
-            if (e > error) error = e;                                                      \
-          }                                                                                \
-          if (bad) error = 1e30;                                                           \
-          factor = error > 0 ? 0.9 * pow(LOOP_TOL / error, 0.2) : 4;                       \
-          if (factor > 4) factor = 4;                                                      \
-          if (factor < 0.1) factor = 0.1;                                                  \
-          if (++steps > MAX_LOOP_STEPS) { /* stalled (a broken law): give up on the rest */  \
+        {                                                                                  \
+          const int r = advance_##P(&s, x, &t, &h, ts[k], max_step, &steps);               \
+          if (r < 0) { /* stalled (a broken law): give up on the rest */                   \
             failures += 1;                                                                 \
             t = ts[K - 1];                                                                 \
-            break;                                                                         \
-          }                                                                                \
-          if (error <= LOOP_TOL || step < 1e-12) {                                         \
-            failures += bad != 0;                                                          \
-            for (i = 0; i < U##STATE_SIZE; ++i) x[i] = two[i];                             \
-            s = q4;                                                                        \
-            t = last ? ts[k] : t + step;                                                   \
-            if (!last || factor < 1) h = step * factor;                                    \
           } else {                                                                         \
-            h = step * factor;                                                             \
+            failures += r;                                                                 \
           }                                                                                \
-          if (h > max_step) h = max_step;                                                  \
         }                                                                                  \
         for (i = 0; i < U##INPUT_SIZE; ++i) u[i] = 0;                                      \
         status = P##control(&s, (real)ts[k], x, u);                                        \
@@ -351,7 +365,7 @@ fs::path BuildDriver(const std::string& variant, const std::string& extra_flags,
     exporter::ExportOptions options;
     options.prefix = c.prefix;
     options.source = c.name;
-    const exporter::ExportRun run{0, c.run.status, c.run.reason, c.run.circumvents};
+    const exporter::ExportRun run{0, c.run.status, c.run.reason, c.run.circumvents, {}};
     Spit(dir / (c.prefix + "controller.h"), exporter::ExportC(*c.problem, run, options));
     driver << "#include \"" << c.prefix << "controller.h\"\n" << Plant(c) << "CASE(" << c.prefix
            << ", " << Upper(c.prefix) << ")\n";
@@ -613,7 +627,7 @@ namespace {
 std::string PaperHeader(const std::string& prefix, const Problem& problem, const RunResult& run) {
   exporter::ExportOptions options;
   options.prefix = prefix;
-  return exporter::ExportC(problem, {0, run.status, run.reason, run.circumvents}, options);
+  return exporter::ExportC(problem, {0, run.status, run.reason, run.circumvents, {}}, options);
 }
 
 // float builds use no double arithmetic (a microcontroller without a double FPU).
@@ -720,7 +734,7 @@ TEST(ExportTest, OnlyVerifiedRunsAreExported) {
   result.runs[1].status = RunStatus::kStopped;
   EXPECT_THROW(exporter::ChooseRun(result, std::nullopt), ScenarioError);
   const Problem problem = Problem::Make(testing::PaperFig());
-  EXPECT_THROW(exporter::ExportC(problem, {0, RunStatus::kFailed, "", {}}, {}),
+  EXPECT_THROW(exporter::ExportC(problem, {0, RunStatus::kFailed, "", {}, {}}, {}),
                std::invalid_argument);
 }
 
@@ -778,6 +792,221 @@ TEST(ExportTest, FromAResultDocumentIsTheSameHeader) {
     EXPECT_EQ(e.errors()[0].pointer, "/result/runs/0/circumvents/0/side");
     EXPECT_EQ(e.errors()[1].pointer, "/result/runs/0/circumvents/0/radius");
   }
+}
+
+}  // namespace
+}  // namespace funnelras
+
+namespace funnelras {
+namespace {
+
+// The driver of a chained header (prefix g_), after kDriverHead and the plant: the closed loop
+// from x0 through the engine's sample times, each with the leg the engine's sample belongs to.
+// Per time: the chain's control() status and u, its leg_at(t) and leg(state), x; then that
+// sample's own leg answered directly (its control() status and u, α, bounds, and ẋ with that
+// u); last the count of refused steps (-1 when stalled).
+constexpr const char* kChainMain = R"C(
+LOOP(g_, G_)
+int main(int argc, char **argv) {
+  FILE *in, *out;
+  long K, k, steps = 0;
+  int i, failures = 0;
+  double *ts, t, h, max_step;
+  int *legs;
+  real x[G_STATE_SIZE];
+  g_state s;
+  if (argc != 4) return 2;
+  in = fopen(argv[1], "rb");
+  out = fopen(argv[2], "wb");
+  if (!in || !out) return 2;
+  h = max_step = atof(argv[3]);
+  K = (long)get(in);
+  ts = (double *)malloc(sizeof(double) * (size_t)K);
+  legs = (int *)malloc(sizeof(int) * (size_t)K);
+  for (k = 0; k < K; ++k) {
+    ts[k] = get(in);
+    legs[k] = (int)get(in);
+  }
+  for (i = 0; i < G_STATE_SIZE; ++i) x[i] = (real)get(in);
+  g_init(&s);
+  t = ts[0];
+  for (k = 0; k < K; ++k) {
+    real u[G_INPUT_SIZE], v[G_INPUT_SIZE], lo[G_CONSTRAINED_SIZE], hi[G_CONSTRAINED_SIZE];
+    real xdot[G_STATE_SIZE];
+    int status, own = -1;
+    const int r = advance_g_(&s, x, &t, &h, ts[k], max_step, &steps);
+    if (r < 0) {
+      failures = -1;
+      break;
+    }
+    failures += r;
+    for (i = 0; i < G_INPUT_SIZE; ++i) u[i] = v[i] = 0;
+    status = g_control(&s, (real)ts[k], x, u);
+    put(out, status);
+    for (i = 0; i < G_INPUT_SIZE; ++i) put(out, u[i]);
+    put(out, g_leg_at((real)ts[k]));
+    put(out, g_leg(&s));
+    for (i = 0; i < G_STATE_SIZE; ++i) put(out, x[i]);
+    switch (legs[k]) {
+@LEGS@    default: break;
+    }
+    plant_g_(x, v, xdot);
+    for (i = 0; i < G_STATE_SIZE; ++i) put(out, xdot[i]);
+  }
+  put(out, failures);
+  fclose(in);
+  fclose(out);
+  free(ts);
+  free(legs);
+  return 0;
+}
+)C";
+
+// Leg k of the driver's switch: the sample's own leg at its own time, from the chain's state.
+std::string ChainLegCase(std::size_t k) {
+  std::string text = R"C(    case @k@: {
+      const real local = (real)ts[k] - g_t_begin[@k@];
+      own = g_leg@k@_control(&s.leg@k@, local, x, v);
+      g_leg@k@_funnel(&s.leg@k@, local, lo, hi);
+      put(out, own);
+      for (i = 0; i < G_INPUT_SIZE; ++i) put(out, v[i]);
+      for (i = 0; i < G_LEG@k@_ALPHA_SIZE; ++i) put(out, s.leg@k@.alpha[i]);
+      for (i = 0; i < G_CONSTRAINED_SIZE; ++i) put(out, lo[i]);
+      for (i = 0; i < G_CONSTRAINED_SIZE; ++i) put(out, hi[i]);
+      break;
+    }
+)C";
+  for (std::size_t at = text.find("@k@"); at != std::string::npos; at = text.find("@k@", at)) {
+    text.replace(at, 3, std::to_string(k));
+  }
+  return text;
+}
+
+// A guided run (maze-15, 18 legs) is exported as a chain of its legs' funnels. Its C closed
+// loop, through the chain's API, must pass the engine's verifier as the run itself (each leg
+// in its own funnel, reach, stay, clear of the walls) and its input match the engine's at the
+// engine's samples, leg by leg.
+TEST(ExportTest, GuidedRunIsAChainOfLegs) {
+  nlohmann::json spec = codec::ParseJson(
+      Slurp(fs::path(FUNNELRAS_EXAMPLES_DIR).parent_path() / "bench" / "maze-15.json"));
+  spec["params"]["algorithm"]["strategy"] = "guided";
+  auto problem = std::make_shared<Problem>(codec::ProblemFromJson(spec));
+  const SynthesisResult result = Synthesize(*problem);
+  ASSERT_EQ(result.runs.front().status, RunStatus::kSuccess) << result.runs.front().reason;
+  const RunResult& run = result.runs.front();
+  ASSERT_GE(run.legs.size(), 2u);
+  exporter::ExportOptions options;
+  options.prefix = "g_";
+  const std::string header = exporter::ExportC(*problem, exporter::ChooseRun(result, 0), options);
+
+  const fs::path dir = WorkDir() / "guided";
+  fs::create_directories(dir);
+  Spit(dir / "g_controller.h", header);
+  std::string main_code = kChainMain, cases;
+  for (std::size_t k = 0; k < run.legs.size(); ++k) cases += ChainLegCase(k);
+  main_code.replace(main_code.find("@LEGS@"), 6, cases);
+  const Case c{"maze-15 guided", "g_", problem, run, {}};
+  Spit(dir / "driver.c", std::string(kDriverHead) + "#include \"g_controller.h\"\n" + Plant(c) +
+                             main_code);
+  const std::string build = std::string(FUNNELRAS_GCC) +
+                            " -std=c99 -Wall -Wextra -Werror -pedantic -O2 -I" + dir.string() +
+                            " " + (dir / "driver.c").string() + " -o " + (dir / "driver").string() +
+                            " -lm";
+  ASSERT_EQ(Shell(build, dir / "gcc.log"), 0) << build << "\n" << Slurp(dir / "gcc.log");
+
+  const Trajectory& tr = run.trajectory;
+  std::vector<std::size_t> leg_of(tr.size(), 0);
+  for (std::size_t k = 0; k < run.legs.size(); ++k) {
+    for (std::size_t s = run.legs[k].first_sample; s <= run.legs[k].last_sample; ++s) leg_of[s] = k;
+  }
+  {
+    std::ofstream in(dir / "in.bin", std::ios::binary | std::ios::trunc);
+    const double count = static_cast<double>(tr.size());
+    PutDoubles(in, &count, 1);
+    for (std::size_t s = 0; s < tr.size(); ++s) {
+      const double leg = static_cast<double>(leg_of[s]);
+      PutDoubles(in, &tr.t[s], 1);
+      PutDoubles(in, &leg, 1);
+    }
+    PutDoubles(in, run.start.data(), static_cast<std::size_t>(run.start.size()));
+  }
+  char step[32];
+  std::snprintf(step, sizeof step, "%.17g", kLoopStep);
+  const std::string command = (dir / "driver").string() + " " + (dir / "in.bin").string() + " " +
+                              (dir / "out.bin").string() + " " + step;
+  ASSERT_EQ(Shell(command, dir / "run.log"), 0) << command;
+  const std::vector<double> out = ReadDoubles(dir / "out.bin");
+
+  const ControlAffineModel& model = problem->model();
+  const auto n = static_cast<std::size_t>(model.state_size());
+  const auto m = static_cast<std::size_t>(model.input_size());
+  const auto nc = static_cast<std::size_t>(model.constrained_size());
+  Trajectory loop;
+  std::vector<double> worst(run.legs.size(), 0.0), worst_own(run.legs.size(), 0.0);
+  double worst_x = 0.0;
+  std::size_t at = 0;
+  for (std::size_t s = 0; s < tr.size(); ++s) {
+    const std::size_t k = leg_of[s];
+    const auto na = static_cast<std::size_t>(tr.alpha[s].size());
+    const std::size_t per_row = 4 + 2 * m + 2 * n + na + 2 * nc;
+    ASSERT_LE(at + per_row, out.size()) << "sample " << s;
+    const double* row = &out[at];
+    const double* u = row + 1;
+    const double* x = u + m + 2;
+    const double* own = x + n;
+    const double* alpha = own + 1 + m;
+    const double* lo = alpha + na;
+    const double* hi = lo + nc;
+    const double* xdot = hi + nc;
+    at += per_row;
+    const bool last_of_leg = s == run.legs[k].last_sample && k + 1 < run.legs.size();
+    // The chain answers for the leg whose [t_begin, t_switch) holds t: at a switch, the next.
+    const std::size_t chain_leg = last_of_leg ? k + 1 : k;
+    EXPECT_EQ(row[0], 0.0) << "sample " << s;
+    EXPECT_EQ(own[0], 0.0) << "sample " << s;
+    EXPECT_EQ(row[1 + m], static_cast<double>(chain_leg)) << "leg_at, sample " << s;
+    // leg(state) is the leg step() reached: at a switch, when the driver's sum of steps lands
+    // an ulp short of t_switch, the next step() enters the next leg.
+    const bool at_switch = last_of_leg || (k > 0 && s == run.legs[k].first_sample);
+    if (!(at_switch && row[2 + m] + 1.0 == static_cast<double>(chain_leg))) {
+      EXPECT_EQ(row[2 + m], static_cast<double>(chain_leg)) << "leg(state), sample " << s;
+    }
+    double scale = 1.0, du = 0.0, du_own = 0.0;
+    for (std::size_t i = 0; i < m; ++i) scale = std::max(scale, std::abs(tr.u[s][static_cast<Eigen::Index>(i)]));
+    for (std::size_t i = 0; i < m; ++i) {
+      const double engine = tr.u[s][static_cast<Eigen::Index>(i)];
+      du = std::max(du, std::abs(u[i] - engine) / scale);
+      du_own = std::max(du_own, std::abs(own[1 + i] - engine) / scale);
+    }
+    if (!last_of_leg) worst[k] = std::max(worst[k], du);
+    worst_own[k] = std::max(worst_own[k], du_own);
+    for (std::size_t i = 0; i < n; ++i) {
+      worst_x = std::max(worst_x, std::abs(x[i] - tr.x[s][static_cast<Eigen::Index>(i)]));
+    }
+    loop.t.push_back(tr.t[s]);
+    loop.x.push_back(Eigen::Map<const Vector>(x, static_cast<Eigen::Index>(n)));
+    loop.u.push_back(Eigen::Map<const Vector>(own + 1, static_cast<Eigen::Index>(m)));
+    loop.alpha.push_back(Eigen::Map<const Vector>(alpha, static_cast<Eigen::Index>(na)));
+    loop.lower.push_back(Eigen::Map<const Vector>(lo, static_cast<Eigen::Index>(nc)));
+    loop.upper.push_back(Eigen::Map<const Vector>(hi, static_cast<Eigen::Index>(nc)));
+    loop.xdot.push_back(Eigen::Map<const Vector>(xdot, static_cast<Eigen::Index>(n)));
+  }
+  ASSERT_EQ(at + 1, out.size());
+  EXPECT_EQ(out.back(), 0.0) << "refused or stalled steps in the closed loop";
+  for (std::size_t k = 0; k < run.legs.size(); ++k) {
+    std::printf("guided leg %zu: max |du|/max(1,|u|) chain %.3g, leg's own %.3g\n", k, worst[k],
+                worst_own[k]);
+    EXPECT_LE(worst[k], 1e-3) << "leg " << k;
+    EXPECT_LE(worst_own[k], 1e-3) << "leg " << k;
+  }
+  std::printf("guided: %zu legs, max |dx| of the C loop from the run %.3g\n", run.legs.size(),
+              worst_x);
+  EXPECT_LE(worst_x, 1e-3);
+  EXPECT_TRUE(problem->scenario().target.box.Contains(loop.x.back().head(static_cast<Eigen::Index>(nc))));
+  RunResult c_run = run;
+  c_run.trajectory = loop;
+  const Verification v = Verify(*problem, c_run);
+  EXPECT_TRUE(v.ok()) << (v.violations.empty() ? "" : v.violations.front());
 }
 
 }  // namespace

@@ -502,20 +502,22 @@ std::string PrefixProblem(const std::string& prefix) {
   return "";
 }
 
-std::string ExportC(const Problem& problem, const ExportRun& run, const ExportOptions& options) {
-  if (const std::string why = PrefixProblem(options.prefix); !why.empty()) {
-    throw std::invalid_argument("export: " + why);
-  }
-  if (run.status != RunStatus::kSuccess) {
-    throw std::invalid_argument("export: run " + std::to_string(run.index) +
-                                " did not succeed; only a verified controller is exported");
-  }
-  const std::string& p = options.prefix;
+namespace {
+
+// A one-funnel controller's header in two parts: its first comment, and its code (sizes, data,
+// law and API, every symbol prefixed p), which a chained header repeats once per leg.
+struct Parts {
+  std::string head;
+  std::string body;
+};
+
+Parts Generate(const Problem& problem, int index, const std::vector<Circumvent>& run_circumvents,
+               const std::string& p, const std::string& source) {
   const std::string P = Upper(p);
   const Scenario& arena = problem.arena();
   const ControlAffineModel& model = problem.model();
   // The funnel exactly as the engine builds it (its slots, in its order).
-  const AdaptiveFunnel funnel = BuildFunnel(problem, run.circumvents);
+  const AdaptiveFunnel funnel = BuildFunnel(problem, run_circumvents);
   const int n = model.state_size(), m = model.input_size(), nc = model.constrained_size();
   const int na = funnel.alpha_size();
   const auto& circumvents = funnel.circumvents();
@@ -528,8 +530,8 @@ std::string ExportC(const Problem& problem, const ExportRun& run, const ExportOp
        << kVersion << " export.\n"
        << " *\n"
        << " * Scenario \"" << CommentSafe(scenario.name) << "\""
-       << (options.source.empty() ? "" : " (" + CommentSafe(options.source) + ")") << ", run "
-       << run.index << ", start " << StartText(scenario.starts.at(static_cast<std::size_t>(run.index)))
+       << (source.empty() ? "" : " (" + CommentSafe(source) + ")") << ", run "
+       << index << ", start " << StartText(scenario.starts.at(static_cast<std::size_t>(index)))
        << ": status success, verified\n"
        << " * by the engine (reach, avoid and stay on the continuous trajectory). Model "
        << model.kind() << ": " << n << " states, " << m << " inputs, " << nc
@@ -564,11 +566,9 @@ std::string ExportC(const Problem& problem, const ExportRun& run, const ExportOp
        << " * e.g. for g(x) = 2 I:  for (i = 0; i < " << P
        << "STATE_SIZE; ++i) u[i] = -0.5 * v[i];\n"
        << " * v is zero off the constrained components; the law never uses the drift f.\n"
-       << " */\n"
-       << "#ifndef " << P << "CONTROLLER_H\n"
-       << "#define " << P << "CONTROLLER_H\n\n"
-       << "#include <math.h>\n\n"
-       << "/* Sizes. */\n"
+       << " */\n";
+  std::ostringstream sizes;
+  sizes << "/* Sizes. */\n"
        << "#define " << P << "STATE_SIZE " << n << "\n"
        << "#define " << P << "INPUT_SIZE " << m << "\n"
        << "#define " << P << "CONSTRAINED_SIZE " << nc << "\n"
@@ -601,7 +601,7 @@ std::string ExportC(const Problem& problem, const ExportRun& run, const ExportOp
     etas.push_back(eta[i]);
   }
   std::vector<double> start, target_lower, target_upper;
-  const Vector& x0 = scenario.starts.at(static_cast<std::size_t>(run.index));
+  const Vector& x0 = scenario.starts.at(static_cast<std::size_t>(index));
   for (Eigen::Index i = 0; i < x0.size(); ++i) start.push_back(x0[i]);
   for (int i = 0; i < nc; ++i) {
     target_lower.push_back(scenario.target.box.lower[i]);
@@ -663,7 +663,180 @@ std::string ExportC(const Problem& problem, const ExportRun& run, const ExportOp
   ReplaceAll(&code, "@INVERSE@", Inverse(model, "@p@", "@P@"));
   ReplaceAll(&code, "@p@", p);
   ReplaceAll(&code, "@P@", P);
-  return head.str() + code + "\n#endif /* " + P + "CONTROLLER_H */\n";
+  return {head.str(), sizes.str() + code};
+}
+
+std::string Guard(const std::string& P) {
+  return "#ifndef " + P + "CONTROLLER_H\n#define " + P + "CONTROLLER_H\n\n#include <math.h>\n\n";
+}
+
+// The leg's own problem, as the engine verifies it (LegScenario in engine/src/leg.cpp): the
+// scenario with the leg's X, target and ρ∞, started where the leg starts.
+Problem LegProblem(const Problem& problem, const ExportLeg& leg) {
+  Scenario s = problem.scenario();
+  const bool own = leg.target.lower == s.target.box.lower && leg.target.upper == s.target.box.upper;
+  s.params.verify.clearance = problem.clearance();
+  s.state_space = leg.state_space;
+  s.target = Target{leg.target, own ? s.target.eta : std::nullopt};
+  s.params.funnel.rho_inf = leg.rho_inf;
+  s.starts = {leg.start};
+  s.obstacles.clear();  // the law does not read them
+  return Problem::Make(std::move(s));
+}
+
+// `call` once per leg in a switch on `which`: @q@ the leg's prefix, @k@ its index.
+std::string Dispatch(const std::string& which, const std::string& call, std::size_t legs,
+                     const std::string& p) {
+  std::string out = "  switch (" + which + ") {\n";
+  for (std::size_t k = 0; k < legs; ++k) {
+    std::string line = call;
+    ReplaceAll(&line, "@q@", p + "leg" + std::to_string(k) + "_");
+    ReplaceAll(&line, "@k@", std::to_string(k));
+    out += "    case " + std::to_string(k) + ": " + line + "\n";
+  }
+  return out + "    default: break;\n  }\n";
+}
+
+// A guided run: one funnel per leg (prefix p + "leg<k>_"), and p's API on top choosing the leg.
+std::string ExportChain(const Problem& problem, const ExportRun& run, const ExportOptions& options) {
+  const std::string& p = options.prefix;
+  const std::string P = Upper(p);
+  const std::size_t legs = run.legs.size();
+  const ControlAffineModel& model = problem.model();
+  std::ostringstream out;
+  std::vector<double> begin, end;
+  std::size_t circumvent_count = 0;
+  for (std::size_t k = 0; k < legs; ++k) {
+    const ExportLeg& leg = run.legs[k];
+    const Problem own = LegProblem(problem, leg);
+    const std::string q = p + "leg" + std::to_string(k) + "_", Q = Upper(q);
+    out << "/* ==== Leg " << k << " of " << legs << ": run time [" << Literal(leg.t_begin) << ", "
+        << Literal(leg.t_switch) << ") s; its own time is t - t_begin. ==== */\n";
+    for (const char* knob : {"FLOAT32", "STEP_TOL", "MAX_SUBSTEPS"}) {
+      out << "#if defined(" << P << knob << ") && !defined(" << Q << knob << ")\n#define " << Q
+          << knob << " " << P << knob << "\n#endif\n";
+    }
+    out << "#if defined(" << P << "USER_INVERSE) && !defined(" << Q << "USER_INVERSE)\n#define " << Q
+        << "USER_INVERSE\n#define " << q << "user_inverse " << p << "user_inverse\n#endif\n";
+    out << Generate(own, 0, leg.circumvents, q, "").body << "\n";
+    circumvent_count += leg.circumvents.size();
+    begin.push_back(leg.t_begin);
+    end.push_back(leg.t_switch);
+  }
+  const std::string q0 = p + "leg0_";
+  std::ostringstream top;
+  top << "/* ==== The chain: " << p << "'s API over the legs ==== */\n\n"
+      << "#define " << P << "LEGS " << legs << "\n"
+      << "#define " << P << "STATE_SIZE " << model.state_size() << "\n"
+      << "#define " << P << "INPUT_SIZE " << model.input_size() << "\n"
+      << "#define " << P << "CONSTRAINED_SIZE " << model.constrained_size() << "\n"
+      << "#define " << P << "OK 0\n#define " << P << "OUTSIDE 1\n#define " << P
+      << "SINGULAR 2\n#define " << P << "SUBSTEPS 3\n"
+      << "typedef " << q0 << "real " << p << "real;\n"
+      << "#define " << P << "R(x) " << Upper(q0) << "R(x)\n\n"
+      << "/* Run time at which each leg takes over, and at which the next one does. */\n"
+      << "static const " << p << "real " << p << "t_begin[" << P << "LEGS] = {"
+      << RealList(P, begin) << "};\n"
+      << "static const " << p << "real " << p << "t_switch[" << P << "LEGS] = {"
+      << RealList(P, end) << "};\n\n"
+      << "/* The current leg and every leg's own state (α from its own start). */\n"
+      << "typedef struct {\n  int leg;\n";
+  for (std::size_t k = 0; k < legs; ++k) {
+    top << "  " << p << "leg" << k << "_state leg" << k << ";\n";
+  }
+  top << "} " << p << "state;\n\n"
+      << "/* The leg whose [t_begin, t_switch) holds t (the last one for ever after its t_begin). */\n"
+      << "static inline int " << p << "leg_at(" << p << "real t) {\n"
+      << "  int k = 0;\n"
+      << "  while (k + 1 < " << P << "LEGS && t >= " << p << "t_switch[k]) ++k;\n"
+      << "  return k;\n}\n\n"
+      << "/* The leg step() has reached. */\n"
+      << "static inline int " << p << "leg(const " << p << "state *state) { return state->leg; }\n\n"
+      << "/* Leg 0, every leg's α(0) = 0. */\n"
+      << "static inline void " << p << "init(" << p << "state *state) {\n"
+      << "  state->leg = 0;\n";
+  for (std::size_t k = 0; k < legs; ++k) top << "  " << p << "leg" << k << "_init(&state->leg" << k << ");\n";
+  top << "}\n\n"
+      << "/* u at run time t: the law of leg " << p << "leg_at(t) at its own time, with its α (0 on a\n"
+      << " * leg step() has not reached: the value it starts with). Statuses as a leg's control(). */\n"
+      << "static inline int " << p << "control(const " << p << "state *state, " << p
+      << "real t, const " << p << "real *x, " << p << "real *u) {\n"
+      << Dispatch(p + "leg_at(t)",
+                  "return @q@control(&state->leg@k@, t - " + p + "t_begin[@k@], x, u);", legs, p)
+      << "  return " << P << "SINGULAR;\n}\n\n"
+      << "/* The funnel bounds of leg " << p << "leg_at(t) at run time t. */\n"
+      << "static inline int " << p << "funnel(const " << p << "state *state, " << p
+      << "real t, " << p << "real *lower, " << p << "real *upper) {\n"
+      << Dispatch(p + "leg_at(t)",
+                  "return @q@funnel(&state->leg@k@, t - " + p + "t_begin[@k@], lower, upper);",
+                  legs, p)
+      << "  return " << P << "SINGULAR;\n}\n\n"
+      << "/* funnel_violated() of leg " << p << "leg_at(t) at run time t. */\n"
+      << "static inline int " << p << "funnel_violated(const " << p << "state *state, " << p
+      << "real t, const " << p << "real *x) {\n"
+      << Dispatch(p + "leg_at(t)",
+                  "return @q@funnel_violated(&state->leg@k@, t - " + p + "t_begin[@k@], x);",
+                  legs, p)
+      << "  return -1;\n}\n\n"
+      << "/* Advances the chain from run time t to t + dt: the current leg's α up to its t_switch,\n"
+      << " * then the next leg (its α from 0) for the rest, and so on. Reaching a leg's t_switch\n"
+      << " * enters the next leg. Returns the first non-OK status of a leg's step(). */\n"
+      << "static inline int " << p << "step(" << p << "state *state, " << p << "real t, const "
+      << p << "real *x, " << p << "real dt) {\n"
+      << "  const " << p << "real end = t + dt;\n"
+      << "  " << p << "real tau = t;\n"
+      << "  int status = " << P << "OK;\n"
+      << "  for (;;) {\n"
+      << "    const int k = state->leg, more = k + 1 < " << P << "LEGS;\n"
+      << "    const " << p << "real stop = more && " << p << "t_switch[k] < end ? " << p
+      << "t_switch[k] : end;\n"
+      << "    if (stop > tau) {\n"
+      << "      int r = " << P << "OK;\n"
+      << Dispatch("k",
+                  "r = @q@step(&state->leg@k@, tau - " + p + "t_begin[@k@], x, stop - tau); break;",
+                  legs, p)
+      << "      if (r == " << P << "SINGULAR) return r;\n"
+      << "      if (status == " << P << "OK) status = r;\n"
+      << "      tau = stop;\n"
+      << "    }\n"
+      << "    if (!more || tau < " << p << "t_switch[k]) break;\n"
+      << "    state->leg = k + 1;\n"
+      << Dispatch("k + 1", "@q@init(&state->leg@k@); break;", legs, p)
+      << "  }\n"
+      << "  return status;\n}\n";
+
+  const Parts first = Generate(problem, run.index, run.circumvents, p, options.source);
+  std::string head = first.head;
+  // The one-funnel head describes the run; a chain adds what it is made of.
+  const std::string note = " * A guided run: a chain of " + std::to_string(legs) +
+                           " legs, each its own funnel (symbols \"" + CommentSafe(p) +
+                           "leg<k>_\"); " + CommentSafe(p) +
+                           "control(), step(), funnel() and funnel_violated() take the run's\n"
+                           " * time and answer for the leg in charge (" +
+                           CommentSafe(p) + "leg_at(t), " + CommentSafe(p) + "leg(state)).\n */\n";
+  head.replace(head.size() - 4, 4, " *\n" + note);
+  const std::size_t counts = head.find(" circumvent function(s), ");
+  const std::size_t line = head.rfind("\n", counts) + 1;
+  head.replace(line, head.find("\n", counts) - line,
+               " * " + std::to_string(circumvent_count) + " circumvent function(s) over the legs.");
+  return head + Guard(P) + out.str() + top.str() + "\n#endif /* " + P + "CONTROLLER_H */\n";
+}
+
+}  // namespace
+
+std::string ExportC(const Problem& problem, const ExportRun& run, const ExportOptions& options) {
+  if (const std::string why = PrefixProblem(options.prefix); !why.empty()) {
+    throw std::invalid_argument("export: " + why);
+  }
+  if (run.status != RunStatus::kSuccess) {
+    throw std::invalid_argument("export: run " + std::to_string(run.index) +
+                                " did not succeed; only a verified controller is exported");
+  }
+  if (!run.legs.empty()) return ExportChain(problem, run, options);
+  const std::string P = Upper(options.prefix);
+  const Parts parts =
+      Generate(problem, run.index, run.circumvents, options.prefix, options.source);
+  return parts.head + Guard(P) + parts.body + "\n#endif /* " + P + "CONTROLLER_H */\n";
 }
 
 }  // namespace funnelras::exporter

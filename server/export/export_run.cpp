@@ -57,10 +57,10 @@ std::optional<RunStatus> ParseStatus(const std::string& text) {
   return std::nullopt;
 }
 
-// A guided run is a chain of funnels, one per leg: one funnel's C code cannot run it.
+// A result document's legs are not read yet (a synthesis' are: ChooseRun above).
 constexpr const char* kGuidedNotExported =
-    "the run is a guided one (its legs each have their own funnel): the exporter writes a "
-    "single funnel's controller and cannot export it yet";
+    "the run is a guided one (its legs each have their own funnel): the exporter chains "
+    "them from a synthesis, but does not read a result document's legs yet";
 
 std::string WrittenStatuses() {
   std::string list;
@@ -88,8 +88,12 @@ ExportRun ChooseRun(const SynthesisResult& result, std::optional<int> k,
   }
   const int index = Pick(k, result.runs.size(), statuses, reasons, pointer);
   const RunResult& run = result.runs[static_cast<std::size_t>(index)];
-  if (!run.legs.empty()) Refuse(pointer, kGuidedNotExported);
-  return {index, run.status, run.reason, run.circumvents};
+  ExportRun out{index, run.status, run.reason, run.circumvents, {}};
+  for (const Leg& leg : run.legs) {
+    out.legs.push_back({leg.state_space, leg.target, leg.rho_inf, leg.circumvents, leg.t_begin,
+                        leg.t_switch, run.trajectory.x.at(leg.first_sample)});
+  }
+  return out;
 }
 
 ExportRun ChooseRun(const json& result, const Problem& problem, std::optional<int> k,
@@ -135,7 +139,7 @@ ExportRun ChooseRun(const json& result, const Problem& problem, std::optional<in
     Refuse(list_at, "expected the run's circumvents, an array");
   }
   ExportRun out{index, statuses[static_cast<std::size_t>(index)],
-                reasons[static_cast<std::size_t>(index)], {}};
+                reasons[static_cast<std::size_t>(index)], {}, {}};
   const int nc = problem.model().constrained_size();
   const json& list = run["circumvents"];
   for (std::size_t j = 0; j < list.size(); ++j) {

@@ -15,12 +15,26 @@
 
 namespace funnelras::exporter {
 
+/// One leg of a guided run (RunResult::legs): its own funnel, taking over at t_begin.
+struct ExportLeg {
+  Box state_space;
+  Box target;
+  double rho_inf = 0.0;
+  std::vector<Circumvent> circumvents;  // times from the leg's start
+  double t_begin = 0.0;
+  double t_switch = 0.0;
+  Vector start;  // the state at t_begin
+};
+
 /// The part of a run a controller is made of.
 struct ExportRun {
   int index = 0;  // the run's position in the result (= its start's in the scenario)
   RunStatus status = RunStatus::kFailed;
   std::string reason;
   std::vector<Circumvent> circumvents;
+  /// A guided run's legs, in order (empty for a one-funnel run): the header then chains one
+  /// funnel per leg.
+  std::vector<ExportLeg> legs;
 };
 
 struct ExportOptions {

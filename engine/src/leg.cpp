@@ -6,16 +6,24 @@
 #include "funnelras/arena_bounds.h"
 #include "text.h"
 
-namespace funnelras::internal {
+namespace funnelras {
+namespace {
+
+// The leg's target: η the scenario's for the scenario's own target, else the centre.
+Target LegTarget(const Scenario& scenario, const Box& target) {
+  const bool own = target.lower == scenario.target.box.lower &&
+                   target.upper == scenario.target.box.upper;
+  return Target{target, own ? scenario.target.eta : std::nullopt};
+}
+
+}  // namespace
 
 Scenario LegScenario(const Scenario& scenario, const Box& state_space, const Box& target,
                      double rho_inf, const Vector& start) {
   Scenario leg = scenario;
   const double clearance = Clearance(scenario);
   leg.state_space = state_space;
-  const bool own = target.lower == scenario.target.box.lower &&
-                   target.upper == scenario.target.box.upper;
-  leg.target = Target{target, own ? scenario.target.eta : std::nullopt};
+  leg.target = LegTarget(scenario, target);
   leg.params.verify.clearance = clearance;
   leg.params.funnel.rho_inf = rho_inf;
   leg.starts = {start};
@@ -30,12 +38,14 @@ Scenario LegScenario(const Scenario& scenario, const Box& state_space, const Box
   return leg;
 }
 
+}  // namespace funnelras
+
+namespace funnelras::internal {
+
 double LegRhoInf(const Scenario& scenario, const Box& state_space, const Box& target) {
   Scenario leg = scenario;
   leg.state_space = state_space;
-  const bool own = target.lower == scenario.target.box.lower &&
-                   target.upper == scenario.target.box.upper;
-  leg.target = Target{target, own ? scenario.target.eta : std::nullopt};
+  leg.target = LegTarget(scenario, target);
   double rho_inf = scenario.params.funnel.rho_inf;
   for (int i = 0; i < state_space.dimension(); ++i) {
     rho_inf = std::min(rho_inf, 0.5 * RhoInfBound(leg, i));

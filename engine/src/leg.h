@@ -1,21 +1,12 @@
 #pragma once
 // The legs of a `guided` run: the reach-and-stay problem each leg solves, and their check.
 
+#include "funnelras/leg_scenario.h"
 #include "funnelras/problem.h"
 #include "funnelras/run_result.h"
 #include "funnelras/verify.h"
 
 namespace funnelras::internal {
-
-/// The problem of one leg: `scenario` with the state space `state_space` (the scenario's
-/// coordinates, inside its X), the target `target` (η: the scenario's for its own target, else
-/// the centre), ρ∞ = `rho_inf`, the one start `start`, the clearance in force fixed (Clearance(scenario), not
-/// re-derived from the smaller X) and only the obstacles whose bounding box meets
-/// `state_space`. Leaving the others out is sound: the verifier checks that the robot's centre
-/// keeps the clearance from the faces of the leg's X shrunk by the radius, so the robot keeps
-/// the radius plus the clearance from everything outside X.
-Scenario LegScenario(const Scenario& scenario, const Box& state_space, const Box& target,
-                     double rho_inf, const Vector& start);
 
 /// The ρ∞ a leg from `state_space` to `target` uses: the scenario's, or half of eqn:perform's
 /// bound when that is smaller.

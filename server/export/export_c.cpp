@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "funnelras/export.h"
+#include "funnelras/leg_scenario.h"
 #include "funnelras/version.h"
 
 namespace funnelras::exporter {
@@ -670,17 +671,11 @@ std::string Guard(const std::string& P) {
   return "#ifndef " + P + "CONTROLLER_H\n#define " + P + "CONTROLLER_H\n\n#include <math.h>\n\n";
 }
 
-// The leg's own problem, as the engine verifies it (LegScenario in engine/src/leg.cpp): the
-// scenario with the leg's X, target and ρ∞, started where the leg starts.
+// The leg's own problem, as the engine synthesizes and verifies it (funnelras/leg_scenario.h);
+// the law does not read the obstacles, so they are left out.
 Problem LegProblem(const Problem& problem, const ExportLeg& leg) {
-  Scenario s = problem.scenario();
-  const bool own = leg.target.lower == s.target.box.lower && leg.target.upper == s.target.box.upper;
-  s.params.verify.clearance = problem.clearance();
-  s.state_space = leg.state_space;
-  s.target = Target{leg.target, own ? s.target.eta : std::nullopt};
-  s.params.funnel.rho_inf = leg.rho_inf;
-  s.starts = {leg.start};
-  s.obstacles.clear();  // the law does not read them
+  Scenario s = LegScenario(problem.scenario(), leg.state_space, leg.target, leg.rho_inf, leg.start);
+  s.obstacles.clear();
   return Problem::Make(std::move(s));
 }
 

@@ -113,6 +113,20 @@ TEST(GuidedTest, TheVerifierChecksEveryLeg) {
     broken.legs.pop_back();
     EXPECT_FALSE(Verify(problem, broken).ok());
   }
+  {  // a jump at a switch: leg 2 begins a little away from where leg 1 switched (its own path
+     // moved with it, so each leg alone still passes)
+    RunResult broken = run;
+    const Leg& leg = broken.legs[1];
+    for (std::size_t k = leg.first_sample; k <= leg.last_sample; ++k) {
+      broken.trajectory.x[k][0] += 1e-3;
+    }
+    const Verification v = Verify(problem, broken);
+    EXPECT_FALSE(v.ok());
+    ASSERT_FALSE(v.violations.empty());
+    EXPECT_NE(v.violations.front().find("does not begin where the leg before it switched"),
+              std::string::npos)
+        << v.violations.front();
+  }
 }
 
 TEST(GuidedTest, SolvesTheMazeFamiliesItConnects) {

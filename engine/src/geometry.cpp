@@ -32,6 +32,11 @@ bool Box::ContainsBox(const Box& other) const {
          (other.upper.array() <= upper.array()).all();
 }
 
+bool Box::Overlaps(const Box& other) const {
+  return (lower.array() <= other.upper.array()).all() &&
+         (other.lower.array() <= upper.array()).all();
+}
+
 Box Shape::BoundingBox() const {
   const int n = dimension();
   Box box{Vector(n), Vector(n)};

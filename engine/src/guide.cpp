@@ -95,30 +95,33 @@ class Grid {
   std::vector<bool> free_;
 };
 
-bool Overlaps(const Box& a, const Box& b) {
-  return (a.lower.array() <= b.upper.array()).all() && (b.lower.array() <= a.upper.array()).all();
-}
-
 /// Whether `shape` might meet `box`: its bounding box meets it, and the box's centre is no
 /// farther from the shape than the box's half-diagonal.
 bool MayMeet(const Shape& shape, const Box& bounds, const Box& box) {
-  if (!Overlaps(bounds, box)) return false;
+  if (!bounds.Overlaps(box)) return false;
   return shape.SignedDistance(box.center()) <= 0.5 * (box.upper - box.lower).norm();
 }
 
-std::optional<Grid> MakeGrid(const Box& space, const std::vector<const Shape*>& obstacles,
-                             int divisions, long max_cells) {
+/// The cells per component of the grid whose longest side has `divisions` cells (the others
+/// as near that cell size as their length allows), and the cell's sides.
+std::pair<Index, Vector> Cells(const Box& space, int divisions) {
   const Vector extent = space.upper - space.lower;
   const double side = extent.maxCoeff() / divisions;
   Index count(static_cast<std::size_t>(space.dimension()));
   Vector cell(space.dimension());
-  double total = 1.0;
   for (int i = 0; i < space.dimension(); ++i) {
     const auto u = static_cast<std::size_t>(i);
     count[u] = std::max(1L, static_cast<long>(std::ceil(extent[i] / side - 1e-9)));
     cell[i] = extent[i] / static_cast<double>(count[u]);
-    total *= static_cast<double>(count[u]);
   }
+  return {count, cell};
+}
+
+std::optional<Grid> MakeGrid(const Box& space, const std::vector<const Shape*>& obstacles,
+                             int divisions, long max_cells) {
+  const auto [count, cell] = Cells(space, divisions);
+  double total = 1.0;
+  for (const long c : count) total *= static_cast<double>(c);
   if (total > static_cast<double>(max_cells)) return std::nullopt;
   Grid grid(space, cell, count);
   for (const Shape* shape : obstacles) {
@@ -288,13 +291,7 @@ bool BoxFree(const Box& box, const std::vector<const Shape*>& obstacles) {
 }
 
 Vector FinestCell(const Box& space, const GuideOptions& options) {
-  const Vector extent = space.upper - space.lower;
-  const double side = extent.maxCoeff() / FinestDivisions(space, options);
-  Vector cell(space.dimension());
-  for (int i = 0; i < space.dimension(); ++i) {
-    cell[i] = extent[i] / std::max(1.0, std::ceil(extent[i] / side - 1e-9));
-  }
-  return cell;
+  return Cells(space, FinestDivisions(space, options)).second;
 }
 
 std::optional<GuidePath> FindGuide(const Box& space, const std::vector<const Shape*>& obstacles,

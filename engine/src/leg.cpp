@@ -1,6 +1,7 @@
 #include "leg.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "funnelras/arena_bounds.h"
@@ -29,11 +30,7 @@ Scenario LegScenario(const Scenario& scenario, const Box& state_space, const Box
   leg.starts = {start};
   leg.obstacles.clear();
   for (const Obstacle& obstacle : scenario.obstacles) {
-    const Box b = obstacle.shape->BoundingBox();
-    if ((b.lower.array() <= state_space.upper.array()).all() &&
-        (state_space.lower.array() <= b.upper.array()).all()) {
-      leg.obstacles.push_back(obstacle);
-    }
+    if (obstacle.shape->BoundingBox().Overlaps(state_space)) leg.obstacles.push_back(obstacle);
   }
   return leg;
 }
@@ -74,6 +71,8 @@ Verification VerifyLegs(const Problem& problem, const RunResult& run, const Stop
   // The whole path against the whole arena first: it does not depend on how the legs were cut.
   v.metrics = ComputeMetrics(problem, tr, stop);
   const double clearance = problem.clearance();
+  const Box& space = problem.scenario().state_space;
+  const double joint = 1e-9 * (space.upper - space.lower).maxCoeff();
   if (!v.metrics.min_clearance || *v.metrics.min_clearance < clearance) {
     if (v.metrics.min_clearance) {
       v.avoids_obstacles = false;
@@ -89,6 +88,22 @@ Verification VerifyLegs(const Problem& problem, const RunResult& run, const Stop
       v.inside_funnel = false;
       v.violations.push_back(name + "its samples lie outside the trajectory");
       continue;
+    }
+    // A chain: each leg begins where the one before switched, the state written twice at the
+    // same time (a jump between the two would fall between the legs' own checks). The next
+    // leg's first state comes back from its integration coordinates, so it may differ in the
+    // last bits: `joint` allows 1e-9 of the state space's longest side, 1e5 times below the
+    // clearance's tolerance.
+    const bool joined =
+        k == 0 ? leg.first_sample == 0
+               : leg.first_sample == run.legs[k - 1].last_sample + 1 &&
+                     std::abs(tr.t[leg.first_sample] - tr.t[leg.first_sample - 1]) <=
+                         1e-12 * std::max(1.0, tr.t[leg.first_sample]) &&
+                     (tr.x[leg.first_sample] - tr.x[leg.first_sample - 1]).lpNorm<Eigen::Infinity>() <=
+                         joint;
+    if (!joined) {
+      v.inside_funnel = false;
+      v.violations.push_back(name + "it does not begin where the leg before it switched");
     }
     std::optional<Problem> own;
     try {

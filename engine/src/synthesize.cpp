@@ -85,7 +85,9 @@ SynthesisResult Synthesize(const Problem& problem, const SynthesisOptions& optio
   const auto strategy = internal::MakeStrategy(scenario.params.algorithm.strategy);
   SynthesisResult result;
   std::size_t waiting = 0;  // accepted starts not yet run
-  const auto chosen = [&options](std::size_t s) { return !options.only_start || *options.only_start == s; };
+  const auto chosen = [&options](std::size_t s) {
+    return !options.only_start || *options.only_start == s;
+  };
   for (std::size_t s = 0; s < scenario.starts.size(); ++s) {
     waiting += chosen(s) && !problem.start_problem(s);
   }

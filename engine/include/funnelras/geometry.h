@@ -30,6 +30,8 @@ struct Box {
   /// True when p lies in the open box, at least `margin` from every face.
   bool ContainsStrictly(const Eigen::Ref<const Vector>& p, double margin = 0.0) const;
   bool ContainsBox(const Box& other) const;
+  /// True when the two closed boxes share a point.
+  bool Overlaps(const Box& other) const;
 };
 
 /// Parameter interval of a segment inside a shape.

@@ -96,13 +96,22 @@ endif()
 
 # Browser tests: the page served by the real `funnelras serve` in Debian's headless chromium,
 # driven by playwright-core (a devDependency of web/; scripts/test.sh runs `npm ci` there).
+# One CTest test per file (each file starts its own server and browser), so that CTest runs
+# them side by side with the oracle; the files with the most tests start first.
 if(FUNNELRAS_BUILD_BROWSER_TESTS AND TARGET funnelras)
-  add_test(NAME browser_tests
-           COMMAND node --test ${CMAKE_CURRENT_SOURCE_DIR}/browser/
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(browser_tests PROPERTIES
-    ENVIRONMENT "FUNNELRAS_BIN=$<TARGET_FILE:funnelras>;FUNNELRAS_BROWSER_OUT=${CMAKE_BINARY_DIR}/browser"
-    TIMEOUT 900 COST 800 LABELS browser)
+  file(GLOB browser_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/browser/*.test.mjs)
+  foreach(file ${browser_files})
+    get_filename_component(stem ${file} NAME_WE)
+    file(STRINGS ${file} browser_cases REGEX "^test\\(")
+    list(LENGTH browser_cases count)
+    math(EXPR cost "100 + 40 * ${count}")
+    add_test(NAME browser_${stem}
+             COMMAND node --test ${file}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(browser_${stem} PROPERTIES
+      ENVIRONMENT "FUNNELRAS_BIN=$<TARGET_FILE:funnelras>;FUNNELRAS_BROWSER_OUT=${CMAKE_BINARY_DIR}/browser"
+      TIMEOUT 900 COST ${cost} LABELS browser)
+  endforeach()
 endif()
 
 if(FUNNELRAS_BUILD_RENDER)

@@ -192,12 +192,15 @@ std::string MediaType(const std::string& content_type) {
 
 // ---- Fixture ----
 
+fs::path Readme() { return fs::path(FUNNELRAS_EXAMPLES_DIR).parent_path() / "README.md"; }
+
 class ServerTest : public ::testing::Test {
  protected:
   static ServerOptions TestOptions(const WebTree& tree) {
     ServerOptions options;
     options.web_dir = tree.web();
     options.examples_dir = FUNNELRAS_EXAMPLES_DIR;
+    options.readme_path = Readme();
     options.limits.max_body_bytes = kTestMaxBody;  // small, so a test body can exceed it
     options.threads = 4;
     return options;
@@ -1080,6 +1083,26 @@ TEST_F(ServerTest, StaticFilesHaveTheirContentTypes) {
   }
   EXPECT_EQ(Get("/")->body, ReadText(tree_.web() / "index.html"));
   EXPECT_EQ(Get("/app.js")->body, ReadText(tree_.web() / "app.js"));
+}
+
+// The README the help page renders, byte for byte and read at each request; without one, a
+// 404 that names the flag.
+TEST_F(ServerTest, TheReadmeIsServedAsMarkdown) {
+  const auto result = Get("/api/v1/readme");
+  ASSERT_TRUE(result);
+  EXPECT_EQ(result->status, 200);
+  EXPECT_EQ(result->get_header_value("Content-Type"), "text/markdown; charset=utf-8");
+  EXPECT_EQ(result->body, ReadText(Readme()));
+  EXPECT_NE(result->body.find("### The paper's errata"), std::string::npos);
+
+  ServerOptions options;
+  options.readme_path = tree_.web() / "no-such-README.md";
+  RunningServer without(options);
+  auto client = without.Client();
+  const auto missing = client.Get("/api/v1/readme");
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->status, 404);
+  EXPECT_NE(missing->body.find("--readme FILE"), std::string::npos) << missing->body;
 }
 
 TEST_F(ServerTest, StaticFilesCannotEscapeTheWebDirectory) {

@@ -41,6 +41,13 @@ fs::path DefaultDir(const char* name) {
   return fs::path(name);
 }
 
+fs::path DefaultFile(const char* name) {
+  std::error_code ec;
+  const fs::path in_source = fs::path(FUNNELRAS_SOURCE_DIR) / name;
+  if (fs::is_regular_file(in_source, ec)) return in_source;
+  return fs::path(name);
+}
+
 bool IsLoopback(const std::string& host) {
   return host == "127.0.0.1" || host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
 }
@@ -70,6 +77,7 @@ CLI::App& AddServeCommand(CLI::App& app, ServeArgs* args) {
   ServerLimits& limits = o.limits;
   o.web_dir = DefaultDir("web");
   o.examples_dir = DefaultDir("examples");
+  o.readme_path = DefaultFile("README.md");
   command.add_option("--host", o.host, "address to bind (127.0.0.1: this machine only)")
       ->type_name("HOST")
       ->check(CLI::Validator(
@@ -85,6 +93,11 @@ CLI::App& AddServeCommand(CLI::App& app, ServeArgs* args) {
       ->capture_default_str();
   command.add_option("--examples", o.examples_dir, "example scenarios (default: <source>/examples, else ./examples)")
       ->type_name("DIR")
+      ->capture_default_str();
+  command.add_option("--readme", o.readme_path,
+                     "the README, served to the studio's help page (default: <source>/README.md, "
+                     "else ./README.md)")
+      ->type_name("FILE")
       ->capture_default_str();
   command.add_option("--max-body", limits.max_body_bytes, "largest request body; K and M are KiB, MiB")
       ->type_name("BYTES")

@@ -1,7 +1,9 @@
 #include "api_handlers.h"
 
 #include <exception>
+#include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -56,6 +58,23 @@ void ApiHandlers::Health(httplib::Response& res, const Json& load) const {
                     {"limits", LimitsToJson(options_.limits)},
                     {"load", load},
                 });
+}
+
+void ApiHandlers::Readme(httplib::Response& res) const {
+  const std::filesystem::path& path = options_.readme_path;
+  std::ifstream in(path, std::ios::binary);
+  if (path.empty() || !in) {
+    SendProblem(res, {404, "not-found", "",
+                      path.empty() ? std::string("no README is served (--readme FILE)")
+                                   : "no README: " + path.string() + " cannot be read (--readme FILE)",
+                      {}});
+    return;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  res.status = 200;
+  res.set_header("Cache-Control", "no-cache");
+  res.set_content(text.str(), "text/markdown; charset=utf-8");
 }
 
 void ApiHandlers::ListExamples(httplib::Response& res) const { SendJson(res, examples_.List()); }

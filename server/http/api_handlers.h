@@ -24,6 +24,8 @@ class ApiHandlers {
   /// GET /api/v1/health: version, formats, threads, whether a renderer is built, limits and
   /// `load` (what the connections and the CPU slots carry now).
   void Health(httplib::Response& res, const nlohmann::json& load) const;
+  /// The README as Markdown, read at each request; 404 naming --readme without one.
+  void Readme(httplib::Response& res) const;
   /// GET /api/v1/examples.
   void ListExamples(httplib::Response& res) const;
   /// GET /api/v1/examples/{name}: the file as it is, a 500 if it is not JSON.

@@ -245,6 +245,8 @@ void HttpServer::Install() {
   impl.Add("GET", "/api/v1/health", [&impl](const httplib::Request&, httplib::Response& res) {
     impl.api.Health(res, impl.Load());
   });
+  impl.Add("GET", "/api/v1/readme",
+           [&impl](const httplib::Request&, httplib::Response& res) { impl.api.Readme(res); });
   impl.Add("GET", "/api/v1/openapi.json",
            [this](const httplib::Request&, httplib::Response& res) { SendJson(res, openapi_); });
   impl.Add("GET", "/api/v1/models", [](const httplib::Request&, httplib::Response& res) {

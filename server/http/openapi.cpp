@@ -52,6 +52,19 @@ constexpr const char* kDocument = R"json({
         }
       }
     },
+    "/api/v1/readme": {
+      "get": {
+        "operationId": "readme",
+        "summary": "The project's README as Markdown (--readme FILE)",
+        "description": "The studio's help page (help.html) renders it; the messages that cite a README section link there. Read at each request.",
+        "responses": {
+          "200": { "description": "README.md",
+                   "content": { "text/markdown": { "schema": { "type": "string" } } } },
+          "404": { "$ref": "#/components/responses/Problem" },
+          "default": { "$ref": "#/components/responses/Problem" }
+        }
+      }
+    },
     "/api/v1/openapi.json": {
       "get": {
         "operationId": "openapi",

@@ -67,12 +67,29 @@ test('a pending result is faded under "synthesizing…" and restored when the an
   // a slow edit: nudge an obstacle's radius from the selection panel
   await page.click('[data-testid="obstacle-2"]');
   const v = await probe(page, 'version');
+  // The answer is held back in the page until the pending state has been read: on a loaded
+  // machine each call to the page takes a while, and a server's budget is no clock to race.
+  let release;
+  const held = new Promise((resolve) => { release = resolve; });
+  const synthesis = (url) => url.href.split('?')[0] === base + '/api/v1/synthesize';
+  const answers = [];
+  const hold = (route) => {
+    const answer = (async () => {
+      const response = await route.fetch();
+      await held;
+      await route.fulfill({ response });
+    })();
+    answers.push(answer);
+    return answer;
+  };
+  await page.route(synthesis, hold);
   await page.fill('input[aria-label="radius"]', '0.3');
   await page.press('input[aria-label="radius"]', 'Enter');
-  // The pending state, read in one step once the fade's transition is over: on a loaded
-  // machine each call to the page takes a while, and the answer comes one budget after the edit
   await page.waitForFunction(() => window.__funnelras.pending);
   const seen = await pageState(page, [runLayer, '#runs table', '#view-funnels .plot']);
+  release();
+  await Promise.all(answers);
+  await page.unroute(synthesis, hold);
   assert.equal(seen.pending, true, 'the answer came before the pending state was read');
   assert.equal(seen.drawnVersion, v);
   assert.equal(seen.status, 'synthesizing…');

@@ -1,8 +1,10 @@
-// The address bar that keeps the design and the view, and the 3D labels in a short pane.
+// The address bar that keeps the design and the view, the 3D labels in a short pane, and the
+// README references in messages that open the help page at their section.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import fs from 'node:fs';
 import path from 'node:path';
-import { OUT, base, centerOf, context, consoleErrors, drag, openPage, pickExample, scenario, settled, useServerAndBrowser } from './harness.mjs';
+import { OUT, base, centerOf, context, consoleErrors, drag, openPage, pickExample, root, scenario, settled, useServerAndBrowser } from './harness.mjs';
 
 useServerAndBrowser();
 
@@ -138,4 +140,49 @@ test('in a short pane the 3D tick labels are thinned until no two overlap; a tal
   await page.screenshot({ path: path.join(OUT, 'ui-tube-tall-labels.png') });
   await page.close();
   assert.deepEqual(consoleErrors, []);
+});
+
+// The item of the README's errata list, read from the file here (not through the page):
+// its text without Markdown's backticks, the whitespace collapsed.
+function readmeErratum(n) {
+  const text = fs.readFileSync(path.join(root, 'README.md'), 'utf8');
+  const list = text.slice(text.indexOf("### The paper's errata"));
+  const item = list.match(new RegExp(`\\n${n}\\. ([\\s\\S]*?)\\n(?:${n + 1}\\. |\\n)`));
+  return item[1].replace(/`/g, '').replace(/\s+/g, ' ').trim();
+}
+
+test('a message citing an erratum links to it: the help page opens on that item of the README', async () => {
+  const page = await openPage();
+  await pickExample(page, 'task1-paper-mu');
+  // the server's own message for μ, asked for apart from the page
+  const example = await (await fetch(base + '/api/v1/examples/task1-paper-mu')).json();
+  const answer = await (await fetch(base + '/api/v1/synthesize', { method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify(example) })).json();
+  const mu = answer.errors.find((e) => e.pointer === '/params/adaptation/mu');
+  assert.match(mu.message, /README, "The paper's errata", Erratum 3/);
+  const slot = page.locator('[data-error-for="/params/adaptation/mu"] .msg');
+  await slot.waitFor();
+  assert.equal(await slot.textContent(), mu.message, 'the message is shown whole, link and all');
+  const link = slot.locator('a.readme-ref');
+  assert.equal(await link.textContent(), 'README, "The paper\'s errata", Erratum 3');
+  const [help] = await Promise.all([context.waitForEvent('page'), link.click()]);
+  await help.waitForSelector('body[data-ready="true"]');
+  assert.match(help.url(), /\/help\.html\?section=/);
+  const target = help.locator('.target');
+  assert.equal(await target.count(), 1);
+  assert.equal((await target.textContent()).replace(/\s+/g, ' ').trim(), readmeErratum(3));
+  assert.equal(await target.evaluate((e) => e.tagName), 'LI');
+  // scrolled to: the item is on screen, near the top
+  const box = await target.boundingBox();
+  const height = await help.evaluate(() => innerHeight);
+  assert.ok(box.y >= 0 && box.y < height / 2, `the item is at y = ${box.y} of ${height}`);
+  await help.screenshot({ path: path.join(OUT, 'help-erratum-3.png') });
+  // a section the README does not have is said, not silently shown as the top
+  await help.goto(base + '/help.html?section=No%20such%20section');
+  await help.waitForSelector('body[data-ready="true"]');
+  assert.match(await help.locator('.help-error').textContent(), /no section "No such section"/);
+  await help.close();
+  await page.close();
+  // the rejected example's answer is the one error the browser logs
+  assert.deepEqual(consoleErrors.filter((e) => !/422/.test(e)), []);
+  consoleErrors.length = 0;
 });

@@ -1,7 +1,7 @@
 // The server's errors next to their fields: a parameter's row, the arena (obstacles, starts,
 // target) or the general list under the parameters.
 import { state } from './state.js';
-import { $ } from './util.js';
+import { $, setTextWithLinks } from './util.js';
 import { arena } from './views.js';
 import { renderSelection } from './panels/selection.js';
 import { applyFix, openGroupOf, paramLabel } from './panels/parameters.js';
@@ -23,7 +23,7 @@ export function showErrors(errors) {
     if (pm) {
       const slot = document.querySelector(`[data-error-for="/params/${pm[1]}/${pm[2] || ''}"]`);
       if (slot) {
-        const msg = document.createElement('span'); msg.className = 'msg'; msg.textContent = e.message;
+        const msg = document.createElement('span'); msg.className = 'msg'; setTextWithLinks(msg, e.message);
         slot.appendChild(msg);
         if (typeof e.fix === 'number') {
           const b = document.createElement('button');
@@ -45,9 +45,9 @@ export function showErrors(errors) {
     if (/^\/(target|state_space|obstacles|starts)/.test(p)) { arenaMsgs.push(text); continue; }
     general.push(text);
   }
-  $('general-errors').textContent = general.join('\n');
+  setTextWithLinks($('general-errors'), general.join('\n'));
   const ae = $('arena-error');
   ae.hidden = arenaMsgs.length === 0;
-  ae.textContent = arenaMsgs.join(' · ');
+  setTextWithLinks(ae, arenaMsgs.join(' · '));
   renderSelection();
 }

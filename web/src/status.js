@@ -1,4 +1,4 @@
 // The status line of the scrubber bar.
-import { $ } from './util.js';
+import { $, setTextWithLinks } from './util.js';
 
-export function setStatus(text, error = false) { const s = $('status'); s.textContent = text; s.title = text; s.classList.toggle('error', error); }
+export function setStatus(text, error = false) { const s = $('status'); setTextWithLinks(s, text); s.title = text; s.classList.toggle('error', error); }

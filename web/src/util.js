@@ -67,3 +67,29 @@ export function notAScenario(sc) {
   if (!box(sc.target)) return 'not a funnel-ras/1 scenario (no target)';
   return '';
 }
+
+// The README references in the server's messages ('README, "The paper's errata", Erratum 3'),
+// each a link to that section of the help page, which renders the README.
+const README_REF = /README, "([^"]+)"(?:, Erratum (\d+))?/g;
+export function helpHref(section, erratum) {
+  const q = new URLSearchParams({ section });
+  if (erratum) q.set('erratum', erratum);
+  return `help.html?${q}`;
+}
+// Sets el's text to `text`, with each README reference a link opening the help page.
+export function setTextWithLinks(el, text) {
+  el.textContent = '';
+  let at = 0;
+  for (const m of text.matchAll(README_REF)) {
+    el.append(text.slice(at, m.index));
+    const a = document.createElement('a');
+    a.href = helpHref(m[1], m[2]);
+    a.target = '_blank';
+    a.rel = 'noopener';
+    a.className = 'readme-ref';
+    a.textContent = m[0];
+    el.append(a);
+    at = m.index + m[0].length;
+  }
+  el.append(text.slice(at));
+}

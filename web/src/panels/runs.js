@@ -1,6 +1,6 @@
 // The runs panel and the run picker: a row per run with its status and figures of merit.
 import { state } from '../state.js';
-import { $, COLORS, fmt } from '../util.js';
+import { $, COLORS, fmt, setTextWithLinks } from '../util.js';
 import { redrawResult } from '../results.js';
 import { commit } from '../history.js';
 import { PARAM_GROUPS, defaultOf } from '../params.js';
@@ -142,7 +142,7 @@ export function renderRuns() {
     tb.appendChild(tr);
     if (r.reason) {
       const rr = document.createElement('tr');
-      const td = document.createElement('td'); td.colSpan = 6; td.className = 'reason'; td.textContent = r.reason;
+      const td = document.createElement('td'); td.colSpan = 6; td.className = 'reason'; setTextWithLinks(td, r.reason);
       td.dataset.testid = `reason-${k}`;
       rr.appendChild(td); tb.appendChild(rr);
     }

@@ -47,6 +47,9 @@ struct ServerOptions {
   int port = 8080;                     // 0: any free port (see port())
   std::filesystem::path web_dir;       // the static front-end; empty: none
   std::filesystem::path examples_dir;  // scenarios served under /api/v1/examples
+  /// The README, served as Markdown under /api/v1/readme (the studio's help page renders it
+  /// and its messages link to its sections); empty: none.
+  std::filesystem::path readme_path;
   /// Host names requests may carry besides localhost, *.localhost, IP literals and `host`
   /// (--allow-host); any other gets 421, so a page on a name rebound to this machine cannot
   /// reach the API.

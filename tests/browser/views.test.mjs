@@ -186,3 +186,31 @@ test('a message citing an erratum links to it: the help page opens on that item 
   assert.deepEqual(consoleErrors.filter((e) => !/422/.test(e)), []);
   consoleErrors.length = 0;
 });
+
+test('an input that never moves is said in its plot title and drawn around its value, not on 0 to 100', async () => {
+  const page = await openPage();
+  await pickExample(page, 'paper-fig');
+  await page.click('#tab-input');
+  // the server's own answer, asked for apart: which inputs of T1 are flat
+  const example = await (await fetch(base + '/api/v1/examples/paper-fig')).json();
+  const result = await (await fetch(base + '/api/v1/synthesize', { method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify(example) })).json();
+  const u = result.runs[0].trajectory.u;
+  const flat = u[0].map((_, j) => u.every((row) => row[j] === u[0][j]));
+  assert.ok(flat.includes(true) && flat.includes(false), `paper-fig's T1 has flat and moving inputs: ${flat}`);
+  const plots = await page.evaluate(() => window.__funnelras.inputPlots().map((p) => ({
+    title: p.root.parentElement.querySelector('h4').textContent, min: p.scales.y.min, max: p.scales.y.max })));
+  assert.equal(plots.length, flat.length);
+  plots.forEach((p, j) => {
+    if (flat[j]) {
+      assert.equal(p.title, `input u${j + 1} (${+u[0][j].toPrecision(4)} throughout)`);
+      assert.deepEqual([p.min, p.max], [u[0][j] - 1, u[0][j] + 1]);
+    } else {
+      assert.equal(p.title, `input u${j + 1}`);
+      const values = u.map((row) => row[j]);
+      assert.ok(p.min <= Math.min(...values) && p.max >= Math.max(...values), `u${j + 1}'s range [${p.min}, ${p.max}]`);
+    }
+  });
+  await page.screenshot({ path: path.join(OUT, 'ui-input-flat.png') });
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});

@@ -181,14 +181,20 @@ export class Plots {
     }
     const m = tj.u[0] ? tj.u[0].length : 0;
     for (let j = 0; j < m; j++) {
-      this.make(this.iEl, `input u${j + 1}`, {
+      const values = tj.u.map((r) => r[j]);
+      // An input that never moves (u3 of the omnidirectional robot, whose heading is not
+      // constrained) is said in the title and drawn on a range around its value, not uPlot's
+      // 0 to 100 for a flat line.
+      const lo = Math.min(...values), hi = Math.max(...values);
+      const flat = values.length > 0 && hi - lo <= 1e-12 * Math.max(1, Math.abs(hi));
+      this.make(this.iEl, `input u${j + 1}${flat ? ` (${+hi.toPrecision(4)} throughout)` : ''}`, {
         series: [
           { label: 't [s]', value: (u, v) => v == null ? '—' : v.toFixed(3) },
           { label: `u${j + 1}`, stroke: col, width: 1.5, value: (u, v) => v == null ? '—' : v.toFixed(2) },
         ],
-        scales: { x: { time: false } },
+        scales: { x: { time: false }, ...(flat ? { y: { range: () => [hi - 1, hi + 1] } } : {}) },
         axes: [{ label: 't [s]', labelSize: 18 }, { size: 60 }],
-      }, [tj.t, tj.u.map((r) => r[j])], m);
+      }, [tj.t, values], m);
     }
   }
 

@@ -29,6 +29,7 @@ export const probe = window.__funnelras = {
   arenaBounds: null,     // the last bounds of POST /api/v1/bounds the sliders follow
   tube: null,            // the 3D view (tube.js) once its tab was shown
   funnelPlots: null,     // () => the funnel plots' uPlot instances (views.js)
+  inputPlots: null,      // () => the input plots' uPlot instances
 };
 
 // The last time of the result's longest run, 0 without a result.

@@ -14,6 +14,7 @@ export function createViews(callbacks) {
   arena = new Arena($('arena'), callbacks);
   plots = new Plots($('view-funnels'), $('view-input'));
   probe.funnelPlots = () => plots.plots.filter((p) => p.container === plots.fEl).map((p) => p.u);
+  probe.inputPlots = () => plots.plots.filter((p) => p.container === plots.iEl).map((p) => p.u);
 }
 
 export async function showTube() {

@@ -48,7 +48,7 @@ async function show() {
   const target = wanted(params, location.hash);
   if (target) {
     target.classList.add('target');
-    target.scrollIntoView({ block: 'start' });
+    target.scrollIntoView({ block: 'center' });
   } else if (params.get('section')) {
     const p = document.createElement('p');
     p.className = 'help-error';

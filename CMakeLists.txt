@@ -83,6 +83,16 @@ if(FUNNELRAS_BUILD_SERVER)
   add_subdirectory(server)
 endif()
 
+# Shared by the suites and the benchmarks, compiled once: the tests' helpers, the seeded arena
+# families and the independent oracle (tests/test_util, tests/arenas, tests/oracle).
+if(FUNNELRAS_BUILD_TESTS OR FUNNELRAS_BUILD_BENCH)
+  add_library(funnelras_test_support STATIC tests/test_util.cpp tests/arenas.cpp
+              tests/oracle/oracle.cpp)
+  target_include_directories(funnelras_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(funnelras_test_support PUBLIC funnelras::engine Boost::boost
+                        PRIVATE funnelras_warnings)
+endif()
+
 if(FUNNELRAS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -1,7 +1,6 @@
 # Google Benchmark for the engine: `build/bench/engine_bench` (see README for the figures).
-add_executable(engine_bench engine_bench.cpp ${PROJECT_SOURCE_DIR}/tests/test_util.cpp)
-target_include_directories(engine_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(engine_bench PRIVATE funnelras::engine benchmark::benchmark
+add_executable(engine_bench engine_bench.cpp)
+target_link_libraries(engine_bench PRIVATE funnelras_test_support benchmark::benchmark
                       funnelras_warnings)
 
 # The codec: ParseJson on 1 MiB hostile bodies and the encoding of paper-fig's result,
@@ -15,10 +14,8 @@ if(TARGET funnelras_codec)
 endif()
 
 # Strategies compared on seeded arena families: `build/bench/strategy_report [ARENAS_PER_FAMILY]`.
-add_executable(strategy_report strategy_report.cpp ${PROJECT_SOURCE_DIR}/tests/arenas.cpp
-               ${PROJECT_SOURCE_DIR}/tests/test_util.cpp)
-target_include_directories(strategy_report PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(strategy_report PRIVATE funnelras::engine funnelras_warnings)
+add_executable(strategy_report strategy_report.cpp)
+target_link_libraries(strategy_report PRIVATE funnelras_test_support funnelras_warnings)
 
 # The map set against a SCOTS-style winning domain on the same cells:
 # `build/bench/winning_domain SCENARIO.json MAP.json [SPEED] [TAU]`.
@@ -29,10 +26,9 @@ endif()
 
 # Renderer: a 1024 × 768 snapshot of paper-fig per GL backend, `build/bench/render_bench`.
 if(TARGET funnelras_render)
-  add_executable(render_bench render_bench.cpp ${PROJECT_SOURCE_DIR}/tests/test_util.cpp)
-  target_include_directories(render_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  target_link_libraries(render_bench PRIVATE funnelras::render benchmark::benchmark
-                        funnelras_warnings)
+  add_executable(render_bench render_bench.cpp)
+  target_link_libraries(render_bench PRIVATE funnelras::render funnelras_test_support
+                        benchmark::benchmark funnelras_warnings)
 endif()
 
 # Soak of `funnelras serve`: `bench/soak.sh [SECONDS] [CLIENTS]` starts a server and runs this.

@@ -8,16 +8,25 @@ target_include_directories(funnelras_fuzz_check PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(funnelras_fuzz_check PUBLIC funnelras::engine nlohmann_json::nlohmann_json
                       PRIVATE funnelras_warnings)
 
+if(FUNNELRAS_BUILD_FUZZ)
+  # libFuzzer's LLVMFuzzerCustomMutator, so most inputs stay valid JSON; one for every target.
+  add_library(funnelras_json_mutator OBJECT json_mutator.cpp)
+  target_link_libraries(funnelras_json_mutator PRIVATE funnelras_fuzz_check funnelras_warnings)
+endif()
+
 function(funnelras_add_fuzz_target name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  # The target's entry point, compiled once for the fuzzer and the corpus replay.
+  add_library(${name}_entry OBJECT ${name}.cpp)
+  target_link_libraries(${name}_entry PRIVATE ${ARG_LIBS} funnelras_fuzz_check funnelras_warnings)
   if(FUNNELRAS_BUILD_FUZZ)
-    # json_mutator.cpp: libFuzzer's LLVMFuzzerCustomMutator, so most inputs stay valid JSON.
-    add_executable(${name} ${name}.cpp json_mutator.cpp)
+    add_executable(${name} $<TARGET_OBJECTS:${name}_entry>
+                   $<TARGET_OBJECTS:funnelras_json_mutator>)
     target_link_libraries(${name} PRIVATE ${ARG_LIBS} funnelras_fuzz_check funnelras_warnings)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   endif()
   if(FUNNELRAS_BUILD_TESTS)
-    add_executable(${name}_replay ${name}.cpp replay_main.cpp)
+    add_executable(${name}_replay $<TARGET_OBJECTS:${name}_entry> replay_main.cpp)
     target_link_libraries(${name}_replay PRIVATE ${ARG_LIBS} funnelras_fuzz_check
                           funnelras_warnings)
     add_test(NAME ${name}_corpus

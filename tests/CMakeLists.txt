@@ -45,18 +45,25 @@ funnelras_add_test(engine_tests
   SOURCES geometry_test.cpp model_test.cpp funnel_test.cpp controller_test.cpp
           simulate_test.cpp synthesize_test.cpp verify_test.cpp scenario_test.cpp
           problem_test.cpp errata_test.cpp strategy_test.cpp verdict_test.cpp
-          arenas.cpp test_util.cpp oracle/oracle.cpp
-  LIBS funnelras::engine Boost::boost)
+  LIBS funnelras_test_support)
 
 # The guide is private to the engine: its test reads engine/src.
-funnelras_add_test(guide_tests SOURCES guide_test.cpp guided_test.cpp arenas.cpp test_util.cpp
-                   LIBS funnelras::engine)
+funnelras_add_test(guide_tests SOURCES guide_test.cpp guided_test.cpp
+                   LIBS funnelras_test_support)
 target_include_directories(guide_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 
 if(FUNNELRAS_BUILD_SERVER)
+  # The suites that talk to a real server share its helpers (tests/server_util), compiled once.
+  add_library(funnelras_test_server STATIC server_util.cpp)
+  target_link_libraries(funnelras_test_server PUBLIC funnelras::http GTest::gtest
+                        PRIVATE funnelras_warnings)
+  target_compile_definitions(funnelras_test_server PRIVATE
+    FUNNELRAS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  funnelras_precompile(funnelras_test_server <nlohmann/json.hpp> <httplib.h>)
+
   funnelras_add_test(codec_tests
-    SOURCES codec_test.cpp examples_test.cpp result_write_test.cpp legs_codec_test.cpp test_util.cpp
-    LIBS funnelras::codec funnelras::http)
+    SOURCES codec_test.cpp examples_test.cpp result_write_test.cpp legs_codec_test.cpp
+    LIBS funnelras::codec funnelras::http funnelras_test_support)
   target_compile_definitions(codec_tests PRIVATE FUNNELRAS_CLI="$<TARGET_FILE:funnelras>"
                              FUNNELRAS_PROJECT_VERSION="${PROJECT_VERSION}")
   add_dependencies(codec_tests funnelras)
@@ -67,8 +74,7 @@ if(FUNNELRAS_BUILD_SERVER)
 
   funnelras_add_test(server_tests
     SOURCES server_test.cpp connection_test.cpp stream_test.cpp map_test.cpp robustness_test.cpp
-            server_util.cpp
-    LIBS funnelras::cli)
+    LIBS funnelras::cli funnelras_test_server)
   # map_test.cpp and robustness_test.cpp drive their subcommands through their headers.
   target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/cli)
   # map_test.cpp also drives the server's job store (a private header of the http library).
@@ -84,8 +90,8 @@ if(FUNNELRAS_BUILD_SERVER)
 
   # The real server against a catalogue of hostile requests over raw sockets.
   funnelras_add_test(hostile_http_tests
-    SOURCES hostile_http_test.cpp server_util.cpp
-    LIBS funnelras::http
+    SOURCES hostile_http_test.cpp
+    LIBS funnelras::http funnelras_test_server
     COST 500)
 
   # Extreme but valid numbers through decode, synthesis under the server's budget, encode.
@@ -121,8 +127,8 @@ if(FUNNELRAS_BUILD_RENDER)
   # tests run under ASan and UBSan without the leak check. The preset's other options, as
   # CMakePresets.json sets them.
   funnelras_add_test(render_tests
-    SOURCES render_test.cpp test_util.cpp
-    LIBS funnelras::render
+    SOURCES render_test.cpp
+    LIBS funnelras::render funnelras_test_support
     SANITIZER_ENVIRONMENT
       "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1")
   # The backend test reaches the context factories (a library that cannot be loaded), the text
@@ -132,8 +138,8 @@ if(FUNNELRAS_BUILD_RENDER)
   if(TARGET funnelras_snapshot)
     # `funnelras snapshot --map` and the font's absence through the command, in process.
     funnelras_add_test(snapshot_tests
-      SOURCES snapshot_map_test.cpp server_util.cpp
-      LIBS funnelras::cli
+      SOURCES snapshot_map_test.cpp
+      LIBS funnelras::cli funnelras_test_server
       SANITIZER_ENVIRONMENT
         "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1")
     target_include_directories(snapshot_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/cli)
@@ -145,8 +151,8 @@ endif()
 # run once, in Release (the sanitizer preset leaves it out; under ASan the property suite alone
 # took 5 minutes).
 funnelras_add_test(oracle_tests
-  SOURCES oracle_test.cpp property_test.cpp oracle/oracle.cpp arenas.cpp test_util.cpp
-  LIBS funnelras::engine Boost::boost
+  SOURCES oracle_test.cpp property_test.cpp
+  LIBS funnelras_test_support
   LABELS oracle
   COST 1000)
 
@@ -156,8 +162,8 @@ funnelras_add_test(oracle_tests
 if(FUNNELRAS_BUILD_SERVER)
   find_program(FUNNELRAS_GCC gcc REQUIRED)
   funnelras_add_test(export_tests
-    SOURCES export_test.cpp arenas.cpp test_util.cpp
-    LIBS funnelras::export funnelras::codec
+    SOURCES export_test.cpp
+    LIBS funnelras::export funnelras::codec funnelras_test_support
     HEAVY ExportTest.DoubleMatchesTheEngine ExportTest.Float32MatchesTheEngineLoosely
     COST 300)
   target_compile_definitions(export_tests PRIVATE

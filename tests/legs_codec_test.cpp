@@ -20,10 +20,16 @@ Scenario GuidedTask1() {
   return s;
 }
 
+// GuidedTask1's result, a success of several legs (checked by the caller's ASSERT_GT).
+const SynthesisResult& GuidedTask1Result() {
+  static const SynthesisResult result = Synthesize(GuidedTask1());
+  EXPECT_EQ(result.runs[0].status, RunStatus::kSuccess) << result.runs[0].reason;
+  return result;
+}
+
 TEST(LegsCodec, BothEncodersWriteTheLegsAndTheyReadBack) {
   const Scenario s = GuidedTask1();
-  const SynthesisResult result = Synthesize(s);
-  ASSERT_EQ(result.runs[0].status, RunStatus::kSuccess) << result.runs[0].reason;
+  const SynthesisResult& result = GuidedTask1Result();
   const auto& legs = result.runs[0].legs;
   ASSERT_GT(legs.size(), 1u);
   const json tree = ResultToJson(s, result);
@@ -47,6 +53,43 @@ TEST(LegsCodec, BothEncodersWriteTheLegsAndTheyReadBack) {
     EXPECT_GE(t[run.legs[k].last_sample], legs[k].t_switch - 1e-6) << k;
   }
   EXPECT_EQ(run.legs.back().last_sample + 1, run.trajectory.size());
+}
+
+// Thinned as the studio asks (a few hundred samples, a coarse tolerance) and under the
+// response cap, the written trajectory still holds both samples of every switch, the end of
+// one leg's funnel and the start of the next's, one state at one time; read back, each leg
+// begins at the sample after the one where the last switched, at the same time and state.
+TEST(LegsCodec, ThinningKeepsBothSamplesOfEverySwitch) {
+  const Scenario s = GuidedTask1();
+  const SynthesisResult& result = GuidedTask1Result();
+  const auto& legs = result.runs[0].legs;
+  ASSERT_GT(legs.size(), 1u);
+  ResultJsonOptions thin;
+  thin.max_samples = 200;
+  thin.path_tolerance = 0.01;
+  ResultJsonOptions capped;
+  capped.max_numbers = 2000;
+  for (const ResultJsonOptions& options : {thin, capped}) {
+    const json tree = ResultToJson(s, result, options);
+    EXPECT_EQ(json::parse(WriteResultJson(s, result, options)), tree);
+    const auto& t = tree["runs"][0]["funnel"]["t"];
+    ASSERT_LT(t.size(), result.runs[0].trajectory.size());  // thinned indeed
+    const RunResult run = ResultFromJson(tree, s).runs[0];
+    ASSERT_EQ(run.legs.size(), legs.size());
+    for (std::size_t k = 0; k + 1 < legs.size(); ++k) {
+      const Leg& leg = run.legs[k];
+      const Leg& next = run.legs[k + 1];
+      EXPECT_EQ(next.first_sample, leg.last_sample + 1) << k;
+      const auto& tr = run.trajectory;
+      EXPECT_NEAR(tr.t[leg.last_sample], legs[k].t_switch, 1e-7) << k;
+      EXPECT_EQ(tr.t[next.first_sample], tr.t[leg.last_sample]) << k;
+      EXPECT_EQ(tr.x[next.first_sample], tr.x[leg.last_sample]) << k;
+      // the two funnels of the switch, as the engine has them
+      const auto& engine = result.runs[0].trajectory.upper;
+      EXPECT_LT((tr.upper[leg.last_sample] - engine[legs[k].last_sample]).norm(), 1e-6) << k;
+      EXPECT_LT((tr.upper[next.first_sample] - engine[legs[k + 1].first_sample]).norm(), 1e-6) << k;
+    }
+  }
 }
 
 TEST(LegsCodec, ResultsWithoutLegsStillRead) {

@@ -157,10 +157,12 @@ std::vector<Leg> LegsFromJson(const json& value, std::size_t constrained,
     leg.t_begin = *begin;
     leg.t_switch = *end;
     // The leg's first sample is the last one at its start (a switching state is written twice,
-    // the earlier leg's first), its last the first one at its switching time.
-    const auto first = std::upper_bound(t.begin(), t.end(), *begin);
+    // the earlier leg's first), its last the first one at its switching time. Sample times are
+    // written to kTimeDigits digits and the legs' times in full: "at" is within that rounding.
+    const auto slack = [](double time) { return 1e-8 * std::max(1.0, std::fabs(time)); };
+    const auto first = std::upper_bound(t.begin(), t.end(), *begin + slack(*begin));
     leg.first_sample = first == t.begin() ? 0 : static_cast<std::size_t>(first - t.begin()) - 1;
-    const auto last = std::lower_bound(t.begin(), t.end(), *end);
+    const auto last = std::lower_bound(t.begin(), t.end(), *end - slack(*end));
     leg.last_sample = last == t.end() ? (t.empty() ? 0 : t.size() - 1)
                                       : static_cast<std::size_t>(last - t.begin());
     legs.push_back(std::move(leg));

@@ -159,16 +159,33 @@ bool Thinnable(const Trajectory& trajectory, const Publishing& publishing) {
                      [highest](const Vector& x) { return x.size() > highest; });
 }
 
-// The samples to write: the input plots' buckets, and what the error-bounded thinning adds
-// to them so the polyline through all of them stays within the tolerance of the path. Under
-// a cap of `cap` samples the buckets take half of it and the thinning the rest.
-Published PublishedSamples(const Trajectory& trajectory, const ResultJsonOptions& options,
-                           const Publishing& publishing, std::size_t cap = kNoCap) {
+// Both samples of every switch between a guided run's legs (the end of one leg and the start
+// of the next, one state at one time with two funnels) join `keep`, whatever the thinning says:
+// the path does not move there, so the thinning would drop one, and a leg would lose the end or
+// the start of its funnel (the studio's tube and the snapshot draw each leg's funnel apart).
+void KeepLegEnds(const std::vector<Leg>& legs, std::size_t n, std::vector<std::size_t>* keep) {
+  for (const Leg& leg : legs) {
+    for (const std::size_t s : {leg.first_sample, leg.last_sample}) {
+      if (s < n) keep->push_back(s);
+    }
+  }
+  std::sort(keep->begin(), keep->end());
+  keep->erase(std::unique(keep->begin(), keep->end()), keep->end());
+}
+
+// The samples to write: the input plots' buckets and the legs' ends, and what the
+// error-bounded thinning adds to them so the polyline through all of them stays within the
+// tolerance of the path. Under a cap of `cap` samples the buckets take half of it and the
+// thinning the rest.
+Published PublishedSamples(const Trajectory& trajectory, const std::vector<Leg>& legs,
+                           const ResultJsonOptions& options, const Publishing& publishing,
+                           std::size_t cap = kNoCap) {
   Published out;
   const bool thins = Thinnable(trajectory, publishing);
   out.keep = ThinnedIndices(trajectory, cap == kNoCap ? options.max_samples
                                         : thins       ? std::max<std::size_t>(3, cap / 2)
                                                       : cap);
+  KeepLegEnds(legs, trajectory.size(), &out.keep);
   if (!thins) return out;
   ThinnedPath path =
       ThinPath(trajectory, publishing.constrained, publishing.tolerance, out.keep, cap);
@@ -204,7 +221,7 @@ json EncodeLogEntry(const IterationRecord& record, const ResultJsonOptions& opti
   if (options.include_iteration_trajectories && record.trajectory) {
     const Trajectory& trajectory = *record.trajectory;
     CheckSize(trajectory.x, trajectory.size(), "states");
-    const auto keep = PublishedSamples(trajectory, options, publishing).keep;
+    const auto keep = PublishedSamples(trajectory, {}, options, publishing).keep;
     out["trajectory"] = {{"t", EncodeTimes(trajectory.t, keep)},
                          {"x", EncodeSamples(trajectory.x, keep, "state")}};
   }
@@ -261,7 +278,7 @@ ResultPlan PlanRuns(const Publishing& publishing, std::span<const RunResult> run
   std::vector<std::size_t> kept, per_sample;
   for (const auto& run : runs) {
     CheckSizes(run.trajectory);
-    plan.runs.push_back(PublishedSamples(run.trajectory, options, plan.publishing));
+    plan.runs.push_back(PublishedSamples(run.trajectory, run.legs, options, plan.publishing));
     kept.push_back(plan.runs.back().keep.size());
     per_sample.push_back(NumbersPerSample(run.trajectory));
   }
@@ -270,7 +287,8 @@ ResultPlan PlanRuns(const Publishing& publishing, std::span<const RunResult> run
   if (!cap) return plan;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     if (kept[k] > *cap) {
-      plan.runs[k] = PublishedSamples(runs[k].trajectory, options, plan.publishing, *cap);
+      plan.runs[k] =
+          PublishedSamples(runs[k].trajectory, runs[k].legs, options, plan.publishing, *cap);
     }
   }
   NoteThinned(plan, *cap, plan.numbers, options);

@@ -6,6 +6,7 @@ import { COLORS, niceStep, sampleAt } from './util.js';
 import { Camera } from './camera.js';
 import { boundsOf, clampPoint, clampShift, insidePoint, maxRadius } from './bounds.js';
 import { draftProblem, polygonProblem } from './polygon.js';
+import { legSwitchTitle, legTargetTitle, switchPoints } from './legs.js';
 
 const NS = 'http://www.w3.org/2000/svg';
 function el(name, attrs = {}, parent = null) {
@@ -222,18 +223,16 @@ export class Arena {
     if (!legs || !legs.length) return;
     const col = COLORS[k % COLORS.length], S = this.camera.s, n = legs.length;
     const lg = el('g', { class: 'a-legs', 'data-testid': 'legs-layer' }, layer);
-    const tj = run.trajectory;
     legs.forEach((leg, i) => {
       const b = leg.target;
       const box = el('rect', { class: 'a-leg-target', stroke: col, x: this.X(b.lower[0]), y: this.Y(b.upper[1]),
         width: Math.max(0, S * (b.upper[0] - b.lower[0])), height: Math.max(0, S * (b.upper[1] - b.lower[1])), 'data-testid': `leg-target-${i}` }, lg);
-      el('title', {}, box).textContent = `leg ${i + 1} of ${n}: its target`;
-      if (i === n - 1 || !tj || !tj.t || tj.t.length < 2) return;
-      const p = sampleAt(tj.t, tj.x, leg.t_switch);
-      if (!p) return;
-      const m = el('circle', { class: 'a-leg-switch', stroke: col, cx: this.X(p[0]), cy: this.Y(p[1]), r: 3.5, 'data-testid': `leg-switch-${i}` }, lg);
-      el('title', {}, m).textContent = `leg ${i + 1} of ${n}: switches at t = ${leg.t_switch.toFixed(2)} s`;
+      el('title', {}, box).textContent = legTargetTitle(i, n);
     });
+    for (const { i, x: p } of switchPoints(run)) {
+      const m = el('circle', { class: 'a-leg-switch', stroke: col, cx: this.X(p[0]), cy: this.Y(p[1]), r: 3.5, 'data-testid': `leg-switch-${i}` }, lg);
+      el('title', {}, m).textContent = legSwitchTitle(i, n, legs[i]);
+    }
   }
 
   // The inspector's iteration over the dimmed result: its trajectory, the stretch of it in the

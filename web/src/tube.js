@@ -5,9 +5,27 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { COLORS, sampleAt, ticks } from './util.js';
+import { legSamples, legSwitchTitle, legTargetTitle, switchPoints } from './legs.js';
 
 const AXIS = 0x5d6673, GRID = 0xc9ced6, PLANE = 0xf59e0b;
 const LABEL_PX = 14;  // the least height of a label's box, in pixels (its text about 11)
+
+// A switching ring's sprite in colour `col` (white inside, as the arena's), kept by colour.
+const rings = new Map();
+function ringTexture(col) {
+  if (!rings.has(col)) {
+    const c = document.createElement('canvas');
+    c.width = c.height = 32;
+    const ctx = c.getContext('2d');
+    ctx.beginPath(); ctx.arc(16, 16, 12, 0, 2 * Math.PI);
+    ctx.fillStyle = '#fff'; ctx.fill();
+    ctx.lineWidth = 5; ctx.strokeStyle = col; ctx.stroke();
+    const t = new THREE.CanvasTexture(c);
+    t.colorSpace = THREE.SRGBColorSpace;
+    rings.set(col, t);
+  }
+  return rings.get(col);
+}
 
 export function webglAvailable() {
   try {
@@ -43,6 +61,14 @@ export class Tube {
     this.markers = [];
     this.scratch = new THREE.Vector3();
     this.frame = { c: new THREE.Vector3(2.5, 2.5, 2.5), d: 10 };
+    this.tip = document.createElement('div');
+    this.tip.className = 'tube-tip';
+    this.tip.setAttribute('role', 'tooltip');
+    this.tip.dataset.testid = 'tube-tip';
+    this.tip.hidden = true;
+    container.appendChild(this.tip);
+    this.renderer.domElement.addEventListener('pointermove', (e) => this.onHover(e));
+    this.renderer.domElement.addEventListener('pointerleave', () => { this.tip.hidden = true; });
     new ResizeObserver(() => this.resize()).observe(container);
   }
 
@@ -278,8 +304,9 @@ export class Tube {
     return out;
   }
 
-  // `object`'s geometry with room for `count` vertices of each named attribute (item size 3),
-  // its draw range set to them: the same buffers while they fit, twice the room when they do not.
+  // `object`'s geometry with room for `count` vertices of each named attribute (item size 3, or
+  // 1 for lineDistance), its draw range set to them: the same buffers while they fit, twice the
+  // room when they do not.
   fitBuffers(object, count, names) {
     let geom = object.geometry;
     const room = geom.getAttribute(names[0]) ? geom.getAttribute(names[0]).count : 0;
@@ -287,7 +314,10 @@ export class Tube {
       geom.dispose();
       geom = object.geometry = new THREE.BufferGeometry();
       const size = Math.max(count, 2 * room, 64);
-      for (const name of names) geom.setAttribute(name, new THREE.BufferAttribute(new Float32Array(3 * size), 3).setUsage(THREE.DynamicDrawUsage));
+      for (const name of names) {
+        const item = name === 'lineDistance' ? 1 : 3;
+        geom.setAttribute(name, new THREE.BufferAttribute(new Float32Array(item * size), item).setUsage(THREE.DynamicDrawUsage));
+      }
       this.grown++;
     }
     for (const name of names) geom.getAttribute(name).needsUpdate = true;
@@ -295,7 +325,10 @@ export class Tube {
     return names.map((name) => geom.getAttribute(name).array);
   }
 
-  // The funnel of run `run` as the four faces of the box [l0,u0] x [l1,u1] swept over t.
+  // The funnel of run `run` as the four faces of the box [l0,u0] x [l1,u1] swept over t; a
+  // guided run's as a piece a leg (its own samples, the switching state's two funnels apart), so
+  // no skin is stretched across a switch where the funnel jumps. All pieces share one buffer;
+  // `funnelPieces` says which vertices are whose: { leg (null without legs), first, count, t0, t1 }.
   updateFunnel(run, Z) {
     if (!this.funnel) {
       this.funnel = new THREE.Mesh(new THREE.BufferGeometry(), new THREE.MeshLambertMaterial({ color: 0x1f6feb, transparent: true,
@@ -305,37 +338,139 @@ export class Tube {
     }
     const f = run && run.funnel;
     const n = f && f.t.length > 1 ? f.t.length : 0;
-    this.funnel.visible = n > 0;
-    if (!n) return;
+    const spans = !n ? [] : run.legs && run.legs.length ? run.legs.map((leg, i) => ({ leg: i, ...legSamples(f.t, leg) }))
+      : [{ leg: null, from: 0, to: n - 1 }];
     const stride = Math.max(1, Math.floor(n / 400));
-    const idx = [];
-    for (let j = 0; j < n; j += stride) idx.push(j);
-    if (idx[idx.length - 1] !== n - 1) idx.push(n - 1);
-    const [pos, nor] = this.fitBuffers(this.funnel, (idx.length - 1) * 24, ['position', 'normal']);
+    const pieces = spans.filter((p) => p.to > p.from).map((p) => {
+      const idx = [];
+      for (let j = p.from; j < p.to; j += stride) idx.push(j);
+      idx.push(p.to);
+      return { ...p, idx };
+    });
+    const quads = pieces.reduce((a, p) => a + p.idx.length - 1, 0);
+    this.funnel.visible = quads > 0;
+    this.funnelPieces = [];
+    if (!quads) return;
+    const [pos, nor] = this.fitBuffers(this.funnel, quads * 24, ['position', 'normal']);
     const ring = (j) => {
       const l = f.lower[j], u = f.upper[j], z = Z(f.t[j]);
       return [l[0], l[1], z, u[0], l[1], z, u[0], u[1], z, l[0], u[1], z];
     };
     let o = 0;
     const put = (r, s) => { pos[o] = r[3 * s]; pos[o + 1] = r[3 * s + 1]; pos[o + 2] = r[3 * s + 2]; o += 3; };
-    let a = ring(idx[0]);
-    for (let q = 0; q + 1 < idx.length; q++) {
-      const b = ring(idx[q + 1]);
-      for (let s = 0; s < 4; s++) {
-        const s2 = (s + 1) % 4, from = o;
-        put(a, s); put(a, s2); put(b, s2); put(a, s); put(b, s2); put(b, s);
-        // flat normals, a triangle's to its three vertices (what computeVertexNormals gives)
-        for (let v = from; v < o; v += 9) {
-          const ux = pos[v + 3] - pos[v], uy = pos[v + 4] - pos[v + 1], uz = pos[v + 5] - pos[v + 2];
-          const wx = pos[v + 6] - pos[v], wy = pos[v + 7] - pos[v + 1], wz = pos[v + 8] - pos[v + 2];
-          let nx = uy * wz - uz * wy, ny = uz * wx - ux * wz, nz = ux * wy - uy * wx;
-          const len = Math.hypot(nx, ny, nz) || 1;
-          nx /= len; ny /= len; nz /= len;
-          for (let c = 0; c < 9; c += 3) { nor[v + c] = nx; nor[v + c + 1] = ny; nor[v + c + 2] = nz; }
+    for (const { leg, idx } of pieces) {
+      const first = o / 3;
+      let a = ring(idx[0]);
+      for (let q = 0; q + 1 < idx.length; q++) {
+        const b = ring(idx[q + 1]);
+        for (let s = 0; s < 4; s++) {
+          const s2 = (s + 1) % 4, from = o;
+          put(a, s); put(a, s2); put(b, s2); put(a, s); put(b, s2); put(b, s);
+          // flat normals, a triangle's to its three vertices (what computeVertexNormals gives)
+          for (let v = from; v < o; v += 9) {
+            const ux = pos[v + 3] - pos[v], uy = pos[v + 4] - pos[v + 1], uz = pos[v + 5] - pos[v + 2];
+            const wx = pos[v + 6] - pos[v], wy = pos[v + 7] - pos[v + 1], wz = pos[v + 8] - pos[v + 2];
+            let nx = uy * wz - uz * wy, ny = uz * wx - ux * wz, nz = ux * wy - uy * wx;
+            const len = Math.hypot(nx, ny, nz) || 1;
+            nx /= len; ny /= len; nz /= len;
+            for (let c = 0; c < 9; c += 3) { nor[v + c] = nx; nor[v + c + 1] = ny; nor[v + c + 2] = nz; }
+          }
         }
+        a = b;
       }
-      a = b;
+      this.funnelPieces.push({ leg, first, count: o / 3 - first, t0: f.t[idx[0]], t1: f.t[idx[idx.length - 1]] });
     }
+  }
+
+  // The picked run's legs (run `k`, the 2D arena's): each leg's target as a dashed box outline
+  // over the leg's time span [t_begin, t_switch], and a ring where it switches to the next (the
+  // state at t_switch), in the run's colour; both in buffers updated in place. `legMarks` keeps
+  // what the hover names: { targets: [{ i, box, t0, t1 }], switches: [{ i, p: [x, y, z] }], n }.
+  updateLegs(run, k, Z) {
+    if (!this.legBoxes) {
+      this.legBoxes = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineDashedMaterial({ transparent: true, opacity: 0.8 }));
+      this.legSwitches = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ size: 11, sizeAttenuation: false,
+        transparent: true, alphaTest: 0.2 }));
+      this.legBoxes.frustumCulled = this.legSwitches.frustumCulled = false;
+      this.legSwitches.renderOrder = 5;
+      this.group.add(this.legBoxes, this.legSwitches);
+    }
+    const legs = (run && run.legs) || [];
+    const col = COLORS[k % COLORS.length];
+    this.legMarks = { targets: [], switches: [], n: legs.length };
+    this.legBoxes.visible = legs.length > 0;
+    const points = switchPoints(run);
+    this.legSwitches.visible = points.length > 0;
+    if (!legs.length) return;
+    const m = this.legBoxes.material;
+    m.color.set(col); m.dashSize = this.span * 0.012; m.gapSize = this.span * 0.008;
+    const [pos, dist] = this.fitBuffers(this.legBoxes, 24 * legs.length, ['position', 'lineDistance']);
+    let o = 0;
+    legs.forEach((leg, i) => {
+      const lo = leg.target.lower, hi = leg.target.upper, z0 = Z(leg.t_begin), z1 = Z(leg.t_switch);
+      const c = (a, b, z) => [a ? hi[0] : lo[0], b ? hi[1] : lo[1], z];
+      const edges = [];
+      for (const z of [z0, z1]) edges.push([c(0, 0, z), c(1, 0, z)], [c(1, 0, z), c(1, 1, z)], [c(1, 1, z), c(0, 1, z)], [c(0, 1, z), c(0, 0, z)]);
+      for (const [a, b] of [[0, 0], [1, 0], [1, 1], [0, 1]]) edges.push([c(a, b, z0), c(a, b, z1)]);
+      for (const [p, q] of edges) {
+        pos.set(p, 3 * o); pos.set(q, 3 * o + 3);
+        dist[o] = 0; dist[o + 1] = Math.hypot(q[0] - p[0], q[1] - p[1], q[2] - p[2]);
+        o += 2;
+      }
+      this.legMarks.targets.push({ i, edges });
+    });
+    const sm = this.legSwitches.material;
+    if (sm.userData.color !== col) { sm.map = ringTexture(col); sm.userData.color = col; sm.needsUpdate = true; }
+    if (!points.length) return;
+    const [sp] = this.fitBuffers(this.legSwitches, points.length, ['position']);
+    points.forEach(({ i, t, x }, q) => {
+      const p = [x[0], x[1], Z(t)];
+      sp.set(p, 3 * q);
+      this.legMarks.switches.push({ i, p });
+    });
+  }
+
+  // What the pointer at (px, py), in CSS pixels of the view, is over: the words of the nearest
+  // switching ring within 8 px, else of a leg target's outline within 5 px, else null.
+  hoverText(px, py) {
+    const lm = this.legMarks;
+    if (!lm || !lm.n) return null;
+    const size = this.renderer.getSize(new THREE.Vector2());
+    const screen = (p) => {
+      const q = this.scratch.set(p[0], p[1], p[2]).project(this.camera);
+      return q.z > -1 && q.z < 1 ? [(q.x + 1) / 2 * size.x, (1 - q.y) / 2 * size.y] : null;
+    };
+    const run = this.legRun;
+    let best = null, bestD = 8;
+    for (const { i, p } of lm.switches) {
+      const s = screen(p);
+      const d = s ? Math.hypot(s[0] - px, s[1] - py) : Infinity;
+      if (d < bestD) { bestD = d; best = legSwitchTitle(i, lm.n, run.legs[i]); }
+    }
+    if (best) return best;
+    bestD = 5;
+    for (const { i, edges } of lm.targets) {
+      for (const [a, b] of edges) {
+        const sa = screen(a), sb = screen(b);
+        if (!sa || !sb) continue;
+        const dx = sb[0] - sa[0], dy = sb[1] - sa[1], len2 = dx * dx + dy * dy || 1;
+        const u = Math.min(1, Math.max(0, ((px - sa[0]) * dx + (py - sa[1]) * dy) / len2));
+        const d = Math.hypot(sa[0] + u * dx - px, sa[1] + u * dy - py);
+        if (d < bestD) { bestD = d; best = legTargetTitle(i, lm.n); }
+      }
+    }
+    return best;
+  }
+
+  // The hover's words in a tip beside the pointer (none while a button is down: an orbit).
+  onHover(e) {
+    const r = this.renderer.domElement.getBoundingClientRect();
+    const text = e.buttons ? null : this.hoverText(e.clientX - r.left, e.clientY - r.top);
+    this.tip.hidden = !text;
+    if (!text) return;
+    this.tip.textContent = text;
+    this.tip.style.left = `${e.clientX - r.left + 12}px`;
+    this.tip.style.top = `${e.clientY - r.top + 12}px`;
   }
 
   // A line and a marker a run, in place; those of runs beyond the result's hidden.
@@ -381,6 +516,8 @@ export class Tube {
     if (key !== this.staticKey) { this.buildStatic(sc, H); this.staticKey = key; }
     const runs = result ? result.runs : [];
     this.updateFunnel(runs[k], Z);
+    this.legRun = runs[k];
+    this.updateLegs(runs[k], k, Z);
     this.updateRuns(runs, Z, span);
     this.updateTimeAxis(lo, T, Z);
     this.frame = { c: new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, H / 2), d: span * 3.9 };

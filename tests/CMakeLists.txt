@@ -112,7 +112,7 @@ if(FUNNELRAS_BUILD_RENDER)
   # tests run under ASan and UBSan without the leak check. The preset's other options, as
   # CMakePresets.json sets them.
   funnelras_add_test(render_tests
-    SOURCES render_test.cpp test_util.cpp
+    SOURCES render_test.cpp golden.cpp test_util.cpp
     LIBS funnelras::render
     SANITIZER_ENVIRONMENT
       "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1")
@@ -123,11 +123,13 @@ if(FUNNELRAS_BUILD_RENDER)
   if(TARGET funnelras_snapshot)
     # `funnelras snapshot --map` and the font's absence through the command, in process.
     funnelras_add_test(snapshot_tests
-      SOURCES snapshot_map_test.cpp server_util.cpp
+      SOURCES snapshot_map_test.cpp snapshot_legs_test.cpp golden.cpp server_util.cpp
       LIBS funnelras::cli
       SANITIZER_ENVIRONMENT
         "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1")
     target_include_directories(snapshot_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/cli)
+    # snapshot_legs_test.cpp reads the scene the renderer builds (engine/render/src's scene.h).
+    target_include_directories(snapshot_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/render/src)
   endif()
 endif()
 

@@ -24,6 +24,7 @@
 #include "funnelras/render.h"
 #include "funnelras/synthesize.h"
 #include "gl_context.h"
+#include "golden.h"
 #include "pen.h"
 #include "test_util.h"
 
@@ -78,34 +79,8 @@ const SynthesisResult& PaperFigResult() {
   return result;
 }
 
-std::vector<std::uint8_t> ReadBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-struct Difference {
-  double mean_abs = 0.0;        // per channel, 0 … 255
-  double fraction_over_32 = 0;  // pixels with some channel off by more than 32
-};
-
-Difference Compare(const Image& a, const Image& b) {
-  Difference d;
-  const std::size_t pixels = a.rgba.size() / 4;
-  double sum = 0.0;
-  std::size_t over = 0;
-  for (std::size_t p = 0; p < pixels; ++p) {
-    int worst = 0;
-    for (std::size_t c = 0; c < 3; ++c) {
-      const int delta = std::abs(int{a.rgba[4 * p + c]} - int{b.rgba[4 * p + c]});
-      sum += delta;
-      worst = std::max(worst, delta);
-    }
-    if (worst > 32) ++over;
-  }
-  d.mean_abs = sum / (3.0 * static_cast<double>(pixels));
-  d.fraction_over_32 = static_cast<double>(over) / static_cast<double>(pixels);
-  return d;
-}
+using testing::Compare;
+using testing::Difference;
 
 int ChannelDistance(const std::array<std::uint8_t, 4>& pixel, const int rgb[3]) {
   int worst = 0;
@@ -229,27 +204,8 @@ class RenderTest : public ::testing::TestWithParam<GlBackend> {
     return renderer_->Render(Problem::Make(scenario), result, options);
   }
 
-  // Compares with tests/data/<name>; FUNNELRAS_UPDATE_GOLDEN=1 writes it instead.
   void ExpectMatchesGolden(const Image& image, const std::string& name) {
-    const fs::path path = fs::path(FUNNELRAS_TEST_DATA_DIR) / name;
-    const char* update = std::getenv("FUNNELRAS_UPDATE_GOLDEN");
-    if (update != nullptr && std::string(update) == "1") {
-      render::WritePng(image, path.string());
-      GTEST_SKIP() << "wrote " << path;
-    }
-    ASSERT_TRUE(fs::exists(path)) << path << " is missing (FUNNELRAS_UPDATE_GOLDEN=1 makes it)";
-    const Image golden = render::DecodePng(ReadBytes(path));
-    ASSERT_EQ(golden.width, image.width);
-    ASSERT_EQ(golden.height, image.height);
-    const Difference d = Compare(image, golden);
-    // Rasterisers differ in antialiasing and rounding at edges, not in what is drawn.
-    EXPECT_LT(d.mean_abs, 2.0) << name;
-    EXPECT_LT(d.fraction_over_32, 0.01) << name;
-    if (HasFailure()) {
-      const fs::path actual = fs::temp_directory_path() / ("actual-" + name);
-      render::WritePng(image, actual.string());
-      ADD_FAILURE() << "the snapshot is in " << actual;
-    }
+    testing::ExpectMatchesGolden(image, name);
   }
 
   Renderer* renderer_ = nullptr;

@@ -37,11 +37,17 @@ inline constexpr Color kMapFailed = {214 / 255.0F, 39 / 255.0F, 40 / 255.0F, 120
 inline constexpr Color kMapStopped = {130 / 255.0F, 130 / 255.0F, 130 / 255.0F, 110 / 255.0F};
 inline constexpr Color kMapNoPath = {60 / 255.0F, 40 / 255.0F, 110 / 255.0F, 120 / 255.0F};
 
+// A switching ring's radius in trajectory widths (issue 19's legs).
+inline constexpr double kSwitchRadius = 1.3;
+
 /// `c` as it shows over an opaque `under`, opaque.
 inline Color Over(Color c, Color under) { return WithAlpha(Mix(under, c, c.a), under.a); }
 
 inline Color RunColor(std::size_t index) {
   return kRunColors[index % (sizeof kRunColors / sizeof kRunColors[0])];
 }
+
+/// The dashed outline of run `index`'s leg targets: its colour, darker.
+inline Color LegTargetColor(std::size_t index) { return Mix(RunColor(index), kInk, 0.35F); }
 
 }  // namespace funnelras::render::internal

@@ -15,7 +15,7 @@ namespace {
 using Eigen::Vector3d;
 
 struct LegendEntry {
-  enum Kind { kRun, kSwatch, kTitle, kNote } kind;
+  enum Kind { kRun, kSwatch, kTitle, kNote, kLegTarget, kSwitch } kind;
   RichText text;
   Color color;
   std::size_t run = 0;
@@ -68,6 +68,14 @@ std::vector<LegendEntry> LegendEntries(const Scenario& scenario, const Synthesis
                      Math("ρ_∞ = " + Number(funnel.rho_inf) + ", l = " + Number(funnel.decay)),
                      kInk});
   entries.push_back({LegendEntry::kSwatch, Plain("target"), kTarget});
+  // A guided run's legs (issue 19): their targets' dashed outlines and the rings where they
+  // switch, in the first such run's colours.
+  const auto guided = std::find_if(runs.begin(), runs.end(),
+                                   [&](std::size_t k) { return !result.runs[k].legs.empty(); });
+  if (guided != runs.end()) {
+    entries.push_back({LegendEntry::kLegTarget, Plain("leg targets"), LegTargetColor(*guided)});
+    entries.push_back({LegendEntry::kSwitch, Plain("leg switches"), RunColor(*guided)});
+  }
   if (!scenario.obstacles.empty()) {
     entries.push_back({LegendEntry::kSwatch, Plain("obstacle"), kObstacle});
   }
@@ -142,6 +150,22 @@ void DrawLegend(const Scenario& scenario, const SynthesisResult& result,
       case LegendEntry::kSwatch:
         pen.Rect(&geometry->overlay, x0, cy - 0.45 * pen.TextHeight(), x0 + swatch,
                  cy + 0.45 * pen.TextHeight(), entry.color);
+        break;
+      case LegendEntry::kLegTarget: {
+        const double h = 0.45 * pen.TextHeight();
+        const std::vector<Vector3d> box = {{x0, cy - h, 0}, {x0 + swatch, cy - h, 0},
+                                           {x0 + swatch, cy + h, 0}, {x0, cy + h, 0},
+                                           {x0, cy - h, 0}};
+        for (const auto& dash : Pen::Dashes(box, 2.5 * sizes.line, 1.8 * sizes.line)) {
+          pen.Ribbon(&geometry->overlay, dash, sizes.thin, entry.color, 0);
+        }
+        break;
+      }
+      case LegendEntry::kSwitch:
+        pen.Ribbon(&geometry->overlay, {{x0, cy, 0}, {x0 + swatch, cy, 0}}, sizes.line,
+                   entry.color, 0);
+        pen.FlatRing(&geometry->overlay, x0 + 0.5 * swatch, cy, kSwitchRadius * sizes.line,
+                     entry.color);
         break;
     }
     pen.Text(&geometry->text, text_x, y, entry.text, kInk);

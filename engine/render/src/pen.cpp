@@ -165,6 +165,10 @@ void Pen::FlatMarker(std::vector<Vertex>* out, double x, double y, std::size_t s
   ScreenMarker(out, Vector3d(x, y, 0), shape, radius, fill, kInk, 0);
 }
 
+void Pen::FlatRing(std::vector<Vertex>* out, double x, double y, double radius, Color rim) const {
+  ScreenMarker(out, Vector3d(x, y, 0), 0, radius, kWhite, rim, 0);
+}
+
 void Pen::ScreenMarker(std::vector<Vertex>* out, const Vector3d& s, std::size_t shape,
                        double radius, Color fill, Color rim, double depth_bias) const {
   const std::vector<Vector2d> outline = MarkerOutline(shape);

@@ -72,6 +72,8 @@ class Pen {
   /// The same shapes flat at a pixel position, rimmed in ink.
   void FlatMarker(std::vector<Vertex>* out, double x, double y, std::size_t shape, double radius,
                   Color fill) const;
+  /// A white disc rimmed in `rim` at a pixel position (a switching ring, as Marker draws it).
+  void FlatRing(std::vector<Vertex>* out, double x, double y, double radius, Color rim) const;
   /// A cross of two strokes at a pixel position, haloed in white.
   void Cross(std::vector<Vertex>* out, double x, double y, double size, double width,
              Color c) const;

@@ -169,10 +169,11 @@ class World {
     return std::clamp(v, frame_.lo_j - pad, frame_.hi_j + pad);
   }
 
-  // The funnel γ of one run: the box [γ_L, γ_U] of the two drawn components over time.
-  void Tube(const Trajectory& tr, std::size_t k) {
-    const std::size_t n = std::min({tr.t.size(), tr.lower.size(), tr.upper.size()});
-    if (n < 2) return;
+  // The funnel γ of one run over its samples [first, end): the box [γ_L, γ_U] of the two drawn
+  // components over time.
+  void Tube(const Trajectory& tr, std::size_t k, std::size_t first, std::size_t end) {
+    const std::size_t n = std::min({tr.t.size(), tr.lower.size(), tr.upper.size(), end});
+    if (n < first + 2) return;
     const auto ci = static_cast<Eigen::Index>(frame_.ci);
     const auto cj = static_cast<Eigen::Index>(frame_.cj);
     auto usable = [&](std::size_t s) {
@@ -185,7 +186,7 @@ class World {
     const double bound_step = 0.01 * frame_.scale;
     const double time_step = frame_.t_top / 50.0;
     std::vector<std::size_t> samples;
-    for (std::size_t s = 0; s < n; ++s) {
+    for (std::size_t s = first; s < n; ++s) {
       if (!usable(s)) continue;
       if (!samples.empty() && s + 1 < n) {
         const std::size_t last = samples.back();
@@ -232,7 +233,9 @@ class World {
     }
     // Cross-sections at the time ticks show how the funnel closes and where it bends.
     std::size_t q = 0;
-    for (double t = frame_.t_step; t < tr.t[samples.back()]; t += frame_.t_step) {
+    const double t_first =
+        std::max(frame_.t_step, std::ceil(tr.t[samples.front()] / frame_.t_step) * frame_.t_step);
+    for (double t = t_first; t < tr.t[samples.back()]; t += frame_.t_step) {
       while (q + 1 < samples.size() && tr.t[samples[q + 1]] < t) ++q;
       const auto section = corners(samples[q]);
       pen_.Ribbon(&geometry_.screen_translucent,
@@ -244,6 +247,57 @@ class World {
         &geometry_.screen_translucent,
         pen_.ScreenPolyline({previous[0], previous[1], previous[2], previous[3], previous[0]}),
         sizes_.thin, edge, kBias);
+  }
+
+  // A guided run's funnel a leg, each over its own samples: the switching state is written
+  // twice with the two legs' funnels, and one tube through both would stretch a skin across the
+  // jump. Any other run's funnel is one tube.
+  void Tubes(const RunResult& run, std::size_t k) {
+    if (run.legs.empty()) {
+      Tube(run.trajectory, k, 0, run.trajectory.t.size());
+      return;
+    }
+    for (const Leg& leg : run.legs) Tube(run.trajectory, k, leg.first_sample, leg.last_sample + 1);
+  }
+
+  // Each leg's target as a dashed box outline over the leg's time span [t_begin, t_switch]
+  // (the studio's dashed box), and a ring at the state where the run switches to the next leg.
+  void Legs(const RunResult& run, std::size_t k, int state_i, int state_j) {
+    const Color color = RunColor(k);
+    const Color outline = LegTargetColor(k);
+    const auto ci = static_cast<Eigen::Index>(frame_.ci);
+    const auto cj = static_cast<Eigen::Index>(frame_.cj);
+    const auto time = [&](double t) { return std::clamp(t, 0.0, frame_.t_top); };
+    for (const Leg& leg : run.legs) {
+      const Box& b = leg.target;
+      if (b.dimension() <= std::max(ci, cj)) continue;
+      const double li = ClampI(b.lower[ci]), ui = ClampI(b.upper[ci]);
+      const double lj = ClampJ(b.lower[cj]), uj = ClampJ(b.upper[cj]);
+      const double t0 = time(leg.t_begin), t1 = time(leg.t_switch);
+      std::vector<std::vector<Vector3d>> edges;
+      for (double t : {t0, t1}) {
+        edges.push_back({W(li, lj, t), W(ui, lj, t), W(ui, uj, t), W(li, uj, t), W(li, lj, t)});
+      }
+      for (auto [a, c] :
+           {std::pair{li, lj}, std::pair{ui, lj}, std::pair{ui, uj}, std::pair{li, uj}}) {
+        edges.push_back({W(a, c, t0), W(a, c, t1)});
+      }
+      for (const auto& edge : edges) {
+        for (const auto& dash :
+             Pen::Dashes(pen_.ScreenPolyline(edge), 2.5 * sizes_.line, 1.8 * sizes_.line)) {
+          pen_.Ribbon(&geometry_.screen_opaque, dash, sizes_.thin, outline, kBias);
+        }
+      }
+    }
+    const auto& tr = run.trajectory;
+    const auto xi = static_cast<Eigen::Index>(state_i);
+    const auto xj = static_cast<Eigen::Index>(state_j);
+    for (std::size_t l = 0; l + 1 < run.legs.size(); ++l) {
+      const std::size_t s = run.legs[l].last_sample;
+      if (s >= tr.x.size() || s >= tr.t.size() || tr.x[s].size() <= std::max(xi, xj)) continue;
+      pen_.Marker(&geometry_.screen_opaque, W(tr.x[s][xi], tr.x[s][xj], time(tr.t[s])), 0,
+                  kSwitchRadius * sizes_.line, kWhite, color, 2.0 * kBias);
+    }
   }
 
   void Path(const RunResult& run, std::size_t k, int state_i, int state_j) {
@@ -299,8 +353,9 @@ void DrawArena(const Scenario& scenario, const Frame& frame, const Pen& pen,
 void DrawRun(const RunResult& run, std::size_t k, int xi, int xj, const Frame& frame,
              const Pen& pen, SceneGeometry* geometry) {
   World world(frame, pen, geometry);
-  world.Tube(run.trajectory, k);
+  world.Tubes(run, k);
   world.Path(run, k, xi, xj);
+  world.Legs(run, k, xi, xj);
 }
 
 }  // namespace funnelras::render::internal

@@ -384,8 +384,12 @@ constexpr const char* kDocument = R"json({
         }
       }
     }
-  },
-  "components": {
+  }
+})json";
+
+// The components (responses and schemas), a text of their own: one literal would pass the
+// 65,536 characters a compiler must accept.
+constexpr const char* kComponents = R"json({
     "responses": {
       "Problem": {
         "description": "An error (RFC 9457). 400 malformed JSON; 404 no such route, example or job; 405 wrong method (with an Allow header); 411 a chunked body (send Content-Length); 413 body over --max-body; 415 not application/json; 431 more than 100 header fields; 400 a bad query parameter (invalid-parameter, naming it); 409 a job not finished, or failed; 422 invalid scenario or options, or a bound exceeded; 500 internal error; 501 not in this build; 503 no off-screen GL context on this server, every CPU slot busy, or the job queue full.",
@@ -985,7 +989,6 @@ constexpr const char* kDocument = R"json({
         }
       }
     }
-  }
 })json";
 
 // One schema per model kind, from the engine's catalogue: kind, its dimension when it takes
@@ -1018,6 +1021,7 @@ Json ModelSchema() {
 
 nlohmann::json BuildOpenApi(const ServerLimits& limits) {
   Json doc = Json::parse(kDocument);
+  doc["components"] = Json::parse(kComponents);
   doc["info"]["version"] = kVersion;
   Json& schemas = doc["components"]["schemas"];
   schemas["Model"] = ModelSchema();

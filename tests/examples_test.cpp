@@ -191,6 +191,49 @@ TEST(Cli, WritesToStandardOutputQuietly) {
   std::remove(out_path.c_str());
 }
 
+// A guided run's controller from a result file: the same header as from the synthesis, and the
+// summary counts the legs and their circumvents (a hand-made chain whose legs have some).
+TEST(Cli, ExportsAGuidedResultsChain) {
+  const std::string dir = ::testing::TempDir() + "funnelras-chain-" + std::to_string(getpid());
+  fs::create_directories(dir);
+  json maze = ParseJson(ReadFile(fs::path(FUNNELRAS_EXAMPLES_DIR).parent_path() / "bench" /
+                                 "maze-15.json"));
+  maze["params"]["algorithm"]["strategy"] = "guided";
+  std::ofstream(dir + "/maze.json") << maze.dump();
+  const std::string scenario = Quote(dir + "/maze.json");
+  ASSERT_EQ(RunCli("synthesize -q " + scenario + " -o " + Quote(dir + "/result.json"), "chain-s").status, 0);
+  const Outcome direct = RunCli("export -q " + scenario + " -o " + Quote(dir + "/direct.h"), "chain-d");
+  ASSERT_EQ(direct.status, 0) << direct.err;
+  const Outcome read = RunCli("export " + scenario + " --result " + Quote(dir + "/result.json") +
+                                  " -o " + Quote(dir + "/read.h"),
+                              "chain-r");
+  ASSERT_EQ(read.status, 0) << read.err;
+  EXPECT_TRUE(ReadFile(dir + "/read.h") == ReadFile(dir + "/direct.h"));
+  EXPECT_NE(read.err.find(" legs, 0 circumvent(s) in all, "), std::string::npos) << read.err;
+
+  std::vector<Box> targets;
+  const Scenario chain = testing::Task1Chain(&targets);
+  const SynthesisResult result = testing::HandChain(chain, targets);
+  ASSERT_EQ(result.runs[0].status, RunStatus::kSuccess) << result.runs[0].reason;
+  std::ofstream(dir + "/chain.json") << ScenarioToJson(chain).dump();
+  std::ofstream(dir + "/chain-result.json") << WriteResultJson(chain, result);
+  const Outcome legs = RunCli("export " + Quote(dir + "/chain.json") + " --result " +
+                                  Quote(dir + "/chain-result.json") + " -o " + Quote(dir + "/chain.h"),
+                              "chain-c");
+  ASSERT_EQ(legs.status, 0) << legs.err;
+  std::string expected = ", 3 legs, ";
+  std::size_t all = 0;
+  std::string each;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::size_t count = result.runs[0].legs[k].circumvents.size();
+    all += count;
+    each += (k == 0 ? " (" : ", ") + std::string("leg ") + std::to_string(k) + ": " + std::to_string(count);
+  }
+  expected += std::to_string(all) + " circumvent(s) in all" + each + "), ";
+  EXPECT_NE(legs.err.find(expected), std::string::npos) << legs.err << "\nexpected " << expected;
+  fs::remove_all(dir);
+}
+
 TEST(Cli, InvalidScenarioNamesTheField) {
   const std::string path = Example("task1-paper-mu").string();
   const Outcome outcome = RunCli("synthesize " + Quote(path), "paper-mu");

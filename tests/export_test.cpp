@@ -28,6 +28,7 @@
 #include "arenas.h"
 #include "funnelras/codec.h"
 #include "funnelras/export.h"
+#include "funnelras/leg_scenario.h"
 #include "funnelras/problem.h"
 #include "funnelras/simulate.h"
 #include "funnelras/synthesize.h"
@@ -882,30 +883,124 @@ std::string ChainLegCase(std::size_t k) {
   return text;
 }
 
-// A guided run (maze-15, 18 legs) is exported as a chain of its legs' funnels. Its C closed
-// loop, through the chain's API, must pass the engine's verifier as the run itself (each leg
-// in its own funnel, reach, stay, clear of the walls) and its input match the engine's at the
-// engine's samples, leg by leg.
-TEST(ExportTest, GuidedRunIsAChainOfLegs) {
-  nlohmann::json spec = codec::ParseJson(
-      Slurp(fs::path(FUNNELRAS_EXAMPLES_DIR).parent_path() / "bench" / "maze-15.json"));
-  spec["params"]["algorithm"]["strategy"] = "guided";
-  auto problem = std::make_shared<Problem>(codec::ProblemFromJson(spec));
-  const SynthesisResult result = Synthesize(*problem);
-  ASSERT_EQ(result.runs.front().status, RunStatus::kSuccess) << result.runs.front().reason;
+// The chain re-simulated by the engine at rtol 1e-10 (Tight), leg by leg, each leg from the
+// tight chain's own switching state; `leg_of` gets each sample's leg.
+Trajectory TightChain(const Problem& problem, const RunResult& run, std::vector<std::size_t>* leg_of) {
+  Trajectory out;
+  Vector x = run.start;
+  for (std::size_t k = 0; k < run.legs.size(); ++k) {
+    const Leg& leg = run.legs[k];
+    const Problem own = Problem::Make(
+        LegScenario(problem.scenario(), leg.state_space, leg.target, leg.rho_inf, x));
+    RunResult part;
+    part.start = x;
+    part.circumvents = leg.circumvents;
+    part.trajectory.t = {leg.t_switch - leg.t_begin};
+    const Trajectory tight = Tight(own, part);
+    for (std::size_t s = 0; s < tight.size(); ++s) {
+      out.t.push_back(tight.t[s] + leg.t_begin);
+      out.x.push_back(tight.x[s]);
+      out.u.push_back(tight.u[s]);
+      out.alpha.push_back(tight.alpha[s]);
+      leg_of->push_back(k);
+    }
+    x = tight.x.back();
+  }
+  return out;
+}
+
+// One row of kChainMain's output: the chain's answer, x, then the sample's own leg's answer.
+struct ChainRow {
+  double status, leg_at, leg_state;
+  const double *u, *x;
+  double own_status;
+  const double *own_u, *alpha, *lower, *upper, *xdot;
+};
+
+// kChainMain (built in `dir`) through `times`, each with its own leg, from x0: the rows, and
+// the count of refused steps last. @pre alpha_sizes[k] is leg k's α count.
+std::vector<ChainRow> DriveChain(const fs::path& dir, const std::vector<double>& times,
+                                 const std::vector<std::size_t>& leg_of, const Vector& x0,
+                                 const std::vector<std::size_t>& alpha_sizes,
+                                 const ControlAffineModel& model, std::vector<double>* out,
+                                 double* refused) {
+  {
+    std::ofstream in(dir / "in.bin", std::ios::binary | std::ios::trunc);
+    const double count = static_cast<double>(times.size());
+    PutDoubles(in, &count, 1);
+    for (std::size_t s = 0; s < times.size(); ++s) {
+      const double leg = static_cast<double>(leg_of[s]);
+      PutDoubles(in, &times[s], 1);
+      PutDoubles(in, &leg, 1);
+    }
+    PutDoubles(in, x0.data(), static_cast<std::size_t>(x0.size()));
+  }
+  char step[32];
+  std::snprintf(step, sizeof step, "%.17g", kLoopStep);
+  const std::string command = (dir / "driver").string() + " " + (dir / "in.bin").string() + " " +
+                              (dir / "out.bin").string() + " " + step;
+  EXPECT_EQ(Shell(command, dir / "run.log"), 0) << command;
+  *out = ReadDoubles(dir / "out.bin");
+  const auto n = static_cast<std::size_t>(model.state_size());
+  const auto m = static_cast<std::size_t>(model.input_size());
+  const auto nc = static_cast<std::size_t>(model.constrained_size());
+  std::vector<ChainRow> rows;
+  std::size_t at = 0;
+  for (std::size_t s = 0; s < times.size(); ++s) {
+    const std::size_t per_row = 4 + 2 * m + 2 * n + alpha_sizes[leg_of[s]] + 2 * nc;
+    if (at + per_row > out->size()) break;
+    const double* row = &(*out)[at];
+    ChainRow r;
+    r.status = row[0];
+    r.u = row + 1;
+    r.leg_at = row[1 + m];
+    r.leg_state = row[2 + m];
+    r.x = row + 3 + m;
+    r.own_status = r.x[n];
+    r.own_u = r.x + n + 1;
+    r.alpha = r.own_u + m;
+    r.lower = r.alpha + alpha_sizes[leg_of[s]];
+    r.upper = r.lower + nc;
+    r.xdot = r.upper + nc;
+    rows.push_back(r);
+    at += per_row;
+  }
+  EXPECT_EQ(rows.size(), times.size()) << "the driver's output is short";
+  EXPECT_EQ(at + 1, out->size());
+  *refused = out->empty() ? -1.0 : out->back();
+  return rows;
+}
+
+// max |a − b| / max(1, ‖b‖∞) over the components of b.
+double RelativeGap(const double* a, const Vector& b) {
+  const double scale = std::max(1.0, b.cwiseAbs().maxCoeff());
+  double gap = 0.0;
+  for (Eigen::Index i = 0; i < b.size(); ++i) gap = std::max(gap, std::abs(a[i] - b[i]) / scale);
+  return gap;
+}
+
+// A chained run is exported as a chain of its legs' funnels. Its C closed loop, through the
+// chain's API (RK4, step <= kLoopStep), must pass the engine's verifier as the run itself (each
+// leg in its own funnel, reach, stay, clear of the walls) and stay near the run's x (the run is
+// integrated at rtol 1e-6); against the same chain re-simulated by the engine at rtol 1e-10, x,
+// u and each leg's α (from 0 at its own start: the hand-over) must agree as closely as a
+// one-funnel export's do (DoubleMatchesTheEngine's bounds). The chain's u is its leg's own,
+// bit for bit, away from the switches.
+void CloseTheChainInC(const std::shared_ptr<Problem>& problem, const SynthesisResult& result,
+                      const std::string& name) {
   const RunResult& run = result.runs.front();
   ASSERT_GE(run.legs.size(), 2u);
   exporter::ExportOptions options;
   options.prefix = "g_";
   const std::string header = exporter::ExportC(*problem, exporter::ChooseRun(result, 0), options);
 
-  const fs::path dir = WorkDir() / "guided";
+  const fs::path dir = WorkDir() / name;
   fs::create_directories(dir);
   Spit(dir / "g_controller.h", header);
   std::string main_code = kChainMain, cases;
   for (std::size_t k = 0; k < run.legs.size(); ++k) cases += ChainLegCase(k);
   main_code.replace(main_code.find("@LEGS@"), 6, cases);
-  const Case c{"maze-15 guided", "g_", problem, run, {}};
+  const Case c{name, "g_", problem, run, {}};
   Spit(dir / "driver.c", std::string(kDriverHead) + "#include \"g_controller.h\"\n" + Plant(c) +
                              main_code);
   const std::string build = std::string(FUNNELRAS_GCC) +
@@ -914,99 +1009,211 @@ TEST(ExportTest, GuidedRunIsAChainOfLegs) {
                             " -lm";
   ASSERT_EQ(Shell(build, dir / "gcc.log"), 0) << build << "\n" << Slurp(dir / "gcc.log");
 
+  const ControlAffineModel& model = problem->model();
+  const auto n = static_cast<Eigen::Index>(model.state_size());
+  const auto m = static_cast<Eigen::Index>(model.input_size());
+  const auto nc = static_cast<Eigen::Index>(model.constrained_size());
   const Trajectory& tr = run.trajectory;
-  std::vector<std::size_t> leg_of(tr.size(), 0);
+  std::vector<std::size_t> leg_of(tr.size(), 0), alpha_sizes;
   for (std::size_t k = 0; k < run.legs.size(); ++k) {
     for (std::size_t s = run.legs[k].first_sample; s <= run.legs[k].last_sample; ++s) leg_of[s] = k;
+    alpha_sizes.push_back(static_cast<std::size_t>(tr.alpha[run.legs[k].first_sample].size()));
   }
-  {
-    std::ofstream in(dir / "in.bin", std::ios::binary | std::ios::trunc);
-    const double count = static_cast<double>(tr.size());
-    PutDoubles(in, &count, 1);
-    for (std::size_t s = 0; s < tr.size(); ++s) {
-      const double leg = static_cast<double>(leg_of[s]);
-      PutDoubles(in, &tr.t[s], 1);
-      PutDoubles(in, &leg, 1);
-    }
-    PutDoubles(in, run.start.data(), static_cast<std::size_t>(run.start.size()));
-  }
-  char step[32];
-  std::snprintf(step, sizeof step, "%.17g", kLoopStep);
-  const std::string command = (dir / "driver").string() + " " + (dir / "in.bin").string() + " " +
-                              (dir / "out.bin").string() + " " + step;
-  ASSERT_EQ(Shell(command, dir / "run.log"), 0) << command;
-  const std::vector<double> out = ReadDoubles(dir / "out.bin");
+  std::vector<double> out;
+  double refused = 0.0;
+  const std::vector<ChainRow> rows =
+      DriveChain(dir, tr.t, leg_of, run.start, alpha_sizes, model, &out, &refused);
+  ASSERT_EQ(rows.size(), tr.size());
+  EXPECT_EQ(refused, 0.0) << "refused or stalled steps in the closed loop";
 
-  const ControlAffineModel& model = problem->model();
-  const auto n = static_cast<std::size_t>(model.state_size());
-  const auto m = static_cast<std::size_t>(model.input_size());
-  const auto nc = static_cast<std::size_t>(model.constrained_size());
   Trajectory loop;
-  std::vector<double> worst(run.legs.size(), 0.0), worst_own(run.legs.size(), 0.0);
-  double worst_x = 0.0;
-  std::size_t at = 0;
+  double worst_x = 0.0, worst_alpha = 0.0;
   for (std::size_t s = 0; s < tr.size(); ++s) {
+    const ChainRow& r = rows[s];
     const std::size_t k = leg_of[s];
-    const auto na = static_cast<std::size_t>(tr.alpha[s].size());
-    const std::size_t per_row = 4 + 2 * m + 2 * n + na + 2 * nc;
-    ASSERT_LE(at + per_row, out.size()) << "sample " << s;
-    const double* row = &out[at];
-    const double* u = row + 1;
-    const double* x = u + m + 2;
-    const double* own = x + n;
-    const double* alpha = own + 1 + m;
-    const double* lo = alpha + na;
-    const double* hi = lo + nc;
-    const double* xdot = hi + nc;
-    at += per_row;
+    const auto na = static_cast<Eigen::Index>(alpha_sizes[k]);
     const bool last_of_leg = s == run.legs[k].last_sample && k + 1 < run.legs.size();
     // The chain answers for the leg whose [t_begin, t_switch) holds t: at a switch, the next.
     const std::size_t chain_leg = last_of_leg ? k + 1 : k;
-    EXPECT_EQ(row[0], 0.0) << "sample " << s;
-    EXPECT_EQ(own[0], 0.0) << "sample " << s;
-    EXPECT_EQ(row[1 + m], static_cast<double>(chain_leg)) << "leg_at, sample " << s;
+    EXPECT_EQ(r.status, 0.0) << "sample " << s;
+    EXPECT_EQ(r.own_status, 0.0) << "sample " << s;
+    EXPECT_EQ(r.leg_at, static_cast<double>(chain_leg)) << "leg_at, sample " << s;
     // leg(state) is the leg step() reached: at a switch, when the driver's sum of steps lands
     // an ulp short of t_switch, the next step() enters the next leg.
     const bool at_switch = last_of_leg || (k > 0 && s == run.legs[k].first_sample);
-    if (!(at_switch && row[2 + m] + 1.0 == static_cast<double>(chain_leg))) {
-      EXPECT_EQ(row[2 + m], static_cast<double>(chain_leg)) << "leg(state), sample " << s;
+    if (!(at_switch && r.leg_state + 1.0 == static_cast<double>(chain_leg))) {
+      EXPECT_EQ(r.leg_state, static_cast<double>(chain_leg)) << "leg(state), sample " << s;
     }
-    double scale = 1.0, du = 0.0, du_own = 0.0;
-    for (std::size_t i = 0; i < m; ++i) scale = std::max(scale, std::abs(tr.u[s][static_cast<Eigen::Index>(i)]));
-    for (std::size_t i = 0; i < m; ++i) {
-      const double engine = tr.u[s][static_cast<Eigen::Index>(i)];
-      du = std::max(du, std::abs(u[i] - engine) / scale);
-      du_own = std::max(du_own, std::abs(own[1 + i] - engine) / scale);
+    if (!last_of_leg) {
+      for (Eigen::Index i = 0; i < m; ++i) EXPECT_EQ(r.u[i], r.own_u[i]) << "sample " << s;
     }
-    if (!last_of_leg) worst[k] = std::max(worst[k], du);
-    worst_own[k] = std::max(worst_own[k], du_own);
-    for (std::size_t i = 0; i < n; ++i) {
-      worst_x = std::max(worst_x, std::abs(x[i] - tr.x[s][static_cast<Eigen::Index>(i)]));
+    worst_x = std::max(worst_x, (Eigen::Map<const Vector>(r.x, n) - tr.x[s]).cwiseAbs().maxCoeff());
+    if (na > 0) {
+      worst_alpha = std::max(
+          worst_alpha, (Eigen::Map<const Vector>(r.alpha, na) - tr.alpha[s]).cwiseAbs().maxCoeff());
     }
     loop.t.push_back(tr.t[s]);
-    loop.x.push_back(Eigen::Map<const Vector>(x, static_cast<Eigen::Index>(n)));
-    loop.u.push_back(Eigen::Map<const Vector>(own + 1, static_cast<Eigen::Index>(m)));
-    loop.alpha.push_back(Eigen::Map<const Vector>(alpha, static_cast<Eigen::Index>(na)));
-    loop.lower.push_back(Eigen::Map<const Vector>(lo, static_cast<Eigen::Index>(nc)));
-    loop.upper.push_back(Eigen::Map<const Vector>(hi, static_cast<Eigen::Index>(nc)));
-    loop.xdot.push_back(Eigen::Map<const Vector>(xdot, static_cast<Eigen::Index>(n)));
+    loop.x.push_back(Eigen::Map<const Vector>(r.x, n));
+    loop.u.push_back(Eigen::Map<const Vector>(r.own_u, m));
+    loop.alpha.push_back(Eigen::Map<const Vector>(r.alpha, na));
+    loop.lower.push_back(Eigen::Map<const Vector>(r.lower, nc));
+    loop.upper.push_back(Eigen::Map<const Vector>(r.upper, nc));
+    loop.xdot.push_back(Eigen::Map<const Vector>(r.xdot, n));
   }
-  ASSERT_EQ(at + 1, out.size());
-  EXPECT_EQ(out.back(), 0.0) << "refused or stalled steps in the closed loop";
-  for (std::size_t k = 0; k < run.legs.size(); ++k) {
-    std::printf("guided leg %zu: max |du|/max(1,|u|) chain %.3g, leg's own %.3g\n", k, worst[k],
-                worst_own[k]);
-    EXPECT_LE(worst[k], 1e-3) << "leg " << k;
-    EXPECT_LE(worst_own[k], 1e-3) << "leg " << k;
-  }
-  std::printf("guided: %zu legs, max |dx| of the C loop from the run %.3g\n", run.legs.size(),
-              worst_x);
   EXPECT_LE(worst_x, 1e-3);
-  EXPECT_TRUE(problem->scenario().target.box.Contains(loop.x.back().head(static_cast<Eigen::Index>(nc))));
+  EXPECT_LE(worst_alpha, 1e-6);
+  EXPECT_TRUE(problem->scenario().target.box.Contains(loop.x.back().head(nc)));
   RunResult c_run = run;
   c_run.trajectory = loop;
   const Verification v = Verify(*problem, c_run);
   EXPECT_TRUE(v.ok()) << (v.violations.empty() ? "" : v.violations.front());
+
+  // Against the tight chain, at its own samples.
+  std::vector<std::size_t> tight_leg;
+  const Trajectory tight = TightChain(*problem, run, &tight_leg);
+  const std::vector<ChainRow> close =
+      DriveChain(dir, tight.t, tight_leg, run.start, alpha_sizes, model, &out, &refused);
+  ASSERT_EQ(close.size(), tight.size());
+  EXPECT_EQ(refused, 0.0) << "refused or stalled steps in the closed loop";
+  std::vector<double> x_tight(run.legs.size(), 0.0), u_tight(run.legs.size(), 0.0),
+      alpha_tight(run.legs.size(), 0.0);
+  for (std::size_t s = 0; s < tight.size(); ++s) {
+    const std::size_t k = tight_leg[s];
+    const ChainRow& r = close[s];
+    x_tight[k] = std::max(x_tight[k], (Eigen::Map<const Vector>(r.x, n) - tight.x[s]).cwiseAbs().maxCoeff());
+    u_tight[k] = std::max(u_tight[k], RelativeGap(r.own_u, tight.u[s]));
+    if (alpha_sizes[k] > 0) {
+      alpha_tight[k] = std::max(alpha_tight[k], RelativeGap(r.alpha, tight.alpha[s]));
+    }
+  }
+  std::size_t circumvents = 0;
+  for (std::size_t k = 0; k < run.legs.size(); ++k) {
+    circumvents += run.legs[k].circumvents.size();
+    std::printf("%s leg %zu: %zu circumvent(s), %zu α; against the engine at rtol 1e-10: max |dx| "
+                "%.3g, max |du|/max(1,|u|) %.3g, max |dα|/max(1,|α|) %.3g\n",
+                name.c_str(), k, run.legs[k].circumvents.size(), alpha_sizes[k], x_tight[k],
+                u_tight[k], alpha_tight[k]);
+    EXPECT_LE(x_tight[k], 1e-6) << "leg " << k;
+    EXPECT_LE(u_tight[k], 1e-4) << "leg " << k;
+    EXPECT_LE(alpha_tight[k], 1e-6) << "leg " << k;
+  }
+  std::printf("%s: %zu legs, %zu circumvent(s); the C loop from the run: max |dx| %.3g, max |dα| "
+              "%.3g\n",
+              name.c_str(), run.legs.size(), circumvents, worst_x, worst_alpha);
+}
+
+std::shared_ptr<Problem> GuidedMaze15() {
+  nlohmann::json spec = codec::ParseJson(
+      Slurp(fs::path(FUNNELRAS_EXAMPLES_DIR).parent_path() / "bench" / "maze-15.json"));
+  spec["params"]["algorithm"]["strategy"] = "guided";
+  return std::make_shared<Problem>(codec::ProblemFromJson(spec));
+}
+
+// bench/maze-15 guided: 18 legs, none with a circumvent (the guide's boxes are free).
+TEST(ExportTest, GuidedRunIsAChainOfLegs) {
+  const auto problem = GuidedMaze15();
+  const SynthesisResult result = Synthesize(*problem);
+  ASSERT_EQ(result.runs.front().status, RunStatus::kSuccess) << result.runs.front().reason;
+  CloseTheChainInC(problem, result, "guided");
+}
+
+// Task 1 crossed by a chain of three legs built by hand, each needing circumvents, so each
+// leg's α rises from 0 at its own start while the leg before it had its own.
+TEST(ExportTest, ChainWithCircumventsHandsAlphaOver) {
+  std::vector<Box> targets;
+  const auto problem = std::make_shared<Problem>(Problem::Make(testing::Task1Chain(&targets)));
+  const SynthesisResult result = testing::HandChain(problem->scenario(), targets);
+  const RunResult& run = result.runs.front();
+  ASSERT_EQ(run.status, RunStatus::kSuccess) << run.reason;
+  for (std::size_t k = 0; k < run.legs.size(); ++k) {
+    EXPECT_FALSE(run.legs[k].circumvents.empty()) << "leg " << k << " needs none: move its target";
+  }
+  CloseTheChainInC(problem, result, "chain");
+}
+
+}  // namespace
+}  // namespace funnelras
+
+namespace funnelras {
+namespace {
+
+// The pointers of a refusal, in order.
+std::vector<std::string> Pointers(const ScenarioError& e) {
+  std::vector<std::string> out;
+  for (const FieldError& error : e.errors()) out.push_back(error.pointer);
+  return out;
+}
+
+// What ChooseRun refuses in `document`, or nothing when it reads it.
+std::vector<std::string> Refused(const nlohmann::json& document, const Problem& problem) {
+  try {
+    exporter::ChooseRun(document, problem, 0, "/result");
+  } catch (const ScenarioError& e) {
+    return Pointers(e);
+  }
+  return {};
+}
+
+// A guided run read back from a result document (--result, "result" in a request): each leg's
+// X, target, ρ∞, start and circumvents keep every digit there, so the chain's header is the one
+// exported from the synthesis itself, with the trajectory thinned to a few samples or not.
+TEST(ExportTest, GuidedRunFromAResultDocumentIsTheSameHeader) {
+  std::vector<Box> targets;
+  const Problem chain = Problem::Make(testing::Task1Chain(&targets));
+  const auto maze = GuidedMaze15();
+  const std::vector<std::pair<const Problem*, SynthesisResult>> cases = {
+      {maze.get(), Synthesize(*maze)}, {&chain, testing::HandChain(chain.scenario(), targets)}};
+  for (const auto& [problem, result] : cases) {
+    SCOPED_TRACE(problem->scenario().name);
+    ASSERT_EQ(result.runs[0].status, RunStatus::kSuccess) << result.runs[0].reason;
+    exporter::ExportOptions options;
+    options.prefix = "chain_";
+    const std::string expected = exporter::ExportC(*problem, exporter::ChooseRun(result, 0), options);
+    codec::ResultJsonOptions few;
+    few.max_samples = 3;
+    for (const nlohmann::json& document :
+         {codec::ResultToJson(problem->scenario(), result),
+          nlohmann::json::parse(codec::WriteResultJson(problem->scenario(), result, few))}) {
+      const exporter::ExportRun read = exporter::ChooseRun(document, *problem, 0);
+      ASSERT_EQ(read.legs.size(), result.runs[0].legs.size());
+      EXPECT_TRUE(exporter::ExportC(*problem, read, options) == expected);
+    }
+  }
+
+  // Damaged legs: each problem named by its JSON pointer, the first leg's problem by its own.
+  const SynthesisResult& result = cases[1].second;
+  const nlohmann::json good = codec::ResultToJson(chain.scenario(), result);
+  ASSERT_TRUE(Refused(good, chain).empty());
+  const std::string legs = "/result/runs/0/legs";
+  struct Damage {
+    std::string path;  // under the run's legs
+    nlohmann::json value;
+    std::string pointer;  // expected, under legs
+  };
+  const std::vector<Damage> damages = {
+      {"/2/t_switch", "soon", "/2/t_switch"},
+      {"/1/t_begin", 1.0, "/1/t_begin"},
+      {"/0/rho_inf", -0.05, "/0/rho_inf"},
+      {"/1/start", nlohmann::json::array({1.0, 2.0}), "/1/start"},
+      {"/0/start/1", nullptr, "/0/start/1"},
+      {"/1/circumvents/0/side", "left", "/1/circumvents/0/side"},
+      {"/0/target/lower/0", 4.5, "/0/target"},      // empty: the leg's own problem says so
+      {"/1/state_space/upper/0", -1.0, "/1/state_space"},  // empty
+      {"/2/target", good["runs"][0]["legs"][1]["target"], "/2/target"},  // not in T
+      {"/1", 7, "/1"},
+  };
+  for (const Damage& d : damages) {
+    SCOPED_TRACE(d.path);
+    nlohmann::json broken = good;
+    broken["runs"][0]["legs"][nlohmann::json::json_pointer(d.path)] = d.value;
+    const std::vector<std::string> pointers = Refused(broken, chain);
+    ASSERT_FALSE(pointers.empty()) << "read as exportable";
+    EXPECT_EQ(pointers.front().rfind(legs + d.pointer, 0), 0u)
+        << pointers.front() << " (of " << pointers.size() << ")";
+  }
+  nlohmann::json none = good;
+  none["runs"][0]["legs"] = nlohmann::json::array();
+  EXPECT_EQ(Refused(none, chain), std::vector<std::string>{legs});
 }
 
 }  // namespace

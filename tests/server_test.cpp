@@ -660,6 +660,37 @@ TEST_F(ServerTest, ExportRefusalsAre422NamingTheField) {
   ExpectProblem(PostJson("/api/v1/export", scenario.dump(), "text/plain"), 415);
 }
 
+// A guided run's result posted back: the chain of its legs exported as from the synthesis; a
+// damaged leg is a 422 naming its field.
+TEST_F(ServerTest, ExportReadsAGuidedResultsLegs) {
+  Json scenario = Json::parse(
+      ReadText(fs::path(FUNNELRAS_EXAMPLES_DIR).parent_path() / "bench" / "maze-15.json"));
+  scenario["params"]["algorithm"]["strategy"] = "guided";
+  const Problem problem = codec::ProblemFromJson(scenario);
+  const SynthesisResult synthesis = funnelras::Synthesize(problem);
+  ASSERT_EQ(synthesis.runs[0].status, RunStatus::kSuccess) << synthesis.runs[0].reason;
+  codec::ResultJsonOptions small;
+  small.max_samples = 3;
+  Json document = codec::ResultToJson(problem.scenario(), synthesis, small);
+  ASSERT_GT(document["runs"][0]["legs"].size(), 3u);
+  const auto answer =
+      PostJson("/api/v1/export", Json{{"scenario", scenario}, {"result", document}}.dump());
+  ASSERT_TRUE(answer);
+  ASSERT_EQ(answer->status, 200) << answer->body.substr(0, 400);
+  exporter::ExportOptions options;
+  options.source = "POST /api/v1/export";
+  EXPECT_TRUE(answer->body ==
+              exporter::ExportC(problem, exporter::ChooseRun(synthesis, std::nullopt), options));
+  document["runs"][0]["legs"][3]["t_switch"] = "later";
+  const Json problem_json = ExpectProblem(
+      PostJson("/api/v1/export", Json{{"scenario", scenario}, {"result", document}}.dump()), 422);
+  EXPECT_TRUE(MessageMentions(problem_json, "/result/runs/0/legs/3/t_switch", "finite number"))
+      << problem_json.dump();
+  const auto health = Get("/api/v1/health");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+}
+
 // The default response cap (--max-response-numbers) is far above what the paper's examples
 // write: their answers are the engine's, unthinned.
 TEST_F(ServerTest, TheExamplesAreUntouchedByTheResponseCap) {

@@ -4,7 +4,9 @@
 
 #include <memory>
 
+#include "funnelras/run_result.h"
 #include "funnelras/scenario.h"
+#include <vector>
 
 namespace funnelras::testing {
 
@@ -19,5 +21,19 @@ Scenario Task1();         // one 1×1 block
 Scenario Task1PaperMu();  // Task 1 with μ = 10 (Erratum 3)
 Scenario Task2();         // a wall hanging from the top face
 Scenario Task3();         // two blocks on the straight path
+
+/// A guided-style run built by hand: leg k from where leg k − 1 switched to `targets[k]` (the
+/// last one the scenario's own target), each in the whole state space with the scenario's ρ∞,
+/// solved by the `search` strategy on its own problem (LegScenario) and chained as the guided
+/// strategy chains them (docs/GUIDED.md). The guide's own legs never need a circumvent (its
+/// boxes are free of the grown obstacles); these do where an obstacle is in a leg's way, so
+/// α's restart at a switch is exercised. The one run (scenario.starts[0]) is a success when
+/// every leg is one and Verify accepts the chain, its metrics Verify's.
+SynthesisResult HandChain(const Scenario& scenario, const std::vector<Box>& targets);
+
+/// Task 1 crossed by HandChain: leg 0 passes under the block to a box right of it, leg 1 comes
+/// back over its top to a box left of it, leg 2 goes to the target; each leg needs Algorithm
+/// 1's circumvents.
+Scenario Task1Chain(std::vector<Box>* targets);
 
 }  // namespace funnelras::testing

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <fstream>
 #include <ostream>
+#include <string>
 #include <system_error>
 
 #include "exit_codes.h"
@@ -15,6 +16,27 @@
 #include "validators.h"
 
 namespace funnelras::cli {
+namespace {
+
+// "2 circumvent(s)", or for a chain of legs the count in all and per leg that has any:
+// "18 legs, 3 circumvent(s) in all (leg 4: 2, leg 9: 1)".
+std::string CircumventCount(const exporter::ExportRun& run) {
+  if (run.legs.empty()) return std::to_string(run.circumvents.size()) + " circumvent(s)";
+  std::size_t all = 0;
+  std::string each;
+  for (std::size_t k = 0; k < run.legs.size(); ++k) {
+    const std::size_t count = run.legs[k].circumvents.size();
+    all += count;
+    if (count > 0) {
+      each += std::string(each.empty() ? " (" : ", ") + "leg " + std::to_string(k) + ": " +
+              std::to_string(count);
+    }
+  }
+  return std::to_string(run.legs.size()) + " legs, " + std::to_string(all) +
+         " circumvent(s) in all" + (each.empty() ? "" : each + ")");
+}
+
+}  // namespace
 
 CLI::App& AddExportCommand(CLI::App& app, ExportArgs* args) {
   CLI::App& command = *app.add_subcommand(
@@ -113,8 +135,8 @@ int RunExport(const ExportArgs& args, std::ostream& out, std::ostream& err) {
     }
   }
   if (!args.quiet) {
-    err << "export: run " << run.index << ", " << run.circumvents.size() << " circumvent(s), "
-        << header.size() << " bytes"
+    err << "export: run " << run.index << ", " << CircumventCount(run) << ", " << header.size()
+        << " bytes"
         << (args.output_path == "-" ? "" : ", written to " + args.output_path) << "\n";
   }
   return kExitOk;

@@ -45,7 +45,7 @@ json EncodeRun(const RunResult& run, const ResultJsonOptions& options,
                    {"upper", EncodeSamples(trajectory.upper, keep, "funnel bound")}};
   out["metrics"] = internal::EncodeMetrics(run.metrics);
   if (run.input_limit) out["input_limit"] = internal::EncodeInputLimit(*run.input_limit);
-  if (!run.legs.empty()) out["legs"] = internal::EncodeLegs(run.legs);
+  if (!run.legs.empty()) out["legs"] = internal::EncodeLegs(run.legs, run.trajectory);
   out["log"] = internal::EncodeLog(run.log, options, publishing);
   return out;
 }

@@ -331,7 +331,7 @@ json EncodeInputLimit(const InputLimitReport& r) {
           {"succeeded", r.succeeded}};
 }
 
-json EncodeLegs(const std::vector<Leg>& legs) {
+json EncodeLegs(const std::vector<Leg>& legs, const Trajectory& trajectory) {
   json out = json::array();
   const auto box = [](const Box& b, const char* what) {
     return json{{"lower", EncodeVector(b.lower, what)}, {"upper", EncodeVector(b.upper, what)}};
@@ -340,6 +340,9 @@ json EncodeLegs(const std::vector<Leg>& legs) {
     out.push_back({{"state_space", box(leg.state_space, "leg state space")},
                    {"target", box(leg.target, "leg target")},
                    {"rho_inf", Finite(leg.rho_inf, "leg rho_inf")},
+                   // Every digit (the samples are rounded and may be thinned away): with the
+                   // rest, what rebuilds the leg's problem exactly (LegScenario).
+                   {"start", EncodeVector(trajectory.x.at(leg.first_sample), "leg start")},
                    {"circumvents", EncodeCircumvents(leg.circumvents)},
                    {"t_begin", Finite(leg.t_begin, "leg t_begin")},
                    {"t_switch", Finite(leg.t_switch, "leg t_switch")}});

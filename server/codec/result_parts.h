@@ -131,8 +131,9 @@ bool WasStopped(const RunResult& run);
 nlohmann::json EncodeCircumvents(const std::vector<Circumvent>& circumvents);
 nlohmann::json EncodeMetrics(const Metrics& metrics);
 nlohmann::json EncodeInputLimit(const InputLimitReport& report);
-/// A `guided` run's legs: each its state space, target, circumvents and switching time.
-nlohmann::json EncodeLegs(const std::vector<Leg>& legs);
+/// A `guided` run's legs: each its state space, target, ρ∞, start state (from `trajectory`, the
+/// run's), circumvents and times.
+nlohmann::json EncodeLegs(const std::vector<Leg>& legs, const Trajectory& trajectory);
 nlohmann::json EncodeLog(const std::vector<IterationRecord>& log, const ResultJsonOptions& options,
                          const Publishing& publishing);
 

@@ -81,7 +81,7 @@ void WriteRun(JsonWriter& w, const RunResult& run, const ResultJsonOptions& opti
   w.Integer(run.iterations);
   if (!run.legs.empty()) {
     w.Key("legs");
-    w.Value(internal::EncodeLegs(run.legs));
+    w.Value(internal::EncodeLegs(run.legs, run.trajectory));
   }
   w.Key("log");
   w.Value(internal::EncodeLog(run.log, options, publishing));

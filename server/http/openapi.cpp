@@ -900,10 +900,11 @@ constexpr const char* kDocument = R"json({
           "log": { "type": "array", "items": { "$ref": "#/components/schemas/IterationRecord" } },
           "legs": {
             "type": "array", "description": "present only for the guided strategy: the legs the run is made of, in order. The trajectory and funnel are the legs' back to back (the switching state appears twice, at the same time, once per leg), and circumvents is empty: each leg holds its own. A leg is the scenario's reach-and-stay problem with its own state space, its own target and the obstacles near it",
-            "items": { "type": "object", "required": ["state_space", "target", "rho_inf", "circumvents", "t_begin", "t_switch"],
+            "items": { "type": "object", "required": ["state_space", "target", "rho_inf", "start", "circumvents", "t_begin", "t_switch"],
                        "properties": { "state_space": { "$ref": "#/components/schemas/Box" },
                                        "target": { "$ref": "#/components/schemas/Box", "description": "a box around the waypoint; for the last leg the scenario's target or a part of it (to reach and stay in a part of T is to reach and stay in T)" },
                                        "rho_inf": { "type": "number", "description": "ρ∞ of the leg's funnel: the scenario's, or half of eqn:perform's bound when that is smaller" },
+                                       "start": { "type": "array", "items": { "type": "number" }, "description": "the full model state at t_begin, every digit (the trajectory's samples are rounded and may be thinned): with the other fields it rebuilds the leg's problem exactly, as the exporter does" },
                                        "circumvents": { "type": "array", "items": { "$ref": "#/components/schemas/Circumvent" }, "description": "the leg's controller, times from the leg's start" },
                                        "t_begin": { "type": "number", "description": "run time at which the leg starts" },
                                        "t_switch": { "type": "number", "description": "run time at which the next leg takes over, inside this leg's target" } } }

@@ -1076,10 +1076,11 @@ void CloseTheChainInC(const std::shared_ptr<Problem>& problem, const SynthesisRe
   ASSERT_EQ(close.size(), tight.size());
   EXPECT_EQ(refused, 0.0) << "refused or stalled steps in the closed loop";
   std::vector<double> x_tight(run.legs.size(), 0.0), u_tight(run.legs.size(), 0.0),
-      alpha_tight(run.legs.size(), 0.0);
+      alpha_tight(run.legs.size(), 0.0), alpha_peak(run.legs.size(), 0.0);
   for (std::size_t s = 0; s < tight.size(); ++s) {
     const std::size_t k = tight_leg[s];
     const ChainRow& r = close[s];
+    if (tight.alpha[s].size() > 0) alpha_peak[k] = std::max(alpha_peak[k], tight.alpha[s].maxCoeff());
     x_tight[k] = std::max(x_tight[k], (Eigen::Map<const Vector>(r.x, n) - tight.x[s]).cwiseAbs().maxCoeff());
     u_tight[k] = std::max(u_tight[k], RelativeGap(r.own_u, tight.u[s]));
     if (alpha_sizes[k] > 0) {
@@ -1089,10 +1090,10 @@ void CloseTheChainInC(const std::shared_ptr<Problem>& problem, const SynthesisRe
   std::size_t circumvents = 0;
   for (std::size_t k = 0; k < run.legs.size(); ++k) {
     circumvents += run.legs[k].circumvents.size();
-    std::printf("%s leg %zu: %zu circumvent(s), %zu α; against the engine at rtol 1e-10: max |dx| "
-                "%.3g, max |du|/max(1,|u|) %.3g, max |dα|/max(1,|α|) %.3g\n",
-                name.c_str(), k, run.legs[k].circumvents.size(), alpha_sizes[k], x_tight[k],
-                u_tight[k], alpha_tight[k]);
+    std::printf("%s leg %zu: %zu circumvent(s), %zu α (peak %.3g); against the engine at rtol "
+                "1e-10: max |dx| %.3g, max |du|/max(1,|u|) %.3g, max |dα|/max(1,|α|) %.3g\n",
+                name.c_str(), k, run.legs[k].circumvents.size(), alpha_sizes[k], alpha_peak[k],
+                x_tight[k], u_tight[k], alpha_tight[k]);
     EXPECT_LE(x_tight[k], 1e-6) << "leg " << k;
     EXPECT_LE(u_tight[k], 1e-4) << "leg " << k;
     EXPECT_LE(alpha_tight[k], 1e-6) << "leg " << k;

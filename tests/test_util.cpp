@@ -133,6 +133,7 @@ Scenario Task1Chain(std::vector<Box>* targets) {
   Scenario s = Task1();
   s.name = "task1-chain";
   s.params.algorithm.strategy = Strategy::kGuided;
+  s.params.circumvent.margin_height = 0.8;
   *targets = {Box{Vec({3.5, 3.0}), Vec({4.0, 3.5})}, Box{Vec({1.2, 3.0}), Vec({1.7, 3.5})},
               s.target.box};
   return s;

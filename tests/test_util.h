@@ -31,9 +31,10 @@ Scenario Task3();         // two blocks on the straight path
 /// every leg is one and Verify accepts the chain, its metrics Verify's.
 SynthesisResult HandChain(const Scenario& scenario, const std::vector<Box>& targets);
 
-/// Task 1 crossed by HandChain: leg 0 passes under the block to a box right of it, leg 1 comes
-/// back over its top to a box left of it, leg 2 goes to the target; each leg needs Algorithm
-/// 1's circumvents.
+/// Task 1 crossed by HandChain: leg 0 from the start to a box right of the block, leg 1 back
+/// to a box left of it, leg 2 to the target; each leg's straight way crosses the block, so each
+/// needs a circumvent, and with margin_height 0.8 the bump reaches past the funnel's far bound
+/// (ψ < 0), so each leg's α rises (to about 0.5) from 0 at its own start.
 Scenario Task1Chain(std::vector<Box>* targets);
 
 }  // namespace funnelras::testing

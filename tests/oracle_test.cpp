@@ -486,6 +486,166 @@ TEST(OracleTest, EverySuccessIsSound) {
       << largest_where;
 }
 
+// --- Guided runs, leg by leg -----------------------------------------------------------------
+
+/// What the oracle makes of a chained run: the legs replayed from the run's leg data alone
+/// (ChainOracle), compared with the engine's samples leg by leg, and what is wrong with the
+/// run as a success (empty when it is sound).
+struct ChainReplay {
+  double worst = 0.0;  // largest |x_oracle − x_engine|∞ at the engine's samples
+  double worst_at = 0.0;
+  double min_clearance = std::numeric_limits<double>::infinity();  // to the engine's end
+  std::string closest;
+  long steps = 0;
+  std::vector<std::string> problems;
+};
+ChainReplay ReplayChain(const Scenario& s, const RunResult& run) {
+  ChainReplay r;
+  std::vector<oracle::OracleLeg> data;
+  for (const Leg& leg : run.legs) {
+    data.push_back({leg.state_space, leg.target, leg.rho_inf, leg.circumvents, leg.t_begin,
+                    leg.t_switch});
+  }
+  oracle::ChainOracle chain(s, data);
+  const double until = run.legs.back().t_switch + s.params.algorithm.horizon;
+  if (!chain.Integrate(run.start, until)) {
+    r.problems.push_back("the oracle cannot replay it: " + chain.failure());
+    return r;
+  }
+  const Trajectory& tr = run.trajectory;
+  const double least = Clearance(s) - ClearanceTolerance(s);
+  for (std::size_t k = 0; k < run.legs.size(); ++k) {
+    const Leg& leg = run.legs[k];
+    const std::string name = "leg " + std::to_string(k) + ": ";
+    for (std::size_t j = leg.first_sample; j <= leg.last_sample; ++j) {
+      const double d = (chain.StateAt(k, tr.t[j]) - tr.x[j]).cwiseAbs().maxCoeff();
+      if (d > r.worst) {
+        r.worst = d;
+        r.worst_at = tr.t[j];
+      }
+    }
+    const bool last = k + 1 == run.legs.size();
+    const OracleReport to_switch = chain.Report(k, leg.t_switch);
+    std::vector<OracleReport> reports = {to_switch};
+    if (last) reports.push_back(chain.Report(k));
+    for (const OracleReport& report : reports) {
+      r.steps += report.steps;
+      if (report.min_clearance < least) {
+        r.problems.push_back(name + "clearance to " + report.closest_obstacle + " " +
+                             std::to_string(report.min_clearance) + " at leg time " +
+                             std::to_string(report.min_clearance_time));
+      }
+      if (report.face_clearance < 0.0) {
+        r.problems.push_back(name + "leaves its state space by " +
+                             std::to_string(-report.face_clearance));
+      }
+      if (!report.end_in_target) {
+        r.problems.push_back(name + "ends outside its target at leg time " +
+                             std::to_string(report.t_end));
+      }
+    }
+    if (to_switch.min_clearance < r.min_clearance) {
+      r.min_clearance = to_switch.min_clearance;
+      r.closest = to_switch.closest_obstacle;
+    }
+  }
+  if (!s.target.box.ContainsBox(run.legs.back().target)) {
+    r.problems.push_back("the last leg's target is not in the scenario's");
+  }
+  return r;
+}
+
+TEST(OracleTest, GuidedRunsReplayLegByLeg) {
+  // Seeded mazes of every maze family with the guided strategy, and Task 1 crossed by a chain
+  // of three legs built by hand whose legs need circumvents (the guide's never do), so a leg's
+  // α rises from 0 after the switch. Each success is replayed by the oracle from its legs'
+  // data alone and must agree with the engine's samples and be sound; the engine's
+  // min_clearance must lie within its tolerance of the oracle's.
+  constexpr int kPerFamily = 6;
+  struct Job {
+    std::string where;
+    Scenario scenario;
+    std::optional<SynthesisResult> given;  // a hand-made chain, already solved
+  };
+  std::vector<Job> jobs;
+  std::uint64_t family_seed = 0x6D1DEDULL;
+  for (const arenas::Family& family : arenas::MazeFamilies()) {
+    arenas::SplitMix64 rng(family_seed++);
+    for (int index = 0; index < kPerFamily; ++index) {
+      Scenario s = arenas::DrawValid(family, rng);
+      s.params.algorithm.strategy = Strategy::kGuided;
+      jobs.push_back({family.name + " #" + std::to_string(index), std::move(s), std::nullopt});
+    }
+  }
+  std::vector<Box> targets;
+  Scenario task1 = testing::Task1Chain(&targets);
+  jobs.push_back({"task1 chain", task1, testing::HandChain(task1, targets)});
+
+  struct Outcome {
+    RunStatus status = RunStatus::kFailed;
+    std::optional<RunResult> run;
+    ChainReplay replay;
+  };
+  std::vector<Outcome> outcomes(jobs.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t j = next++; j < jobs.size(); j = next++) {
+      const Job& job = jobs[j];
+      const RunResult run = job.given ? job.given->runs[0] : Synthesize(job.scenario).runs[0];
+      outcomes[j].status = run.status;
+      if (run.status != RunStatus::kSuccess) continue;
+      outcomes[j].replay = ReplayChain(job.scenario, run);
+      outcomes[j].run = run;
+    }
+  };
+  std::vector<std::thread> workers;
+  const int threads = std::min(2, std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  for (int k = 1; k < threads; ++k) workers.emplace_back(work);
+  work();
+  for (std::thread& worker : workers) worker.join();
+
+  int successes = 0, no_path = 0, legs = 0, circumvents = 0;
+  double worst = 0.0, worst_metric = 0.0;
+  std::string worst_where = "none", metric_where = "none";
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    const Job& job = jobs[j];
+    const Outcome& o = outcomes[j];
+    if (o.status == RunStatus::kNoPath) ++no_path;
+    if (o.status != RunStatus::kSuccess) continue;
+    ++successes;
+    const RunResult& run = *o.run;
+    legs += static_cast<int>(run.legs.size());
+    for (const Leg& leg : run.legs) circumvents += static_cast<int>(leg.circumvents.size());
+    const ChainReplay& r = o.replay;
+    EXPECT_TRUE(r.problems.empty()) << job.where << ": " << r.problems.front();
+    const double side = LongestSide(job.scenario);
+    EXPECT_LE(r.worst, 1e-4 * side) << job.where << " at t = " << r.worst_at;
+    if (r.worst > worst) {
+      worst = r.worst;
+      worst_where = job.where + " at t = " + std::to_string(r.worst_at);
+    }
+    if (run.metrics.min_clearance && r.problems.empty()) {
+      const double gap = std::abs(*run.metrics.min_clearance - r.min_clearance);
+      EXPECT_LE(gap, run.metrics.clearance_tolerance)
+          << job.where << ": engine " << *run.metrics.min_clearance << ", oracle "
+          << r.min_clearance << " to " << r.closest;
+      if (gap > worst_metric) {
+        worst_metric = gap;
+        metric_where = job.where;
+      }
+    }
+  }
+  std::printf(
+      "[ oracle ] guided: %zu runs, %d successes (%d legs, %d circumvents), %d no path; largest "
+      "|x_oracle - x_engine| %.3g (%s); largest |min clearance oracle - engine| %.3g (%s)\n",
+      jobs.size(), successes, legs, circumvents, no_path, worst, worst_where.c_str(), worst_metric,
+      metric_where.c_str());
+  EXPECT_EQ(outcomes.back().status, RunStatus::kSuccess) << "the hand-made chain";
+  EXPECT_GT(circumvents, 0);
+  EXPECT_GE(successes + no_path, static_cast<int>(jobs.size()) - 1)
+      << "the guided strategy failed on a maze it has a path through";
+}
+
 /// The figures behind OracleOptions' tolerance (see oracle.cpp): each paper case replayed at
 /// 1e-10 to 1e-13 against 1e-14, at every engine sample. Run with
 /// --gtest_also_run_disabled_tests --gtest_filter='*MeasureTolerance*'.

@@ -564,7 +564,9 @@ struct ClosedLoopOracle::Impl {
     State y = samples.y[k];
     double t = samples.t[k];
     double dt = time - t;
-    if (dt > 0.0) {
+    // A time within a step's floor of the sample (a leg's time t − t_begin rounds so) is the
+    // sample: no step is that short (Advance would report the step size underflowing).
+    if (dt > 1e-15 * std::max(1.0, t)) {
       const std::string problem = Advance(&y, &t, time, &dt, nullptr);
       if (!problem.empty()) throw std::runtime_error("oracle: re-integration failed: " + problem);
     }
@@ -791,6 +793,66 @@ OracleReport Replay(const Scenario& scenario, const std::vector<Circumvent>& cir
   ClosedLoopOracle oracle(scenario, circumvents, options);
   oracle.Integrate(x0, t_end);
   return oracle.Report();
+}
+
+// --- A chained run, leg by leg ----------------------------------------------------------------
+
+namespace {
+
+/// Leg `leg`'s own problem, from docs/GUIDED.md: the scenario with the leg's X, target and ρ∞,
+/// η the scenario's for its own target box, else the centre. Every obstacle is kept, so the
+/// reports measure the whole arena.
+Scenario LegProblem(const Scenario& scenario, const OracleLeg& leg) {
+  Scenario s = scenario;
+  const bool own = leg.target.lower == scenario.target.box.lower &&
+                   leg.target.upper == scenario.target.box.upper;
+  s.state_space = leg.state_space;
+  s.target.box = leg.target;
+  if (!own) s.target.eta.reset();
+  s.params.funnel.rho_inf = leg.rho_inf;
+  return s;
+}
+
+}  // namespace
+
+ChainOracle::ChainOracle(const Scenario& scenario, std::vector<OracleLeg> legs,
+                         const OracleOptions& options)
+    : data_(std::move(legs)), scenario_(scenario), options_(options) {
+  if (data_.empty()) throw std::invalid_argument("oracle: a chain without legs");
+}
+
+ChainOracle::~ChainOracle() = default;
+
+const std::string& ChainOracle::failure() const { return failure_; }
+std::size_t ChainOracle::legs_integrated() const { return legs_.size(); }
+
+bool ChainOracle::Integrate(const Vector& x0, double last_until) {
+  legs_.clear();
+  failure_.clear();
+  Vector x = x0;
+  for (std::size_t k = 0; k < data_.size(); ++k) {
+    const OracleLeg& leg = data_[k];
+    const bool last = k + 1 == data_.size();
+    const double length = leg.t_switch - leg.t_begin;
+    const double until = last ? std::max(length, last_until - leg.t_begin) : length;
+    legs_.push_back(std::make_unique<ClosedLoopOracle>(LegProblem(scenario_, leg),
+                                                       leg.circumvents, options_));
+    if (!legs_.back()->Integrate(x, until)) {
+      failure_ = "leg " + std::to_string(k) + ": " + legs_.back()->failure();
+      return false;
+    }
+    x = legs_.back()->StateAt(length);
+  }
+  return true;
+}
+
+Vector ChainOracle::StateAt(std::size_t k, double t) const {
+  return legs_.at(k)->StateAt(t - data_.at(k).t_begin);
+}
+
+OracleReport ChainOracle::Report(std::size_t k, std::optional<double> t_until) const {
+  if (t_until) return legs_.at(k)->Report(*t_until - data_.at(k).t_begin);
+  return legs_.at(k)->Report();
 }
 
 }  // namespace funnelras::oracle

@@ -116,6 +116,51 @@ class ClosedLoopOracle {
 OracleReport Replay(const Scenario& scenario, const std::vector<Circumvent>& circumvents,
                     const Vector& x0, double t_end, const OracleOptions& options = {});
 
+/// One leg of a chained (`guided`) run, as the result format holds it (docs/GUIDED.md): the
+/// leg's X and target, its ρ∞, its circumvents (times from the leg's start) and its run times.
+struct OracleLeg {
+  Box state_space;
+  Box target;
+  double rho_inf = 0.0;
+  std::vector<Circumvent> circumvents;
+  double t_begin = 0.0;
+  double t_switch = 0.0;
+};
+
+/// A chained run simulated leg by leg from those data alone: leg k is the scenario with X, T
+/// and ρ∞ the leg's (η the scenario's for the scenario's own target box, else the target's
+/// centre, as docs/GUIDED.md has it), integrated by its own ClosedLoopOracle from α = 0 and
+/// the state where the oracle's leg k − 1 ended at its t_switch (never the engine's). Each
+/// leg's report measures the robot against every obstacle of the scenario, not only the leg's.
+class ChainOracle {
+ public:
+  ChainOracle(const Scenario& scenario, std::vector<OracleLeg> legs,
+              const OracleOptions& options = {});
+  ~ChainOracle();
+  ChainOracle(const ChainOracle&) = delete;
+  ChainOracle& operator=(const ChainOracle&) = delete;
+
+  /// Integrates every leg over [t_begin, t_switch], the last one on to `last_until` (run time)
+  /// when that is later (a success promises to stay in T). False when a leg cannot be
+  /// integrated; failure() names it, and the legs before stay usable.
+  bool Integrate(const Vector& x0, double last_until = 0.0);
+  const std::string& failure() const;
+  std::size_t legs_integrated() const;
+
+  /// The state at run time t in leg k (at a switch, each of the two legs has its own).
+  Vector StateAt(std::size_t k, double t) const;
+  /// Leg k's report over [t_begin, min(t_until, its end)] in the leg's own time; its
+  /// face_clearance is to the leg's X, end_in_target about the leg's target.
+  OracleReport Report(std::size_t k, std::optional<double> t_until = std::nullopt) const;
+
+ private:
+  std::vector<OracleLeg> data_;
+  std::vector<std::unique_ptr<ClosedLoopOracle>> legs_;
+  std::string failure_;
+  Scenario scenario_;
+  OracleOptions options_;
+};
+
 /// The oracle's own signed distance from p (constrained components) to an obstacle's shape:
 /// Euclidean distance to the boundary, negative inside.
 double SignedDistance(const Shape& shape, const Eigen::Ref<const Vector>& p);

@@ -1212,6 +1212,17 @@ TEST(ExportTest, GuidedRunFromAResultDocumentIsTheSameHeader) {
     EXPECT_EQ(pointers.front().rfind(legs + d.pointer, 0), 0u)
         << pointers.front() << " (of " << pointers.size() << ")";
   }
+  nlohmann::json older = good;  // written before the legs held their start
+  older["runs"][0]["legs"][1].erase("start");
+  try {
+    exporter::ChooseRun(older, chain, 0, "/result");
+    ADD_FAILURE() << "a leg without its start was read";
+  } catch (const ScenarioError& e) {
+    ASSERT_EQ(e.errors().size(), 1u);
+    EXPECT_EQ(e.errors()[0].pointer, legs + "/1/start");
+    EXPECT_NE(e.errors()[0].message.find("synthesized again"), std::string::npos)
+        << e.errors()[0].message;
+  }
   nlohmann::json none = good;
   none["runs"][0]["legs"] = nlohmann::json::array();
   EXPECT_EQ(Refused(none, chain), std::vector<std::string>{legs});

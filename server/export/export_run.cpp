@@ -214,7 +214,14 @@ std::vector<ExportLeg> ReadLegs(const json& legs, const Problem& problem, const 
     ExportLeg leg;
     const auto space = ReadBox(item, "state_space", nc, leg_at, errors);
     const auto target = ReadBox(item, "target", nc, leg_at, errors);
-    const auto start = Numbers(item, "start", n, leg_at, errors);
+    // Results written before the legs held their start state cannot rebuild a leg's problem.
+    if (!item.contains("start")) {
+      errors.Add(JsonPointerAppend(leg_at, "start"),
+                 "expected the leg's start state (" + std::to_string(n) +
+                     " numbers): a result written before legs held it must be synthesized again");
+    }
+    const auto start = item.contains("start") ? Numbers(item, "start", n, leg_at, errors)
+                                              : std::nullopt;
     if (Number(item, "rho_inf", leg_at, errors, &leg.rho_inf) && !(leg.rho_inf > 0.0)) {
       errors.Add(JsonPointerAppend(leg_at, "rho_inf"), "expected a positive number");
     }

@@ -88,6 +88,46 @@ TEST(StrategyTest, PaperRuleOutcomeOnTask1And3IsReportedPerSeed) {
   }
 }
 
+/// A wall from the lower face 0.25 ahead of the start, which lies inside the wall's
+/// y-projection: the paper's rule picks y (entered at t = 0), the lower side (forced: the wall
+/// touches the lower face), and the first hit comes before δt.
+Scenario WallAtTheStart() {
+  Scenario s = testing::EmptyArena(Vec({4.0, 0.5}), Vec({4.5, 1.0}), Vec({0.5, 0.5, 0.0}));
+  s.obstacles.push_back(testing::BoxObstacle("wall", Vec({0.75, 0.0}), Vec({1.0, 3.0})));
+  s.params.algorithm.strategy = Strategy::kPaper;
+  return s;
+}
+
+// Issue 19: a hit before δt. As printed the window opens before t = 0, the bump has risen by
+// then and the start lies below it, outside the funnel; clipped at t = 0 the start stays
+// inside and the same forced choice succeeds.
+TEST(StrategyTest, AHitBeforeTheTimeMarginIsClippedAtTheStart) {
+  Scenario s = WallAtTheStart();
+  s.params.algorithm.restarts = 0;
+  s.params.circumvent.early_window = EarlyWindow::kPaper;
+  const RunResult faithful = Synthesize(s).runs[0];
+  ASSERT_FALSE(faithful.log.empty());
+  ASSERT_TRUE(faithful.log.front().hit.has_value());
+  EXPECT_LT(faithful.log.front().hit->t_enter, s.params.circumvent.margin_time);
+  EXPECT_EQ(faithful.status, RunStatus::kFailed);
+  EXPECT_NE(faithful.reason.find("not strictly inside the funnel at t = 0"), std::string::npos)
+      << faithful.reason;
+
+  s.params.circumvent.early_window = EarlyWindow::kClip;
+  const Problem problem = Problem::Make(s);
+  const RunResult clipped = Synthesize(problem).runs[0];
+  ASSERT_EQ(clipped.status, RunStatus::kSuccess) << clipped.reason;
+  EXPECT_TRUE(Verify(problem, clipped).ok());
+  ASSERT_FALSE(clipped.circumvents.empty());
+  const Circumvent& c = clipped.circumvents.front();
+  EXPECT_EQ(c.dim, 1);
+  EXPECT_LT(c.t_enter, s.params.circumvent.margin_time);
+  EXPECT_NEAR(c.active_begin(), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(c.active_end(), c.t_exit + s.params.circumvent.margin_time);
+  // The funnel's lower bound at t = 0 is below the start (X's face plus ln 2/ν).
+  EXPECT_LT(clipped.trajectory.lower.front()[1], s.starts[0][1]);
+}
+
 TEST(StrategyTest, DeterministicAndIndependentOfTheSeed) {
   Scenario s = testing::PaperFig();
   for (Strategy strategy : {Strategy::kProjection, Strategy::kSearch}) {

@@ -35,11 +35,18 @@ void SetStrategy(Params& params, const ParamValue& value) {
   params.algorithm.strategy = StrategyFromString(std::get<std::string>(value)).value();
 }
 
-std::vector<std::string_view> StrategyNames() {
+// So does the early-window rule.
+ParamValue GetEarlyWindow(const Params& params) {
+  return ToString(params.circumvent.early_window);
+}
+void SetEarlyWindow(Params& params, const ParamValue& value) {
+  params.circumvent.early_window = EarlyWindowFromString(std::get<std::string>(value)).value();
+}
+
+template <typename Enum, std::size_t N>
+std::vector<std::string_view> NamesOf(const Enum (&values)[N]) {
   std::vector<std::string_view> names;
-  for (Strategy strategy : kStrategies) {
-    names.emplace_back(ToString(strategy));
-  }
+  for (Enum value : values) names.emplace_back(ToString(value));
   return names;
 }
 
@@ -152,6 +159,17 @@ std::vector<ParamField> MakeTable() {
            .unit = "s",
            .help = "time margin added on both sides of the hit window",
            .slider = {0.01, 1.0, 0.01, false}}),
+      {.group = "circumvent",
+       .name = "early_window",
+       .label = "early window",
+       .help = "a hit before δt, whose window would open before the run starts. clip: the "
+               "window opens at t = 0, so the start stays inside the funnel; paper: as printed, "
+               "centred on the hit, so the bump has risen by t = 0 and a start beside the "
+               "obstacle lies outside the funnel",
+       .choices = NamesOf(kEarlyWindows),
+       .omit_default = true,
+       .get = &GetEarlyWindow,
+       .set = &SetEarlyWindow},
       Field<&Params::adaptation, &AdaptationParams::mu>(
           {.group = "adaptation",
            .name = "mu",
@@ -201,7 +219,7 @@ std::vector<ParamField> MakeTable() {
                "other components are inside the obstacle's projection, merged per obstacle "
                "(the paper's rule if that fails); search: best-first search over both; guided: a grid "
                "A* through the free space, one funnel per leg between its waypoints",
-       .choices = StrategyNames(),
+       .choices = NamesOf(kStrategies),
        .get = &GetStrategy,
        .set = &SetStrategy},
       // 0 is the plain funnel controller, no circumvent: a failure names the iteration cap.

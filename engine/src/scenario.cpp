@@ -93,6 +93,17 @@ std::optional<Strategy> StrategyFromString(const std::string& name) {
   return std::nullopt;
 }
 
+const char* ToString(EarlyWindow early_window) {
+  return early_window == EarlyWindow::kClip ? "clip" : "paper";
+}
+
+std::optional<EarlyWindow> EarlyWindowFromString(const std::string& name) {
+  for (EarlyWindow w : kEarlyWindows) {
+    if (name == ToString(w)) return w;
+  }
+  return std::nullopt;
+}
+
 namespace {
 
 std::shared_ptr<const Shape> Grown(const Shape& shape, double r) {

@@ -78,7 +78,8 @@ struct Circumvent {
 
 /// Builds the circumvent of an obstacle with projection [proj_lower, proj_upper] on component
 /// `dim` for the hit window [t_enter, t_exit]: B = Ū_i − X̲_i + δB (lower side) or
-/// X̄_i − U̲_i + δB (upper side).
+/// X̄_i − U̲_i + δB (upper side). A window that would open before t = 0 is clipped there
+/// unless params.early_window is kPaper.
 Circumvent MakeCircumvent(int obstacle, std::string obstacle_id, int dim, Side side,
                           double t_enter, double t_exit, double proj_lower, double proj_upper,
                           const Box& state_space, const CircumventParams& params);

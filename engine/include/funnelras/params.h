@@ -22,10 +22,24 @@ struct ControllerParams {
   double input_limit = 0.0;
 };
 
+/// What a circumvent does with a hit that comes before δt, whose active window
+/// [t̲ − δt, t̄ + δt] would open before the run does (t = 0).
+///  - kClip: the window is clipped at t = 0, [max(0, t̲ − δt), t̄ + δt], with m and r its middle
+///    and half-width, so β(0) is X's face as for any later window and the start stays inside
+///    the funnel; the bump rises at t = 0.
+///  - kPaper: as printed, m = (t̲ + t̄)/2 and r = (t̄ − t̲)/2 + δt: the bump has (nearly) risen
+///    by t = 0, and a start beside the obstacle lies outside the funnel (the simulation fails).
+enum class EarlyWindow { kClip, kPaper };
+inline constexpr EarlyWindow kEarlyWindows[] = {EarlyWindow::kClip, EarlyWindow::kPaper};
+/// Parses "clip" | "paper".
+std::optional<EarlyWindow> EarlyWindowFromString(const std::string& name);
+const char* ToString(EarlyWindow early_window);
+
 struct CircumventParams {
   double smoothness = 0.001;   // k of eqn:bump1: small ⇒ nearly rectangular, steep edges
   double margin_height = 0.0;  // δB, how far above the obstacle the bump reaches
   double margin_time = 0.1;    // δt, s, widening of the active window on both sides
+  EarlyWindow early_window = EarlyWindow::kClip;  // a hit before δt (the paper: kPaper)
 };
 
 struct AdaptationParams {

@@ -128,6 +128,38 @@ TEST(StrategyTest, AHitBeforeTheTimeMarginIsClippedAtTheStart) {
   EXPECT_LT(clipped.trajectory.lower.front()[1], s.starts[0][1]);
 }
 
+// Issue 19: every choice of the attempt was forced (no random draw), so the 10 restarts would
+// repeat it exactly; they are not made, and the reason says so.
+TEST(StrategyTest, AnAttemptWithOnlyForcedChoicesIsNotRepeated) {
+  Scenario s = WallAtTheStart();
+  s.params.circumvent.early_window = EarlyWindow::kPaper;  // fails, as above
+  s.params.algorithm.restarts = 10;
+  const RunResult run = Synthesize(s).runs[0];
+  EXPECT_EQ(run.status, RunStatus::kFailed);
+  EXPECT_EQ(run.attempts, 1);
+  EXPECT_NE(run.reason.find("every choice was forced"), std::string::npos) << run.reason;
+  // What the restarts would have given: the same failure (restarts = 0, the same seed).
+  s.params.algorithm.restarts = 0;
+  const RunResult once = Synthesize(s).runs[0];
+  EXPECT_EQ(once.status, run.status);
+  EXPECT_EQ(once.log.size(), run.log.size());
+}
+
+// With a random draw in the attempt the restarts are made: Task 1's paper rule fails on some
+// seeds without restarts (its sides are drawn) and succeeds on all of them with them.
+TEST(StrategyTest, AnAttemptWithARandomDrawIsRestarted) {
+  int restarted = 0;
+  for (std::uint64_t seed = 0; seed < 12; ++seed) {
+    Scenario s = testing::Task1();
+    s.params.algorithm.seed = seed;
+    s.params.algorithm.strategy = Strategy::kPaper;
+    const RunResult run = Synthesize(s).runs[0];
+    EXPECT_EQ(run.status, RunStatus::kSuccess) << seed << ": " << run.reason;
+    restarted += run.attempts > 1 ? 1 : 0;
+  }
+  EXPECT_GT(restarted, 0);
+}
+
 TEST(StrategyTest, DeterministicAndIndependentOfTheSeed) {
   Scenario s = testing::PaperFig();
   for (Strategy strategy : {Strategy::kProjection, Strategy::kSearch}) {

@@ -1,5 +1,6 @@
 #include "iterate.h"
 
+#include <cstdint>
 #include <string>
 #include <utility>
 
@@ -11,8 +12,11 @@ RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts) {
   RunResult run = context.NewRun();
   const AlgorithmParams& algo = context.algorithm();
   std::string last_outcome;
-  for (int attempt = 0; attempt <= restarts; ++attempt) {
+  // Set when an attempt of a stateless rule made no random draw: a restart would repeat it.
+  bool forced = false;
+  for (int attempt = 0; attempt <= restarts && !forced; ++attempt) {
     run.attempts = attempt + 1;
+    const std::uint64_t draws = context.rng().draws();
     std::vector<Circumvent> circumvents;
     for (int iteration = 0;; ++iteration) {
       Evaluation e = context.Evaluate(circumvents);
@@ -68,10 +72,16 @@ RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts) {
                        internal::ComponentName(choice->dim);
       run.log.push_back(std::move(record));
     }
+    forced = rule.stateless() && context.rng().draws() == draws;
   }
   run.status = RunStatus::kFailed;
   run.reason = "no controller found in " + std::to_string(run.attempts) + " attempt(s) of up to " +
                std::to_string(algo.max_iterations) + " circumvents; the last one: " + last_outcome;
+  if (forced && run.attempts <= restarts) {
+    run.reason += " (every choice was forced, no random draw: a restart would repeat this "
+                  "attempt, so the " + std::to_string(restarts + 1 - run.attempts) +
+                  " left were not made)";
+  }
   return context.Finish(std::move(run));
 }
 

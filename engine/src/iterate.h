@@ -24,10 +24,15 @@ class CircumventRule {
   /// Whether a circumvent of an obstacle, component and side already in place is widened
   /// (true) or another one stacked on it (false, the paper's).
   virtual bool merges() const = 0;
+  /// Whether Choose depends on nothing but its arguments and the context's random draws (no
+  /// state of its own carried from one attempt to the next).
+  virtual bool stateless() const = 0;
 };
 
 /// Algorithm 1 with `rule`: up to params.algorithm.max_iterations circumvents per attempt,
-/// then `restarts` further attempts from no circumvents.
+/// then `restarts` further attempts from no circumvents. An attempt that made no random draw
+/// (every choice forced) ends the restarts with a stateless rule: the simulation, the hit test
+/// and the verifier are deterministic, so the next attempt would repeat it exactly.
 RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts);
 
 }  // namespace funnelras::internal

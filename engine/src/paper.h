@@ -13,6 +13,7 @@ class PaperRule final : public CircumventRule {
   std::optional<Candidate> Choose(RunContext& context, const Evaluation& e,
                                   std::vector<Circumvent>* next) override;
   bool merges() const override { return false; }
+  bool stateless() const override { return true; }
 };
 
 }  // namespace funnelras::internal

@@ -30,6 +30,7 @@ class ProjectionRule final : public CircumventRule {
   std::optional<Candidate> Choose(RunContext& context, const Evaluation& e,
                                   std::vector<Circumvent>* existing) override;
   bool merges() const override { return true; }
+  bool stateless() const override { return false; }  // the sides shown not to work
 
  private:
   Infeasible infeasible_;

@@ -20,6 +20,7 @@ class Rng {
  public:
   explicit Rng(std::uint64_t seed) : state_(seed) {}
   std::uint64_t Next() {
+    ++draws_;
     std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
@@ -27,9 +28,12 @@ class Rng {
   }
   bool Coin() { return (Next() >> 63) != 0; }
   std::size_t Below(std::size_t count) { return static_cast<std::size_t>(Next() % count); }
+  /// How many draws were made so far.
+  std::uint64_t draws() const { return draws_; }
 
  private:
   std::uint64_t state_;
+  std::uint64_t draws_ = 0;
 };
 
 std::string Fmt(double value);

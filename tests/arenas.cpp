@@ -364,6 +364,37 @@ Scenario MazeRandom(SplitMix64& rng) {
   return s;
 }
 
+/// A square spiral of walls around the arena's middle, its target in the dead end at its
+/// centre: the way in winds ring by ring from the spiral's open outer end.
+Scenario MazeSpiral(SplitMix64& rng) {
+  Scenario s = MazeBase();
+  const double pitch = rng.Uniform(1.4, 1.7);  // from one wall's line to the next
+  const int segments = static_cast<int>(rng.Uniform(6, 9));
+  const double cx = rng.Uniform(4.8, 5.2), cy = rng.Uniform(4.8, 5.2);
+  // One of the eight turns and mirrors of the square, so the way in starts on any side.
+  const bool swap = rng.Unit() < 0.5;
+  const double sx = rng.Unit() < 0.5 ? -1.0 : 1.0, sy = rng.Unit() < 0.5 ? -1.0 : 1.0;
+  const auto place = [&](double u, double v) {
+    return Vec({cx + sx * pitch * (swap ? v : u), cy + sy * pitch * (swap ? u : v)});
+  };
+  // The wall line turns left after segments of 1, 1, 2, 2, 3, 3, … pitches.
+  double u = 0.0, v = 0.0;
+  const double du[4] = {1, 0, -1, 0}, dv[4] = {0, 1, 0, -1};
+  for (int j = 0; j < segments; ++j) {
+    const double length = j / 2 + 1;
+    const double nu = u + du[j % 4] * length, nv = v + dv[j % 4] * length;
+    const Vector a = place(u, v), b = place(nu, nv);
+    AddWall(s, std::min(a[0], b[0]) - 0.5 * kWall, std::min(a[1], b[1]) - 0.5 * kWall,
+            std::max(a[0], b[0]) + 0.5 * kWall, std::max(a[1], b[1]) + 0.5 * kWall);
+    u = nu;
+    v = nv;
+  }
+  // The dead end between the first wall and the third, a pitch wide and high.
+  const Vector centre = place(0.5, 0.5);
+  s.target.box = {centre.array() - 0.5, centre.array() + 0.5};
+  return s;
+}
+
 }  // namespace
 
 const std::vector<Family>& MazeFamilies() {
@@ -371,6 +402,7 @@ const std::vector<Family>& MazeFamilies() {
       {"maze-corridors", MazeCorridors},
       {"maze-rooms", MazeRooms},
       {"maze-random", MazeRandom},
+      {"maze-spiral", MazeSpiral},
   };
   return families;
 }

@@ -59,7 +59,10 @@ const std::vector<Family>& Families();
 ///  - maze-rooms: a 3 × 3 grid of rooms, each inner wall with one door of 0.6 to 1.2 at a random
 ///    place, about one wall in five closed (so some starts have no path at all);
 ///  - maze-random: 15 walls of random length (1.5 to 5) and direction, kept off the start and
-///    the target (some starts have no path).
+///    the target (some starts have no path);
+///  - maze-spiral: a square spiral of 6 to 8 walls (1.4 to 1.7 apart) around the arena's
+///    middle, turned or mirrored at random, with the 1 × 1 target in the dead end at its centre
+///    instead of the far corner: the way in winds from the spiral's open outer end.
 /// They are not in Families(): the oracle's soundness suite stays as it was.
 const std::vector<Family>& MazeFamilies();
 

@@ -129,6 +129,40 @@ TEST(GuidedTest, TheVerifierChecksEveryLeg) {
   }
 }
 
+// The spiral family: the target sits in the spiral's centre, walled off from the start, and
+// the guided run winds in: its path is at least twice the straight distance, and none of it
+// crosses a wall (the verifier's check, against every obstacle).
+TEST(GuidedTest, ASpiralIsWoundInto) {
+  const arenas::Family* spiral = nullptr;
+  for (const auto& family : arenas::MazeFamilies()) {
+    if (family.name == "maze-spiral") spiral = &family;
+  }
+  ASSERT_NE(spiral, nullptr);
+  arenas::SplitMix64 rng(7);
+  for (int k = 0; k < 3; ++k) {
+    Scenario s = arenas::DrawValid(*spiral, rng);
+    s.params.algorithm.strategy = Strategy::kGuided;
+    const Vector start = s.starts[0].head(2);
+    const Vector goal = 0.5 * (s.target.box.lower + s.target.box.upper);
+    // The straight way in meets a wall.
+    bool blocked = false;
+    for (int step = 0; step <= 1000; ++step) {
+      const Vector p = start + (goal - start) * (step / 1000.0);
+      for (const auto& o : s.obstacles) blocked = blocked || o.shape->Contains(p);
+    }
+    EXPECT_TRUE(blocked) << k;
+    const Problem problem = Problem::Make(s);
+    const RunResult run = Synthesize(problem).runs[0];
+    ASSERT_EQ(run.status, RunStatus::kSuccess) << k << ": " << run.reason;
+    EXPECT_TRUE(Verify(problem, run).ok()) << k;
+    double length = 0.0;
+    for (std::size_t i = 1; i < run.trajectory.size(); ++i) {
+      length += (run.trajectory.x[i].head(2) - run.trajectory.x[i - 1].head(2)).norm();
+    }
+    EXPECT_GT(length, 2.0 * (goal - start).norm()) << k;
+  }
+}
+
 TEST(GuidedTest, SolvesTheMazeFamiliesItConnects) {
   // A few seeded mazes of each family: every one the guide connects is solved and verified.
   arenas::SplitMix64 rng(19);

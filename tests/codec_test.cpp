@@ -526,6 +526,7 @@ TEST(ParamTable, TheRangesAreTheFormatsContract) {
       {"/params/circumvent/smoothness", "must be positive"},
       {"/params/circumvent/margin_height", "must not be negative"},
       {"/params/circumvent/margin_time", "must be positive (δt ∈ R+)"},
+      {"/params/circumvent/early_window", "must be one of: clip, paper"},
       {"/params/adaptation/mu", "must be positive"},
       {"/params/adaptation/kappa", "must be positive"},
       {"/params/adaptation/theta0", "must be positive"},

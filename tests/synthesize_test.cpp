@@ -132,7 +132,9 @@ TEST(SynthesizeTest, IterationCapIsReportedAsFailureWithReason) {
   const SynthesisResult r = Synthesize(s);
   const RunResult& run = r.runs[0];
   EXPECT_EQ(run.status, RunStatus::kFailed);
-  EXPECT_EQ(run.attempts, 2);
+  // No choice was made, so none was drawn: the restart would repeat the attempt.
+  EXPECT_EQ(run.attempts, 1);
+  EXPECT_NE(run.reason.find("every choice was forced"), std::string::npos) << run.reason;
   EXPECT_NE(run.reason.find("iteration cap"), std::string::npos) << run.reason;
   EXPECT_NE(run.reason.find("block"), std::string::npos) << run.reason;
   // The failed trajectory really enters the block.

@@ -162,10 +162,10 @@ std::vector<ParamField> MakeTable() {
       {.group = "circumvent",
        .name = "early_window",
        .label = "early window",
-       .help = "a hit before δt, whose window would open before the run starts. clip: the "
-               "window opens at t = 0, so the start stays inside the funnel; paper: as printed, "
-               "centred on the hit, so the bump has risen by t = 0 and a start beside the "
-               "obstacle lies outside the funnel",
+       .help = "a hit before δt, whose window would open before the run starts. clip: where "
+               "the printed bump would leave the start outside the funnel at t = 0, the window "
+               "opens at t = 0 instead; paper: always as printed, centred on the hit, so the "
+               "bump has risen by t = 0 and a start beside the obstacle lies outside the funnel",
        .choices = NamesOf(kEarlyWindows),
        .omit_default = true,
        .get = &GetEarlyWindow,

@@ -181,6 +181,8 @@ test('a message citing an erratum links to it: the help page opens on that item 
   await help.waitForSelector('body[data-ready="true"]');
   assert.match(await help.locator('.help-error').textContent(), /no section "No such section"/);
   await help.close();
+  // the next page of this browser opens on the design saved here: leave a valid one
+  await pickExample(page, 'paper-fig');
   await page.close();
   // the rejected example's answer is the one error the browser logs
   assert.deepEqual(consoleErrors.filter((e) => !/422/.test(e)), []);

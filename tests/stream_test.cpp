@@ -149,6 +149,9 @@ std::string FastThenSlow() {
   scenario["target"]["lower"] = {4.0, 4.25};
   scenario["target"]["upper"] = {4.5, 4.75};
   scenario["params"]["algorithm"]["strategy"] = "paper";
+  // The printed window: the first start is hit before δt, and the clipped window (the default)
+  // takes it two iterations and, under ASan, 4 s instead of 0.2 s, past its share of the budget.
+  scenario["params"]["circumvent"]["early_window"] = "paper";
   const Json slow = scenario["starts"];
   scenario["starts"] = Json::array({{4.25, 3.9, 0.0}});
   // paper-fig's T1 fails after about 5 s here, T2 takes longer still.

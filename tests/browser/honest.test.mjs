@@ -335,6 +335,9 @@ test('a streamed answer draws its first run while the last is still being comput
   sc.name = 'fast-then-slow';
   sc.target = { lower: [4.0, 4.25], upper: [4.5, 4.75] };
   sc.params.algorithm.strategy = 'paper';
+  // the printed window: the first start is hit before δt, and the clipped one (the default)
+  // takes it two iterations and 14 times as long
+  sc.params.circumvent = { ...(sc.params.circumvent || {}), early_window: 'paper' };
   sc.starts = [[4.25, 3.9, 0.0], sc.starts[0]];
   const file = path.join(OUT, 'fast-then-slow.json');
   fs.writeFileSync(file, JSON.stringify(sc));

@@ -145,12 +145,6 @@ Circumvent MakeCircumvent(int obstacle, std::string obstacle_id, int dim, Side s
   c.t_exit = t_exit;
   c.center = 0.5 * (t_enter + t_exit);
   c.radius = 0.5 * (t_exit - t_enter) + params.margin_time;  // Erratum 2
-  if (params.early_window == EarlyWindow::kClip && c.active_begin() < 0.0) {
-    // The run starts at t = 0: the window [0, t̄ + δt] keeps β(0) at X's face.
-    const double end = t_exit + params.margin_time;
-    c.center = 0.5 * end;
-    c.radius = 0.5 * end;
-  }
   c.smoothness = params.smoothness;
   if (side == Side::kLower) {  // eqn:bump1
     c.base = state_space.lower[dim];
@@ -160,6 +154,13 @@ Circumvent MakeCircumvent(int obstacle, std::string obstacle_id, int dim, Side s
     c.height = state_space.upper[dim] - proj_lower + params.margin_height;
   }
   return c;
+}
+
+void ClipAtStart(Circumvent* c, double margin_time) {
+  if (c->active_begin() >= 0.0) return;
+  const double end = c->t_exit + margin_time;
+  c->center = 0.5 * end;
+  c->radius = 0.5 * end;
 }
 
 // --- Adaptive funnel -----------------------------------------------------------------------

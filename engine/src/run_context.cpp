@@ -202,17 +202,14 @@ std::vector<Circumvent> RunContext::With(std::vector<Circumvent> circumvents, co
   // A window that opens before t = 0 is clipped there only where, as printed, its bump would
   // already stand on the start's side at t = 0 (the start outside the funnel); a start beyond
   // the printed bump keeps the paper's window, which holds it there from the outset.
-  CircumventParams params = circumvent_;
-  params.early_window = EarlyWindow::kPaper;
   Circumvent made = MakeCircumvent(hit.obstacle, obstacle.id, c.dim, c.side, t_enter, t_exit, lo,
-                                   hi, arena().state_space, params);
+                                   hi, arena().state_space, circumvent_);
   if (circumvent_.early_window == EarlyWindow::kClip && made.active_begin() < 0.0) {
     double at_start = 0.0, slope = 0.0;
     made.Evaluate(0.0, &at_start, &slope);
     const double x0 = start_[model().constrained()[static_cast<std::size_t>(c.dim)]];
     if (c.side == Side::kLower ? x0 <= at_start : x0 >= at_start) {
-      made = MakeCircumvent(hit.obstacle, obstacle.id, c.dim, c.side, t_enter, t_exit, lo, hi,
-                            arena().state_space, circumvent_);
+      ClipAtStart(&made, circumvent_.margin_time);
     }
   }
   circumvents.push_back(std::move(made));

@@ -78,11 +78,14 @@ struct Circumvent {
 
 /// Builds the circumvent of an obstacle with projection [proj_lower, proj_upper] on component
 /// `dim` for the hit window [t_enter, t_exit]: B = Ū_i − X̲_i + δB (lower side) or
-/// X̄_i − U̲_i + δB (upper side). A window that would open before t = 0 is clipped there
-/// unless params.early_window is kPaper.
+/// X̄_i − U̲_i + δB (upper side). The window is the printed one, whenever it opens.
 Circumvent MakeCircumvent(int obstacle, std::string obstacle_id, int dim, Side side,
                           double t_enter, double t_exit, double proj_lower, double proj_upper,
                           const Box& state_space, const CircumventParams& params);
+
+/// Clips a window that opens before t = 0 to [0, t̄ + δt] (EarlyWindow::kClip), so β(0) is
+/// X's face as for any later window.
+void ClipAtStart(Circumvent* c, double margin_time);
 
 /// One adaptive update α of eqn:adap. `bound` is the side of the funnel α moves: α on the
 /// upper bound (γ_U = … + α) is driven by the lower-side circumvents of its component, with

@@ -27,8 +27,8 @@ struct ControllerParams {
 ///  - kClip: where the printed bump would stand on the start's side at t = 0 (the start outside
 ///    the funnel), the window is clipped at t = 0, [0, t̄ + δt], with m and r its middle and
 ///    half-width, so β(0) is X's face as for any later window and the bump rises at t = 0; a
-///    start beyond the printed bump keeps the printed window. (MakeCircumvent alone clips
-///    every such window: the start is the synthesis's.)
+///    start beyond the printed bump keeps the printed window (RunContext::With decides, knowing
+///    the start; ClipAtStart clips).
 ///  - kPaper: as printed, m = (t̲ + t̄)/2 and r = (t̄ − t̲)/2 + δt: the bump has (nearly) risen
 ///    by t = 0, and a start beside the obstacle lies outside the funnel (the simulation fails).
 enum class EarlyWindow { kClip, kPaper };

@@ -86,7 +86,9 @@ test('a pending result is faded under "synthesizing…" and restored when the an
   await page.fill('input[aria-label="radius"]', '0.3');
   await page.press('input[aria-label="radius"]', 'Enter');
   await page.waitForFunction(() => window.__funnelras.pending);
-  const seen = await pageState(page, [runLayer, '#runs table', '#view-funnels .plot']);
+  // the funnels view's first child: its plots, or the hint that says T1 has no trajectory (the
+  // budget may stop T1 before its first simulation, as a CI run under load found)
+  const seen = await pageState(page, [runLayer, '#runs table', '#view-funnels > *']);
   release();
   await Promise.all(answers);
   await page.unroute(synthesis, hold);
@@ -97,7 +99,7 @@ test('a pending result is faded under "synthesizing…" and restored when the an
   const [ring, table, plot] = seen.opacity;
   assert.ok(ring < 0.5, `the ring's opacity while pending ${ring}`);
   assert.ok(table < 0.5, `the runs table's opacity while pending ${table}`);
-  assert.ok(plot < 0.5, `the plot's opacity while pending ${plot}`);
+  assert.ok(plot < 0.5, `the funnels view's opacity while pending ${plot}`);
   await page.screenshot({ path: path.join(OUT, 'honest-pending.png') });
   await settled(page);
   assert.equal(await probe(page, 'pending'), false);

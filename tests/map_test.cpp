@@ -28,13 +28,12 @@ using http_test::ReadText;
 using http_test::WriteText;
 using namespace funnelras::sweep;
 
-const std::string kPaperFig = std::string(FUNNELRAS_EXAMPLES_DIR) + "/paper-fig.json";
 
 std::filesystem::path TempDir() { return http_test::TestDir("funnelras-map-test"); }
 
 // A map (by default 6 × 6 of paper-fig) written to `name` in the temp directory; its text.
 std::string Map(const std::string& name, int threads, const std::string& shard = "0/1",
-                int grid = 6, const std::string& scenario = kPaperFig) {
+                int grid = 6, const std::string& scenario = http_test::kPaperFigPath) {
   MapArgs args;
   args.scenario_path = scenario;
   args.grid = grid;
@@ -198,14 +197,14 @@ TEST(Map, AStoppedSweepKeepsTheCellsDoneAndMarksTheRestNotAttempted) {
 
 TEST(Map, BadComponentsAndShardsNameTheFlag) {
   MapArgs args;
-  args.scenario_path = kPaperFig;
+  args.scenario_path = http_test::kPaperFigPath;
   args.grid = 2;
   args.components = "0,2";
   std::ostringstream out, err;
   EXPECT_EQ(RunMap(args, out, err), 2);
   EXPECT_NE(err.str().find("--components"), std::string::npos) << err.str();
   // A shard index counts from 0, so K/K is past the end (CLI11 names the flag).
-  const char* argv[] = {"funnelras", "map", kPaperFig.c_str(), "--grid", "2", "--shard", "3/3"};
+  const char* argv[] = {"funnelras", "map", http_test::kPaperFigPath.c_str(), "--grid", "2", "--shard", "3/3"};
   EXPECT_EQ(Main(7, argv), 2);
 }
 
@@ -246,7 +245,7 @@ TEST_F(MapJobTest, ItsResultIsTheCommandLinesMap) {
   const std::string result = server_.ResultText(state);
 
   MapArgs args;
-  args.scenario_path = kPaperFig;
+  args.scenario_path = http_test::kPaperFigPath;
   args.grid = 5;
   args.threads = 2;
   args.cell_budget_ms = 2000;

@@ -129,7 +129,7 @@ TEST(WriteResultJson, WritesWhatResultToJsonBuildsForEveryExample) {
   EXPECT_GE(written, 4);
 }
 
-Problem Task1(const std::function<void(json&)>& edit = {}) {
+Problem Task1Problem(const std::function<void(json&)>& edit = {}) {
   json scenario = ReadExample(fs::path(FUNNELRAS_EXAMPLES_DIR) / "task1.json");
   if (edit) edit(scenario);
   return ProblemFromJson(scenario);
@@ -137,7 +137,7 @@ Problem Task1(const std::function<void(json&)>& edit = {}) {
 
 TEST(WriteResultJson, WritesFailedStoppedAndRejectedRuns) {
   // Task 1 with seed 0 and no restarts fails (README, "Examples").
-  const Problem failing = Task1([](json& s) {
+  const Problem failing = Task1Problem([](json& s) {
     s["params"]["algorithm"]["seed"] = 0;
     s["params"]["algorithm"]["restarts"] = 0;
   });
@@ -147,18 +147,18 @@ TEST(WriteResultJson, WritesFailedStoppedAndRejectedRuns) {
 
   // Stopped before it began, and part of the way (the search's partial result).
   const std::atomic<bool> cancelled{true};
-  const Problem task1 = Task1();
+  const Problem task1 = Task1Problem();
   const SynthesisResult stopped = Synthesize(task1, {}, StopCondition(std::nullopt, &cancelled));
   ASSERT_TRUE(stopped.stopped);
   ExpectSameDocument(task1.scenario(), stopped, {}, "stopped at once");
-  const Problem search = Task1([](json& s) { s["params"]["algorithm"]["strategy"] = "search"; });
+  const Problem search = Task1Problem([](json& s) { s["params"]["algorithm"]["strategy"] = "search"; });
   const SynthesisResult partial =
       Synthesize(search, {}, StopCondition::After(std::chrono::milliseconds(3)));
   ExpectSameDocument(search.scenario(), partial, {}, "stopped after 3 ms");
 
   // A rejected start (outside the state space) beside one that runs, and the input limit's
   // report, with every iteration's trajectory in the log.
-  const Problem mixed = Task1([](json& s) {
+  const Problem mixed = Task1Problem([](json& s) {
     s["starts"].push_back({9.0, 1.0, 0.0});
     s["params"]["controller"]["input_limit"] = 20.0;
     s["params"]["algorithm"]["strategy"] = "projection";
@@ -177,7 +177,7 @@ TEST(WriteResultJson, WritesFailedStoppedAndRejectedRuns) {
 // Numbers at each of dump's layouts (and its bounds), and strings that need escaping or are not
 // UTF-8, in the fields the writer writes itself.
 TEST(WriteResultJson, WritesNumbersAndStringsAsDumpDoes) {
-  const Problem task1 = Task1();
+  const Problem task1 = Task1Problem();
   SynthesisResult result = Synthesize(task1);
   ASSERT_FALSE(result.runs.at(0).trajectory.empty());
   const double numbers[] = {0.0,
@@ -216,7 +216,7 @@ TEST(WriteResultJson, WritesNumbersAndStringsAsDumpDoes) {
 }
 
 TEST(WriteResultJson, RefusesWhatResultToJsonRefuses) {
-  const Problem task1 = Task1();
+  const Problem task1 = Task1Problem();
   SynthesisResult result = Synthesize(task1);
   // The last sample is always written.
   result.runs.at(0).trajectory.x.back()[0] = std::numeric_limits<double>::quiet_NaN();

@@ -32,15 +32,14 @@ using sweep::StudyOptions;
 using sweep::StudyRun;
 using sweep::StudyStart;
 
-const std::string kPaperFig = std::string(FUNNELRAS_EXAMPLES_DIR) + "/paper-fig.json";
 
-std::filesystem::path TempDir() { return http_test::TestDir("funnelras-robustness-test"); }
+std::filesystem::path RobustnessDir() { return http_test::TestDir("funnelras-robustness-test"); }
 
 // The arguments of a small study of paper-fig with every kind of perturbation, written to
 // `name` in the test's directory.
 RobustnessArgs SmallStudy(const std::string& name, int threads, const std::string& shard = "0/1") {
   RobustnessArgs args;
-  args.scenario_path = kPaperFig;
+  args.scenario_path = http_test::kPaperFigPath;
   args.runs = 6;
   args.seed = 7;
   args.disturbance = 0.1;
@@ -50,7 +49,7 @@ RobustnessArgs SmallStudy(const std::string& name, int threads, const std::strin
   args.threads = threads;
   args.shard = shard;
   args.quiet = true;
-  args.output_path = (TempDir() / name).string();
+  args.output_path = (RobustnessDir() / name).string();
   return args;
 }
 
@@ -145,7 +144,7 @@ TEST(Robustness, ShardsMergeIntoTheUnshardedFileByteForByte) {
     Study(args);
     merge.shard_paths.push_back(*args.output_path);
   }
-  merge.output_path = (TempDir() / "merged.json").string();
+  merge.output_path = (RobustnessDir() / "merged.json").string();
   std::ostringstream out, err;
   ASSERT_EQ(RunMerge(merge, out, err), 0) << err.str();
   EXPECT_EQ(ReadText(*merge.output_path), whole);
@@ -166,8 +165,8 @@ TEST(Robustness, TheWorstRunReplaysFromItsSeed) {
   ASSERT_TRUE(worst.is_object());
   const std::string seed = worst["seed"];
   const std::string start = std::to_string(worst["start"].get<int>());
-  const std::string path = (TempDir() / "replay.json").string();
-  const char* argv[] = {"funnelras", "robustness", kPaperFig.c_str(), "--disturbance", "0.1",
+  const std::string path = (RobustnessDir() / "replay.json").string();
+  const char* argv[] = {"funnelras", "robustness", http_test::kPaperFigPath.c_str(), "--disturbance", "0.1",
                         "--noise", "0.002", "--gain-error", "0.2", "--start-error", "0.05",
                         "--replay", seed.c_str(), "--start", start.c_str(), "-o", path.c_str()};
   ASSERT_EQ(Main(17, argv), 0);
@@ -230,7 +229,7 @@ TEST(Robustness, AStoppedStudyKeepsTheRunsDoneAndMarksTheRestNotAttempted) {
 
 TEST(Robustness, BadArgumentsNameTheFlag) {
   const auto run = [](std::vector<const char*> words, const std::string& expected) {
-    words.insert(words.begin(), {"funnelras", "robustness", kPaperFig.c_str()});
+    words.insert(words.begin(), {"funnelras", "robustness", http_test::kPaperFigPath.c_str()});
     testing::internal::CaptureStderr();
     const int status = Main(static_cast<int>(words.size()), words.data());
     const std::string err = testing::internal::GetCapturedStderr();
@@ -277,8 +276,8 @@ TEST(RobustnessJob, ItsStudyAndReplayAreTheCommandLines) {
 
   const nlohmann::json worst = nlohmann::json::parse(cli)["starts"][1]["summary"]["worst"];
   const std::string seed = worst["seed"];
-  const std::string replay_path = (TempDir() / "replay.json").string();
-  const char* argv[] = {"funnelras", "robustness", kPaperFig.c_str(), "--disturbance", "0.1",
+  const std::string replay_path = (RobustnessDir() / "replay.json").string();
+  const char* argv[] = {"funnelras", "robustness", http_test::kPaperFigPath.c_str(), "--disturbance", "0.1",
                         "--noise", "0.002", "--gain-error", "0.2", "--start-error", "0.05",
                         "--replay", seed.c_str(), "--start", "1", "-o", replay_path.c_str()};
   ASSERT_EQ(Main(17, argv), 0);
@@ -291,8 +290,8 @@ TEST(RobustnessJob, ItsStudyAndReplayAreTheCommandLines) {
   EXPECT_EQ(server.ResultText(replay), ReadText(replay_path));
 
   // From a result: the CLI's --result and the body's result give the same document.
-  const std::string result_path = (TempDir() / "result.json").string();
-  const char* synthesize[] = {"funnelras", "synthesize", kPaperFig.c_str(), "-o",
+  const std::string result_path = (RobustnessDir() / "result.json").string();
+  const char* synthesize[] = {"funnelras", "synthesize", http_test::kPaperFigPath.c_str(), "-o",
                               result_path.c_str()};
   ASSERT_EQ(Main(5, synthesize), 0);
   RobustnessArgs from_result = SmallStudy("from-result.json", 1);
@@ -337,8 +336,8 @@ TEST(RobustnessJob, BadRequestsNameTheField) {
   EXPECT_EQ(pointers(body), (Pointers{"/result/runs"}));
 
   // A start whose run did not succeed has no controller: its replay fails, saying so.
-  const std::string result_path = (TempDir() / "result.json").string();
-  const char* synthesize[] = {"funnelras", "synthesize", kPaperFig.c_str(), "-o",
+  const std::string result_path = (RobustnessDir() / "result.json").string();
+  const char* synthesize[] = {"funnelras", "synthesize", http_test::kPaperFigPath.c_str(), "-o",
                               result_path.c_str()};
   ASSERT_EQ(Main(5, synthesize), 0);
   body = SmallStudyBody();

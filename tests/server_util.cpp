@@ -41,8 +41,10 @@ fs::path TestDir(const std::string& prefix) {
   return dir;
 }
 
+const std::string kPaperFigPath = std::string(FUNNELRAS_EXAMPLES_DIR) + "/paper-fig.json";
+
 nlohmann::json PaperFig() {
-  return nlohmann::json::parse(ReadText(fs::path(FUNNELRAS_EXAMPLES_DIR) / "paper-fig.json"));
+  return nlohmann::json::parse(ReadText(kPaperFigPath));
 }
 
 nlohmann::json WithoutTiming(nlohmann::json result) {

@@ -28,7 +28,8 @@ void WriteText(const std::filesystem::path& path, const std::string& text);
 /// A directory of the running test's own, <tmp>/<prefix>-<pid>-<test name>, created (CTest
 /// runs the tests side by side).
 std::filesystem::path TestDir(const std::string& prefix);
-/// examples/paper-fig.json as parsed JSON.
+/// examples/paper-fig.json: its path, and the file as parsed JSON.
+extern const std::string kPaperFigPath;
 nlohmann::json PaperFig();
 /// A result without its "timing" (wall-clock, the one part that differs between runs).
 nlohmann::json WithoutTiming(nlohmann::json result);

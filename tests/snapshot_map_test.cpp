@@ -31,7 +31,6 @@ using http_test::ReadText;
 using http_test::WriteText;
 using nlohmann::json;
 
-const std::string kPaperFig = std::string(FUNNELRAS_EXAMPLES_DIR) + "/paper-fig.json";
 
 // The studio's colours of a map cell (web/src/map-layer.js), RGBA 0 … 255, the alpha over the
 // floor: what the snapshot must agree with.
@@ -42,7 +41,7 @@ fs::path TempDir() { return http_test::TestDir("funnelras-snapshot-map-test"); }
 // A 5 × 5 map of paper-fig, as `funnelras map --grid 5` writes it.
 std::string MakeMap() {
   MapArgs args;
-  args.scenario_path = kPaperFig;
+  args.scenario_path = http_test::kPaperFigPath;
   args.grid = 5;
   args.threads = 1;
   args.cell_budget_ms = 20000;  // no cell stops on the clock
@@ -59,7 +58,7 @@ struct Outcome {
 };
 
 Outcome Snapshot(SnapshotArgs args) {
-  args.scenario_path = kPaperFig;
+  args.scenario_path = http_test::kPaperFigPath;
   std::ostringstream out, err;
   const int status = RunSnapshot(args, out, err);
   return {status, err.str()};
@@ -98,7 +97,7 @@ TEST(SnapshotMap, ASuccessCellHasTheStudiosColourAndAnObstacleCellTheObstacle) {
   const render::Image with = ReadPng(args.output_path);
 
   // Where each cell lands, from the same options the command drew with.
-  const Problem problem = codec::ProblemFromJson(json::parse(ReadText(kPaperFig)));
+  const Problem problem = codec::ProblemFromJson(json::parse(ReadText(http_test::kPaperFigPath)));
   const SynthesisResult none;
   render::SnapshotOptions options = args.options;
   const json map = json::parse(ReadText(map_path));

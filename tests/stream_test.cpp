@@ -1,7 +1,7 @@
 // POST /api/v1/synthesize as a stream (Accept: application/x-ndjson): the lines put together are
 // the plain answer, each run arrives while the later ones are still being computed (plain and
 // gzipped), refusals before the first line are ordinary problems, a client that goes away
-// mid-stream stops its synthesis, and the sampling a request asks for in its query. No test
+// mid-stream stops its synthesis, and the sampling and budget a request asks for in its query. No test
 // here measures speed: each waits for an event (a line, the server's load), with bounds far
 // beyond it.
 
@@ -255,6 +255,46 @@ TEST(Stream, AClientThatGoesAwayMidStreamStopsItsSynthesis) {
   EXPECT_EQ(next.lines.size(), 5u);
 }
 
+// ?budget_ms: a request's own budget, shorter than the server's, cuts the synthesis short and the
+// warning names it; a longer one leaves the server's (--budget-ms) in charge, and says so. The
+// studio asks for about a second on each edit. Both answers come long before the server's own
+// budget (10 minutes) could end them: the bound below waits for the event, it measures nothing.
+TEST(Stream, ARequestsOwnBudgetCutsItShortAndIsNamed) {
+  ServerOptions options = ExamplesOptions();
+  options.limits.budget = milliseconds(600000);
+  RunningServer running(options);
+  const auto warned = [](const Json& result, const std::string& flag) {
+    for (const auto& w : result["warnings"]) {
+      if (w.get<std::string>().find(flag) != std::string::npos) return true;
+    }
+    return false;
+  };
+  const auto began = Clock::now();
+  const auto plain = PostPlain(running, "/api/v1/synthesize?budget_ms=400", FastThenSlow());
+  ASSERT_TRUE(plain);
+  ASSERT_EQ(plain->status, 200) << plain->body.substr(0, 300);
+  const Json cut = Json::parse(plain->body);
+  EXPECT_EQ(cut["stopped"], true);
+  EXPECT_TRUE(warned(cut, "400 ms this request asked for (budget_ms)")) << cut["warnings"];
+  const Streamed stream =
+      PostStream(running, "/api/v1/synthesize?budget_ms=400", FastThenSlow(), true);
+  ASSERT_EQ(stream.status, 200) << stream.body.substr(0, 300);
+  const Json streamed = Rebuilt(stream.lines);
+  EXPECT_EQ(streamed["stopped"], true);
+  EXPECT_TRUE(warned(streamed, "(budget_ms)")) << streamed["warnings"];
+  EXPECT_LT(Clock::now() - began, std::chrono::seconds(120));
+
+  ServerOptions short_options = ExamplesOptions();
+  short_options.limits.budget = milliseconds(400);
+  RunningServer short_server(short_options);
+  const auto longer = PostPlain(short_server, "/api/v1/synthesize?budget_ms=100000", FastThenSlow());
+  ASSERT_TRUE(longer);
+  ASSERT_EQ(longer->status, 200);
+  const Json server_cut = Json::parse(longer->body);
+  EXPECT_EQ(server_cut["stopped"], true);
+  EXPECT_TRUE(warned(server_cut, "400 ms per request (--budget-ms)")) << server_cut["warnings"];
+}
+
 TEST(Stream, TheSamplingAskedForIsSentAndStated) {
   RunningServer running(ExamplesOptions());
   const std::string scenario = PaperFig().dump();
@@ -284,6 +324,11 @@ TEST(Stream, TheSamplingAskedForIsSentAndStated) {
            {"tolerance=nan", "tolerance"},
            {"tolerance=1e999", "tolerance"},
            {"tolerance=0.01&tolerance=0.02", "tolerance"},
+           {"budget_ms=0", "budget_ms"},
+           {"budget_ms=-5", "budget_ms"},
+           {"budget_ms=1.5", "budget_ms"},
+           {"budget_ms=3600001", "budget_ms"},
+           {"budget_ms=", "budget_ms"},
            {"samples=10", "samples"}}) {
     SCOPED_TRACE(query);
     const auto refused = PostPlain(running, "/api/v1/synthesize?" + query, scenario);

@@ -31,7 +31,7 @@ add_library(funnelras_http
   request_log.cpp
   robustness_route.cpp
   route_table.cpp
-  sampling_query.cpp
+  synthesize_query.cpp
   snapshot_route.cpp
   static_files.cpp
   synthesis_stream.cpp

@@ -16,7 +16,7 @@
 #include "json_body.h"
 #include "problem_details.h"
 #include "request_limits.h"
-#include "sampling_query.h"
+#include "synthesize_query.h"
 #include "synthesis_stream.h"
 
 // After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would
@@ -102,16 +102,17 @@ void ApiHandlers::GetExample(const httplib::Request& req, httplib::Response& res
 void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res,
                              std::shared_ptr<CpuSlots::Lease> slot) const {
   // The budget covers the whole answer: parsing, synthesis and encoding.
-  const RequestBudget budget(options_.limits, stopping_);
+  RequestBudget budget(options_.limits, stopping_);
   const std::optional<Json> body = ReadJsonBody(req, res, "/api/v1/synthesize");
   if (!body) return;
   // After the media type's check: cpp-httplib reads a form-encoded body into the parameters.
   ProblemDetails refused;
-  const std::optional<SamplingQuery> sampling = ReadSamplingQuery(req, &refused);
-  if (!sampling) {
+  const std::optional<SynthesizeQuery> query = ReadSynthesizeQuery(req, &refused);
+  if (!query) {
     SendProblem(res, refused);
     return;
   }
+  if (query->budget) budget.Shorten(*query->budget);
   const Json& doc = *body;
   if (auto errors = SizeErrors(doc, options_.limits); !errors.empty()) {
     SendProblem(res, {422, "limit-exceeded", "", errors.front().message, std::move(errors)});
@@ -126,7 +127,7 @@ void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res
   }
   if (RefusedOverWorkLimits(*problem, options_.limits, "", res)) return;
   codec::ResultJsonOptions answer = AnswerOptions(options_.limits);
-  ApplySampling(*sampling, problem->scenario(), answer);
+  ApplySampling(*query, problem->scenario(), answer);
   if (WantsStream(req)) {
     AnswerAsStream(req, res,
                    std::make_shared<StreamedSynthesis>(StreamedSynthesis{
@@ -135,8 +136,8 @@ void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res
     return;
   }
   SynthesisResult result = funnelras::Synthesize(
-      *problem, SynthesisOptions{}, budget.Leaving(EncodingReserve(options_.limits)));
-  WarnIfStopped(result, options_.limits, stopping_.load());
+      *problem, SynthesisOptions{}, budget.Leaving(EncodingReserve(budget)));
+  WarnIfStopped(result, budget, stopping_.load());
   SendJsonText(res, codec::WriteResultJson(problem->scenario(), result, answer));
 }
 

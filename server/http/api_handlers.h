@@ -31,7 +31,7 @@ class ApiHandlers {
   /// GET /api/v1/examples/{name}: the file as it is, a 500 if it is not JSON.
   void GetExample(const httplib::Request& req, httplib::Response& res) const;
   /// POST /api/v1/synthesize: scenario -> result, within the limits, sampled as the query asks
-  /// (sampling_query.h); as a stream of lines when the request accepts application/x-ndjson
+  /// (synthesize_query.h); as a stream of lines when the request accepts application/x-ndjson
   /// (synthesis_stream.h), which keeps `slot` until its synthesis is done.
   void Synthesize(const httplib::Request& req, httplib::Response& res,
                   std::shared_ptr<CpuSlots::Lease> slot) const;

@@ -88,7 +88,7 @@ void ExportRoute::Answer(const httplib::Request& req, httplib::Response& res) co
           exporter::RunIndexProblem(wanted.run, problem->scenario().starts.size());
       if (!bad_index.empty()) throw ScenarioError({{"/run", bad_index}});
       std::optional<SynthesisResult> result = SynthesizeWithinLimits(
-          *problem, limits_, budget.Leaving(EncodingReserve(limits_)), scenario_at, res);
+          *problem, limits_, budget.Leaving(EncodingReserve(budget)), scenario_at, res);
       if (!result) return;
       run = exporter::ChooseRun(*result, wanted.run, run_at);
     }

@@ -91,8 +91,8 @@ void IterationsRoute::Answer(const httplib::Request& req, httplib::Response& res
   SynthesisOptions options;
   options.keep_iteration_trajectories = true;
   options.only_start = static_cast<std::size_t>(run);
-  SynthesisResult result = Synthesize(*problem, options, budget.Leaving(EncodingReserve(limits_)));
-  WarnIfStopped(result, limits_, stopping_.load());
+  SynthesisResult result = Synthesize(*problem, options, budget.Leaving(EncodingReserve(budget)));
+  WarnIfStopped(result, budget, stopping_.load());
 
   const codec::ResultJsonOptions encoding = AnswerOptions(limits_);
   const RunResult& synthesized = result.runs.front();

@@ -168,6 +168,10 @@ constexpr const char* kDocument = R"json({
           "name": "tolerance", "in": "query", "required": false,
           "description": "How far the polyline through the written samples may stray from the continuous path, in the state space's units (default: a quarter of the default clearance, 2.5e-4 of the state space's longest side, so a drawn path never crosses an obstacle the run clears): a page asks for about half a pixel. Each run's trajectory.tolerance states the bound it keeps. A bad value is a 400 (invalid-parameter) naming tolerance.",
           "schema": { "type": "number", "exclusiveMinimum": 0 }
+        }, {
+          "name": "budget_ms", "in": "query", "required": false,
+          "description": "A wall-clock budget for this request shorter than the server's (--budget-ms, which still bounds it), counted and shared as that one is; a synthesis it cuts short is the partial result, stopped true, with a warning naming budget_ms. The studio asks for about a second on each edit, so every edit is answered within it, and asks again without it when a run was stopped. A bad value is a 400 (invalid-parameter) naming budget_ms.",
+          "schema": { "type": "integer", "minimum": 1, "maximum": 3600000 }
         } ],
         "requestBody": {
           "required": true,

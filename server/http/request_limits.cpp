@@ -86,10 +86,18 @@ std::vector<FieldError> SizeErrors(const nlohmann::json& scenario, const ServerL
 }
 
 RequestBudget::RequestBudget(const ServerLimits& limits, const std::atomic<bool>& stopping)
-    : deadline_(StopCondition::Clock::now() + limits.budget),
+    : begin_(StopCondition::Clock::now()),
+      deadline_(begin_ + limits.budget),
       total_(limits.budget),
       stopping_(stopping),
       client_gone_(ConnectionPool::ClientGone()) {}
+
+void RequestBudget::Shorten(std::chrono::milliseconds asked) {
+  if (asked >= total_) return;
+  deadline_ = begin_ + asked;
+  total_ = asked;
+  asked_ = true;
+}
 
 StopCondition RequestBudget::Leaving(std::chrono::milliseconds reserve) const {
   // The cancel flag is the server's own: Stop() ends a running synthesis early instead of
@@ -103,8 +111,8 @@ std::chrono::milliseconds RequestBudget::left() const {
                                                                StopCondition::Clock::now());
 }
 
-std::chrono::milliseconds EncodingReserve(const ServerLimits& limits) {
-  return std::min(limits.budget / 10, std::chrono::milliseconds(200));
+std::chrono::milliseconds EncodingReserve(const RequestBudget& budget) {
+  return std::min(budget.total() / 10, std::chrono::milliseconds(200));
 }
 
 codec::ResultJsonOptions AnswerOptions(const ServerLimits& limits) {
@@ -136,14 +144,17 @@ bool RefusedOverWorkLimits(const Problem& problem, const ServerLimits& limits,
   return true;
 }
 
-void WarnIfStopped(SynthesisResult& result, const ServerLimits& limits, bool stopping) {
+void WarnIfStopped(SynthesisResult& result, const RequestBudget& budget, bool stopping) {
   if (!result.stopped) return;
+  const std::string ms = std::to_string(budget.total().count());
   result.warnings.push_back(
       stopping ? std::string("stopped early: the server is shutting down; runs marked stopped "
                              "are partial")
-               : "stopped after the wall-clock budget of " +
-                     std::to_string(limits.budget.count()) +
-                     " ms per request (--budget-ms); runs marked stopped are partial");
+      : budget.asked()
+          ? "stopped after the wall-clock budget of " + ms +
+                " ms this request asked for (budget_ms); runs marked stopped are partial"
+          : "stopped after the wall-clock budget of " + ms +
+                " ms per request (--budget-ms); runs marked stopped are partial");
 }
 
 std::vector<FieldError> Prefixed(const std::string& at, std::vector<FieldError> errors) {

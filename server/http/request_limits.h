@@ -60,6 +60,11 @@ inline constexpr const char* kNotARunIndex = "expected the index of a run, a who
 class RequestBudget {
  public:
   RequestBudget(const ServerLimits& limits, const std::atomic<bool>& stopping);
+  /// Brings the deadline forward to `asked` after the handler began, when that is sooner (a
+  /// request's own ?budget_ms).
+  void Shorten(std::chrono::milliseconds asked);
+  /// Whether the request's own budget (Shorten) set the deadline, not --budget-ms.
+  bool asked() const { return asked_; }
   /// Fires `reserve` before the deadline: the time kept for the work that follows.
   StopCondition Leaving(std::chrono::milliseconds reserve) const;
   /// What is left of the budget (negative once past the deadline).
@@ -67,15 +72,17 @@ class RequestBudget {
   std::chrono::milliseconds total() const { return total_; }
 
  private:
+  StopCondition::Clock::time_point begin_;
   StopCondition::Clock::time_point deadline_;
   std::chrono::milliseconds total_;
+  bool asked_ = false;
   const std::atomic<bool>& stopping_;
   const std::atomic<bool>* client_gone_;  // see ConnectionPool::ClientGone
 };
 
-/// What synthesis leaves of the budget for encoding its answer: a tenth, at most 200 ms (an
-/// answer within --max-response-numbers encodes in a few tens of ms).
-std::chrono::milliseconds EncodingReserve(const ServerLimits& limits);
+/// What synthesis leaves of a request's budget for encoding its answer: a tenth, at most
+/// 200 ms (an answer within --max-response-numbers encodes in a few tens of ms).
+std::chrono::milliseconds EncodingReserve(const RequestBudget& budget);
 
 /// How answers are encoded here: the codec's defaults, with the response cap
 /// (--max-response-numbers).
@@ -99,8 +106,8 @@ std::optional<SynthesisResult> SynthesizeWithinLimits(const Problem& problem,
                                                       httplib::Response& res);
 
 /// Adds to a result cut short the warning that says why: the server is stopping (`stopping`),
-/// or the budget (--budget-ms) ran out.
-void WarnIfStopped(SynthesisResult& result, const ServerLimits& limits, bool stopping);
+/// or the budget (the request's budget_ms, or --budget-ms) ran out.
+void WarnIfStopped(SynthesisResult& result, const RequestBudget& budget, bool stopping);
 
 /// `errors` with `at` before each pointer.
 std::vector<FieldError> Prefixed(const std::string& at, std::vector<FieldError> errors);

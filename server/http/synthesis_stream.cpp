@@ -127,9 +127,9 @@ void Stream(StreamedSynthesis& job, LineWriter& out) {
       if (out.ok()) out.Write(lines.Run(index, run));  // else nobody reads it: the work stops
     };
     SynthesisResult result = funnelras::Synthesize(
-        job.problem, options, job.budget.Leaving(EncodingReserve(job.limits)));
+        job.problem, options, job.budget.Leaving(EncodingReserve(job.budget)));
     job.slot.reset();
-    WarnIfStopped(result, job.limits, job.stopping.load());
+    WarnIfStopped(result, job.budget, job.stopping.load());
     out.Write(lines.End(result));
   } catch (...) {
     job.slot.reset();

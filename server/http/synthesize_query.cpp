@@ -1,4 +1,4 @@
-#include "sampling_query.h"
+#include "synthesize_query.h"
 
 #include <charconv>
 #include <cmath>
@@ -39,11 +39,21 @@ std::optional<double> ReadTolerance(const std::string& text) {
   return value;
 }
 
+// A whole decimal number of milliseconds in [1, kMaxBudgetMs], the text all of it.
+std::optional<std::chrono::milliseconds> ReadBudget(const std::string& text) {
+  long value = 0;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, value);
+  if (text.empty() || error != std::errc() || stop != end) return std::nullopt;
+  if (value < 1 || value > kMaxBudgetMs) return std::nullopt;
+  return std::chrono::milliseconds(value);
+}
+
 }  // namespace
 
-std::optional<SamplingQuery> ReadSamplingQuery(const httplib::Request& req,
-                                               ProblemDetails* problem) {
-  SamplingQuery query;
+std::optional<SynthesizeQuery> ReadSynthesizeQuery(const httplib::Request& req,
+                                                   ProblemDetails* problem) {
+  SynthesizeQuery query;
   for (const auto& [name, value] : req.params) {
     if (req.params.count(name) > 1) {
       *problem = BadParameter(Printable(name), "given more than once");
@@ -64,15 +74,24 @@ std::optional<SamplingQuery> ReadSamplingQuery(const httplib::Request& req,
                                           Printable(value) + "\"");
         return std::nullopt;
       }
+    } else if (name == "budget_ms") {
+      query.budget = ReadBudget(value);
+      if (!query.budget) {
+        *problem = BadParameter(name, "takes a whole number of milliseconds in [1, " +
+                                          std::to_string(kMaxBudgetMs) + "], got \"" +
+                                          Printable(value) + "\"");
+        return std::nullopt;
+      }
     } else {
-      *problem = BadParameter(Printable(name), "unknown (max_samples and tolerance are known)");
+      *problem = BadParameter(Printable(name),
+                              "unknown (max_samples, tolerance and budget_ms are known)");
       return std::nullopt;
     }
   }
   return query;
 }
 
-void ApplySampling(const SamplingQuery& query, const Scenario& scenario,
+void ApplySampling(const SynthesizeQuery& query, const Scenario& scenario,
                    codec::ResultJsonOptions& options) {
   if (query.max_samples) options.max_samples = *query.max_samples;
   if (query.tolerance) {

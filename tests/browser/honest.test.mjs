@@ -289,23 +289,26 @@ test('an edit that supersedes a slow request aborts it; the newest answer comes 
   await page.click('[data-testid="obstacle-2"]');
   const setRadius = async (v) => { await page.fill('input[aria-label="radius"]', String(v)); await page.press('input[aria-label="radius"]', 'Enter'); };
   await setRadius(0.3);
-  await page.waitForTimeout(600);
+  // well within the first request's quick budget, and past the 150 ms after which it is stale
+  await page.waitForTimeout(300);
   const t0 = await page.evaluate(() => performance.now());
   await setRadius(0.32);
   await page.waitForFunction((a) => window.__funnelras.aborted > a, a0);
   assert.equal(await probe(page, 'inFlight'), true);
   await settled(page);
   const waited = await page.evaluate((t) => performance.now() - t, t0);
-  // without the abort the answer comes after the stale request's budget too
-  assert.ok(waited < 1.6 * BUDGET_MS, `waited ${waited.toFixed(0)} ms for the newest answer (budget ${BUDGET_MS} ms)`);
+  // The newest answer: its quick request, cut short, then the same version with the whole
+  // budget. Without the abort it would come after the stale request's budget too.
+  const quick = await probe(page, 'quickBudgetMs');
+  assert.ok(waited < quick + 1.6 * BUDGET_MS, `waited ${waited.toFixed(0)} ms for the newest answer (budget ${BUDGET_MS} ms)`);
   assert.equal((await scenario(page)).obstacles[2].radius, 0.32);
   assert.equal(await probe(page, 'requests') - r0, 2);
   // the stale request (radius 0.3) was aborted on the wire; the page aborted nothing else. Chromium
   // may also report the newest answer, read to its end, as ERR_ABORTED once it is streamed
   // (seen here in 6 of 7 runs of this test; curl reads the same answer as a whole, its gzip
-  // complete): not counted
+  // complete): not counted, neither for its quick request nor for the whole budget's
   const stale = abortedRequests.slice(net0);
-  assert.ok(stale.length >= 1 && stale.length <= 2, JSON.stringify(stale));
+  assert.ok(stale.length >= 1 && stale.length <= 3, JSON.stringify(stale));
   assert.equal(await probe(page, 'aborted') - a0, 1);
   assert.equal(await probe(page, 'maxInFlight'), 1);
   assert.doesNotMatch(await statusText(page), /failed: /);
@@ -320,7 +323,7 @@ test('an edit that supersedes a slow request aborts it; the newest answer comes 
   const t1 = await page.evaluate(() => performance.now());
   await settled(page);
   const afterDrag = await page.evaluate((t) => performance.now() - t, t1);
-  assert.ok(afterDrag < 1.6 * BUDGET_MS, `waited ${afterDrag.toFixed(0)} ms after the drag`);
+  assert.ok(afterDrag < quick + 1.6 * BUDGET_MS, `waited ${afterDrag.toFixed(0)} ms after the drag`);
   const sent = await probe(page, 'requests') - r1;
   assert.ok(sent >= 1 && sent <= 3, `sent ${sent} requests for one drag`);
   assert.equal(await probe(page, 'maxInFlight'), 1);
@@ -357,8 +360,9 @@ test('a streamed answer draws its first run while the last is still being comput
   assert.ok(await opacityOf(page, '#runs tr.active') > 0.99);
   const version = await probe(page, 'version');
   await settled(page);
+  // in start order: the quick answer's two lines, then the whole budget's two
   const arrived = (await probe(page, 'runsArrived')).filter((a) => a.version === version);
-  assert.deepEqual(arrived.map((a) => a.index), [0, 1]);
+  assert.deepEqual(arrived.map((a) => a.index), [0, 1, 0, 1]);
   const result = await page.evaluate(() => window.__funnelras.getResult());
   assert.equal(result.partial, undefined);
   assert.equal(result.runs[0].status, 'success');
@@ -366,6 +370,38 @@ test('a streamed answer draws its first run while the last is still being comput
   assert.equal(await page.locator('.a-pending, #runs tr.pending').count(), 0);
   assert.match(await statusText(page), /last synthesis took [0-9.]+ ms, 1\/2 runs succeeded/);
   await page.screenshot({ path: path.join(OUT, 'honest-streamed.png') });
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
+test('an edit is answered within its quick budget, then asked for again with the whole budget', async () => {
+  const page = await openPage();
+  await importFile(page, cagedFile(1), 'caged');
+  await page.click('[data-testid="obstacle-2"]');
+  const v0 = await probe(page, 'version'), q0 = await probe(page, 'refinements');
+  const asked = [];
+  const note = (r) => { if (r.url().split('?')[0] === base + '/api/v1/synthesize') asked.push(new URL(r.url()).searchParams.get('budget_ms')); };
+  page.on('request', note);
+  await page.fill('input[aria-label="radius"]', '0.3');
+  await page.press('input[aria-label="radius"]', 'Enter');
+  // the quick answer is drawn while the second request is still out
+  await page.waitForFunction((v) => window.__funnelras.drawnVersion > v && window.__funnelras.inFlight, v0);
+  const quick = await probe(page, 'quickBudgetMs');
+  assert.match(await statusText(page), new RegExp(`^first answer within ${(quick / 1000).toFixed(1)} s: 0/1 runs succeeded, 1 stopped; synthesizing on with the server's whole budget…$`));
+  assert.equal(await probe(page, 'refinements') - q0, 1);
+  const drawn = await page.evaluate(() => window.__funnelras.getResult());
+  assert.equal(drawn.stopped, true);
+  assert.ok(drawn.warnings.some((w) => w.includes(`${quick} ms this request asked for (budget_ms)`)), JSON.stringify(drawn.warnings));
+  await settled(page);
+  page.off('request', note);
+  assert.deepEqual(asked, [String(quick), null]);
+  const final = await page.evaluate(() => window.__funnelras.getResult());
+  assert.ok(final.warnings.some((w) => w.includes(`${BUDGET_MS} ms per request (--budget-ms)`)), JSON.stringify(final.warnings));
+  assert.match(await statusText(page), /^last synthesis took [0-9.]+ ms, 0\/1 runs succeeded/);
+  // a scenario answered in full within the quick budget is asked for once
+  const q1 = await probe(page, 'refinements');
+  await pickExample(page, 'paper-fig');
+  assert.equal(await probe(page, 'refinements'), q1);
   await page.close();
   assert.deepEqual(consoleErrors, []);
 });

@@ -54,7 +54,9 @@ function markShownPending() {
   document.body.classList.toggle('run-pending', Boolean(r && r.pending));
 }
 
-export function onResult(result, version, rtt) {
+// `quickMs`: the answer was cut short by the edit's quick budget of that many ms, and the same
+// version is being asked for again with the server's whole budget (scheduler.js).
+export function onResult(result, version, rtt, quickMs = 0) {
   if (fromAnotherScenario(version)) return;
   if (partialFrame) { cancelAnimationFrame(partialFrame); partialFrame = 0; }
   partial = null;
@@ -65,8 +67,13 @@ export function onResult(result, version, rtt) {
   const runs = result.runs;
   const ok = runs.filter((r) => r.status === 'success').length;
   const ms = result.timing && typeof result.timing.total_ms === 'number' ? result.timing.total_ms : rtt;
-  answerStatus(`last synthesis took ${ms.toFixed(1)} ms, ${ok}/${runs.length} runs succeeded` +
-    (result.warnings && result.warnings.length ? ` · ${result.warnings.length} warning(s): ${result.warnings.join('; ')}` : ''), false, version);
+  if (quickMs) {
+    const stopped = runs.filter((r) => r.stopped || r.status === 'stopped' || r.status === 'not_attempted').length;
+    answerStatus(`first answer within ${(quickMs / 1000).toFixed(1)} s: ${ok}/${runs.length} runs succeeded, ${stopped} stopped; synthesizing on with the server's whole budget…`, false, version);
+  } else {
+    answerStatus(`last synthesis took ${ms.toFixed(1)} ms, ${ok}/${runs.length} runs succeeded` +
+      (result.warnings && result.warnings.length ? ` · ${result.warnings.length} warning(s): ${result.warnings.join('; ')}` : ''), false, version);
+  }
   // highlight rejected starts where the run names a pointer
   for (const r of runs) if (r.pointer) markPointer(r.pointer);
   if (state.run >= runs.length) state.run = 0;
@@ -135,13 +142,15 @@ export function clearResult() {
 // newest version was rejected). Both fade the runs in the arena, the plots, the tube and the
 // runs table (style.css).
 function markStale(on) { state.stale = on; document.body.classList.toggle('result-stale', on); }
-export function setPending(on) {
+// `say`: whether the status line says "synthesizing…" (not when it already says why the drawn
+// answer is being asked for again).
+export function setPending(on, say = true) {
   // the newest edit's runs are streaming in: those still to come are faded, not the rest
   if (on && state.result && state.result.partial && state.resultVersion === state.version) return;
   probe.pending = on;
   document.body.classList.toggle('result-pending', on);
   $('spinner').hidden = !on;
-  if (on) setStatus('synthesizing…');
+  if (on && say) setStatus('synthesizing…');
 }
 // An answer to an older version while the newest is pending does not claim the status line.
 function answerStatus(text, error, version) {

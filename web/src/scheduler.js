@@ -7,6 +7,10 @@
 // The answer is asked for as a stream (application/x-ndjson, README "Streaming"): each run is
 // drawn as its line arrives, the runs still to come shown pending; and sampled for what the page
 // draws: about a sample a pixel of the plots, the path within half a pixel of the arena.
+// Each edit's request has a budget of QUICK_MS (?budget_ms), so that every edit is answered within
+// about a second; when that answer was cut short by it (runs stopped, the warning names
+// budget_ms), the same version is asked for again with the server's whole budget, the quick
+// answer drawn (faded, pending) meanwhile.
 import { state, probe } from './state.js';
 import { setStatus } from './status.js';
 import { onResult, onProblem, onRunArrived, setPending } from './results.js';
@@ -15,7 +19,9 @@ import { arena } from './views.js';
 const STREAM = 'application/x-ndjson';
 
 const SLOW_MS = 150;
-let current = null;        // the request in flight: { controller, version, sentAt, drag }
+const QUICK_MS = 800;
+probe.quickBudgetMs = QUICK_MS;
+let current = null;        // the request in flight: { controller, version, sentAt, drag, refine, cut }
 let pending = false;       // an edit came after it was sent
 let slowTimer = 0, supersedeTimer = 0;
 
@@ -40,36 +46,43 @@ function supersede() {
   send();
 }
 
-function send() {
+// `refine`: the version drawn already, asked for again with the server's whole budget.
+function send(refine = false) {
   pending = false;
-  const req = { controller: new AbortController(), version: state.version, sentAt: performance.now(), drag: state.editBase };
+  const req = { controller: new AbortController(), version: state.version, sentAt: performance.now(), drag: state.editBase, refine, cut: false };
   current = req;
   probe.inFlight = true;
-  probe.requests++;
+  if (refine) probe.refinements++; else probe.requests++;
   probe.openRequests++;
   probe.maxInFlight = Math.max(probe.maxInFlight, probe.openRequests);
   clearTimeout(slowTimer);
-  slowTimer = setTimeout(() => setPending(true), SLOW_MS);
+  slowTimer = setTimeout(() => setPending(true, !refine), SLOW_MS);
   run(req, JSON.stringify(state.scenario));
 }
+
+// Whether an answer was cut short by the quick budget the request asked for (not by the server's
+// own, which a second request would only hit again).
+const cutByQuickBudget = (result) => Boolean(result && result.stopped &&
+  (result.warnings || []).some((w) => w.includes('(budget_ms)')));
 
 // The sampling the views can show: about a sample a pixel of the widest time plot (half the
 // window when none is shown), rounded up to 256 (200 to 2000, the server's default and bound),
 // and the drawn path within half a pixel of the arena's scale, rounded down to a power of 2.
 // Rounded, so the same design in the same layout is sent the same samples (an undo redraws what
 // was drawn), whatever a plot's few pixels of layout.
-export function samplingQuery() {
+export function samplingQuery(refine = false) {
   const widths = [...document.querySelectorAll('.views .plot')].map((e) => e.clientWidth || 0).filter((w) => w > 0);
   const px = widths.length ? Math.max(...widths) : window.innerWidth / 2;
   const q = new URLSearchParams({ max_samples: String(Math.min(2000, Math.max(200, Math.ceil(px / 256) * 256))) });
   const s = arena && arena.view && arena.view.s;
   if (s > 0 && Number.isFinite(s)) q.set('tolerance', String(2 ** Math.floor(Math.log2(0.5 / s))));
+  if (!refine) q.set('budget_ms', String(QUICK_MS));
   return q.toString();
 }
 
 async function run(req, body) {
   try {
-    const res = await fetch(`/api/v1/synthesize?${samplingQuery()}`, { method: 'POST',
+    const res = await fetch(`/api/v1/synthesize?${samplingQuery(req.refine)}`, { method: 'POST',
       headers: { 'Content-Type': 'application/json', Accept: STREAM }, body, signal: req.controller.signal });
     if (res.ok && (res.headers.get('Content-Type') || '').startsWith(STREAM)) { await readStream(res, req); return; }
     const text = await res.text();
@@ -77,7 +90,7 @@ async function run(req, body) {
     let json = null;
     try { json = JSON.parse(text); } catch { /* not JSON */ }
     const rtt = performance.now() - req.sentAt;
-    if (res.ok && json && json.runs) onResult(json, req.version, rtt);
+    if (res.ok && json && json.runs) answered(req, json, rtt);
     else onProblem(json, res.status, text, req.version);
   } catch (err) {
     if (req === current) setStatus(`synthesis request failed: ${err.message}`, true);
@@ -86,6 +99,7 @@ async function run(req, body) {
     if (req === current) {
       close(req);
       if (pending || state.version !== req.version) send();
+      else if (req.cut) send(true);
       else { clearTimeout(slowTimer); setPending(false); }
     }
   }
@@ -107,7 +121,7 @@ async function readStream(res, req) {
       onRunArrived(result, msg.index, req.version);
     } else if (msg.end && result) {
       done = true;
-      onResult({ ...result, ...msg.end }, req.version, performance.now() - req.sentAt);
+      answered(req, { ...result, ...msg.end }, performance.now() - req.sentAt);
     } else if (msg.problem) {
       done = true;
       onProblem(msg.problem, msg.problem.status, text, req.version);
@@ -122,6 +136,11 @@ async function readStream(res, req) {
   }
   line(buffer);
   if (!done && req === current) throw new Error('the answer was cut short');
+}
+
+function answered(req, result, rtt) {
+  req.cut = !req.refine && cutByQuickBudget(result);
+  onResult(result, req.version, rtt, req.cut ? QUICK_MS : 0);
 }
 
 function close(req) {

@@ -23,6 +23,8 @@ export const probe = window.__funnelras = {
   editAt: new Map(), getScenario: () => clone(state.scenario), getResult: () => state.result,
   get version() { return state.version; }, inFlight: false, maxInFlight: 0, openRequests: 0,
   aborted: 0,            // requests aborted because a newer edit superseded them
+  refinements: 0,        // requests sent again with the whole budget after a quick answer was cut short
+  quickBudgetMs: 0,      // the budget_ms of an edit's first request (scheduler.js)
   pending: false,        // the drawn result is shown as pending (faded, "synthesizing…")
   runsArrived: [],       // streamed run lines as they came: { version, index, at }
   partialDraws: 0,       // draws of a streamed result before its last line

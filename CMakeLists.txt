@@ -48,6 +48,19 @@ target_compile_options(funnelras_warnings INTERFACE -Wall -Wextra -Wpedantic -Ws
                        -Woverloaded-virtual -Wconversion -Wsign-conversion
                        -Wdouble-promotion -Wformat=2)
 
+# Unity builds (-DCMAKE_UNITY_BUILD=ON, as scripts/test.sh builds): a target's files compiled in
+# batches, so that Eigen, nlohmann_json and cpp-httplib are parsed and their templates
+# instantiated once a batch instead of once a file. Measured on this 2-core machine, quiet: the
+# Release build of release_checks (GCC, no precompiled headers) 372 -> 121 s; the sanitizer build
+# (clang, which has them) 1,060 -> 776 s of CPU.
+# Two things only a batch shows: cpp-httplib's <resolv.h> defines a macro `_res` that breaks Eigen
+# headers included after it (each batch includes Eigen first), and GCC's -Wsubobject-linkage,
+# meant for headers, fires on a file's own anonymous types once the file is included in a batch.
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 16 CACHE STRING "Files a unity batch holds")
+if(CMAKE_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(funnelras_warnings INTERFACE -Wno-subobject-linkage)
+endif()
+
 # Precompiled headers: the third-party headers every file of a target includes (Eigen,
 # nlohmann_json, cpp-httplib, GoogleTest) parse in 1.5 to 2 s each. A target names them once
 # and its files reuse the parsed form: the clang (asan) build 473 -> 381 s. Clang only: GCC 12
@@ -120,3 +133,21 @@ foreach(target funnelras oracle_tests export_tests engine_bench codec_bench stra
     add_dependencies(release_checks ${target})
   endif()
 endforeach()
+
+# Each unity batch begins with Eigen (see above), in every target of the project.
+function(funnelras_unity_prelude dir)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target ${targets})
+    get_target_property(type ${target} TYPE)
+    if(type MATCHES "^(STATIC_LIBRARY|SHARED_LIBRARY|MODULE_LIBRARY|OBJECT_LIBRARY|EXECUTABLE)$")
+      set_property(TARGET ${target} PROPERTY UNITY_BUILD_CODE_BEFORE_INCLUDE "#include <Eigen/Dense>")
+    endif()
+  endforeach()
+  get_property(subdirectories DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(sub ${subdirectories})
+    funnelras_unity_prelude(${sub})
+  endforeach()
+endfunction()
+if(CMAKE_UNITY_BUILD)
+  funnelras_unity_prelude(${PROJECT_SOURCE_DIR})
+endif()

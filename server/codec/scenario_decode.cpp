@@ -333,13 +333,15 @@ Scenario Decode(const json& j) {
 
 }  // namespace
 
-Scenario ScenarioFromJson(const nlohmann::json& json) {
-  Scenario scenario = Decode(json);
+Scenario ScenarioFromJson(const nlohmann::json& document) {
+  Scenario scenario = Decode(document);
   auto problems = Validate(scenario);
   if (!problems.empty()) throw ScenarioError(std::move(problems));
   return scenario;
 }
 
-Problem ProblemFromJson(const nlohmann::json& json) { return Problem::Make(Decode(json)); }
+Problem ProblemFromJson(const nlohmann::json& document) {
+  return Problem::Make(Decode(document));
+}
 
 }  // namespace funnelras::codec

@@ -31,12 +31,16 @@ add_library(funnelras_http
   request_log.cpp
   robustness_route.cpp
   route_table.cpp
-  synthesize_query.cpp
   snapshot_route.cpp
   static_files.cpp
   synthesis_stream.cpp
+  synthesize_query.cpp
 )
 add_library(funnelras::http ALIAS funnelras_http)
+# In a unity batch GCC 12 inlines the slot's destructor into jobs.cpp and reports its pointer as
+# maybe uninitialized inside std::optional (a false positive; the pointer is set by every
+# constructor): the file is compiled on its own.
+set_source_files_properties(cpu_slots.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(funnelras_http PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(funnelras_http SYSTEM PUBLIC ${HTTPLIB_INCLUDE_DIR})
 target_link_libraries(funnelras_http PUBLIC funnelras::codec funnelras::export funnelras::sweep Threads::Threads

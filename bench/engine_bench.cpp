@@ -18,19 +18,23 @@ void ReportSimulation(benchmark::State& state, const SimulationResult& sim) {
   state.counters["evals"] = static_cast<double>(sim.evaluations);
 }
 
-// Algorithm 1 on the paper's figure: three starts, every iteration, every simulation.
+// Algorithm 1 on the paper's figure: three starts, every iteration, every simulation; the
+// argument is the number of threads the starts run on (SynthesisOptions::threads). Wall time
+// is what a caller waits (UseRealTime).
 void BM_SynthesizePaperFig(benchmark::State& state) {
   const Scenario s = testing::PaperFig();
+  SynthesisOptions options;
+  options.threads = static_cast<std::size_t>(state.range(0));
   int iterations = 0;
   for (auto _ : state) {
-    const SynthesisResult r = Synthesize(s);
+    const SynthesisResult r = Synthesize(s, options);
     iterations = 0;
     for (const auto& run : r.runs) iterations += static_cast<int>(run.log.size());
     benchmark::DoNotOptimize(r);
   }
   state.counters["simulations"] = iterations;
 }
-BENCHMARK(BM_SynthesizePaperFig)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SynthesizePaperFig)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // One closed-loop simulation: paper-fig's first start with the two circumvents it needs.
 void BM_SimulateOne(benchmark::State& state) {

@@ -31,6 +31,8 @@ target_include_directories(funnelras_engine
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(funnelras_engine PUBLIC cxx_std_20)
-target_link_libraries(funnelras_engine PUBLIC Eigen3::Eigen PRIVATE Boost::boost funnelras_warnings)
+# Threads: Synthesize runs the starts side by side (SynthesisOptions::threads).
+find_package(Threads REQUIRED)
+target_link_libraries(funnelras_engine PUBLIC Eigen3::Eigen Threads::Threads PRIVATE Boost::boost funnelras_warnings)
 set_target_properties(funnelras_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 funnelras_precompile(funnelras_engine <Eigen/Dense> <vector> <string> <optional> <functional>)

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "funnelras/verify.h"
@@ -186,6 +187,55 @@ TEST(SynthesizeTest, EachRunIsHandedOverAsSoonAsItIsFinal) {
   }
 }
 
+// The starts side by side: each run is the one the single thread gives (its draws are its own
+// index's), every number of it, and on_run still sees them in start order on the caller's
+// thread, a rejected start among them.
+TEST(SynthesizeTest, TheSameRunsWhateverTheThreadCount) {
+  for (Scenario s : {testing::PaperFig(), testing::Task3()}) {
+    s.starts.insert(s.starts.begin() + 1, Vec({-1.0, 2.0, 0.0}));  // outside X: rejected
+    SCOPED_TRACE(s.name);
+    const SynthesisResult one = Synthesize(s);
+    for (const std::size_t threads : {2u, 3u, 8u}) {
+      SCOPED_TRACE(threads);
+      SynthesisOptions options;
+      options.threads = threads;
+      std::vector<std::size_t> order;
+      bool on_caller = true;
+      const auto caller = std::this_thread::get_id();
+      options.on_run = [&](std::size_t index, const RunResult&) {
+        order.push_back(index);
+        on_caller = on_caller && std::this_thread::get_id() == caller;
+      };
+      const SynthesisResult many = Synthesize(s, options);
+      std::vector<std::size_t> all(s.starts.size());
+      for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+      EXPECT_EQ(order, all);
+      EXPECT_TRUE(on_caller);
+      ASSERT_EQ(many.runs.size(), one.runs.size());
+      EXPECT_EQ(many.stopped, one.stopped);
+      EXPECT_EQ(many.warnings, one.warnings);
+      for (std::size_t k = 0; k < one.runs.size(); ++k) {
+        const RunResult& a = one.runs[k];
+        const RunResult& b = many.runs[k];
+        EXPECT_EQ(a.status, b.status) << k;
+        EXPECT_EQ(a.reason, b.reason) << k;
+        EXPECT_EQ(a.attempts, b.attempts) << k;
+        ASSERT_EQ(a.circumvents.size(), b.circumvents.size()) << k;
+        for (std::size_t c = 0; c < a.circumvents.size(); ++c) {
+          EXPECT_EQ(a.circumvents[c].side, b.circumvents[c].side);
+          EXPECT_EQ(a.circumvents[c].t_enter, b.circumvents[c].t_enter);
+          EXPECT_EQ(a.circumvents[c].t_exit, b.circumvents[c].t_exit);
+        }
+        EXPECT_EQ(a.trajectory.t, b.trajectory.t) << k;
+        ASSERT_EQ(a.trajectory.x.size(), b.trajectory.x.size()) << k;
+        for (std::size_t j = 0; j < a.trajectory.x.size(); ++j) {
+          ASSERT_EQ(a.trajectory.x[j], b.trajectory.x[j]) << k << " sample " << j;
+        }
+      }
+    }
+  }
+}
+
 // paper-fig with T1 walled into its corner: T1 has no controller and works until it is
 // stopped (a generous iteration cap and a million restarts, minutes of work), while T2 and T3 take milliseconds.
 Scenario FirstStartCaged() {
@@ -228,6 +278,17 @@ TEST(SynthesizeTest, SharedTimeLetsTheLaterStartsRunAfterAHopelessOne) {
   ASSERT_EQ(shared.warnings.size(), 1u);
   EXPECT_NE(shared.warnings[0].find("1 start(s) stopped after their own share"),
             std::string::npos);
+
+  // On two threads T1's share is two thirds of the time (T2 runs beside it, T3 after T2).
+  options.threads = 2;
+  const SynthesisResult side_by_side = Synthesize(s, options, StopCondition::After(budget));
+  ASSERT_EQ(side_by_side.runs.size(), 3u);
+  EXPECT_EQ(side_by_side.runs[0].status, RunStatus::kStopped);
+  EXPECT_NE(side_by_side.runs[0].reason.find("for 3 starts on 2 threads; the later starts still run"),
+            std::string::npos)
+      << side_by_side.runs[0].reason;
+  EXPECT_EQ(side_by_side.runs[1].status, RunStatus::kSuccess) << side_by_side.runs[1].reason;
+  EXPECT_EQ(side_by_side.runs[2].status, RunStatus::kSuccess) << side_by_side.runs[2].reason;
 }
 
 // A budget per start, without any deadline: the same, named as the budget. The budget is far

@@ -19,13 +19,19 @@ struct SynthesisOptions {
   SimulationOptions simulation;
   /// Keep each iteration's trajectory in the log (for an iteration inspector).
   bool keep_iteration_trajectories = false;
-  /// Called with each run as soon as it is final, in start order, before the next start is
-  /// begun (a server streams it). The run is also in the result.
+  /// Called with each run as soon as it and every earlier start's are final, in start order,
+  /// on the caller's thread (a server streams it); with one thread, before the next start is
+  /// begun. The run is also in the result.
   std::function<void(std::size_t index, const RunResult& run)> on_run;
+  /// The starts run side by side on this many threads (at most one a start). Each start's run
+  /// is the same whatever the number (its random choices are drawn from its own index's
+  /// stream); only what a deadline cuts short can differ.
+  std::size_t threads = 1;
   /// Shares the time up to the stop condition's deadline among the starts: each start still to
   /// run gets an equal share of what is left when its turn comes (time a quick start leaves
-  /// goes to the later ones), so one hopeless start cannot leave the others unattempted. A
-  /// start stopped by its share is kStopped, says so, and the later starts still run.
+  /// goes to the later ones; on T threads, T times that share), so one hopeless start cannot
+  /// leave the others unattempted. A start stopped by its share is kStopped, says so, and the
+  /// later starts still run.
   bool share_time = false;
   /// A bound of each start's own, whatever the deadline (none: only the deadline and the share).
   std::optional<std::chrono::milliseconds> run_budget;

@@ -12,11 +12,13 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "funnelras/codec.h"
+#include "cpu_slots.h"
 #include "funnelras/http_server.h"
 #include "server_util.h"
 
@@ -176,14 +178,13 @@ TEST(Stream, TheFirstRunArrivesWhileTheLastIsStillBeingComputed) {
     // When the first run's line was in, the synthesis still held its CPU slot...
     ASSERT_TRUE(busy_at_first_run.is_object()) << "no line of run 0";
     EXPECT_EQ(busy_at_first_run["busy"], 1) << busy_at_first_run;
-    // ...and went on: the budget left is shared between the two slow starts, each stopped after
-    // its share (the second by the deadline itself), neither left unattempted.
+    // ...and went on: the two slow starts ran (side by side on the spare slot, or one after
+    // the other, each stopped after its share of the time left, the second by the deadline
+    // itself), neither left unattempted.
     const Json result = Rebuilt(stream.lines);
     EXPECT_EQ(result["runs"][0]["status"], "success");
     EXPECT_EQ(result["runs"][1]["stopped"], true);
-    EXPECT_NE(result["runs"][1]["reason"].get<std::string>().find("its share of the time left"),
-              std::string::npos)
-        << result["runs"][1]["reason"];
+    EXPECT_NE(result["runs"][1]["status"], "not_attempted");
     EXPECT_EQ(result["runs"][2]["stopped"], true);
     EXPECT_NE(result["runs"][2]["status"], "not_attempted");
     EXPECT_EQ(result["stopped"], true);
@@ -253,6 +254,42 @@ TEST(Stream, AClientThatGoesAwayMidStreamStopsItsSynthesis) {
   const Streamed next = PostStream(running, "/api/v1/synthesize", PaperFig().dump(), true);
   EXPECT_EQ(next.status, 200);
   EXPECT_EQ(next.lines.size(), 5u);
+}
+
+// A synthesis runs its starts on the slots that are free when it begins, besides its own, and
+// gives them back with it; a pool never lends more than it has, and a lent slot never keeps a
+// request out.
+TEST(Stream, TheStartsRunOnTheSlotsLeftFree) {
+  http::CpuSlots pool(2, milliseconds(0));
+  {
+    std::optional<http::CpuSlots::Lease> own = pool.Acquire();
+    ASSERT_TRUE(own);
+    std::vector<http::CpuSlots::Lease> spare = own->Spare(5);
+    EXPECT_EQ(spare.size(), 1u);
+    EXPECT_EQ(pool.Stats()["busy"], 1);
+    EXPECT_EQ(pool.Stats()["spare"], 1);
+    EXPECT_TRUE(own->Spare(5).empty());
+    // a lent slot never keeps a request out
+    std::optional<http::CpuSlots::Lease> second = pool.Acquire();
+    EXPECT_TRUE(second);
+    EXPECT_FALSE(pool.Acquire());  // both held by requests now
+  }
+  EXPECT_EQ(pool.Stats()["busy"], 0);
+  EXPECT_EQ(pool.Stats()["spare"], 0);
+  EXPECT_EQ(pool.Stats()["spared"], 1);
+  pool.Close();
+  EXPECT_TRUE(pool.TryAcquire(2).empty());
+
+  RunningServer running(ExamplesOptions());  // at least 2 slots
+  const auto plain = PostPlain(running, "/api/v1/synthesize", PaperFig().dump());
+  ASSERT_TRUE(plain);
+  ASSERT_EQ(plain->status, 200);
+  const Streamed stream = PostStream(running, "/api/v1/synthesize", PaperFig().dump(), false);
+  ASSERT_EQ(stream.status, 200);
+  const Json cpu = Health(running)["load"]["cpu"];
+  EXPECT_GE(cpu["spared"].get<int>(), 2) << cpu;
+  EXPECT_EQ(cpu["busy"], 0) << cpu;
+  EXPECT_EQ(cpu["spare"], 0) << cpu;
 }
 
 // ?budget_ms: a request's own budget, shorter than the server's, cuts the synthesis short and the

@@ -1,8 +1,10 @@
 #include "synthesize_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <ostream>
+#include <thread>
 
 #include "exit_codes.h"
 #include "funnelras/codec.h"
@@ -40,6 +42,12 @@ CLI::App& AddSynthesizeCommand(CLI::App& app, SynthesizeArgs* args) {
                   "stop any one start after N ms; the later starts still run")
       ->type_name("N")
       ->check(WholeNumber(1, std::numeric_limits<int>::max()));
+  command
+      .add_option("--threads", args->threads,
+                  "run the starts side by side on N threads (default: the machine's cores); "
+                  "each run is the same whatever N")
+      ->type_name("N")
+      ->check(WholeNumber(1, 1024));
   command.add_flag("-q,--quiet", args->quiet, "no summary on standard error");
   command.footer(
       "The result (funnel-ras-result/1) goes to RESULT.json or standard output, one summary\n"
@@ -61,6 +69,8 @@ int RunSynthesize(const SynthesizeArgs& args, std::ostream& out, std::ostream& e
     synthesis.share_time = true;
   }
   if (args.run_budget_ms) synthesis.run_budget = std::chrono::milliseconds(*args.run_budget_ms);
+  synthesis.threads = args.threads ? static_cast<std::size_t>(*args.threads)
+                                   : std::max(1u, std::thread::hardware_concurrency());
   if (!args.quiet) {
     synthesis.on_run = [&err](std::size_t k, const RunResult& run) {
       err << RunSummary(k, run) << "\n";

@@ -1,6 +1,6 @@
 #pragma once
 // `funnelras synthesize SCENARIO.json [-o RESULT.json] [--max-samples N] [--budget-ms N]
-// [--run-budget-ms N] [--quiet]`.
+// [--run-budget-ms N] [--threads N] [--quiet]`.
 
 #include <CLI/CLI.hpp>
 #include <cstddef>
@@ -16,6 +16,7 @@ struct SynthesizeArgs {
   std::size_t max_samples = 2000;
   std::optional<int> budget_ms;      // the whole synthesis, shared among the starts
   std::optional<int> run_budget_ms;  // each start's own
+  std::optional<int> threads;        // the starts side by side; the machine's cores by default
   bool quiet = false;
 };
 

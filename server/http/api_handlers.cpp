@@ -128,15 +128,22 @@ void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res
   if (RefusedOverWorkLimits(*problem, options_.limits, "", res)) return;
   codec::ResultJsonOptions answer = AnswerOptions(options_.limits);
   ApplySampling(*query, problem->scenario(), answer);
+  // The starts run side by side on the slots free now besides this one.
+  const std::size_t starts = problem->scenario().starts.size();
+  std::vector<CpuSlots::Lease> spare = slot && starts > 1 ? slot->Spare(starts - 1)
+                                                           : std::vector<CpuSlots::Lease>{};
   if (WantsStream(req)) {
     AnswerAsStream(req, res,
                    std::make_shared<StreamedSynthesis>(StreamedSynthesis{
                        std::move(*problem), budget, options_.limits, stopping_, answer,
-                       std::move(slot)}));
+                       std::move(slot), std::move(spare)}));
     return;
   }
+  SynthesisOptions options;
+  options.threads = 1 + spare.size();
   SynthesisResult result = funnelras::Synthesize(
-      *problem, SynthesisOptions{}, budget.Leaving(EncodingReserve(budget)));
+      *problem, options, budget.Leaving(EncodingReserve(budget)));
+  spare.clear();
   WarnIfStopped(result, budget, stopping_.load());
   SendJsonText(res, codec::WriteResultJson(problem->scenario(), result, answer));
 }

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <mutex>
 #include <optional>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,15 +20,21 @@ class CpuSlots {
   /// A slot held until destroyed.
   class Lease {
    public:
-    explicit Lease(CpuSlots* slots) : slots_(slots) {}
-    Lease(Lease&& other) noexcept : slots_(other.slots_) { other.slots_ = nullptr; }
+    explicit Lease(CpuSlots* slots, bool spare = false) : slots_(slots), spare_(spare) {}
+    Lease(Lease&& other) noexcept : slots_(other.slots_), spare_(other.spare_) {
+      other.slots_ = nullptr;
+    }
     Lease(const Lease&) = delete;
     Lease& operator=(const Lease&) = delete;
     Lease& operator=(Lease&&) = delete;
     ~Lease();
+    /// Up to `up_to` spare slots of the same pool (TryAcquire): a synthesis runs its starts on
+    /// them as well.
+    std::vector<Lease> Spare(std::size_t up_to) const;
 
    private:
     CpuSlots* slots_;
+    bool spare_;
   };
 
   CpuSlots(std::size_t slots, std::chrono::milliseconds max_wait);
@@ -35,6 +42,11 @@ class CpuSlots {
   /// A slot, waiting at most max_wait (and not at all once Close() is called); nullopt if
   /// none came free.
   std::optional<Lease> Acquire();
+  /// Up to `up_to` spare slots: of those free now (held by no request and lent to none), without
+  /// waiting; none once closed or while a request waits. A spare slot never keeps a request
+  /// out: Acquire counts only the slots requests hold, so a request that comes while slots are
+  /// lent gets one (the cores carry a thread more for a while).
+  std::vector<Lease> TryAcquire(std::size_t up_to);
   /// Ends every wait now and refuses later ones (the server is stopping).
   void Close();
 
@@ -43,13 +55,14 @@ class CpuSlots {
   nlohmann::json Stats() const;
 
  private:
-  void Release();
+  void Release(bool spare);
 
   const std::size_t slots_;
   const std::chrono::milliseconds max_wait_;
   mutable std::mutex mutex_;
   std::condition_variable freed_;
-  std::size_t busy_ = 0, waiting_ = 0, served_ = 0, refused_ = 0;
+  // busy_: slots requests hold; spare_: slots lent now (TryAcquire); spared_: lent in all
+  std::size_t busy_ = 0, spare_ = 0, waiting_ = 0, served_ = 0, refused_ = 0, spared_ = 0;
   bool closed_ = false;
 };
 

@@ -123,16 +123,19 @@ void Stream(StreamedSynthesis& job, LineWriter& out) {
   try {
     SynthesisOptions options;
     options.share_time = true;  // as the plain answer's (SynthesizeWithinLimits)
+    options.threads = 1 + job.spare.size();
     options.on_run = [&](std::size_t index, const RunResult& run) {
       if (out.ok()) out.Write(lines.Run(index, run));  // else nobody reads it: the work stops
     };
     SynthesisResult result = funnelras::Synthesize(
         job.problem, options, job.budget.Leaving(EncodingReserve(job.budget)));
     job.slot.reset();
+    job.spare.clear();
     WarnIfStopped(result, job.budget, job.stopping.load());
     out.Write(lines.End(result));
   } catch (...) {
     job.slot.reset();
+    job.spare.clear();
     out.Write(codec::ResultStream::Problem(ProblemBody(InternalError(std::current_exception()))));
   }
 }
@@ -163,6 +166,7 @@ void AnswerAsStream(const httplib::Request& req, httplib::Response& res,
         } catch (...) {
           // Only zlib's own failure gets here; the answer cannot be ended well: cut it short.
           job->slot.reset();
+          job->spare.clear();
         }
         ConnectionPool::Answering();
         if (written) sink.done();

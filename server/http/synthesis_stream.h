@@ -9,6 +9,7 @@
 // is compressed and flushed on its own (cpp-httplib's gzip would hold the lines until the end).
 
 #include <memory>
+#include <vector>
 
 #include "cpu_slots.h"
 #include "funnelras/codec.h"
@@ -32,6 +33,7 @@ struct StreamedSynthesis {
   const std::atomic<bool>& stopping;  // the server's
   codec::ResultJsonOptions options;
   std::shared_ptr<CpuSlots::Lease> slot;  // released once the synthesis is done
+  std::vector<CpuSlots::Lease> spare;     // more slots, free when it began: a thread each
 };
 
 /// Answers 200 with the stream: sets the content provider that synthesizes and writes it.

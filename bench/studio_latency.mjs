@@ -10,8 +10,8 @@
 //    (the page's drawnVersion reaching the edit's version) and to the next frame
 //    (requestAnimationFrame after that), median and p90; the same with the 3D tube tab open; the
 //    fetch round trip and the page's time to draw one result (results.js: redrawResult).
-// 2. The new-user walk on paper-fig, each edit's time from its last input event to its painted
-//    answer: drag wall-1, resize it by a corner, add a box, delete it, move the target to
+// 2. The new-user walk on paper-fig, each edit's time from its last input event to its first
+//    painted answer (and to the final one, when the quick budget cut the first short): drag wall-1, resize it by a corner, add a box, delete it, move the target to
 //    (4.25, 4.5) with the target tool (the issue's slow edit: the first run's painted frame too),
 //    change the controller gain.
 import { spawn } from 'node:child_process';
@@ -65,14 +65,19 @@ function instrument() {
   });
 }
 
-// Waits until the page has drawn and painted version >= `version`; the draw entry.
+// Waits until the page has drawn and painted version >= `version` and has no request out; the
+// first draw entry of that version (the edit's first answer: its quick one when the quick
+// budget cut it short and it was asked for again) and the last (the final answer).
 async function painted(page, version, timeout = 60000) {
   await page.waitForFunction((v) => {
     const p = window.__funnelras;
     const d = window.__bench.draws.filter((e) => e.version >= v);
     return !p.inFlight && d.length && d[d.length - 1].frame !== null && p.drawnVersion === p.version;
   }, version, { timeout });
-  return page.evaluate((v) => window.__bench.draws.filter((e) => e.version >= v).pop(), version);
+  return page.evaluate((v) => {
+    const d = window.__bench.draws.filter((e) => e.version >= v);
+    return { first: d[0], last: d[d.length - 1] };
+  }, version);
 }
 
 // Screen point of world point `q` in the arena (the state-space rectangle's box).
@@ -106,7 +111,9 @@ async function timed(page, act, fromMove = false) {
   const v = await version(page);
   const d = await painted(page, v);
   const t0 = await page.evaluate((m) => (m && window.__bench.lastMove) || window.__bench.lastInput, fromMove);
-  return { dom: d.dom - t0, frame: d.frame - t0, rtt: d.rtt, renderMs: d.renderMs, v, t0 };
+  const { first, last } = d;
+  return { dom: first.dom - t0, frame: first.frame - t0, rtt: first.rtt, renderMs: first.renderMs,
+    finalFrame: last.frame - t0, refined: last !== first && last.frame !== first.frame, v, t0 };
 }
 
 async function drags(page, label) {
@@ -126,7 +133,8 @@ async function drags(page, label) {
 
 async function walk(page) {
   console.log('new-user walk on paper-fig (from the last input event to the painted answer):');
-  const report = (what, r, extra = '') => console.log(`  ${what.padEnd(34)} DOM ${ms(r.dom).padStart(8)}  painted ${ms(r.frame).padStart(8)}${extra}`);
+  const report = (what, r, extra = '') => console.log(`  ${what.padEnd(38)} DOM ${ms(r.dom).padStart(8)}  painted ${ms(r.frame).padStart(8)}` +
+    (r.refined ? `  (cut short by the quick budget; the whole budget's answer painted at ${ms(r.finalFrame)})` : '') + extra);
   let c = await centerOf(page, '[data-testid="obstacle-0"]');
   report('drag wall-1', await timed(page, () => drag(page, c, 8, 0), true));
   await page.mouse.click(c.x + 8, c.y);  // selects wall-1: its handles

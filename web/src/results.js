@@ -15,13 +15,24 @@ import { viewOnResult } from './view-state.js';
 const fromAnotherScenario = (version) => version < state.loadVersion;
 
 // A streamed run's line arrived: the runs in so far are drawn (once a frame), the others shown
-// pending: the drawn result's run of that start, faded, or a pending placeholder.
-let partialFrame = 0, partial = null;
-export function onRunArrived(result, index, version) {
+// pending: the drawn result's run of that start, faded, or a pending placeholder. Not before the
+// request is PARTIAL_AFTER_MS old: an answer that comes whole by then is drawn once, not once a
+// run (each draw holds the page for about 15 ms, and the answer's last line waits behind it).
+const PARTIAL_AFTER_MS = 150;
+let partialFrame = 0, partialTimer = 0, partial = null;
+export function onRunArrived(result, index, version, sentAt = -Infinity) {
   if (fromAnotherScenario(version)) return;
   partial = { result, version };
   probe.runsArrived.push({ version, index, at: performance.now() });
-  if (!partialFrame) partialFrame = requestAnimationFrame(drawPartial);
+  if (partialFrame || partialTimer) return;
+  const wait = sentAt + PARTIAL_AFTER_MS - performance.now();
+  if (wait > 0) partialTimer = setTimeout(() => { partialTimer = 0; partialFrame = requestAnimationFrame(drawPartial); }, wait);
+  else partialFrame = requestAnimationFrame(drawPartial);
+}
+function cancelPartial() {
+  if (partialFrame) { cancelAnimationFrame(partialFrame); partialFrame = 0; }
+  if (partialTimer) { clearTimeout(partialTimer); partialTimer = 0; }
+  partial = null;
 }
 function drawPartial() {
   partialFrame = 0;
@@ -58,8 +69,7 @@ function markShownPending() {
 // version is being asked for again with the server's whole budget (scheduler.js).
 export function onResult(result, version, rtt, quickMs = 0) {
   if (fromAnotherScenario(version)) return;
-  if (partialFrame) { cancelAnimationFrame(partialFrame); partialFrame = 0; }
-  partial = null;
+  cancelPartial();
   document.body.classList.remove('result-partial');
   state.result = result; state.resultVersion = version;
   markStale(false);
@@ -96,8 +106,7 @@ export function onResult(result, version, rtt, quickMs = 0) {
 
 export function onProblem(json, status, text, version) {
   if (fromAnotherScenario(version)) return;
-  if (partialFrame) { cancelAnimationFrame(partialFrame); partialFrame = 0; }
-  partial = null;
+  cancelPartial();
   document.body.classList.remove('result-partial', 'run-pending');
   if (state.result && state.result.partial) state.result = null;  // a stream cut short: nothing of it stays
   markStale(true);
@@ -129,8 +138,7 @@ export function redrawResult() {
 
 // A new scenario (a load): nothing of the previous one's result stays drawn.
 export function clearResult() {
-  if (partialFrame) { cancelAnimationFrame(partialFrame); partialFrame = 0; }
-  partial = null;
+  cancelPartial();
   document.body.classList.remove('result-partial', 'run-pending');
   state.result = null; state.resultVersion = -1;
   markStale(false);

@@ -1,7 +1,7 @@
 // Synthesis requests: at most one in flight, the newest edit wins. A request that is still out
 // after SLOW_MS when a newer edit supersedes it is aborted and the newest edit sent at once: the
 // page does not wait for stale answers (the server stops the work of a closed connection). A
-// request sent during a drag is kept until the release (then superseded if it is stale), so a
+// request sent during a drag is kept until the release (then superseded at once if it is stale), so a
 // slow scenario costs a few requests a drag, not one a pointer move. A request out for SLOW_MS
 // shows the drawn result as pending (results.js: faded, "synthesizing…").
 // The answer is asked for as a stream (application/x-ndjson, README "Streaming"): each run is
@@ -30,14 +30,16 @@ export function scheduleSynthesis() {
   pending = true;
   supersede();
 }
-// A drag or slide ended: its last state may supersede the request sent during it.
-export function editEnded() { supersede(); }
+// A drag or slide ended: its last state supersedes the request sent during it at once (no edit
+// follows it that could supersede it in turn, and waiting out the stale answer would add up to
+// a round trip to the drag's).
+export function editEnded() { supersede(true); }
 
-function supersede() {
+function supersede(now = false) {
   clearTimeout(supersedeTimer);
   if (!current || !pending) return;
   const age = performance.now() - current.sentAt;
-  if (age < SLOW_MS) { supersedeTimer = setTimeout(supersede, SLOW_MS - age); return; }
+  if (!now && age < SLOW_MS) { supersedeTimer = setTimeout(supersede, SLOW_MS - age); return; }
   if (current.drag && current.drag === state.editBase) return;  // sent during this drag: wait for the release
   const old = current;
   close(old);
@@ -118,7 +120,7 @@ async function readStream(res, req) {
       result = { ...msg.result, runs: new Array(msg.runs).fill(null) };
     } else if (msg.run && result) {
       result.runs[msg.index] = msg.run;
-      onRunArrived(result, msg.index, req.version);
+      onRunArrived(result, msg.index, req.version, req.sentAt);
     } else if (msg.end && result) {
       done = true;
       answered(req, { ...result, ...msg.end }, performance.now() - req.sentAt);

@@ -34,6 +34,18 @@ export function webglAvailable() {
   } catch { return false; }
 }
 
+// Whether WebGL is drawn by the CPU (SwiftShader, llvmpipe: a machine or a VM without a GPU,
+// headless browsers): there multisampling costs more than the whole scene, so the tube is drawn
+// without it.
+export function softwareGl() {
+  try {
+    const gl = document.createElement('canvas').getContext('webgl');
+    const info = gl && gl.getExtension('WEBGL_debug_renderer_info');
+    const name = info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : '';
+    return /swiftshader|llvmpipe|softpipe|software/i.test(String(name));
+  } catch { return false; }
+}
+
 export class Tube {
   constructor(container) {
     this.container = container;
@@ -42,7 +54,8 @@ export class Tube {
       container.innerHTML = '<p class="hint">The 3D view needs WebGL, which this browser does not offer.</p>';
       return;
     }
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.software = softwareGl();
+    this.renderer = new THREE.WebGLRenderer({ antialias: !this.software, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
     this.renderer.setClearColor(0xffffff, 1);
     container.appendChild(this.renderer.domElement);

@@ -154,7 +154,7 @@ TEST(Admission, BusySlotsAnswer503WithRetryAfter) {
 }
 
 // A page that aborts a stale request closes its connection: the synthesis it asked for stops
-// (within the watchdog's 100 ms and the engine's next poll) instead of holding its CPU slot.
+// (within the watchdog's 20 ms and the engine's next poll) instead of holding its CPU slot.
 // The costly scenario's three starts, each taken four times, fail after ≈ 13 s each here,
 // so the synthesis alone would hold the slot for minutes, far beyond the 20 s waited.
 TEST(Admission, AClientThatGoesAwayStopsItsSynthesis) {

@@ -20,6 +20,11 @@ using Clock = std::chrono::steady_clock;
 // How long a connection runs on its thread before it may be closed to make room: long enough
 // to read a request that arrived while it was queued.
 constexpr std::chrono::milliseconds kEvictionGrace{100};
+// How often the watchdog looks at the open connections: a client that has gone (a page that
+// aborted a stale request at a drag's release) stops its synthesis within this, so that it
+// does not take the cores from the request that superseded it (100 ms before; the look is one
+// recv(MSG_PEEK) a connection in hand).
+constexpr std::chrono::milliseconds kWatchPeriod{20};
 
 // "address:port" of a socket's end (getsockname or getpeername), or "" if it has none.
 std::string Address(int fd, bool peer, int* port) {
@@ -193,7 +198,7 @@ void ConnectionPool::Work() {
 void ConnectionPool::Watch() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (!shut_down_) {
-    watch_wake_.wait_for(lock, std::chrono::milliseconds(100));
+    watch_wake_.wait_for(lock, kWatchPeriod);
     const auto now = Clock::now();
     for (const auto& c : open_) {
       if (c->started && !c->closed_by_pool && now > DeadlineLocked(*c)) {

@@ -12,7 +12,7 @@
 //   trickling head) are closed, so new clients are served at once instead of queueing
 //   behind slow ones;
 // - a client that goes away while its request is handled (it closed its end: a page aborting
-//   a stale request does) is noticed by the watchdog within 100 ms, and ClientGone() turns
+//   a stale request does) is noticed by the watchdog within 20 ms, and ClientGone() turns
 //   true, so the work done for nobody stops;
 // - a graceful stop: on shutdown, connections with no request in hand are closed at once and
 //   requests in hand get a grace period, then every client socket is closed.

@@ -314,18 +314,22 @@ test('an edit that supersedes a slow request aborts it; the newest answer comes 
   assert.doesNotMatch(await statusText(page), /failed: /);
   assert.equal(await page.locator('#status').evaluate((e) => e.classList.contains('error')), false);
   // a drag during a slow request: the stale request is aborted at the first move, the request
-  // sent during the drag at the release; a few requests a drag, not one a pointer move
+  // sent during the drag at the release; a few requests a drag, not one a pointer move (one
+  // more for each quick budget the drag lasts: an answer cut short by it during the drag is
+  // followed by the drag's newest state)
   await setRadius(0.34);
   await page.waitForTimeout(300);
   const r1 = await probe(page, 'requests');
   const c = await centerOf(page, 'obstacle-0');
+  const t0drag = await page.evaluate(() => performance.now());
   await drag(page, c, { x: c.x + 30, y: c.y }, 20);
   const t1 = await page.evaluate(() => performance.now());
   await settled(page);
   const afterDrag = await page.evaluate((t) => performance.now() - t, t1);
   assert.ok(afterDrag < quick + 1.6 * BUDGET_MS, `waited ${afterDrag.toFixed(0)} ms after the drag`);
   const sent = await probe(page, 'requests') - r1;
-  assert.ok(sent >= 1 && sent <= 3, `sent ${sent} requests for one drag`);
+  const most = 3 + Math.floor((t1 - t0drag) / quick);
+  assert.ok(sent >= 1 && sent <= most, `sent ${sent} requests for one drag of ${(t1 - t0drag).toFixed(0)} ms (at most ${most})`);
   assert.equal(await probe(page, 'maxInFlight'), 1);
   await page.close();
   assert.deepEqual(consoleErrors, []);

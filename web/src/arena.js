@@ -127,7 +127,8 @@ export class Arena {
     const runsLayer = el('g', { class: 'a-runs' + (this.inspect ? ' a-dimmed' : ''), 'data-testid': 'runs-layer' }, g);
     runs.forEach((run, k) => {
       const col = COLORS[k % COLORS.length];
-      const failed = run.status !== 'success' && run.status !== 'pending';
+      // (a run the edit's quick budget cut short is unfinished, not failed: results.js)
+      const failed = run.status !== 'success' && run.status !== 'pending' && !run.unfinished;
       const tg = run.pending ? el('g', { class: 'a-pending' }, runsLayer) : runsLayer;  // a streamed run still to come
       if (failed && run.start && run.start.length >= 2) {
         const ring = el('circle', { class: 'a-fail-ring' + (run.status === 'not_attempted' ? ' not-attempted' : ''), cx: this.X(run.start[0]), cy: this.Y(run.start[1]), r: 12,

@@ -78,7 +78,11 @@ export function onResult(result, version, rtt, quickMs = 0) {
   const ok = runs.filter((r) => r.status === 'success').length;
   const ms = result.timing && typeof result.timing.total_ms === 'number' ? result.timing.total_ms : rtt;
   if (quickMs) {
-    const stopped = runs.filter((r) => r.stopped || r.status === 'stopped' || r.status === 'not_attempted').length;
+    // The runs the quick budget cut short are not failures but still to come: drawn faded as
+    // pending, without a failure's ring, until the whole budget's answer replaces them.
+    const cut = runs.filter((r) => r.stopped || r.status === 'stopped' || r.status === 'not_attempted');
+    for (const r of cut) { r.pending = true; r.unfinished = true; }
+    const stopped = cut.length;
     answerStatus(`first answer within ${(quickMs / 1000).toFixed(1)} s: ${ok}/${runs.length} runs succeeded, ${stopped} stopped; synthesizing on with the server's whole budget…`, false, version);
   } else {
     answerStatus(`last synthesis took ${ms.toFixed(1)} ms, ${ok}/${runs.length} runs succeeded` +

@@ -54,7 +54,8 @@ target_compile_options(funnelras_warnings INTERFACE -Wall -Wextra -Wpedantic -Ws
 # Release build of release_checks (GCC, no precompiled headers) 372 -> 121 s; the sanitizer build
 # (clang, which has them) 1,060 -> 776 s of CPU.
 # Two things only a batch shows: cpp-httplib's <resolv.h> defines a macro `_res` that breaks Eigen
-# headers included after it (each batch includes Eigen first), and GCC's -Wsubobject-linkage,
+# headers included after it (each batch includes Eigen first, and so does each list of precompiled
+# headers, which comes before it), and GCC's -Wsubobject-linkage,
 # meant for headers, fires on a file's own anonymous types once the file is included in a batch.
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 16 CACHE STRING "Files a unity batch holds")
 if(CMAKE_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

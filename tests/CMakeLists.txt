@@ -59,7 +59,9 @@ if(FUNNELRAS_BUILD_SERVER)
                         PRIVATE funnelras_warnings)
   target_compile_definitions(funnelras_test_server PRIVATE
     FUNNELRAS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-  funnelras_precompile(funnelras_test_server <nlohmann/json.hpp> <httplib.h>)
+  # Eigen before cpp-httplib, as in every header list: <resolv.h> (through httplib.h) defines a
+  # macro `_res` that breaks Eigen headers parsed after it (a unity batch of clang's showed it).
+  funnelras_precompile(funnelras_test_server <Eigen/Dense> <nlohmann/json.hpp> <httplib.h>)
 
   funnelras_add_test(codec_tests
     SOURCES codec_test.cpp examples_test.cpp result_write_test.cpp legs_codec_test.cpp

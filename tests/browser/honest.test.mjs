@@ -350,6 +350,9 @@ test('a streamed answer draws its first run while the last is still being comput
   sc.starts = [[4.25, 3.9, 0.0], sc.starts[0]];
   const file = path.join(OUT, 'fast-then-slow.json');
   fs.writeFileSync(file, JSON.stringify(sc));
+  // One request: the page's quick budget set to the server's, so the answer is not cut short at
+  // 0.8 s and asked for again while the partial state is read (a CI run under load saw that)
+  await page.evaluate((ms) => { window.__funnelras.quickBudgetMs = ms; }, BUDGET_MS);
   await page.setInputFiles('#import-file', file);
   await page.waitForFunction(() => window.__funnelras.getScenario().name === 'fast-then-slow');
   await page.waitForFunction(() => {
@@ -364,9 +367,8 @@ test('a streamed answer draws its first run while the last is still being comput
   assert.ok(await opacityOf(page, '#runs tr.active') > 0.99);
   const version = await probe(page, 'version');
   await settled(page);
-  // in start order: the quick answer's two lines, then the whole budget's two
   const arrived = (await probe(page, 'runsArrived')).filter((a) => a.version === version);
-  assert.deepEqual(arrived.map((a) => a.index), [0, 1, 0, 1]);
+  assert.deepEqual(arrived.map((a) => a.index), [0, 1]);
   const result = await page.evaluate(() => window.__funnelras.getResult());
   assert.equal(result.partial, undefined);
   assert.equal(result.runs[0].status, 'success');

@@ -20,7 +20,7 @@ const STREAM = 'application/x-ndjson';
 
 const SLOW_MS = 150;
 const QUICK_MS = 800;
-probe.quickBudgetMs = QUICK_MS;
+probe.quickBudgetMs = QUICK_MS;  // read at each request: a test may set it (to the server's budget: no second request)
 let current = null;        // the request in flight: { controller, version, sentAt, drag, refine, cut }
 let pending = false;       // an edit came after it was sent
 let slowTimer = 0, supersedeTimer = 0;
@@ -78,7 +78,7 @@ export function samplingQuery(refine = false) {
   const q = new URLSearchParams({ max_samples: String(Math.min(2000, Math.max(200, Math.ceil(px / 256) * 256))) });
   const s = arena && arena.view && arena.view.s;
   if (s > 0 && Number.isFinite(s)) q.set('tolerance', String(2 ** Math.floor(Math.log2(0.5 / s))));
-  if (!refine) q.set('budget_ms', String(QUICK_MS));
+  if (!refine) q.set('budget_ms', String(probe.quickBudgetMs));
   return q.toString();
 }
 
@@ -142,7 +142,7 @@ async function readStream(res, req) {
 
 function answered(req, result, rtt) {
   req.cut = !req.refine && cutByQuickBudget(result);
-  onResult(result, req.version, rtt, req.cut ? QUICK_MS : 0);
+  onResult(result, req.version, rtt, req.cut ? probe.quickBudgetMs : 0);
 }
 
 function close(req) {

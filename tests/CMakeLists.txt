@@ -79,7 +79,7 @@ if(FUNNELRAS_BUILD_SERVER)
     LIBS funnelras::cli funnelras_test_server)
   # map_test.cpp and robustness_test.cpp drive their subcommands through their headers.
   target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/cli)
-  # map_test.cpp also drives the server's job store, stream_test.cpp its CPU slots (private headers
+  # map_test.cpp also drives the server's job store, connection_test.cpp its CPU slots (private headers
   # of the http library).
   target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/http)
   # The contract test checks answers against the OpenAPI document's schemas with a real JSON

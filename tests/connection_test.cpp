@@ -12,10 +12,12 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "cpu_slots.h"
 #include "funnelras/http_server.h"
 #include "server_util.h"
 
@@ -151,6 +153,44 @@ TEST(Admission, BusySlotsAnswer503WithRetryAfter) {
   EXPECT_EQ(Json::parse(refused->body)["type"], "urn:funnelras:problem:busy");
   EXPECT_EQ(refused->get_header_value("Retry-After"), "4");
   EXPECT_GE(Health(running)["load"]["cpu"]["refused"].get<int>(), 1);
+}
+
+// A synthesis runs its starts on the slots that are free when it begins, besides its own, and
+// gives them back with it; a pool never lends more than it has, and a lent slot never keeps a
+// request out.
+TEST(Admission, ASynthesisRunsItsStartsOnTheSlotsLeftFree) {
+  http::CpuSlots pool(2, milliseconds(0));
+  {
+    std::optional<http::CpuSlots::Lease> own = pool.Acquire();
+    ASSERT_TRUE(own);
+    std::vector<http::CpuSlots::Lease> spare = own->Spare(5);
+    EXPECT_EQ(spare.size(), 1u);
+    EXPECT_EQ(pool.Stats()["busy"], 1);
+    EXPECT_EQ(pool.Stats()["spare"], 1);
+    EXPECT_TRUE(own->Spare(5).empty());
+    // a lent slot never keeps a request out
+    std::optional<http::CpuSlots::Lease> second = pool.Acquire();
+    EXPECT_TRUE(second);
+    EXPECT_FALSE(pool.Acquire());  // both held by requests now
+  }
+  EXPECT_EQ(pool.Stats()["busy"], 0);
+  EXPECT_EQ(pool.Stats()["spare"], 0);
+  EXPECT_EQ(pool.Stats()["spared"], 1);
+  pool.Close();
+  EXPECT_TRUE(pool.TryAcquire(2).empty());
+
+  RunningServer running(ExamplesOptions());  // at least 2 slots
+  auto client = running.Client();
+  for (const char* accept : {"application/json", "application/x-ndjson"}) {
+    const auto answer = client.Post("/api/v1/synthesize", {{"Accept", accept}}, PaperFig().dump(),
+                                    "application/json");
+    ASSERT_TRUE(answer);
+    ASSERT_EQ(answer->status, 200) << accept;
+  }
+  const Json cpu = Health(running)["load"]["cpu"];
+  EXPECT_GE(cpu["spared"].get<int>(), 2) << cpu;
+  EXPECT_EQ(cpu["busy"], 0) << cpu;
+  EXPECT_EQ(cpu["spare"], 0) << cpu;
 }
 
 // A page that aborts a stale request closes its connection: the synthesis it asked for stops

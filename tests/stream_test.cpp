@@ -12,13 +12,11 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
-#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "funnelras/codec.h"
-#include "cpu_slots.h"
 #include "funnelras/http_server.h"
 #include "server_util.h"
 
@@ -254,42 +252,6 @@ TEST(Stream, AClientThatGoesAwayMidStreamStopsItsSynthesis) {
   const Streamed next = PostStream(running, "/api/v1/synthesize", PaperFig().dump(), true);
   EXPECT_EQ(next.status, 200);
   EXPECT_EQ(next.lines.size(), 5u);
-}
-
-// A synthesis runs its starts on the slots that are free when it begins, besides its own, and
-// gives them back with it; a pool never lends more than it has, and a lent slot never keeps a
-// request out.
-TEST(Stream, TheStartsRunOnTheSlotsLeftFree) {
-  http::CpuSlots pool(2, milliseconds(0));
-  {
-    std::optional<http::CpuSlots::Lease> own = pool.Acquire();
-    ASSERT_TRUE(own);
-    std::vector<http::CpuSlots::Lease> spare = own->Spare(5);
-    EXPECT_EQ(spare.size(), 1u);
-    EXPECT_EQ(pool.Stats()["busy"], 1);
-    EXPECT_EQ(pool.Stats()["spare"], 1);
-    EXPECT_TRUE(own->Spare(5).empty());
-    // a lent slot never keeps a request out
-    std::optional<http::CpuSlots::Lease> second = pool.Acquire();
-    EXPECT_TRUE(second);
-    EXPECT_FALSE(pool.Acquire());  // both held by requests now
-  }
-  EXPECT_EQ(pool.Stats()["busy"], 0);
-  EXPECT_EQ(pool.Stats()["spare"], 0);
-  EXPECT_EQ(pool.Stats()["spared"], 1);
-  pool.Close();
-  EXPECT_TRUE(pool.TryAcquire(2).empty());
-
-  RunningServer running(ExamplesOptions());  // at least 2 slots
-  const auto plain = PostPlain(running, "/api/v1/synthesize", PaperFig().dump());
-  ASSERT_TRUE(plain);
-  ASSERT_EQ(plain->status, 200);
-  const Streamed stream = PostStream(running, "/api/v1/synthesize", PaperFig().dump(), false);
-  ASSERT_EQ(stream.status, 200);
-  const Json cpu = Health(running)["load"]["cpu"];
-  EXPECT_GE(cpu["spared"].get<int>(), 2) << cpu;
-  EXPECT_EQ(cpu["busy"], 0) << cpu;
-  EXPECT_EQ(cpu["spare"], 0) << cpu;
 }
 
 // ?budget_ms: a request's own budget, shorter than the server's, cuts the synthesis short and the

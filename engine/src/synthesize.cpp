@@ -88,16 +88,18 @@ StopCondition StartStop(const StopCondition& stop, const SynthesisOptions& optio
 /// gets (rejected, not attempted, or its strategy's run) and what the result says of them.
 class Starts {
  public:
-  Starts(const Problem& problem, const SynthesisOptions& options, const StopCondition& stop,
-         std::size_t threads)
-      : problem_(problem), options_(options), stop_(stop), threads_(threads) {
+  Starts(const Problem& problem, const SynthesisOptions& options, const StopCondition& stop)
+      : problem_(problem), options_(options), stop_(stop) {
     const std::size_t n = problem.scenario().starts.size();
     runs_.resize(n);
     for (std::size_t s = 0; s < n; ++s) waiting_ += Chosen(s) && !problem.start_problem(s);
+    threads_ = std::max<std::size_t>(1, std::min(options.threads, waiting_));
   }
 
   bool Chosen(std::size_t s) const { return !options_.only_start || *options_.only_start == s; }
   std::size_t size() const { return runs_.size(); }
+  /// The threads the starts run on: options.threads, at most one a start to run, at least 1.
+  std::size_t threads() const { return threads_; }
 
   /// Begins the next chosen start, runs it and keeps its run; false when none is left. Called
   /// by each thread until it returns false.
@@ -191,7 +193,7 @@ class Starts {
   const Problem& problem_;
   const SynthesisOptions& options_;
   const StopCondition& stop_;
-  const std::size_t threads_;
+  std::size_t threads_ = 1;
   std::mutex mutex_;
   std::condition_variable done_;
   std::vector<std::optional<RunResult>> runs_;  // by start index
@@ -209,51 +211,40 @@ SynthesisResult Synthesize(const Problem& problem, const SynthesisOptions& optio
                            const StopCondition& stop) {
   const auto started = std::chrono::steady_clock::now();
   const Scenario& scenario = problem.scenario();
-  std::size_t attempted = 0;
-  for (std::size_t s = 0; s < scenario.starts.size(); ++s) {
-    attempted += (!options.only_start || *options.only_start == s) && !problem.start_problem(s);
-  }
-  const std::size_t threads = std::max<std::size_t>(1, std::min(options.threads, attempted));
-  Starts starts(problem, options, stop, threads);
+  Starts starts(problem, options, stop);
   const auto strategy_of = [&scenario] {
     return internal::MakeStrategy(scenario.params.algorithm.strategy);
   };
-  if (threads == 1) {
-    // On the caller's thread, each run handed to on_run before the next start is begun.
-    const auto strategy = strategy_of();
-    for (std::size_t s = 0; s < starts.size(); ++s) {
-      if (!starts.Chosen(s)) continue;
-      starts.RunNext(*strategy);
-      const RunResult* run = starts.Wait(s);
-      if (run == nullptr) std::rethrow_exception(starts.error());
-      if (options.on_run) options.on_run(s, *run);
-    }
-  } else {
-    // The caller's thread hands the runs to on_run in start order as they come in; the pool
-    // is joined before anything is rethrown (jthread), a run's exception after every thread.
-    std::vector<std::jthread> pool;
-    pool.reserve(threads);
-    for (std::size_t k = 0; k < threads; ++k) {
+  // One thread: the caller's own, which begins each start just before handing its run to
+  // on_run. More: a pool begins them, and the caller hands the runs over in start order as they
+  // come in. The pool is joined before anything is rethrown (jthread), a run's exception after
+  // every thread has ended.
+  const auto single = starts.threads() == 1 ? strategy_of() : nullptr;
+  std::vector<std::jthread> pool;
+  if (!single) {
+    pool.reserve(starts.threads());
+    for (std::size_t k = 0; k < starts.threads(); ++k) {
       pool.emplace_back([&starts, &strategy_of] {
         const auto strategy = strategy_of();
         while (starts.RunNext(*strategy)) {
         }
       });
     }
-    try {
-      for (std::size_t s = 0; s < starts.size(); ++s) {
-        if (!starts.Chosen(s)) continue;
-        const RunResult* run = starts.Wait(s);
-        if (run == nullptr) break;
-        if (options.on_run) options.on_run(s, *run);
-      }
-    } catch (...) {
-      starts.Abandon();
-      throw;
-    }
-    pool.clear();
-    if (starts.error()) std::rethrow_exception(starts.error());
   }
+  try {
+    for (std::size_t s = 0; s < starts.size(); ++s) {
+      if (!starts.Chosen(s)) continue;
+      if (single) starts.RunNext(*single);
+      const RunResult* run = starts.Wait(s);
+      if (run == nullptr) break;
+      if (options.on_run) options.on_run(s, *run);
+    }
+  } catch (...) {
+    starts.Abandon();
+    throw;
+  }
+  pool.clear();
+  if (starts.error()) std::rethrow_exception(starts.error());
   SynthesisResult result = starts.Take();
   result.total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();

@@ -129,13 +129,11 @@ void Stream(StreamedSynthesis& job, LineWriter& out) {
     };
     SynthesisResult result = funnelras::Synthesize(
         job.problem, options, job.budget.Leaving(EncodingReserve(job.budget)));
-    job.slot.reset();
-    job.spare.clear();
+    job.ReleaseSlots();
     WarnIfStopped(result, job.budget, job.stopping.load());
     out.Write(lines.End(result));
   } catch (...) {
-    job.slot.reset();
-    job.spare.clear();
+    job.ReleaseSlots();
     out.Write(codec::ResultStream::Problem(ProblemBody(InternalError(std::current_exception()))));
   }
 }
@@ -165,8 +163,7 @@ void AnswerAsStream(const httplib::Request& req, httplib::Response& res,
           written = out.Finish();
         } catch (...) {
           // Only zlib's own failure gets here; the answer cannot be ended well: cut it short.
-          job->slot.reset();
-          job->spare.clear();
+          job->ReleaseSlots();
         }
         ConnectionPool::Answering();
         if (written) sink.done();

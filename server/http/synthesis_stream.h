@@ -34,6 +34,12 @@ struct StreamedSynthesis {
   codec::ResultJsonOptions options;
   std::shared_ptr<CpuSlots::Lease> slot;  // released once the synthesis is done
   std::vector<CpuSlots::Lease> spare;     // more slots, free when it began: a thread each
+
+  /// Gives the CPU slots back (the synthesis is done, or will not be).
+  void ReleaseSlots() {
+    slot.reset();
+    spare.clear();
+  }
 };
 
 /// Answers 200 with the stream: sets the content provider that synthesizes and writes it.

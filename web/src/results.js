@@ -80,7 +80,7 @@ export function onResult(result, version, rtt, quickMs = 0) {
   if (quickMs) {
     // The runs the quick budget cut short are not failures but still to come: drawn faded as
     // pending, without a failure's ring, until the whole budget's answer replaces them.
-    const cut = runs.filter((r) => r.stopped || r.status === 'stopped' || r.status === 'not_attempted');
+    const cut = runs.filter((r) => r.stopped || r.status === 'not_attempted');
     for (const r of cut) { r.pending = true; r.unfinished = true; }
     const stopped = cut.length;
     answerStatus(`first answer within ${(quickMs / 1000).toFixed(1)} s: ${ok}/${runs.length} runs succeeded, ${stopped} stopped; synthesizing on with the server's whole budget…`, false, version);

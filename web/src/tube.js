@@ -27,35 +27,32 @@ function ringTexture(col) {
   return rings.get(col);
 }
 
-export function webglAvailable() {
+// Whether the browser offers WebGL, and whether it is drawn by the CPU (SwiftShader, llvmpipe: a
+// machine or a VM without a GPU, headless browsers), where multisampling costs more than the
+// whole scene, so the tube is drawn without it. One probe context for both.
+export function probeWebgl() {
   try {
     const c = document.createElement('canvas');
-    return !!(c.getContext('webgl2') || c.getContext('webgl'));
-  } catch { return false; }
-}
-
-// Whether WebGL is drawn by the CPU (SwiftShader, llvmpipe: a machine or a VM without a GPU,
-// headless browsers): there multisampling costs more than the whole scene, so the tube is drawn
-// without it.
-export function softwareGl() {
-  try {
-    const gl = document.createElement('canvas').getContext('webgl');
-    const info = gl && gl.getExtension('WEBGL_debug_renderer_info');
-    const name = info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : '';
-    return /swiftshader|llvmpipe|softpipe|software/i.test(String(name));
-  } catch { return false; }
+    const gl = c.getContext('webgl2') || c.getContext('webgl');
+    if (!gl) return { ok: false, software: false };
+    const info = gl.getExtension('WEBGL_debug_renderer_info');
+    const name = info ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : '';
+    const lose = gl.getExtension('WEBGL_lose_context');
+    if (lose) lose.loseContext();  // the probe's context is not kept
+    return { ok: true, software: /swiftshader|llvmpipe|softpipe|software/i.test(name) };
+  } catch { return { ok: false, software: false }; }
 }
 
 export class Tube {
   constructor(container) {
     this.container = container;
-    this.ok = webglAvailable();
+    const gl = probeWebgl();
+    this.ok = gl.ok;
     if (!this.ok) {
       container.innerHTML = '<p class="hint">The 3D view needs WebGL, which this browser does not offer.</p>';
       return;
     }
-    this.software = softwareGl();
-    this.renderer = new THREE.WebGLRenderer({ antialias: !this.software, preserveDrawingBuffer: true });
+    this.renderer = new THREE.WebGLRenderer({ antialias: !gl.software, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
     this.renderer.setClearColor(0xffffff, 1);
     container.appendChild(this.renderer.domElement);

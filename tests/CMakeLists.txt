@@ -75,7 +75,8 @@ if(FUNNELRAS_BUILD_SERVER)
   endif()
 
   funnelras_add_test(server_tests
-    SOURCES server_test.cpp connection_test.cpp stream_test.cpp map_test.cpp robustness_test.cpp
+    SOURCES server_test.cpp connection_test.cpp stream_test.cpp session_test.cpp map_test.cpp
+            robustness_test.cpp
     LIBS funnelras::cli funnelras_test_server)
   # map_test.cpp and robustness_test.cpp drive their subcommands through their headers.
   target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/cli)

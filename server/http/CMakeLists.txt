@@ -31,6 +31,7 @@ add_library(funnelras_http
   request_log.cpp
   robustness_route.cpp
   route_table.cpp
+  sessions.cpp
   snapshot_route.cpp
   static_files.cpp
   synthesis_stream.cpp

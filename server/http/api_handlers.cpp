@@ -100,9 +100,11 @@ void ApiHandlers::GetExample(const httplib::Request& req, httplib::Response& res
 }
 
 void ApiHandlers::Synthesize(const httplib::Request& req, httplib::Response& res,
-                             std::shared_ptr<CpuSlots::Lease> slot) const {
+                             std::shared_ptr<CpuSlots::Lease> slot,
+                             std::shared_ptr<const Sessions::Ticket> ticket) const {
   // The budget covers the whole answer: parsing, synthesis and encoding.
   RequestBudget budget(options_.limits, stopping_);
+  budget.InSession(std::move(ticket));
   const std::optional<Json> body = ReadJsonBody(req, res, "/api/v1/synthesize");
   if (!body) return;
   // After the media type's check: cpp-httplib reads a form-encoded body into the parameters.

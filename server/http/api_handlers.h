@@ -11,6 +11,7 @@
 #include "example_store.h"
 #include "funnelras/http_server.h"
 #include "httplib_fwd.h"
+#include "sessions.h"
 
 namespace funnelras::http {
 
@@ -33,8 +34,10 @@ class ApiHandlers {
   /// POST /api/v1/synthesize: scenario -> result, within the limits, sampled as the query asks
   /// (synthesize_query.h); as a stream of lines when the request accepts application/x-ndjson
   /// (synthesis_stream.h), which keeps `slot` until its synthesis is done.
+  /// A newer request of `ticket`'s session (nullptr: none) stops it (sessions.h).
   void Synthesize(const httplib::Request& req, httplib::Response& res,
-                  std::shared_ptr<CpuSlots::Lease> slot) const;
+                  std::shared_ptr<CpuSlots::Lease> slot,
+                  std::shared_ptr<const Sessions::Ticket> ticket) const;
   /// POST /api/v1/bounds: scenario -> the bounds its arena sets on ρ∞ and μ (arena_bounds.h),
   /// whatever the values of those two; a 422 when the arena itself is not valid.
   void Bounds(const httplib::Request& req, httplib::Response& res) const;

@@ -33,6 +33,7 @@
 #include "request_limits.h"
 #include "request_log.h"
 #include "route_table.h"
+#include "sessions.h"
 #include "printable.h"
 #include "export_route.h"
 #include "iterations_route.h"
@@ -124,7 +125,7 @@ struct HttpServer::Impl {
   nlohmann::json Load() const {
     const http::ConnectionPool* pool = http::ConnectionPool::Current();
     return {{"connections", pool ? pool->Stats() : nlohmann::json(nullptr)}, {"cpu", cpu.Stats()},
-            {"jobs", jobs.Stats()}};
+            {"jobs", jobs.Stats()}, {"sessions", sessions.Stats()}};
   }
 
   HttpServer& server;
@@ -136,6 +137,7 @@ struct HttpServer::Impl {
   http::IterationsRoute iterations;
   http::RequestGuard guard;
   http::StaticFiles files;
+  http::Sessions sessions;  // before cpu: a streamed synthesis holds its ticket and its slot
   http::CpuSlots cpu;
   http::JobStore jobs;  // after cpu: its worker holds a slot until it is stopped
   http::MapRoute map;
@@ -262,12 +264,22 @@ void HttpServer::Install() {
            [&impl](const httplib::Request& req, httplib::Response& res) {
              impl.api.GetExample(req, res);
            });
+  // A request of a page's session supersedes its stale one before it waits for a CPU slot: the
+  // stale synthesis stops at once and gives its slots back.
   impl.Add("POST", "/api/v1/synthesize",
-           impl.InCpuSlot(Impl::SlotHandler(
-               [&impl](const httplib::Request& req, httplib::Response& res,
-                       std::shared_ptr<http::CpuSlots::Lease> slot) {
-                 impl.api.Synthesize(req, res, std::move(slot));
-               })));
+           [&impl](const httplib::Request& req, httplib::Response& res) {
+             http::ProblemDetails refused;
+             auto ticket = impl.sessions.Enter(req, &refused);
+             if (!ticket) {
+               http::SendProblem(res, refused);
+               return;
+             }
+             impl.InCpuSlot(Impl::SlotHandler(
+                 [&impl, &ticket](const httplib::Request& r, httplib::Response& answer,
+                                  std::shared_ptr<http::CpuSlots::Lease> slot) {
+                   impl.api.Synthesize(r, answer, std::move(slot), std::move(*ticket));
+                 }))(req, res);
+           });
   impl.Add("POST", "/api/v1/bounds", [&impl](const httplib::Request& req, httplib::Response& res) {
     impl.api.Bounds(req, res);
   });

@@ -172,6 +172,10 @@ constexpr const char* kDocument = R"json({
           "name": "budget_ms", "in": "query", "required": false,
           "description": "A wall-clock budget for this request shorter than the server's (--budget-ms, which still bounds it), counted and shared as that one is; a synthesis it cuts short is the partial result, stopped true, with a warning naming budget_ms. The studio asks for about a second on each edit, so every edit is answered within it, and asks again without it when a run was stopped. A bad value is a 400 (invalid-parameter) naming budget_ms.",
           "schema": { "type": "integer", "minimum": 1, "maximum": 3600000 }
+        }, {
+          "name": "FunnelRAS-Session", "in": "header", "required": false,
+          "description": "Names the page's session: a request that names one supersedes the synthesis of that session still in hand, which stops at once and answers what it has (stopped true, with a warning naming FunnelRAS-Session). The studio sends one per page load, so a stale edit's work ends the moment the next edit's request arrives. A bad value, or the header twice, is a 400 (invalid-header) naming it.",
+          "schema": { "type": "string", "pattern": "^[A-Za-z0-9._~-]{1,64}$" }
         } ],
         "requestBody": {
           "required": true,
@@ -677,9 +681,12 @@ constexpr const char* kComponents = R"json({
           "renderer": { "type": "boolean" },
           "limits": { "$ref": "#/components/schemas/Limits" },
           "load": {
-            "type": "object", "required": ["connections", "cpu", "jobs"],
-            "description": "what the server carries now: its connections (I/O threads busy, queued, closed when idlest for a new one (evicted), past their deadline (timed_out)), its CPU slots for syntheses and renders (busy, waiting, refused with 503) and its background jobs (running, queued, submitted, refused)",
-            "properties": { "connections": { "type": ["object", "null"] }, "cpu": { "type": "object" }, "jobs": { "type": "object" } }
+            "type": "object", "required": ["connections", "cpu", "jobs", "sessions"],
+            "description": "what the server carries now: its connections (I/O threads busy, queued, closed when idlest for a new one (evicted), past their deadline (timed_out)), its CPU slots for syntheses and renders (busy, waiting, refused with 503), its background jobs (running, queued, submitted, refused) and the synthesis requests that named a session (FunnelRAS-Session: sessions with one in hand now, requests entered and superseded since start)",
+            "properties": { "connections": { "type": ["object", "null"] }, "cpu": { "type": "object" }, "jobs": { "type": "object" },
+                            "sessions": { "type": "object", "additionalProperties": false, "required": ["open", "entered", "superseded"],
+                                          "properties": { "open": { "type": "integer", "minimum": 0 }, "entered": { "type": "integer", "minimum": 0 },
+                                                          "superseded": { "type": "integer", "minimum": 0 } } } }
           }
         }
       },

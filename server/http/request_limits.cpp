@@ -103,7 +103,8 @@ StopCondition RequestBudget::Leaving(std::chrono::milliseconds reserve) const {
   // The cancel flag is the server's own: Stop() ends a running synthesis early instead of
   // waiting out its budget, and the request still gets its partial answer. A client that
   // has gone (a page that aborted a stale request) gets nothing: its work stops.
-  return StopCondition(deadline_ - reserve, &stopping_, client_gone_);
+  return StopCondition(deadline_ - reserve, &stopping_, client_gone_)
+      .OrWhen(ticket_ ? &ticket_->superseded() : nullptr);
 }
 
 std::chrono::milliseconds RequestBudget::left() const {
@@ -150,6 +151,9 @@ void WarnIfStopped(SynthesisResult& result, const RequestBudget& budget, bool st
   result.warnings.push_back(
       stopping ? std::string("stopped early: the server is shutting down; runs marked stopped "
                              "are partial")
+      : budget.superseded()
+          ? std::string("stopped early: a newer request of this session (") + kSessionHeader +
+                ") superseded it; runs marked stopped are partial"
       : budget.asked()
           ? "stopped after the wall-clock budget of " + ms +
                 " ms this request asked for (budget_ms); runs marked stopped are partial"

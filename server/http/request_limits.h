@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -18,6 +19,7 @@
 #include "funnelras/stop.h"
 #include "funnelras/synthesize.h"
 #include "httplib_fwd.h"
+#include "sessions.h"
 
 namespace funnelras::http {
 
@@ -65,6 +67,11 @@ class RequestBudget {
   void Shorten(std::chrono::milliseconds asked);
   /// Whether the request's own budget (Shorten) set the deadline, not --budget-ms.
   bool asked() const { return asked_; }
+  /// Ends the work too once a newer request of `ticket`'s session supersedes this one (kept
+  /// alive with the budget; nullptr: the request is in no session).
+  void InSession(std::shared_ptr<const Sessions::Ticket> ticket) { ticket_ = std::move(ticket); }
+  /// Whether a newer request of its session has superseded this one.
+  bool superseded() const { return ticket_ && ticket_->superseded().load(); }
   /// Fires `reserve` before the deadline: the time kept for the work that follows.
   StopCondition Leaving(std::chrono::milliseconds reserve) const;
   /// What is left of the budget (negative once past the deadline).
@@ -78,6 +85,7 @@ class RequestBudget {
   bool asked_ = false;
   const std::atomic<bool>& stopping_;
   const std::atomic<bool>* client_gone_;  // see ConnectionPool::ClientGone
+  std::shared_ptr<const Sessions::Ticket> ticket_;
 };
 
 /// What synthesis leaves of a request's budget for encoding its answer: a tenth, at most
@@ -106,7 +114,8 @@ std::optional<SynthesisResult> SynthesizeWithinLimits(const Problem& problem,
                                                       httplib::Response& res);
 
 /// Adds to a result cut short the warning that says why: the server is stopping (`stopping`),
-/// or the budget (the request's budget_ms, or --budget-ms) ran out.
+/// a newer request of its session superseded it, or the budget (the request's budget_ms, or
+/// --budget-ms) ran out.
 void WarnIfStopped(SynthesisResult& result, const RequestBudget& budget, bool stopping);
 
 /// `errors` with `at` before each pointer.

@@ -286,6 +286,13 @@ test('an edit that supersedes a slow request aborts it; the newest answer comes 
   const page = await openPage();
   await importFile(page, cagedFile(1), 'caged');
   const a0 = await probe(page, 'aborted'), net0 = abortedRequests.length, r0 = await probe(page, 'requests');
+  // every synthesis request names the page's session, so the server stops the stale one's work
+  // as soon as the newer request arrives (tests/session_test.cpp)
+  const sessions = () => page.evaluate(async () => (await (await fetch('/api/v1/health')).json()).load.sessions);
+  const named = [];
+  const noteSession = (r) => { if (r.url().split('?')[0] === base + '/api/v1/synthesize') named.push(r.headers()['funnelras-session']); };
+  page.on('request', noteSession);
+  const entered0 = (await sessions()).entered;
   await page.click('[data-testid="obstacle-2"]');
   const setRadius = async (v) => { await page.fill('input[aria-label="radius"]', String(v)); await page.press('input[aria-label="radius"]', 'Enter'); };
   await setRadius(0.3);
@@ -303,6 +310,11 @@ test('an edit that supersedes a slow request aborts it; the newest answer comes 
   assert.ok(waited < quick + 1.6 * BUDGET_MS, `waited ${waited.toFixed(0)} ms for the newest answer (budget ${BUDGET_MS} ms)`);
   assert.equal((await scenario(page)).obstacles[2].radius, 0.32);
   assert.equal(await probe(page, 'requests') - r0, 2);
+  const session = await probe(page, 'session');
+  assert.match(session, /^[0-9a-f]{32}$/);
+  assert.ok(named.length >= 2 && named.every((h) => h === session), JSON.stringify(named));
+  assert.equal((await sessions()).entered - entered0, named.length);
+  page.off('request', noteSession);
   // the stale request (radius 0.3) was aborted on the wire; the page aborted nothing else. Chromium
   // may also report the newest answer, read to its end, as ERR_ABORTED once it is streamed
   // (seen here in 6 of 7 runs of this test; curl reads the same answer as a whole, its gzip

@@ -11,12 +11,18 @@
 // about a second; when that answer was cut short by it (runs stopped, the warning names
 // budget_ms), the same version is asked for again with the server's whole budget, the quick
 // answer drawn (faded, pending) meanwhile.
+// Every request names the page's session (FunnelRAS-Session, one per page load): the server stops
+// the stale request's synthesis the moment the newer one arrives, instead of when it sees the
+// aborted connection close, so the two do not share the cores.
 import { state, probe } from './state.js';
 import { setStatus } from './status.js';
 import { onResult, onProblem, onRunArrived, setPending } from './results.js';
 import { arena } from './views.js';
 
 const STREAM = 'application/x-ndjson';
+
+const SESSION = [...crypto.getRandomValues(new Uint8Array(16))].map((b) => b.toString(16).padStart(2, '0')).join('');
+probe.session = SESSION;
 
 const SLOW_MS = 150;
 const QUICK_MS = 800;
@@ -85,7 +91,7 @@ export function samplingQuery(refine = false) {
 async function run(req, body) {
   try {
     const res = await fetch(`/api/v1/synthesize?${samplingQuery(req.refine)}`, { method: 'POST',
-      headers: { 'Content-Type': 'application/json', Accept: STREAM }, body, signal: req.controller.signal });
+      headers: { 'Content-Type': 'application/json', Accept: STREAM, 'FunnelRAS-Session': SESSION }, body, signal: req.controller.signal });
     if (res.ok && (res.headers.get('Content-Type') || '').startsWith(STREAM)) { await readStream(res, req); return; }
     const text = await res.text();
     if (req !== current) return;

@@ -2,9 +2,11 @@
 // Cooperative stopping (OMPL's PlannerTerminationCondition): long work polls ShouldStop() and
 // returns what it has, marked as stopped.
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <optional>
+#include <stdexcept>
 
 namespace funnelras {
 
@@ -15,7 +17,7 @@ class StopCondition {
   /// Stops once `deadline` has passed or `*cancel` or `*also` turns true (each may be absent).
   StopCondition(std::optional<Clock::time_point> deadline, const std::atomic<bool>* cancel,
                 const std::atomic<bool>* also = nullptr)
-      : deadline_(deadline), cancel_(cancel), also_(also) {}
+      : deadline_(deadline), flags_{cancel, also, nullptr} {}
   static StopCondition After(std::chrono::milliseconds budget) {
     return StopCondition(Clock::now() + budget, nullptr);
   }
@@ -26,18 +28,31 @@ class StopCondition {
     if (!copy.deadline_ || sooner < *copy.deadline_) copy.deadline_ = sooner;
     return copy;
   }
+  /// The same condition that also stops once `*flag` turns true (nullptr: unchanged).
+  /// @throws std::logic_error when it watches three flags already.
+  StopCondition OrWhen(const std::atomic<bool>* flag) const {
+    StopCondition copy = *this;
+    if (flag == nullptr) return copy;
+    for (auto& slot : copy.flags_) {
+      if (slot == nullptr) {
+        slot = flag;
+        return copy;
+      }
+    }
+    throw std::logic_error("StopCondition::OrWhen: it watches three flags already");
+  }
   const std::optional<Clock::time_point>& deadline() const { return deadline_; }
 
   bool ShouldStop() const {
-    if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) return true;
-    if (also_ != nullptr && also_->load(std::memory_order_relaxed)) return true;
+    for (const std::atomic<bool>* flag : flags_) {
+      if (flag != nullptr && flag->load(std::memory_order_relaxed)) return true;
+    }
     return deadline_.has_value() && Clock::now() >= *deadline_;
   }
 
  private:
   std::optional<Clock::time_point> deadline_;
-  const std::atomic<bool>* cancel_ = nullptr;
-  const std::atomic<bool>* also_ = nullptr;
+  std::array<const std::atomic<bool>*, 3> flags_{};
 };
 
 }  // namespace funnelras

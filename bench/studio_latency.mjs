@@ -9,7 +9,9 @@
 //    pixels, up), measured from the last pointermove to the newest edit's answer drawn in the DOM
 //    (the page's drawnVersion reaching the edit's version) and to the next frame
 //    (requestAnimationFrame after that), median and p90; the same with the 3D tube tab open; the
-//    fetch round trip and the page's time to draw one result (results.js: redrawResult).
+//    time from the last move to the newest edit's request sent, its fetch round trip and, of
+//    that, the server's synthesis (the result's timing.total_ms), and the page's time to draw one
+//    result (results.js: redrawResult).
 // 2. The new-user walk on paper-fig, each edit's time from its last input event to its first
 //    painted answer (and to the final one, when the quick budget cut the first short): drag wall-1, resize it by a corner, add a box, delete it, move the target to
 //    (4.25, 4.5) with the target tool (the issue's slow edit: the first run's painted frame too),
@@ -58,7 +60,7 @@ function instrument() {
     get: () => drawn,
     set: (v) => {
       drawn = v;
-      const entry = { version: v, dom: performance.now(), frame: null, renderMs: p.lastRenderMs, rtt: p.lastRoundTripMs };
+      const entry = { version: v, dom: performance.now(), frame: null, renderMs: p.lastRenderMs, rtt: p.lastRoundTripMs, sent: p.lastSentAt, server: ((p.getResult() || {}).timing || {}).total_ms };
       w.draws.push(entry);
       requestAnimationFrame(() => { entry.frame = performance.now(); });
     },
@@ -112,7 +114,7 @@ async function timed(page, act, fromMove = false) {
   const d = await painted(page, v);
   const t0 = await page.evaluate((m) => (m && window.__bench.lastMove) || window.__bench.lastInput, fromMove);
   const { first, last } = d;
-  return { dom: first.dom - t0, frame: first.frame - t0, rtt: first.rtt, renderMs: first.renderMs,
+  return { dom: first.dom - t0, frame: first.frame - t0, rtt: first.rtt, renderMs: first.renderMs, sent: first.sent - t0, server: first.server,
     finalFrame: last.frame - t0, refined: last !== first && last.frame !== first.frame, v, t0 };
 }
 
@@ -127,7 +129,9 @@ async function drags(page, label) {
   console.log(`${label}: ${DRAGS} drags of wall-1`);
   console.log(`  trajectory updated in the DOM   median ${ms(median(col((r) => r.dom)))}  p90 ${ms(quantile(col((r) => r.dom), 0.9))}`);
   console.log(`  next painted frame              median ${ms(median(col((r) => r.frame)))}  p90 ${ms(quantile(col((r) => r.frame), 0.9))}`);
+  console.log(`  last move → its request sent    median ${ms(median(col((r) => r.sent)))}  p90 ${ms(quantile(col((r) => r.sent), 0.9))}`);
   console.log(`  fetch round trip (last request) median ${ms(median(col((r) => r.rtt)))}  p90 ${ms(quantile(col((r) => r.rtt), 0.9))}`);
+  console.log(`    of which the server's synthesis median ${ms(median(col((r) => r.server)))}  p90 ${ms(quantile(col((r) => r.server), 0.9))}`);
   console.log(`  one result drawn (redrawResult) median ${ms(median(col((r) => r.renderMs)))}  p90 ${ms(quantile(col((r) => r.renderMs), 0.9))}`);
 }
 
@@ -158,6 +162,9 @@ async function walk(page) {
 }
 
 const { p: server, base } = await startServer();
+// The server goes with the script however it ends (a closed pipe, a timeout's SIGTERM).
+process.on('exit', () => server.kill('SIGTERM'));
+for (const signal of ['SIGINT', 'SIGTERM']) process.on(signal, () => process.exit(1));
 const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'funnelras-bench-'));
 const context = await chromium.launchPersistentContext(profile, {
   executablePath: CHROMIUM, headless: true, viewport: { width: 1440, height: 900 },

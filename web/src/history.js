@@ -32,8 +32,8 @@ export function endEdit() {
   if (!state.editBase) return;
   if (JSON.stringify(state.editBase) !== JSON.stringify(state.scenario)) { state.undo.push(state.editBase); state.redo = []; }
   state.editBase = null;
+  editEnded();  // the release's request first: the buttons and panels are redrawn while it is out
   updateHistoryButtons(); renderParams();
-  editEnded();
 }
 export function afterChange() {
   document.title = `${scenarioName()} · FunnelRAS studio`;

@@ -59,6 +59,7 @@ function send(refine = false) {
   pending = false;
   const req = { controller: new AbortController(), version: state.version, sentAt: performance.now(), drag: state.editBase, refine, cut: false };
   current = req;
+  probe.lastSentAt = req.sentAt;
   probe.inFlight = true;
   if (refine) probe.refinements++; else probe.requests++;
   probe.openRequests++;

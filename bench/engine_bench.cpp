@@ -120,10 +120,12 @@ BENCHMARK(BM_IterationVsObstacles)
     ->Unit(benchmark::kMicrosecond)
     ->Complexity();
 
-// Synthesis for an n-D single integrator with one hypercube on the diagonal path.
+// Synthesis for an n-D single integrator with one hypercube on the diagonal path, by the
+// default strategy (search) and by projection (the second argument 1).
 void BM_SynthesizeVsComponents(benchmark::State& state) {
   const auto n = static_cast<int>(state.range(0));
   Scenario s;
+  if (state.range(1) == 1) s.params.algorithm.strategy = Strategy::kProjection;
   s.model.kind = "single_integrator";
   s.model.dimension = n;
   s.state_space = {Vector::Zero(n), Vector::Constant(n, 5.0)};
@@ -142,7 +144,10 @@ void BM_SynthesizeVsComponents(benchmark::State& state) {
   state.counters["circumvents"] = circumvents;
   state.counters["success"] = success ? 1 : 0;
 }
-BENCHMARK(BM_SynthesizeVsComponents)->DenseRange(2, 8, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SynthesizeVsComponents)
+    ->ArgsProduct({{2, 4, 6, 8, 16, 30}, {0, 1}})
+    ->ArgNames({"n", "projection"})
+    ->Unit(benchmark::kMillisecond);
 
 // One simulation integrated to the horizon (no early stop), for horizons 5 to 40 s.
 void BM_SimulateVsHorizon(benchmark::State& state) {

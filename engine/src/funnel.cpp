@@ -299,6 +299,14 @@ void AdaptiveFunnel::Evaluate(const FunnelSnapshot& snapshot, const double* alph
   out->upper_dot.resize(n);
   for (int i = 0; i < n; ++i) {
     const auto ui = static_cast<std::size_t>(i);
+    if (lower_of_[ui].empty() && upper_of_[ui].empty()) {
+      // No circumvent on this component (most of them in many dimensions): the reach funnel.
+      out->lower[i] = snapshot.rho_lower[i];
+      out->upper[i] = snapshot.rho_upper[i];
+      out->lower_dot[i] = snapshot.rho_lower_dot[i];
+      out->upper_dot[i] = snapshot.rho_upper_dot[i];
+      continue;
+    }
     SmoothValue lo = Combine(snapshot, lower_of_[ui], snapshot.rho_lower[i],
                              snapshot.rho_lower_dot[i], /*maximum=*/true);
     if (slot_lower_[ui] >= 0) {

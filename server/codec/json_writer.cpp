@@ -110,8 +110,17 @@ std::string JsonWriter::Take() {
 }
 
 void JsonWriter::NewLine(std::size_t depth) {
-  Put('\n');
   std::size_t spaces = depth * static_cast<std::size_t>(indent_);
+  // The break and its indentation in one fixed-size copy (a variable-length one cost more),
+  // only the bytes wanted counted: every sample of an indented result starts a line.
+  static constexpr char kLine[] =
+      "\n                                                                ";  // 64 spaces
+  if (spaces < sizeof kLine - 1) {
+    std::memcpy(Room(sizeof kLine), kLine, sizeof kLine);
+    used_ += 1 + spaces;
+    return;
+  }
+  Put('\n');
   static constexpr std::string_view kSpaces = "                                ";
   for (; spaces > kSpaces.size(); spaces -= kSpaces.size()) Put(kSpaces);
   Put(kSpaces.substr(0, spaces));

@@ -116,10 +116,17 @@ test('a pending result is faded under "synthesizing…" and restored when the an
       .observe(document.body, { attributes: true, attributeFilter: ['class'] });
   });
   const c = await centerOf(page, 'obstacle-2');
+  const before = await page.evaluate(() => performance.now());
   await drag(page, c, { x: c.x + 6, y: c.y }, 1);
   await settled(page);
+  // Quick means both: the request sent at the drag's move was superseded by the release's within
+  // 150 ms (a CI run under load once took longer between the two, and the first request's
+  // timer faded the result), and the release's request was answered within it.
   const rtt = await probe(page, 'lastRoundTripMs');
-  if (rtt < 120) assert.equal(await page.evaluate(() => window.__flashed), false, `flashed for a ${rtt} ms answer`);
+  const dragMs = (await probe(page, 'lastSentAt')) - before;
+  if (rtt < 120 && dragMs < 120) {
+    assert.equal(await page.evaluate(() => window.__flashed), false, `flashed for a ${rtt} ms answer, the drag ${dragMs} ms`);
+  }
   await page.close();
   assert.deepEqual(consoleErrors, []);
 });

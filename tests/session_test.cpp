@@ -28,8 +28,8 @@ using http_test::WaitFor;
 using Json = nlohmann::json;
 using std::chrono::milliseconds;
 
-// paper-fig with starts whose synthesis takes minutes within a 10-minute budget (each fails
-// after seconds, and there are many), so it ends only when something stops it.
+// paper-fig with starts whose synthesis takes minutes (each fails after seconds, and there are
+// many), so within LongBudget's minute it ends only when something stops it.
 std::string SessionSlowScenario() {
   Json scenario = PaperFig();
   scenario["target"]["lower"] = {4.0, 4.25};
@@ -61,10 +61,12 @@ bool Warns(const Json& result, const std::string& text) {
   return false;
 }
 
+// A minute: far longer than the tests' events take, and the longest a failing test waits for
+// the slow request it started before it can end.
 ServerOptions LongBudget(int threads) {
   ServerOptions options = ExamplesOptions();
   options.threads = threads;
-  options.limits.budget = milliseconds(600000);
+  options.limits.budget = milliseconds(60000);
   return options;
 }
 

@@ -100,25 +100,30 @@ struct HttpServer::Impl {
   http::RouteTable::Handler InCpuSlot(SlotHandler handler) {
     return [this, handler = std::move(handler)](const httplib::Request& req,
                                                 httplib::Response& res) {
-      auto lease = cpu.Acquire();
-      if (!lease) {
-        const bool stopping = server.stopping_.load();
-        http::SendProblem(
-            res, {503, stopping ? "shutting-down" : "busy", "Service Unavailable",
-                  stopping ? std::string("the server is shutting down")
-                           : "every CPU slot (" + std::to_string(server.threads_) +
-                                 ", --threads) stayed busy for " +
-                                 std::to_string(cpu.max_wait().count()) +
-                                 " ms (--queue-wait-ms): try again shortly",
-                  {}});
-        // About one budget: by then a slot has come free.
-        const auto budget = std::chrono::duration_cast<std::chrono::seconds>(
-            server.options_.limits.budget + std::chrono::milliseconds(999));
-        res.set_header("Retry-After", std::to_string(std::max<long long>(1, budget.count())));
-        return;
-      }
-      handler(req, res, std::make_shared<http::CpuSlots::Lease>(std::move(*lease)));
+      RunInCpuSlot(req, res, handler);
     };
+  }
+  /// Runs `handler` in a CPU slot now, or answers 503 when none comes free in time.
+  void RunInCpuSlot(const httplib::Request& req, httplib::Response& res,
+                    const SlotHandler& handler) {
+    auto lease = cpu.Acquire();
+    if (!lease) {
+      const bool stopping = server.stopping_.load();
+      http::SendProblem(
+          res, {503, stopping ? "shutting-down" : "busy", "Service Unavailable",
+                stopping ? std::string("the server is shutting down")
+                         : "every CPU slot (" + std::to_string(server.threads_) +
+                               ", --threads) stayed busy for " +
+                               std::to_string(cpu.max_wait().count()) +
+                               " ms (--queue-wait-ms): try again shortly",
+                {}});
+      // About one budget: by then a slot has come free.
+      const auto budget = std::chrono::duration_cast<std::chrono::seconds>(
+          server.options_.limits.budget + std::chrono::milliseconds(999));
+      res.set_header("Retry-After", std::to_string(std::max<long long>(1, budget.count())));
+      return;
+    }
+    handler(req, res, std::make_shared<http::CpuSlots::Lease>(std::move(*lease)));
   }
 
   /// What the server is carrying, for /api/v1/health.
@@ -274,11 +279,11 @@ void HttpServer::Install() {
                http::SendProblem(res, refused);
                return;
              }
-             impl.InCpuSlot(Impl::SlotHandler(
-                 [&impl, &ticket](const httplib::Request& r, httplib::Response& answer,
-                                  std::shared_ptr<http::CpuSlots::Lease> slot) {
-                   impl.api.Synthesize(r, answer, std::move(slot), std::move(*ticket));
-                 }))(req, res);
+             impl.RunInCpuSlot(req, res,
+                               [&impl, &ticket](const httplib::Request& r, httplib::Response& answer,
+                                                std::shared_ptr<http::CpuSlots::Lease> slot) {
+                                 impl.api.Synthesize(r, answer, std::move(slot), std::move(*ticket));
+                               });
            });
   impl.Add("POST", "/api/v1/bounds", [&impl](const httplib::Request& req, httplib::Response& res) {
     impl.api.Bounds(req, res);

@@ -8,9 +8,12 @@
 namespace funnelras::http {
 
 using Json = nlohmann::json;
-using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// In the anonymous namespace, as connection_pool.cpp's and request_log.cpp's: one unity batch
+// holds them together, and clang's -Wshadow flagged this one at namespace scope over theirs.
+using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 

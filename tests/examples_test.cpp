@@ -316,6 +316,54 @@ TEST(Cli, BadFlagValueNamesTheFlag) {
   EXPECT_NE(unknown.err.find("unknown flag \"--colour\""), std::string::npos) << unknown.err;
 }
 
+// Runs a shell command and returns its exit status and what it wrote to standard output.
+Outcome RunShell(const std::string& command) {
+  Outcome outcome;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return outcome;
+  char buffer[512];
+  while (fgets(buffer, sizeof buffer, pipe) != nullptr) outcome.err += buffer;
+  const int raw = pclose(pipe);
+  outcome.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return outcome;
+}
+
+// `funnelras` loads no HTTP library (they cost every command ~4 ms to load and initialise):
+// the dynamic loader's own list of the libraries it initialises, for a synthesis.
+TEST(Cli, LoadsNoHttpLibrary) {
+  const Outcome outcome = RunShell("LD_DEBUG=libs " + Quote(FUNNELRAS_CLI) + " synthesize -q -o /dev/null " +
+                                   Quote(Example("task2").string()) + " 2>&1 < /dev/null");
+  EXPECT_EQ(outcome.status, 0) << outcome.err;
+  ASSERT_NE(outcome.err.find("calling init: "), std::string::npos) << outcome.err;
+  ASSERT_NE(outcome.err.find("libstdc++"), std::string::npos) << outcome.err;
+  for (const char* library : {"httplib", "libssl", "libcrypto"}) {
+    EXPECT_EQ(outcome.err.find(library), std::string::npos) << library << " in\n" << outcome.err;
+  }
+}
+
+// `funnelras serve` becomes the server program beside it: with it, the server runs (here it
+// cannot bind an address outside the range, 3, in its own words); without it, the reason
+// names the program.
+TEST(Cli, ServeBecomesTheServerProgramBesideIt) {
+  const Outcome bind = RunCli("serve --quiet --host 256.0.0.1 --port 1", "serve-bind");
+  EXPECT_EQ(bind.status, 3) << bind.err;
+  EXPECT_NE(bind.err.find("funnelras serve: cannot bind 256.0.0.1:1"), std::string::npos)
+      << bind.err;
+  const fs::path alone =
+      fs::path(::testing::TempDir()) / ("funnelras-alone-" + std::to_string(getpid()));
+  fs::create_directories(alone);
+  fs::copy_file(FUNNELRAS_CLI, alone / "funnelras", fs::copy_options::overwrite_existing);
+  const Outcome missing =
+      RunShell(Quote((alone / "funnelras").string()) +
+               " serve --quiet --host 256.0.0.1 --port 1 2>&1 < /dev/null");
+  EXPECT_EQ(missing.status, 1) << missing.err;
+  EXPECT_NE(missing.err.find("cannot run the server program " +
+                             (alone / "funnelras-serve").string()),
+            std::string::npos)
+      << missing.err;
+  fs::remove_all(alone);
+}
+
 // The version has one source, project(VERSION) in CMake; the executable reports that.
 TEST(Cli, VersionIsTheProjectVersion) {
   const std::string out_path = ::testing::TempDir() + "funnelras-version.txt";

@@ -12,6 +12,7 @@
 #include "merge_command.h"
 #include "robustness_command.h"
 #include "serve_command.h"
+#include "serve_program.h"
 #include "snapshot_command.h"
 #include "synthesize_command.h"
 
@@ -42,7 +43,7 @@ std::string Unexpected(const CLI::App& app) {
   return "";
 }
 
-int Run(int argc, const char* const* argv) {
+int Run(int argc, const char* const* argv, ServeRunner run_serve) {
   CLI::App app("Funnel-based control for reach-avoid-stay specifications.", "funnelras");
   app.set_version_flag("--version", std::string("funnelras ") + kVersion,
                        "print the version and exit");
@@ -93,7 +94,7 @@ int Run(int argc, const char* const* argv) {
     return kExitOk;
   }
   if (synthesize_command) return RunSynthesize(synthesize, std::cout, std::cerr);
-  if (serve_command) return RunServe(serve);
+  if (serve_command) return run_serve ? run_serve(serve) : BecomeServeProgram(argc, argv);
   if (snapshot_command) return RunSnapshot(snapshot, std::cout, std::cerr);
   if (export_command) return RunExport(export_args, std::cout, std::cerr);
   if (map_command) return RunMap(map, std::cout, std::cerr);
@@ -105,9 +106,9 @@ int Run(int argc, const char* const* argv) {
 
 }  // namespace
 
-int Main(int argc, const char* const* argv) {
+int Main(int argc, const char* const* argv, ServeRunner run_serve) {
   try {
-    return Run(argc, argv);
+    return Run(argc, argv, run_serve);
   } catch (const std::exception& e) {
     std::cerr << "funnelras: " << e.what() << "\n";
     return kExitUsage;

@@ -16,7 +16,8 @@ struct ServeArgs {
 /// Declares the subcommand and its flags on `app`; parsing fills `*args`.
 CLI::App& AddServeCommand(CLI::App& app, ServeArgs* args);
 
-/// Serves until SIGINT or SIGTERM. Exit status: 0 after a clean stop, 1 when the server
+/// Serves until SIGINT or SIGTERM, in this process (serve_run.cpp: linked into the
+/// `funnelras-serve` program and the tests, not into `funnelras`). Exit status: 0 after a clean stop, 1 when the server
 /// cannot start or fails.
 int RunServe(const ServeArgs& args);
 

@@ -38,17 +38,22 @@ add_library(funnelras_http
   synthesize_query.cpp
 )
 add_library(funnelras::http ALIAS funnelras_http)
+# The public header alone (ServerOptions for the command line's flags), without the libraries:
+# `funnelras` parses `serve`'s flags and links none of them (server/cli).
+add_library(funnelras_http_headers INTERFACE)
+add_library(funnelras::http_headers ALIAS funnelras_http_headers)
+target_include_directories(funnelras_http_headers INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_definitions(funnelras_http_headers INTERFACE FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # In a unity batch GCC 12 inlines the slot's destructor into jobs.cpp and reports its pointer as
 # maybe uninitialized inside std::optional (a false positive; the pointer is set by every
 # constructor): the file is compiled on its own.
 set_source_files_properties(cpu_slots.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-target_include_directories(funnelras_http PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(funnelras_http SYSTEM PUBLIC ${HTTPLIB_INCLUDE_DIR})
-target_link_libraries(funnelras_http PUBLIC funnelras::codec funnelras::export funnelras::sweep Threads::Threads
+target_link_libraries(funnelras_http PUBLIC funnelras::http_headers funnelras::codec funnelras::export funnelras::sweep Threads::Threads
                       PRIVATE funnelras::version funnelras_warnings OpenSSL::Crypto ZLIB::ZLIB)
 target_link_libraries(funnelras_http PUBLIC PkgConfig::CPP_HTTPLIB)
 funnelras_precompile(funnelras_http <Eigen/Dense> <nlohmann/json.hpp> <httplib.h> <vector> <string>)
-target_compile_definitions(funnelras_http PUBLIC FUNNELRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET funnelras_snapshot)
   target_link_libraries(funnelras_http PUBLIC funnelras::snapshot)
 endif()

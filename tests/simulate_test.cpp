@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <optional>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "funnelras/synthesize.h"
@@ -17,8 +20,10 @@ namespace {
 
 using testing::Vec;
 
-SimulationResult SimulateCase(const Scenario& s, const std::vector<Circumvent>& circumvents,
-                     const SimulationOptions& options = {}, const StopCondition& stop = {}) {
+SimulationResult SimulateCase(
+    const Scenario& s, const std::vector<Circumvent>& circumvents,
+    const SimulationOptions& options = {}, const StopCondition& stop = {},
+    std::function<std::optional<int>(const Trajectory&)> first_hit = {}) {
   const Problem problem = Problem::Make(s);
   const AdaptiveFunnel funnel = BuildFunnel(problem, circumvents);
   return Simulate({.model = problem.model(),
@@ -27,13 +32,39 @@ SimulationResult SimulateCase(const Scenario& s, const std::vector<Circumvent>& 
                    .x0 = s.starts[0],
                    .horizon = s.params.algorithm.horizon,
                    .target = s.target.box,
-                   .obstacles = s.obstacles},
+                   .obstacles = s.obstacles,
+                   .first_hit = std::move(first_hit)},
                   options, stop);
 }
 
 Circumvent Task1LowerBump(const Scenario& s, double t_enter, double t_exit) {
   return MakeCircumvent(0, "block", 1, Side::kLower, t_enter, t_exit, 2.5, 3.5, s.state_space,
                         s.params.circumvent);
+}
+
+// The test's own hit test of a trajectory's chords (the first two components): the obstacle
+// whose chord is entered first, its entry and its last exit.
+struct ChordHit {
+  int obstacle = -1;
+  double t_enter = 0.0;
+  double t_exit = 0.0;
+};
+std::optional<ChordHit> FirstChordHit(const Trajectory& tr, const std::vector<Obstacle>& obstacles) {
+  std::optional<ChordHit> first;
+  for (std::size_t j = 0; j < obstacles.size(); ++j) {
+    std::optional<ChordHit> hit;
+    for (std::size_t k = 1; k < tr.size(); ++k) {
+      const Vector a = tr.x[k - 1].head(2);
+      const Vector b = tr.x[k].head(2);
+      const auto clip = obstacles[j].shape->Clip(a, b);
+      if (!clip) continue;
+      const double h = tr.t[k] - tr.t[k - 1];
+      if (!hit) hit = ChordHit{static_cast<int>(j), tr.t[k - 1] + clip->s_in * h, 0.0};
+      hit->t_exit = tr.t[k - 1] + clip->s_out * h;
+    }
+    if (hit && (!first || hit->t_enter < first->t_enter)) first = hit;
+  }
+  return first;
 }
 
 TEST(SimulateTest, ReachFunnelAloneConvergesAndIsCertified) {
@@ -240,6 +271,72 @@ TEST(SimulateTest, TheDenseOutputFollowsAFinerSimulationBetweenSamples) {
   }
   EXPECT_LT(worst, ClearanceTolerance(s));
   std::printf("coarse vs fine dense output: largest gap at a midpoint %.3g\n", worst);
+}
+
+}  // namespace
+}  // namespace funnelras
+
+namespace funnelras {
+namespace {
+
+// Algorithm 1's early end: a path that has met an obstacle ends once the box it stays in is
+// apart from that obstacle. Its trajectory is the whole run's, sample for sample, up to there,
+// and the whole run's first hit (obstacle, entry, last exit) is the prefix's, by the test's own
+// chord test; also when the hit test names the obstacle from the first step on (the end waits
+// for the box, not for the hit test). A hit test that never names one changes nothing.
+TEST(SimulateTest, AHitPathEndsOnceItsFirstHitIsFinal) {
+  for (const Scenario& s : {testing::PaperFig(), testing::Task1()}) {
+    SCOPED_TRACE(s.name);
+    int asked = 0;
+    enum class Answer { kPrefix, kFromTheStart, kNever };
+    std::optional<ChordHit> whole_hit;
+    const auto run = [&](Answer answer) {
+      std::function<std::optional<int>(const Trajectory&)> first_hit =
+          [&](const Trajectory& prefix) -> std::optional<int> {
+        ++asked;
+        if (answer == Answer::kNever) return std::nullopt;
+        if (answer == Answer::kFromTheStart) return whole_hit->obstacle;
+        const auto hit = FirstChordHit(prefix, s.obstacles);
+        if (!hit) return std::nullopt;
+        return hit->obstacle;
+      };
+      return SimulateCase(s, {}, {}, {}, first_hit);
+    };
+    const SimulationResult whole = SimulateCase(s, {});
+    ASSERT_EQ(whole.status, SimulationStatus::kCertified) << whole.reason;
+    whole_hit = FirstChordHit(whole.trajectory, s.obstacles);
+    ASSERT_TRUE(whole_hit.has_value()) << "the start's straight path should meet an obstacle";
+
+    for (const Answer answer : {Answer::kPrefix, Answer::kFromTheStart}) {
+      SCOPED_TRACE(answer == Answer::kPrefix ? "the prefix's hit" : "the hit from the start");
+      const SimulationResult settled = run(answer);
+      EXPECT_EQ(settled.status, SimulationStatus::kSettled);
+      const Trajectory& prefix = settled.trajectory;
+      ASSERT_LT(prefix.size(), whole.trajectory.size());
+      EXPECT_LT(prefix.t_end(), 0.5 * whole.trajectory.t_end());
+      for (std::size_t k = 0; k < prefix.size(); ++k) {
+        ASSERT_EQ(prefix.t[k], whole.trajectory.t[k]) << k;
+        ASSERT_EQ(prefix.x[k], whole.trajectory.x[k]) << k;
+        ASSERT_EQ(prefix.u[k], whole.trajectory.u[k]) << k;
+      }
+      const auto prefix_hit = FirstChordHit(prefix, s.obstacles);
+      ASSERT_TRUE(prefix_hit.has_value());
+      EXPECT_EQ(prefix_hit->obstacle, whole_hit->obstacle);
+      EXPECT_EQ(prefix_hit->t_enter, whole_hit->t_enter);
+      EXPECT_EQ(prefix_hit->t_exit, whole_hit->t_exit);
+      EXPECT_LT(whole_hit->t_exit, prefix.t_end());
+    }
+
+    asked = 0;
+    const SimulationResult never = run(Answer::kNever);
+    EXPECT_GE(asked, 2);  // from the first step on, as the samples double, and once clear
+    EXPECT_EQ(never.status, whole.status);
+    EXPECT_EQ(never.trajectory.t, whole.trajectory.t);
+    ASSERT_EQ(never.trajectory.x.size(), whole.trajectory.x.size());
+    for (std::size_t k = 0; k < never.trajectory.size(); ++k) {
+      ASSERT_EQ(never.trajectory.x[k], whole.trajectory.x[k]) << k;
+    }
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdint>
 #include <string>
 #include <thread>
 #include <vector>
@@ -187,6 +188,39 @@ TEST(SynthesizeTest, EachRunIsHandedOverAsSoonAsItIsFinal) {
   }
 }
 
+// The same run, every number of it: outcome, circumvents, log and trajectory.
+void ExpectSameRun(const RunResult& a, const RunResult& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_EQ(a.attempts, b.attempts);
+  EXPECT_EQ(a.end, b.end);
+  ASSERT_EQ(a.circumvents.size(), b.circumvents.size());
+  for (std::size_t c = 0; c < a.circumvents.size(); ++c) {
+    EXPECT_EQ(a.circumvents[c].obstacle, b.circumvents[c].obstacle);
+    EXPECT_EQ(a.circumvents[c].dim, b.circumvents[c].dim);
+    EXPECT_EQ(a.circumvents[c].side, b.circumvents[c].side);
+    EXPECT_EQ(a.circumvents[c].t_enter, b.circumvents[c].t_enter);
+    EXPECT_EQ(a.circumvents[c].t_exit, b.circumvents[c].t_exit);
+  }
+  ASSERT_EQ(a.log.size(), b.log.size());
+  for (std::size_t j = 0; j < a.log.size(); ++j) {
+    EXPECT_EQ(a.log[j].outcome, b.log[j].outcome) << "iteration " << j;
+    ASSERT_EQ(a.log[j].hit.has_value(), b.log[j].hit.has_value()) << "iteration " << j;
+    if (a.log[j].hit) {
+      EXPECT_EQ(a.log[j].hit->obstacle, b.log[j].hit->obstacle);
+      EXPECT_EQ(a.log[j].hit->t_enter, b.log[j].hit->t_enter);
+      EXPECT_EQ(a.log[j].hit->t_exit, b.log[j].hit->t_exit);
+    }
+  }
+  EXPECT_EQ(a.trajectory.t, b.trajectory.t);
+  ASSERT_EQ(a.trajectory.x.size(), b.trajectory.x.size());
+  for (std::size_t j = 0; j < a.trajectory.x.size(); ++j) {
+    ASSERT_EQ(a.trajectory.x[j], b.trajectory.x[j]) << "sample " << j;
+  }
+  EXPECT_EQ(a.metrics.max_abs_input, b.metrics.max_abs_input);
+  EXPECT_EQ(a.metrics.min_clearance, b.metrics.min_clearance);
+}
+
 // The starts side by side: each run is the one the single thread gives (its draws are its own
 // index's), every number of it, and on_run still sees them in start order on the caller's
 // thread, a rejected start among them.
@@ -215,22 +249,8 @@ TEST(SynthesizeTest, TheSameRunsWhateverTheThreadCount) {
       EXPECT_EQ(many.stopped, one.stopped);
       EXPECT_EQ(many.warnings, one.warnings);
       for (std::size_t k = 0; k < one.runs.size(); ++k) {
-        const RunResult& a = one.runs[k];
-        const RunResult& b = many.runs[k];
-        EXPECT_EQ(a.status, b.status) << k;
-        EXPECT_EQ(a.reason, b.reason) << k;
-        EXPECT_EQ(a.attempts, b.attempts) << k;
-        ASSERT_EQ(a.circumvents.size(), b.circumvents.size()) << k;
-        for (std::size_t c = 0; c < a.circumvents.size(); ++c) {
-          EXPECT_EQ(a.circumvents[c].side, b.circumvents[c].side);
-          EXPECT_EQ(a.circumvents[c].t_enter, b.circumvents[c].t_enter);
-          EXPECT_EQ(a.circumvents[c].t_exit, b.circumvents[c].t_exit);
-        }
-        EXPECT_EQ(a.trajectory.t, b.trajectory.t) << k;
-        ASSERT_EQ(a.trajectory.x.size(), b.trajectory.x.size()) << k;
-        for (std::size_t j = 0; j < a.trajectory.x.size(); ++j) {
-          ASSERT_EQ(a.trajectory.x[j], b.trajectory.x[j]) << k << " sample " << j;
-        }
+        SCOPED_TRACE(k);
+        ExpectSameRun(one.runs[k], many.runs[k]);
       }
     }
   }
@@ -356,6 +376,49 @@ TEST(SynthesizeTest, LogExplainsEveryChoice) {
       }
     }
   }
+}
+
+}  // namespace
+}  // namespace funnelras
+
+namespace funnelras {
+namespace {
+
+// The paper's rule ends a hit path's simulation once its first hit is final (Simulate's
+// first_hit), and publishes a failed run's last path whole. Kept iteration trajectories turn
+// that off (the inspector draws whole paths): both ways give the same runs, every number of
+// them, on successes and on failures (Task 1 without restarts fails for some seeds, the caged
+// start at the iteration cap).
+TEST(SynthesizeTest, EndingHitPathsEarlyChangesNoRun) {
+  std::vector<Scenario> cases = {testing::PaperFig(), testing::Task3()};
+  for (std::uint64_t seed = 0; seed < 8; ++seed) {
+    Scenario s = testing::Task1();
+    s.name = "task1 seed " + std::to_string(seed);
+    s.params.algorithm.strategy = Strategy::kPaper;
+    s.params.algorithm.seed = seed;
+    s.params.algorithm.restarts = 0;
+    cases.push_back(s);
+  }
+  Scenario caged = FirstStartCaged();
+  caged.params.algorithm.max_iterations = 4;
+  caged.params.algorithm.restarts = 1;
+  caged.starts.resize(1);
+  cases.push_back(caged);
+  int failures = 0;
+  for (const Scenario& s : cases) {
+    SCOPED_TRACE(s.name);
+    SynthesisOptions whole_paths;
+    whole_paths.keep_iteration_trajectories = true;
+    const SynthesisResult early = Synthesize(s);
+    const SynthesisResult whole = Synthesize(s, whole_paths);
+    ASSERT_EQ(early.runs.size(), whole.runs.size());
+    for (std::size_t k = 0; k < early.runs.size(); ++k) {
+      SCOPED_TRACE(k);
+      failures += early.runs[k].status == RunStatus::kFailed;
+      ExpectSameRun(early.runs[k], whole.runs[k]);
+    }
+  }
+  EXPECT_GE(failures, 2);  // the failures' last paths are published whole
 }
 
 }  // namespace

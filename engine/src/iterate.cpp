@@ -19,7 +19,7 @@ RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts) {
     const std::uint64_t draws = context.rng().draws();
     std::vector<Circumvent> circumvents;
     for (int iteration = 0;; ++iteration) {
-      Evaluation e = context.Evaluate(circumvents);
+      Evaluation e = context.Evaluate(circumvents, rule.reads_only_to_hit());
       IterationRecord record = context.Record(e, attempt, iteration);
       const std::optional<Hit> hit = e.hit;
       std::optional<Candidate> choice;
@@ -74,6 +74,8 @@ RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts) {
     }
     forced = rule.stateless() && context.rng().draws() == draws;
   }
+  // The last path, published with the failure, whole.
+  context.Complete(&run);
   run.status = RunStatus::kFailed;
   run.reason = "no controller found in " + std::to_string(run.attempts) + " attempt(s) of up to " +
                std::to_string(algo.max_iterations) + " circumvents; the last one: " + last_outcome;

@@ -27,6 +27,9 @@ class CircumventRule {
   /// Whether Choose depends on nothing but its arguments and the context's random draws (no
   /// state of its own carried from one attempt to the next).
   virtual bool stateless() const = 0;
+  /// Whether Choose reads a hit path only up to the hit's exit, so that the simulation may end
+  /// once the hit can no longer change (RunContext::Evaluate's settle_on_hit).
+  virtual bool reads_only_to_hit() const { return false; }
 };
 
 /// Algorithm 1 with `rule`: up to params.algorithm.max_iterations circumvents per attempt,

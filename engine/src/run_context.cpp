@@ -1,6 +1,7 @@
 #include "run_context.h"
 
 #include <algorithm>
+#include <functional>
 
 #include "funnelras/verify.h"
 #include "hit.h"
@@ -51,18 +52,30 @@ RunContext::RunContext(const Problem& problem, const CircumventParams& circumven
       rng_(problem.arena().params.algorithm.seed ^ (0x5851f42d4c957f2dULL * (index + 1))),
       start_(problem.scenario().starts.at(index)) {}
 
-Evaluation RunContext::Evaluate(std::vector<Circumvent> circumvents) {
+Evaluation RunContext::Evaluate(std::vector<Circumvent> circumvents, bool settle_on_hit) {
   const Scenario& arena = this->arena();
   Evaluation e;
   e.circumvents = std::move(circumvents);
   const AdaptiveFunnel funnel = BuildFunnel(problem_, e.circumvents);
+  // The simulation ends once the first hit is final; the hit is then tested again, below, on
+  // the trajectory up to there (the hit obstacle's exit may come after the first ask).
+  std::function<std::optional<int>(const Trajectory&)> first_hit;
+  if (settle_on_hit && !options_.keep_iteration_trajectories) {
+    first_hit = [this](const Trajectory& prefix) -> std::optional<int> {
+      bool stopped = false;
+      const std::optional<Hit> hit = FirstHit(prefix, Positions(prefix, model().constrained()), &stopped);
+      if (stopped || !hit) return std::nullopt;  // the whole run tests it again
+      return hit->obstacle;
+    };
+  }
   e.sim = Simulate({.model = model(),
                     .funnel = funnel,
                     .gain = arena.params.controller.gain,
                     .x0 = start_,
                     .horizon = arena.params.algorithm.horizon,
                     .target = arena.target.box,
-                    .obstacles = arena.obstacles},
+                    .obstacles = arena.obstacles,
+                    .first_hit = first_hit},
                    options_.simulation, stop_);
   if (!e.simulated()) return e;
   e.positions = Positions(e.sim.trajectory, model().constrained());
@@ -127,6 +140,13 @@ void RunContext::Adopt(Evaluation&& e, RunResult* run) {
   run->trajectory = std::move(e.sim.trajectory);
   run->end = e.sim.status;
   adopted_metrics_ = std::move(e.metrics);
+}
+
+void RunContext::Complete(RunResult* run) {
+  if (run->end != SimulationStatus::kSettled) return;
+  Evaluation whole = Evaluate(run->circumvents);
+  run->trajectory = std::move(whole.sim.trajectory);
+  run->end = whole.sim.status;
 }
 
 RunResult RunContext::Finish(RunResult run) {

@@ -48,8 +48,10 @@ struct Evaluation {
   double effort = 0.0;
   std::optional<Metrics> metrics;  // measured by the verifier, when it ran
 
+  /// Simulated to its end, or settled on a hit (its trajectory a prefix).
   bool simulated() const {
-    return sim.status == SimulationStatus::kHorizon || sim.status == SimulationStatus::kCertified;
+    return sim.status == SimulationStatus::kHorizon || sim.status == SimulationStatus::kCertified ||
+           sim.status == SimulationStatus::kSettled;
   }
   bool success() const { return simulated() && !hit && problem.empty(); }
 };
@@ -86,13 +88,23 @@ class RunContext {
   /// Simulates the controller these circumvents define and judges its trajectory. Cut short
   /// by the stop condition (in the simulation, the hit test or the verifier), the evaluation's
   /// simulation status is kStopped and it is never a success.
-  Evaluation Evaluate(std::vector<Circumvent> circumvents);
+  ///
+  /// With `settle_on_hit`, the simulation ends once the path has met an obstacle and can meet
+  /// none any more (SimulationStatus::kSettled): the hit is the whole path's, and so is the
+  /// path up to its exit, but the trajectory is that prefix. For a caller that reads nothing of
+  /// a hit path past the hit (the paper's rule), not one that ranks paths (search). Never with
+  /// the options' keep_iteration_trajectories: the inspector draws whole paths.
+  Evaluation Evaluate(std::vector<Circumvent> circumvents, bool settle_on_hit = false);
   /// What an evaluation concluded, in words, for the iteration log.
   static std::string Outcome(const Evaluation& e);
   IterationRecord Record(const Evaluation& e, int attempt, int iteration) const;
 
   /// Moves an evaluation into the run as its controller and trajectory.
   void Adopt(Evaluation&& e, RunResult* run);
+  /// A run whose adopted trajectory was settled on a hit (kSettled) gets the whole one: its
+  /// controller simulated again without the early end (under the stop condition), so that
+  /// what is published is the same path as without it.
+  void Complete(RunResult* run);
   /// The run's metrics: the verifier's, when it measured the adopted trajectory; else measured
   /// here, under the stop condition (ComputeMetrics).
   RunResult Finish(RunResult run);

@@ -22,6 +22,8 @@ const char* ToString(SimulationStatus status) {
       return "failed";
     case SimulationStatus::kStopped:
       return "stopped";
+    case SimulationStatus::kSettled:
+      return "settled";
   }
   return "unknown";
 }
@@ -54,54 +56,91 @@ double ControlEffort(const Trajectory& trajectory) {
   return effort;
 }
 
+namespace {
+
+/// The box [ρ_L − A_L, ρ_U + A_U] the state stays in from t on (see Certify), or false when no
+/// such box holds yet (a window is still to close, or ψ's limit is not positive). Its bounds
+/// live on the stack for the common sizes, on the heap only beyond them: this runs on every
+/// step once the last window has closed.
+class HullFromNowOn {
+ public:
+  HullFromNowOn(const AdaptiveFunnel& funnel, double t, const double* alpha)
+      : n_(funnel.dimension()),
+        heap_(n_ > kOnStack ? static_cast<std::size_t>(2 * n_) : 0),
+        lower_(n_ > kOnStack ? heap_.data() : stack_),
+        upper_(lower_ + n_) {
+    if (t < funnel.last_active_end()) return;
+    const ReachFunnel& reach = funnel.reach();
+    const AdaptationParams& adaptation = funnel.adaptation();
+    std::fill(lower_, lower_ + 2 * n_, 0.0);  // first the widening of each side
+    for (int k = 0; k < funnel.alpha_size(); ++k) {
+      const AlphaSlot& slot = funnel.alpha_slots()[static_cast<std::size_t>(k)];
+      const int i = slot.dim;
+      // After every window β sits at its base, so ψ falls monotonically to this limit.
+      const double psi_limit =
+          slot.bound == Side::kUpper
+              ? reach.LimitUpper(i) - reach.state_space().lower[i] - adaptation.mu
+              : reach.state_space().upper[i] - reach.LimitLower(i) - adaptation.mu;
+      if (!(psi_limit > 0.0)) return;
+      // α̇ <= θ(ψ∞)/ψ∞ − κα, so α never exceeds max(α(t), θ(ψ∞)/(κ ψ∞)).
+      const double equilibrium = funnel.Theta(psi_limit) / (adaptation.kappa * psi_limit);
+      (slot.bound == Side::kUpper ? upper_ : lower_)[i] = std::max({alpha[k], equilibrium, 0.0});
+    }
+    for (int i = 0; i < n_; ++i) {
+      double rl, ru, rl_dot, ru_dot;
+      reach.Bounds(i, t, &rl, &ru, &rl_dot, &ru_dot);
+      lower_[i] = rl - lower_[i];
+      upper_[i] = ru + upper_[i];
+    }
+    holds_ = true;
+  }
+
+  bool holds() const { return holds_; }
+
+  /// Both corners strictly inside T.
+  bool Inside(const Box& target) const {
+    for (int i = 0; i < n_; ++i) {
+      if (!(lower_[i] > target.lower[i] && lower_[i] < target.upper[i] &&
+            upper_[i] > target.lower[i] && upper_[i] < target.upper[i])) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /// Apart from the obstacle's bounding box in some component.
+  bool Apart(const Obstacle& obstacle) const {
+    const Box b = obstacle.shape->BoundingBox();
+    for (int i = 0; i < n_; ++i) {
+      if (b.upper[i] < lower_[i] || b.lower[i] > upper_[i]) return true;
+    }
+    return false;
+  }
+
+  /// Apart from every obstacle's bounding box.
+  bool Clear(const std::vector<Obstacle>& obstacles) const {
+    for (const auto& obstacle : obstacles) {
+      if (!Apart(obstacle)) return false;
+    }
+    return true;
+  }
+
+ private:
+  static constexpr int kOnStack = 32;
+  int n_;
+  double stack_[2 * kOnStack];
+  std::vector<double> heap_;
+  double* lower_;
+  double* upper_;
+  bool holds_ = false;
+};
+
+}  // namespace
+
 bool Certify(const AdaptiveFunnel& funnel, double t, const double* alpha, const Box& target,
              const std::vector<Obstacle>& obstacles) {
-  if (t < funnel.last_active_end()) return false;
-  const ReachFunnel& reach = funnel.reach();
-  const int n = funnel.dimension();
-  const AdaptationParams& adaptation = funnel.adaptation();
-  // Called on every step once the last window has closed: its bounds live on the stack for the
-  // common sizes, on the heap only beyond them.
-  constexpr int kOnStack = 32;
-  double stack[4 * kOnStack];
-  std::vector<double> heap(n > kOnStack ? static_cast<std::size_t>(4 * n) : 0);
-  double* const widen_lower = n > kOnStack ? heap.data() : stack;
-  double* const widen_upper = widen_lower + n;
-  double* const lower = widen_upper + n;
-  double* const upper = lower + n;
-  std::fill(widen_lower, widen_lower + 2 * n, 0.0);
-  for (int k = 0; k < funnel.alpha_size(); ++k) {
-    const AlphaSlot& slot = funnel.alpha_slots()[static_cast<std::size_t>(k)];
-    const int i = slot.dim;
-    // After every window β sits at its base, so ψ falls monotonically to this limit.
-    const double psi_limit =
-        slot.bound == Side::kUpper
-            ? reach.LimitUpper(i) - reach.state_space().lower[i] - adaptation.mu
-            : reach.state_space().upper[i] - reach.LimitLower(i) - adaptation.mu;
-    if (!(psi_limit > 0.0)) return false;
-    // α̇ <= θ(ψ∞)/ψ∞ − κα, so α never exceeds max(α(t), θ(ψ∞)/(κ ψ∞)).
-    const double equilibrium = funnel.Theta(psi_limit) / (adaptation.kappa * psi_limit);
-    const double bound = std::max({alpha[k], equilibrium, 0.0});
-    (slot.bound == Side::kUpper ? widen_upper : widen_lower)[i] = bound;
-  }
-  for (int i = 0; i < n; ++i) {
-    double rl, ru, rl_dot, ru_dot;
-    reach.Bounds(i, t, &rl, &ru, &rl_dot, &ru_dot);
-    lower[i] = rl - widen_lower[i];
-    upper[i] = ru + widen_upper[i];
-    // Both corners strictly inside T.
-    if (!(lower[i] > target.lower[i] && lower[i] < target.upper[i] && upper[i] > target.lower[i] &&
-          upper[i] < target.upper[i])) {
-      return false;
-    }
-  }
-  for (const auto& obstacle : obstacles) {
-    const Box b = obstacle.shape->BoundingBox();
-    bool apart = false;
-    for (int i = 0; i < n && !apart; ++i) apart = b.upper[i] < lower[i] || b.lower[i] > upper[i];
-    if (!apart) return false;
-  }
-  return true;
+  const HullFromNowOn hull(funnel, t, alpha);
+  return hull.holds() && hull.Inside(target) && hull.Clear(obstacles);
 }
 
 namespace internal {
@@ -443,6 +482,37 @@ class DormandPrince {
 
 namespace {
 
+/// When the first hit is final (SimulationProblem::first_hit). Until a hit is found, the hit
+/// test is asked again each time the samples have doubled since it was last asked (so all its
+/// asks cost at most twice one of the whole path), and once more when the box is clear of every
+/// obstacle (no hit then: none can come, it is not asked again).
+class Settle {
+ public:
+  explicit Settle(const SimulationProblem& closed_loop) : closed_loop_(closed_loop) {}
+
+  bool Final(const HullFromNowOn& hull, const Trajectory& prefix) {
+    if (done_ || !closed_loop_.first_hit) return false;
+    const auto& obstacles = closed_loop_.obstacles;
+    if (hit_ < 0) {
+      const bool clear = hull.Clear(obstacles);
+      if (!clear && prefix.size() < 2 * asked_at_) return false;
+      asked_at_ = prefix.size();
+      hit_ = closed_loop_.first_hit(prefix).value_or(-1);
+      if (hit_ < 0) {
+        done_ = clear;
+        return false;
+      }
+    }
+    return hull.Apart(obstacles[static_cast<std::size_t>(hit_)]);
+  }
+
+ private:
+  const SimulationProblem& closed_loop_;
+  std::size_t asked_at_ = 0;  // the samples there were when the hit test was last asked
+  int hit_ = -1;              // the obstacle hit first, once one is
+  bool done_ = false;         // clear of every obstacle and no hit: there will be none
+};
+
 /// Does the simulation's work once Simulate has checked its arguments.
 SimulationResult Run(const SimulationProblem& closed_loop, const SimulationOptions& options,
                      const StopCondition& stop) {
@@ -497,6 +567,7 @@ SimulationResult Run(const SimulationProblem& closed_loop, const SimulationOptio
   // a steep circumvent edge one step can take many.
   bool stopped = false;
   long halvings = 0;
+  Settle settle(closed_loop);
   // Records samples from the last one up to `goal`, halving each gap until the Hermite
   // midpoint agrees with the stepper's dense output. `end` holds the sample at `goal` when
   // `have_end`. Returns why it could not, or empty (also when the stop condition fired:
@@ -607,10 +678,17 @@ SimulationResult Run(const SimulationProblem& closed_loop, const SimulationOptio
       break;
     }
     ++result.steps;
-    if (options.stop_when_certified &&
-        Certify(funnel, t1, loop.alpha().data(), closed_loop.target, closed_loop.obstacles)) {
-      result.status = SimulationStatus::kCertified;
-      break;
+    if ((options.stop_when_certified || closed_loop.first_hit) && t1 >= funnel.last_active_end()) {
+      const HullFromNowOn hull(funnel, t1, loop.alpha().data());
+      if (hull.holds() && settle.Final(hull, tr)) {
+        result.status = SimulationStatus::kSettled;
+        break;
+      }
+      if (options.stop_when_certified && hull.holds() && hull.Inside(closed_loop.target) &&
+          hull.Clear(closed_loop.obstacles)) {
+        result.status = SimulationStatus::kCertified;
+        break;
+      }
     }
     if (stepper.time() >= horizon) break;
   }

@@ -11,6 +11,8 @@
 // meet its tolerance) ends the run with that reason.
 
 #include <Eigen/Core>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,6 +66,7 @@ enum class SimulationStatus {
   kCertified,  // stopped early: the funnel lies in T for good (see Certify)
   kFailed,     // numerical failure; `reason` says which
   kStopped,    // the stop condition fired
+  kSettled,    // stopped early: the first hit is final (SimulationProblem::first_hit)
 };
 const char* ToString(SimulationStatus status);
 
@@ -85,7 +88,8 @@ bool Certify(const AdaptiveFunnel& funnel, double t, const double* alpha, const 
              const std::vector<Obstacle>& obstacles);
 
 /// One closed loop to run: the plant, its funnel and gain k̂ (eqn:Control_ras), where it starts
-/// and for how long. `target` and `obstacles` are only used for the early stop (Certify).
+/// and for how long. `target` and `obstacles` are only used for the early ends (Certify,
+/// first_hit).
 /// Every member refers to values the caller keeps alive for the call.
 struct SimulationProblem {
   const ControlAffineModel& model;
@@ -95,6 +99,13 @@ struct SimulationProblem {
   double horizon = 20.0;  // s
   const Box& target;
   const std::vector<Obstacle>& obstacles;
+  /// When given, Algorithm 1's hit test of the samples so far: the index in `obstacles` of the
+  /// obstacle the path meets first, or none. The run then ends (kSettled) once that hit is
+  /// final: no later obstacle's entry can come first, and the box of Certify is apart from
+  /// the hit obstacle, so the path can enter it no more. Asked from the first step past the last
+  /// window, each time the samples have doubled, and once the box is clear of every obstacle,
+  /// until it names one. The trajectory is then the exact prefix of the whole run's.
+  std::function<std::optional<int>(const Trajectory&)> first_hit = {};
 };
 
 /// Runs the closed loop from closed_loop.x0 over [0, closed_loop.horizon].

@@ -6,8 +6,9 @@
 # usage: bench/cli_startup.sh [RUNS]        (default 10)
 #   FUNNELRAS=path/to/funnelras   the binary (default: the newest build*/server/funnelras)
 #
-# Wall time is taken around /usr/bin/time (which adds its own fork and exec, well under 1 ms);
-# max RSS is its %M, or, without it, Python's getrusage of the child.
+# Wall time is taken around the command itself (this shell's fork and exec, well under 1 ms);
+# max RSS, in a second round, is /usr/bin/time's %M, or, without it, Python's getrusage of the
+# child.
 set -euo pipefail
 
 runs="${1:-10}"
@@ -37,17 +38,20 @@ print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)' "$@"
 median() { sort -n | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
 # measure NAME CMD...: prints NAME, the median wall time in ms and the median max RSS in MiB.
+# The wall times are of the command alone (started straight from this shell, its output
+# discarded), the RSS from a second round of runs under /usr/bin/time.
 measure() {
   local name="$1"
   shift
-  max_rss_kib "$@" > /dev/null  # warm-up
+  "$@" > /dev/null 2>&1  # warm-up
   local walls=() rsses=() start end
   for ((i = 0; i < runs; i++)); do
     start="$EPOCHREALTIME"
-    rsses+=("$(max_rss_kib "$@")")
+    "$@" > /dev/null 2>&1
     end="$EPOCHREALTIME"
     walls+=("$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f", (b - a) * 1000 }')")
   done
+  for ((i = 0; i < runs; i++)); do rsses+=("$(max_rss_kib "$@")"); done
   local wall rss
   wall="$(printf '%s\n' "${walls[@]}" | median)"
   rss="$(printf '%s\n' "${rsses[@]}" | median)"

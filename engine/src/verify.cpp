@@ -178,7 +178,9 @@ Verification Verify(const Problem& problem, const std::vector<Circumvent>& circu
              At(face_time) + " (gap " + Short(face_gap, 4) + ")");
   }
 
-  // Inside its funnel, re-evaluated from the circumvents and the recorded α.
+  // Inside its funnel, re-evaluated from the circumvents and the recorded α (one snapshot's
+  // storage for every sample: a fresh one allocated six vectors a sample).
+  FunnelSnapshot snapshot;
   FunnelPoint point;
   std::vector<double> zeros(static_cast<std::size_t>(funnel.alpha_size()), 0.0);
   for (std::size_t s = 0; s < tr.size() && v.inside_funnel; ++s) {
@@ -190,7 +192,8 @@ Verification Verify(const Problem& problem, const std::vector<Circumvent>& circu
                                  std::to_string(funnel.alpha_size()));
       break;
     }
-    funnel.Evaluate(tr.t[s], tr.alpha[s].data(), zeros.data(), &point);
+    funnel.Prepare(tr.t[s], &snapshot);
+    funnel.Evaluate(snapshot, tr.alpha[s].data(), zeros.data(), &point);
     const auto p = path.sample(s);
     for (Eigen::Index k = 0; k < p.size(); ++k) {
       const double slack = 1e-9 * std::max(1.0, point.upper[k] - point.lower[k]);

@@ -60,17 +60,19 @@ namespace {
 
 /// The box [ρ_L − A_L, ρ_U + A_U] the state stays in from t on (see Certify), or false when no
 /// such box holds yet (a window is still to close, or ψ's limit is not positive). Its bounds
-/// live on the stack for the common sizes, on the heap only beyond them: this runs on every
-/// step once the last window has closed.
+/// live on the stack for the common sizes, on the heap only beyond them, and each component's
+/// is computed when first asked for: this runs on every step once the last window has closed,
+/// and the target test mostly fails on the first component.
 class HullFromNowOn {
  public:
   HullFromNowOn(const AdaptiveFunnel& funnel, double t, const double* alpha)
-      : n_(funnel.dimension()),
+      : reach_(funnel.reach()),
+        t_(t),
+        n_(funnel.dimension()),
         heap_(n_ > kOnStack ? static_cast<std::size_t>(2 * n_) : 0),
         lower_(n_ > kOnStack ? heap_.data() : stack_),
         upper_(lower_ + n_) {
     if (t < funnel.last_active_end()) return;
-    const ReachFunnel& reach = funnel.reach();
     const AdaptationParams& adaptation = funnel.adaptation();
     std::fill(lower_, lower_ + 2 * n_, 0.0);  // first the widening of each side
     for (int k = 0; k < funnel.alpha_size(); ++k) {
@@ -79,18 +81,12 @@ class HullFromNowOn {
       // After every window β sits at its base, so ψ falls monotonically to this limit.
       const double psi_limit =
           slot.bound == Side::kUpper
-              ? reach.LimitUpper(i) - reach.state_space().lower[i] - adaptation.mu
-              : reach.state_space().upper[i] - reach.LimitLower(i) - adaptation.mu;
+              ? reach_.LimitUpper(i) - reach_.state_space().lower[i] - adaptation.mu
+              : reach_.state_space().upper[i] - reach_.LimitLower(i) - adaptation.mu;
       if (!(psi_limit > 0.0)) return;
       // α̇ <= θ(ψ∞)/ψ∞ − κα, so α never exceeds max(α(t), θ(ψ∞)/(κ ψ∞)).
       const double equilibrium = funnel.Theta(psi_limit) / (adaptation.kappa * psi_limit);
       (slot.bound == Side::kUpper ? upper_ : lower_)[i] = std::max({alpha[k], equilibrium, 0.0});
-    }
-    for (int i = 0; i < n_; ++i) {
-      double rl, ru, rl_dot, ru_dot;
-      reach.Bounds(i, t, &rl, &ru, &rl_dot, &ru_dot);
-      lower_[i] = rl - lower_[i];
-      upper_[i] = ru + upper_[i];
     }
     holds_ = true;
   }
@@ -98,8 +94,9 @@ class HullFromNowOn {
   bool holds() const { return holds_; }
 
   /// Both corners strictly inside T.
-  bool Inside(const Box& target) const {
+  bool Inside(const Box& target) {
     for (int i = 0; i < n_; ++i) {
+      Ensure(i + 1);
       if (!(lower_[i] > target.lower[i] && lower_[i] < target.upper[i] &&
             upper_[i] > target.lower[i] && upper_[i] < target.upper[i])) {
         return false;
@@ -109,7 +106,8 @@ class HullFromNowOn {
   }
 
   /// Apart from the obstacle's bounding box in some component.
-  bool Apart(const Obstacle& obstacle) const {
+  bool Apart(const Obstacle& obstacle) {
+    Ensure(n_);
     const Box b = obstacle.shape->BoundingBox();
     for (int i = 0; i < n_; ++i) {
       if (b.upper[i] < lower_[i] || b.lower[i] > upper_[i]) return true;
@@ -118,7 +116,7 @@ class HullFromNowOn {
   }
 
   /// Apart from every obstacle's bounding box.
-  bool Clear(const std::vector<Obstacle>& obstacles) const {
+  bool Clear(const std::vector<Obstacle>& obstacles) {
     for (const auto& obstacle : obstacles) {
       if (!Apart(obstacle)) return false;
     }
@@ -126,12 +124,25 @@ class HullFromNowOn {
   }
 
  private:
+  // The bounds of the components below `count`, the widening held until then.
+  void Ensure(int count) {
+    for (; known_ < count; ++known_) {
+      double rl, ru, rl_dot, ru_dot;
+      reach_.Bounds(known_, t_, &rl, &ru, &rl_dot, &ru_dot);
+      lower_[known_] = rl - lower_[known_];
+      upper_[known_] = ru + upper_[known_];
+    }
+  }
+
   static constexpr int kOnStack = 32;
+  const ReachFunnel& reach_;
+  double t_;
   int n_;
   double stack_[2 * kOnStack];
   std::vector<double> heap_;
   double* lower_;
   double* upper_;
+  int known_ = 0;  // components whose bounds are computed
   bool holds_ = false;
 };
 
@@ -139,7 +150,7 @@ class HullFromNowOn {
 
 bool Certify(const AdaptiveFunnel& funnel, double t, const double* alpha, const Box& target,
              const std::vector<Obstacle>& obstacles) {
-  const HullFromNowOn hull(funnel, t, alpha);
+  HullFromNowOn hull(funnel, t, alpha);
   return hull.holds() && hull.Inside(target) && hull.Clear(obstacles);
 }
 
@@ -490,7 +501,7 @@ class Settle {
  public:
   explicit Settle(const SimulationProblem& closed_loop) : closed_loop_(closed_loop) {}
 
-  bool Final(const HullFromNowOn& hull, const Trajectory& prefix) {
+  bool Final(HullFromNowOn& hull, const Trajectory& prefix) {
     if (done_ || !closed_loop_.first_hit) return false;
     const auto& obstacles = closed_loop_.obstacles;
     if (hit_ < 0) {
@@ -679,7 +690,7 @@ SimulationResult Run(const SimulationProblem& closed_loop, const SimulationOptio
     }
     ++result.steps;
     if ((options.stop_when_certified || closed_loop.first_hit) && t1 >= funnel.last_active_end()) {
-      const HullFromNowOn hull(funnel, t1, loop.alpha().data());
+      HullFromNowOn hull(funnel, t1, loop.alpha().data());
       if (hull.holds() && settle.Final(hull, tr)) {
         result.status = SimulationStatus::kSettled;
         break;

@@ -328,7 +328,7 @@ Outcome RunShell(const std::string& command) {
   return outcome;
 }
 
-// `funnelras` loads no HTTP library (they cost every command ~4 ms to load and initialise):
+// `funnelras` loads no HTTP library (they cost every command ~2.5 ms to load and initialise):
 // the dynamic loader's own list of the libraries it initialises, for a synthesis.
 TEST(Cli, LoadsNoHttpLibrary) {
   const Outcome outcome = RunShell("LD_DEBUG=libs " + Quote(FUNNELRAS_CLI) + " synthesize -q -o /dev/null " +

@@ -1,7 +1,8 @@
 #pragma once
 // The HTTP server is a program of its own, `funnelras-serve`, installed beside `funnelras`:
-// it alone links cpp-httplib, OpenSSL and zlib, whose loading and initialisation cost a
-// command such as `funnelras synthesize` about 4 ms before it has read its first byte.
+// it alone links cpp-httplib and OpenSSL, whose loading and initialisation (OpenSSL reads its
+// configuration file) cost a command such as `funnelras synthesize` about 2.5 ms before it has
+// read its first byte.
 // `funnelras serve FLAGS` checks the flags and then becomes that program.
 
 namespace funnelras::cli {

@@ -89,11 +89,11 @@ class RunContext {
   /// by the stop condition (in the simulation, the hit test or the verifier), the evaluation's
   /// simulation status is kStopped and it is never a success.
   ///
-  /// With `settle_on_hit`, the simulation ends once the path has met an obstacle and can meet
-  /// none any more (SimulationStatus::kSettled): the hit is the whole path's, and so is the
-  /// path up to its exit, but the trajectory is that prefix. For a caller that reads nothing of
-  /// a hit path past the hit (the paper's rule), not one that ranks paths (search). Never with
-  /// the options' keep_iteration_trajectories: the inspector draws whole paths.
+  /// With `settle_on_hit`, the simulation ends once the path's first hit is final (Simulate's
+  /// first_hit; SimulationStatus::kSettled): the hit is the whole path's, and so is the path up
+  /// to its exit, but the trajectory is that prefix. For a caller that reads nothing of a hit
+  /// path past the hit (the paper's rule), not one that ranks paths (search). Never with the
+  /// options' keep_iteration_trajectories: the inspector draws whole paths.
   Evaluation Evaluate(std::vector<Circumvent> circumvents, bool settle_on_hit = false);
   /// What an evaluation concluded, in words, for the iteration log.
   static std::string Outcome(const Evaluation& e);
@@ -102,8 +102,9 @@ class RunContext {
   /// Moves an evaluation into the run as its controller and trajectory.
   void Adopt(Evaluation&& e, RunResult* run);
   /// A run whose adopted trajectory was settled on a hit (kSettled) gets the whole one: its
-  /// controller simulated again without the early end (under the stop condition), so that
-  /// what is published is the same path as without it.
+  /// controller simulated again without the early end, so that what is published is the same
+  /// path as without it. Under the stop condition: cut short by it, the path is partial and
+  /// its end says kStopped.
   void Complete(RunResult* run);
   /// The run's metrics: the verifier's, when it measured the adopted trajectory; else measured
   /// here, under the stop condition (ComputeMetrics).

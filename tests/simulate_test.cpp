@@ -23,7 +23,7 @@ using testing::Vec;
 SimulationResult SimulateCase(
     const Scenario& s, const std::vector<Circumvent>& circumvents,
     const SimulationOptions& options = {}, const StopCondition& stop = {},
-    std::function<std::optional<int>(const Trajectory&)> first_hit = {}) {
+    std::function<std::optional<int>(const Trajectory&)> first_hit = {}, int first_hit_apart = 1) {
   const Problem problem = Problem::Make(s);
   const AdaptiveFunnel funnel = BuildFunnel(problem, circumvents);
   return Simulate({.model = problem.model(),
@@ -33,7 +33,8 @@ SimulationResult SimulateCase(
                    .horizon = s.params.algorithm.horizon,
                    .target = s.target.box,
                    .obstacles = s.obstacles,
-                   .first_hit = std::move(first_hit)},
+                   .first_hit = std::move(first_hit),
+                   .first_hit_apart = first_hit_apart},
                   options, stop);
 }
 
@@ -335,6 +336,53 @@ TEST(SimulateTest, AHitPathEndsOnceItsFirstHitIsFinal) {
     ASSERT_EQ(never.trajectory.x.size(), whole.trajectory.x.size());
     for (std::size_t k = 0; k < never.trajectory.size(); ++k) {
       ASSERT_EQ(never.trajectory.x[k], whole.trajectory.x[k]) << k;
+    }
+  }
+}
+
+// Asked to be apart from the hit obstacle in two components (the projection rule's need), the
+// path ends only where, from then on, at most n − 2 components are inside the obstacle's
+// projections at once: checked on the whole run, sample by sample after the end. Task 1's block
+// is left in both components before the funnel is certified; paper-fig's first wall spans the
+// target's height, so that path never ends early and is the whole run's.
+TEST(SimulateTest, AHitPathEndsOnlyOnceApartInTheComponentsAsked) {
+  for (const Scenario& s : {testing::Task1(), testing::PaperFig()}) {
+    SCOPED_TRACE(s.name);
+    const SimulationResult whole = SimulateCase(s, {});
+    const auto whole_hit = FirstChordHit(whole.trajectory, s.obstacles);
+    ASSERT_TRUE(whole_hit.has_value());
+    const auto first_hit = [&](const Trajectory& prefix) -> std::optional<int> {
+      const auto hit = FirstChordHit(prefix, s.obstacles);
+      if (!hit) return std::nullopt;
+      return hit->obstacle;
+    };
+    const SimulationResult one = SimulateCase(s, {}, {}, {}, first_hit, 1);
+    const SimulationResult two = SimulateCase(s, {}, {}, {}, first_hit, 2);
+    EXPECT_EQ(one.status, SimulationStatus::kSettled);
+    EXPECT_LE(one.trajectory.size(), two.trajectory.size());
+    const Trajectory& prefix = two.trajectory;
+    for (std::size_t k = 0; k < prefix.size(); ++k) {
+      ASSERT_EQ(prefix.t[k], whole.trajectory.t[k]) << k;
+      ASSERT_EQ(prefix.x[k], whole.trajectory.x[k]) << k;
+    }
+    const Shape& shape = *s.obstacles[static_cast<std::size_t>(whole_hit->obstacle)].shape;
+    const std::size_t end = two.status == SimulationStatus::kSettled ? prefix.size() - 1
+                                                                     : whole.trajectory.size();
+    for (std::size_t k = end; k < whole.trajectory.size(); ++k) {
+      int outside = 0;
+      for (int i = 0; i < 2; ++i) {
+        const auto [lo, hi] = shape.Projection(i);
+        const double v = whole.trajectory.x[k][i];
+        outside += v < lo || v > hi;
+      }
+      ASSERT_EQ(outside, 2) << "at t = " << whole.trajectory.t[k];
+    }
+    if (s.name == "task1") {
+      EXPECT_EQ(two.status, SimulationStatus::kSettled);
+      EXPECT_LT(prefix.t_end(), whole.trajectory.t_end());
+    } else {
+      EXPECT_EQ(two.status, whole.status);
+      EXPECT_EQ(prefix.t, whole.trajectory.t);
     }
   }
 }

@@ -384,11 +384,12 @@ TEST(SynthesizeTest, LogExplainsEveryChoice) {
 namespace funnelras {
 namespace {
 
-// The paper's rule ends a hit path's simulation once its first hit is final (Simulate's
-// first_hit), and publishes a failed run's last path whole. Kept iteration trajectories turn
-// that off (the inspector draws whole paths): both ways give the same runs, every number of
-// them, on successes and on failures (Task 1 without restarts fails for some seeds, the caged
-// start at the iteration cap).
+// The paper's and the projection rule end a hit path's simulation once its first hit is final
+// (Simulate's first_hit; the projection rule once the path is apart from the hit obstacle in
+// two components), and publish a failed run's last path whole. Kept iteration trajectories
+// turn that off (the inspector draws whole paths): both ways give the same runs, every number
+// of them, on successes and on failures (Task 1 without restarts fails for some seeds, the
+// caged start at the iteration cap), by either strategy.
 TEST(SynthesizeTest, EndingHitPathsEarlyChangesNoRun) {
   std::vector<Scenario> cases = {testing::PaperFig(), testing::Task3()};
   for (std::uint64_t seed = 0; seed < 8; ++seed) {
@@ -404,6 +405,23 @@ TEST(SynthesizeTest, EndingHitPathsEarlyChangesNoRun) {
   caged.params.algorithm.restarts = 1;
   caged.starts.resize(1);
   cases.push_back(caged);
+  // Three walls in paper-fig's arena (a random arena of the 80 compared by hand): with the
+  // projection rule's path ended once apart from the hit obstacle in one component only,
+  // one of its windows would look as if it ran to the end.
+  Scenario walls = testing::PaperFig();
+  walls.name = "three walls";
+  walls.obstacles = {testing::BoxObstacle("o0", Vec({2.235, 1.908}), Vec({2.438, 3.107})),
+                     testing::BoxObstacle("o1", Vec({1.287, 2.333}), Vec({1.514, 4.088})),
+                     testing::BoxObstacle("o2", Vec({1.655, 1.829}), Vec({2.012, 3.679}))};
+  walls.starts = {Vec({0.339, 4.494, 0.0}), Vec({0.899, 3.451, 0.0}), Vec({0.855, 2.81, 0.0})};
+  walls.params.algorithm.seed = 27;
+  cases.push_back(walls);
+  for (std::size_t k = 0, paper = cases.size(); k < paper; ++k) {
+    Scenario by_projection = cases[k];
+    by_projection.name += " by projection";
+    by_projection.params.algorithm.strategy = Strategy::kProjection;
+    cases.push_back(by_projection);
+  }
   int failures = 0;
   for (const Scenario& s : cases) {
     SCOPED_TRACE(s.name);

@@ -19,7 +19,7 @@ RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts) {
     const std::uint64_t draws = context.rng().draws();
     std::vector<Circumvent> circumvents;
     for (int iteration = 0;; ++iteration) {
-      Evaluation e = context.Evaluate(circumvents, rule.reads_only_to_hit());
+      Evaluation e = context.Evaluate(circumvents, rule.settle_apart());
       IterationRecord record = context.Record(e, attempt, iteration);
       const std::optional<Hit> hit = e.hit;
       std::optional<Candidate> choice;

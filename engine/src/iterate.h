@@ -27,9 +27,11 @@ class CircumventRule {
   /// Whether Choose depends on nothing but its arguments and the context's random draws (no
   /// state of its own carried from one attempt to the next).
   virtual bool stateless() const = 0;
-  /// Whether Choose reads a hit path only up to the hit's exit, so that the simulation may end
-  /// once the hit can no longer change (RunContext::Evaluate's settle_on_hit).
-  virtual bool reads_only_to_hit() const { return false; }
+  /// How far Choose reads a hit path, as RunContext::Evaluate's settle_apart: 0, the whole
+  /// path; k > 0, only until its first hit is final and the path can no longer be inside the
+  /// hit obstacle's projections in more than n − k components at once. So the simulation may
+  /// end there.
+  virtual int settle_apart() const { return 0; }
 };
 
 /// Algorithm 1 with `rule`: up to params.algorithm.max_iterations circumvents per attempt,

@@ -14,9 +14,9 @@ class PaperRule final : public CircumventRule {
                                   std::vector<Circumvent>* next) override;
   bool merges() const override { return false; }
   bool stateless() const override { return true; }
-  /// The first entries into the obstacle's projections come before the hit: at t̲ the path is
-  /// inside the obstacle, so inside each of its projections.
-  bool reads_only_to_hit() const override { return true; }
+  /// Only up to the hit: the first entries into the obstacle's projections come before it (at
+  /// t̲ the path is inside the obstacle, so inside each of its projections).
+  int settle_apart() const override { return 1; }
 };
 
 }  // namespace funnelras::internal

@@ -31,6 +31,11 @@ class ProjectionRule final : public CircumventRule {
                                   std::vector<Circumvent>* existing) override;
   bool merges() const override { return true; }
   bool stateless() const override { return false; }  // the sides shown not to work
+  /// A window is a stretch where every other component is inside the obstacle's projection,
+  /// and one that runs to the path's end is refused: with the path apart from the projections
+  /// in two components, no stretch can begin or go on, for any component, and the windows
+  /// seen on the prefix are the whole path's.
+  int settle_apart() const override { return 2; }
 
  private:
   Infeasible infeasible_;

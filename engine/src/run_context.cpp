@@ -52,7 +52,7 @@ RunContext::RunContext(const Problem& problem, const CircumventParams& circumven
       rng_(problem.arena().params.algorithm.seed ^ (0x5851f42d4c957f2dULL * (index + 1))),
       start_(problem.scenario().starts.at(index)) {}
 
-Evaluation RunContext::Evaluate(std::vector<Circumvent> circumvents, bool settle_on_hit) {
+Evaluation RunContext::Evaluate(std::vector<Circumvent> circumvents, int settle_apart) {
   const Scenario& arena = this->arena();
   Evaluation e;
   e.circumvents = std::move(circumvents);
@@ -60,7 +60,7 @@ Evaluation RunContext::Evaluate(std::vector<Circumvent> circumvents, bool settle
   // The simulation ends once the first hit is final; the hit is then tested again, below, on
   // the trajectory up to there (the hit obstacle's exit may come after the first ask).
   std::function<std::optional<int>(const Trajectory&)> first_hit;
-  if (settle_on_hit && !options_.keep_iteration_trajectories) {
+  if (settle_apart > 0 && !options_.keep_iteration_trajectories) {
     first_hit = [this](const Trajectory& prefix) -> std::optional<int> {
       bool stopped = false;
       const std::optional<Hit> hit = FirstHit(prefix, Positions(prefix, model().constrained()), &stopped);
@@ -75,7 +75,8 @@ Evaluation RunContext::Evaluate(std::vector<Circumvent> circumvents, bool settle
                     .horizon = arena.params.algorithm.horizon,
                     .target = arena.target.box,
                     .obstacles = arena.obstacles,
-                    .first_hit = first_hit},
+                    .first_hit = first_hit,
+                    .first_hit_apart = settle_apart},
                    options_.simulation, stop_);
   if (!e.simulated()) return e;
   e.positions = Positions(e.sim.trajectory, model().constrained());

@@ -89,12 +89,14 @@ class RunContext {
   /// by the stop condition (in the simulation, the hit test or the verifier), the evaluation's
   /// simulation status is kStopped and it is never a success.
   ///
-  /// With `settle_on_hit`, the simulation ends once the path's first hit is final (Simulate's
-  /// first_hit; SimulationStatus::kSettled): the hit is the whole path's, and so is the path up
-  /// to its exit, but the trajectory is that prefix. For a caller that reads nothing of a hit
-  /// path past the hit (the paper's rule), not one that ranks paths (search). Never with the
-  /// options' keep_iteration_trajectories: the inspector draws whole paths.
-  Evaluation Evaluate(std::vector<Circumvent> circumvents, bool settle_on_hit = false);
+  /// With `settle_apart` > 0, the simulation ends once the path's first hit is final and the
+  /// box it stays in is apart from the hit obstacle's projections in that many components
+  /// (Simulate's first_hit and first_hit_apart; SimulationStatus::kSettled): the hit is the
+  /// whole path's, and so is the path up to there, but the trajectory is that prefix. For a
+  /// caller that reads a hit path no further (CircumventRule::settle_apart), not one that ranks
+  /// paths (search). Never with the options' keep_iteration_trajectories: the inspector draws
+  /// whole paths.
+  Evaluation Evaluate(std::vector<Circumvent> circumvents, int settle_apart = 0);
   /// What an evaluation concluded, in words, for the iteration log.
   static std::string Outcome(const Evaluation& e);
   IterationRecord Record(const Evaluation& e, int attempt, int iteration) const;

@@ -105,6 +105,15 @@ class HullFromNowOn {
     return true;
   }
 
+  /// In how many components the box is apart from the box b (an obstacle's bounding box, whose
+  /// interval in each component is the obstacle's projection there).
+  int ComponentsApart(const Box& b) {
+    Ensure(n_);
+    int apart = 0;
+    for (int i = 0; i < n_; ++i) apart += b.upper[i] < lower_[i] || b.lower[i] > upper_[i];
+    return apart;
+  }
+
   /// Apart from the obstacle's bounding box in some component.
   bool Apart(const Obstacle& obstacle) {
     Ensure(n_);
@@ -514,7 +523,8 @@ class Settle {
         return false;
       }
     }
-    return hull.Apart(obstacles[static_cast<std::size_t>(hit_)]);
+    const Obstacle& hit = obstacles[static_cast<std::size_t>(hit_)];
+    return hull.ComponentsApart(hit.shape->BoundingBox()) >= closed_loop_.first_hit_apart;
   }
 
  private:

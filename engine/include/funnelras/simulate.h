@@ -106,6 +106,11 @@ struct SimulationProblem {
   /// window, each time the samples have doubled, and once the box is clear of every obstacle,
   /// until it names one. The trajectory is then the exact prefix of the whole run's.
   std::function<std::optional<int>(const Trajectory&)> first_hit = {};
+  /// In how many components the box must be apart from the hit obstacle's projections before
+  /// the run ends: 1, apart from its bounding box; a rule that reads the path while the other
+  /// components are inside the obstacle's projections (the projection rule's windows) asks 2,
+  /// so that no such stretch can begin after the end.
+  int first_hit_apart = 1;
 };
 
 /// Runs the closed loop from closed_loop.x0 over [0, closed_loop.horizon].

@@ -149,6 +149,9 @@ async function readStream(res, req) {
 
 function answered(req, result, rtt) {
   req.cut = !req.refine && cutByQuickBudget(result);
+  // Answered: the fade's timer is done with, though the stream may close a little later (under
+  // load, once more than the timer's 150 ms after its end line, and the drawn answer faded).
+  if (!req.cut) clearTimeout(slowTimer);
   onResult(result, req.version, rtt, req.cut ? probe.quickBudgetMs : 0);
 }
 

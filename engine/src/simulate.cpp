@@ -115,14 +115,7 @@ class HullFromNowOn {
   }
 
   /// Apart from the obstacle's bounding box in some component.
-  bool Apart(const Obstacle& obstacle) {
-    Ensure(n_);
-    const Box b = obstacle.shape->BoundingBox();
-    for (int i = 0; i < n_; ++i) {
-      if (b.upper[i] < lower_[i] || b.lower[i] > upper_[i]) return true;
-    }
-    return false;
-  }
+  bool Apart(const Obstacle& obstacle) { return ComponentsApart(obstacle.shape->BoundingBox()) > 0; }
 
   /// Apart from every obstacle's bounding box.
   bool Clear(const std::vector<Obstacle>& obstacles) {
@@ -513,24 +506,26 @@ class Settle {
   bool Final(HullFromNowOn& hull, const Trajectory& prefix) {
     if (done_ || !closed_loop_.first_hit) return false;
     const auto& obstacles = closed_loop_.obstacles;
-    if (hit_ < 0) {
+    if (!hit_) {
       const bool clear = hull.Clear(obstacles);
       if (!clear && prefix.size() < 2 * asked_at_) return false;
       asked_at_ = prefix.size();
-      hit_ = closed_loop_.first_hit(prefix).value_or(-1);
-      if (hit_ < 0) {
+      const std::optional<int> hit = closed_loop_.first_hit(prefix);
+      if (!hit) {
         done_ = clear;
         return false;
       }
+      hit_box_ = obstacles[static_cast<std::size_t>(*hit)].shape->BoundingBox();
+      hit_ = true;
     }
-    const Obstacle& hit = obstacles[static_cast<std::size_t>(hit_)];
-    return hull.ComponentsApart(hit.shape->BoundingBox()) >= closed_loop_.first_hit_apart;
+    return hull.ComponentsApart(hit_box_) >= closed_loop_.first_hit_apart;
   }
 
  private:
   const SimulationProblem& closed_loop_;
   std::size_t asked_at_ = 0;  // the samples there were when the hit test was last asked
-  int hit_ = -1;              // the obstacle hit first, once one is
+  bool hit_ = false;          // an obstacle is hit first; hit_box_ is its bounding box
+  Box hit_box_;
   bool done_ = false;         // clear of every obstacle and no hit: there will be none
 };
 

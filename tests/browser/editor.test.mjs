@@ -106,14 +106,25 @@ test('the wheel zooms about the cursor, a drag on empty space pans, Fit frames t
   await key(page, 'Escape');
   await page.screenshot({ path: path.join(OUT, 'editor-zoomed.png') });
   // Fit (the button, or F) frames the whole state space again; + and - zoom about the middle
-  const isFitted = async () => { const f = await space(page); return Math.abs(f.s - sp.s) < 1e-6 && Math.abs(f.r.x - sp.r.x) < 0.5 && Math.abs(f.r.y - sp.r.y) < 0.5; };
+  // Framed: the state space in the middle of the arena, as large as its 28-pixel margins let it
+  // be. Not "as at the start": the page's layout may change the arena's size while the test runs
+  // (a clean-clone CI run saw it).
   await page.click('#btn-fit');
-  assert.ok(await isFitted());
+  const framed = async () => {
+    const a = await page.locator('#arena').boundingBox(), f = await space(page), r = f.r;
+    const w = a.width - 56, h = a.height - 56;
+    const centred = Math.abs(r.x + r.width / 2 - (a.x + a.width / 2)) < 0.5 && Math.abs(r.y + r.height / 2 - (a.y + a.height / 2)) < 0.5;
+    const fills = r.width < w + 0.5 && r.height < h + 0.5 && (Math.abs(r.width - w) < 0.5 || Math.abs(r.height - h) < 0.5);
+    return { ok: centred && fills, f, what: JSON.stringify({ arena: a, space: r }) };
+  };
+  const fit = await framed();
+  assert.ok(fit.ok, fit.what);
+  const isFitted = async () => { const f = await space(page); return Math.abs(f.s - fit.f.s) < 1e-6 && Math.abs(f.r.x - fit.f.r.x) < 0.5 && Math.abs(f.r.y - fit.f.r.y) < 0.5; };
   await key(page, '=');   // the + key, unshifted
   const plus = await space(page);
-  assert.ok(Math.abs(plus.s / sp.s - 1.25) < 5e-3, String(plus.s / sp.s));
+  assert.ok(Math.abs(plus.s / fit.f.s - 1.25) < 5e-3, String(plus.s / fit.f.s));
   const mid = await page.locator('#arena').boundingBox();
-  const c0 = sp.screen([(sp.lo[0] + sp.hi[0]) / 2, (sp.lo[1] + sp.hi[1]) / 2]);
+  const c0 = fit.f.screen([(sp.lo[0] + sp.hi[0]) / 2, (sp.lo[1] + sp.hi[1]) / 2]);
   const c1 = plus.screen([(sp.lo[0] + sp.hi[0]) / 2, (sp.lo[1] + sp.hi[1]) / 2]);
   assert.ok(Math.abs(c1.x - c0.x) < 1 && Math.abs(c1.y - c0.y) < 1, 'about the middle of the view');
   assert.ok(Math.abs(c0.x - (mid.x + mid.width / 2)) < 1);

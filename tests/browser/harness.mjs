@@ -109,8 +109,20 @@ export async function openParamGroup(page, group) {
   await page.$eval(`#params details[data-group="${group}"]`, (d) => { d.open = true; });
 }
 
+// The arena redraws its whole layer on every render, so the element found may be replaced before
+// it is measured (its box is then null: a clean-clone CI run saw it while an answer streamed in);
+// this measures the element that is there a moment later.
+export async function boxOf(page, testid) {
+  for (let tries = 0; ; ++tries) {
+    const b = await page.getByTestId(testid).boundingBox();
+    if (b) return b;
+    if (tries === 50) throw new Error(`${testid} has no box (not drawn, or hidden)`);
+    await page.waitForTimeout(20);
+  }
+}
+
 export async function centerOf(page, testid) {
-  const b = await page.getByTestId(testid).boundingBox();
+  const b = await boxOf(page, testid);
   return { x: b.x + b.width / 2, y: b.y + b.height / 2 };
 }
 

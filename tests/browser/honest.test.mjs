@@ -7,7 +7,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { OUT, abortedRequests, base, centerOf, consoleErrors, drag, openPage, openParamGroup, pickExample, root, scenario, settled, useServerAndBrowser } from './harness.mjs';
+import { OUT, abortedRequests, base, boxOf, centerOf, consoleErrors, drag, openPage, openParamGroup, pickExample, root, scenario, settled, useServerAndBrowser } from './harness.mjs';
 
 const BUDGET_MS = 2500;
 useServerAndBrowser(['--budget-ms', String(BUDGET_MS)]);
@@ -281,7 +281,7 @@ test('a failed start is marked in the arena: a red ring, its partial path dashed
   assert.equal(await page.getByTestId('traj-1').count(), 0);
   assert.equal(await page.getByTestId('traj-2').evaluate((e) => getComputedStyle(e).strokeDasharray), 'none');
   // hovering the ring finds it (the start on top of it still takes the drag)
-  const r = await page.getByTestId('fail-ring-1').boundingBox();
+  const r = await boxOf(page, 'fail-ring-1');
   const hit = await page.evaluate(([x, y]) => document.elementFromPoint(x, y).getAttribute('data-testid'), [r.x + 1.5, r.y + r.height / 2]);
   assert.equal(hit, 'fail-ring-1');
   await page.screenshot({ path: path.join(OUT, 'honest-failed-starts.png') });

@@ -439,5 +439,71 @@ TEST(SynthesizeTest, EndingHitPathsEarlyChangesNoRun) {
   EXPECT_GE(failures, 2);  // the failures' last paths are published whole
 }
 
+// An evaluation asked for again is the one made before (SynthesisOptions::reuse_evaluations):
+// every run comes out the same, every number of it, as when each one is simulated anew. The
+// cases restart often: paper-fig with wall-1 lifted off the floor (five attempts draw the same
+// first side and leave the state space alike before a sixth succeeds), Task 1 with seeds 0-5
+// and three restarts, the caged start at the iteration cap; by the paper's rule and by
+// projection (which falls back to it), and once with the iteration paths kept.
+TEST(SynthesizeTest, ReusingEvaluationsChangesNoRun) {
+  Scenario lifted = testing::PaperFig();
+  lifted.name = "wall-1 lifted";
+  for (auto& o : lifted.obstacles) {
+    if (o.id == "wall-1") o = testing::BoxObstacle("wall-1", Vec({1.5, 0.05}), Vec({1.75, 3.05}));
+  }
+  std::vector<Scenario> cases = {lifted};
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    Scenario s = testing::Task1();
+    s.name = "task1 seed " + std::to_string(seed);
+    s.params.algorithm.strategy = Strategy::kPaper;
+    s.params.algorithm.seed = seed;
+    s.params.algorithm.restarts = 3;
+    cases.push_back(s);
+  }
+  Scenario caged = FirstStartCaged();
+  caged.params.algorithm.max_iterations = 4;
+  caged.params.algorithm.restarts = 3;
+  caged.starts.resize(1);
+  cases.push_back(caged);
+  for (std::size_t k = 0, paper = cases.size(); k < paper; ++k) {
+    Scenario by_projection = cases[k];
+    by_projection.name += " by projection";
+    by_projection.params.algorithm.strategy = Strategy::kProjection;
+    cases.push_back(by_projection);
+  }
+  int restarted = 0, failures = 0;
+  for (const Scenario& s : cases) {
+    for (const bool keep : {false, true}) {
+      if (keep && s.name != lifted.name) continue;
+      SCOPED_TRACE(s.name + (keep ? ", iteration paths kept" : ""));
+      SynthesisOptions reused, anew;
+      reused.keep_iteration_trajectories = anew.keep_iteration_trajectories = keep;
+      anew.reuse_evaluations = false;
+      const SynthesisResult a = Synthesize(s, reused);
+      const SynthesisResult b = Synthesize(s, anew);
+      ASSERT_EQ(a.runs.size(), b.runs.size());
+      for (std::size_t k = 0; k < a.runs.size(); ++k) {
+        SCOPED_TRACE(k);
+        restarted += a.runs[k].attempts > 1;
+        failures += a.runs[k].status == RunStatus::kFailed;
+        ExpectSameRun(a.runs[k], b.runs[k]);
+        ASSERT_EQ(a.runs[k].log.size(), b.runs[k].log.size());
+        for (std::size_t j = 0; j < a.runs[k].log.size(); ++j) {
+          EXPECT_EQ(a.runs[k].log[j].attempt, b.runs[k].log[j].attempt);
+          const auto& ta = a.runs[k].log[j].trajectory;
+          const auto& tb = b.runs[k].log[j].trajectory;
+          ASSERT_EQ(ta.has_value(), keep) << j;
+          ASSERT_EQ(tb.has_value(), keep) << j;
+          if (keep) {
+            EXPECT_EQ(ta->t, tb->t) << j;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GE(restarted, 4);
+  EXPECT_GE(failures, 2);
+}
+
 }  // namespace
 }  // namespace funnelras

@@ -1,15 +1,77 @@
 #include "iterate.h"
 
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "text.h"
 
 namespace funnelras::internal {
+namespace {
+
+/// The evaluations one Iterate call has made, by their circumvents. The simulation, the hit
+/// test and the verifier depend on nothing else, so the same circumvents give the same
+/// evaluation, and a restart often asks for one again: its first iteration always (no
+/// circumvents), and the paper's rule redraws the sides it drew before. Shared, not copied
+/// (a copy of a path costs a fifth of its simulation); kept up to a number of doubles and a
+/// number of circumvents (the early iterations, which attempts share), first come first kept,
+/// a stopped one never (SynthesisOptions::reuse_evaluations).
+class EvaluationMemo {
+ public:
+  EvaluationMemo(RunContext& context, int settle_apart)
+      : context_(context), settle_apart_(settle_apart) {}
+
+  std::shared_ptr<Evaluation> Evaluate(const std::vector<Circumvent>& circumvents) {
+    for (const auto& kept : kept_) {
+      if (kept->circumvents == circumvents) return kept;
+    }
+    auto e = std::make_shared<Evaluation>(context_.Evaluate(circumvents, settle_apart_));
+    const std::size_t size = Doubles(*e);
+    if (context_.options().reuse_evaluations && e->sim.status != SimulationStatus::kStopped &&
+        e->circumvents.size() <= kDepth && size <= room_) {
+      room_ -= size;
+      kept_.push_back(e);
+    }
+    return e;
+  }
+  /// Lets go of every evaluation kept, so that the caller's is its own to move.
+  void Clear() { kept_.clear(); }
+
+ private:
+  static constexpr std::size_t kDoubles = std::size_t{1} << 20;  // 8 MiB a start
+  static constexpr std::size_t kDepth = 8;
+
+  static std::size_t Doubles(const Evaluation& e) {
+    const Trajectory& tr = e.sim.trajectory;
+    const auto row = [](const std::vector<Vector>& v) {
+      return v.empty() ? std::size_t{0} : static_cast<std::size_t>(v.front().size());
+    };
+    return 1 + tr.size() * (1 + row(tr.x) + row(tr.xdot) + row(tr.u) + row(tr.alpha) +
+                            row(tr.lower) + row(tr.upper)) +
+           static_cast<std::size_t>(e.positions.size());
+  }
+
+  RunContext& context_;
+  const int settle_apart_;
+  std::vector<std::shared_ptr<Evaluation>> kept_;
+  std::size_t room_ = kDoubles;
+};
+
+}  // namespace
 
 RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts) {
   RunResult run = context.NewRun();
+  EvaluationMemo memo(context, rule.settle_apart());
+  // The newest evaluation, made the run's controller and path once the run ends (until then
+  // the memo may share it).
+  std::shared_ptr<Evaluation> last;
+  const auto adopt = [&] {
+    memo.Clear();
+    context.Adopt(std::move(*last), &run);
+  };
   const AlgorithmParams& algo = context.algorithm();
   std::string last_outcome;
   // Set when an attempt of a stateless rule made no random draw: a restart would repeat it.
@@ -19,7 +81,8 @@ RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts) {
     const std::uint64_t draws = context.rng().draws();
     std::vector<Circumvent> circumvents;
     for (int iteration = 0;; ++iteration) {
-      Evaluation e = context.Evaluate(circumvents, rule.settle_apart());
+      last = memo.Evaluate(circumvents);
+      const Evaluation& e = *last;
       IterationRecord record = context.Record(e, attempt, iteration);
       const std::optional<Hit> hit = e.hit;
       std::optional<Candidate> choice;
@@ -27,18 +90,17 @@ RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts) {
       // that was shown not to work; the run keeps the one that made this trajectory).
       std::vector<Circumvent> next = e.circumvents;
       if (hit && iteration < algo.max_iterations) choice = rule.Choose(context, e, &next);
-      const bool success = e.success();
-      const SimulationStatus status = e.sim.status;
-      context.Adopt(std::move(e), &run);
-      if (status == SimulationStatus::kStopped) {
+      if (e.sim.status == SimulationStatus::kStopped) {
         // Copied first: the order in which arguments are evaluated is unspecified, and clang
         // moves `run` (and its log) into the parameter before reading the outcome.
         const std::string why = record.outcome;
         run.log.push_back(std::move(record));
+        adopt();
         return context.Stopped(std::move(run), why);
       }
-      if (success) {
+      if (e.success()) {
         run.log.push_back(std::move(record));
+        adopt();
         run.status = RunStatus::kSuccess;
         return context.Finish(std::move(run));
       }
@@ -65,7 +127,7 @@ RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts) {
       }
       record.choice = Choice{choice->dim, choice->side, choice->why};
       circumvents = context.With(std::move(next), *hit, *choice, rule.merges());
-      record.outcome = std::string(!rule.merges() || circumvents.size() > run.circumvents.size()
+      record.outcome = std::string(!rule.merges() || circumvents.size() > e.circumvents.size()
                                        ? "added a circumvent on the "
                                        : "widened the circumvent on the ") +
                        ToString(choice->side) + " bound of " +
@@ -75,6 +137,7 @@ RunResult Iterate(RunContext& context, CircumventRule& rule, int restarts) {
     forced = rule.stateless() && context.rng().draws() == draws;
   }
   // The last path, published with the failure, whole.
+  adopt();
   context.Complete(&run);
   run.status = RunStatus::kFailed;
   run.reason = "no controller found in " + std::to_string(run.attempts) + " attempt(s) of up to " +

@@ -68,6 +68,7 @@ struct Circumvent {
   double base = 0.0;       // X̲_i (lower side) or X̄_i (upper side)
   double smoothness = 0.0; // k
 
+  bool operator==(const Circumvent&) const = default;
   double active_begin() const { return center - radius; }
   double active_end() const { return center + radius; }
   /// β(t) and β̇(t).

@@ -19,6 +19,12 @@ struct SynthesisOptions {
   SimulationOptions simulation;
   /// Keep each iteration's trajectory in the log (for an iteration inspector).
   bool keep_iteration_trajectories = false;
+  /// An evaluation one start's Algorithm 1 asks for again (the same circumvents: every
+  /// restart's first iteration, a side the paper's rule draws again) is the one already made,
+  /// not simulated anew: the simulation, the hit test and the verifier depend on the
+  /// circumvents alone, so it is the same to the last digit. Off: every one is simulated (to
+  /// compare).
+  bool reuse_evaluations = true;
   /// Called with each run as soon as it and every earlier start's are final, in start order,
   /// on the caller's thread (a server streams it); with one thread, before the next start is
   /// begun. The run is also in the result.

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "funnelras/verify.h"
@@ -384,6 +385,36 @@ TEST(SynthesizeTest, LogExplainsEveryChoice) {
 namespace funnelras {
 namespace {
 
+// Task 1 by the paper's rule with seeds 0 to n - 1 and `restarts` restarts, and the caged start
+// at the iteration cap (4) with `caged_restarts`: cases that fail for some seeds.
+std::vector<Scenario> SeedsAndCage(std::uint64_t n, int restarts, int caged_restarts) {
+  std::vector<Scenario> cases;
+  for (std::uint64_t seed = 0; seed < n; ++seed) {
+    Scenario s = testing::Task1();
+    s.name = "task1 seed " + std::to_string(seed);
+    s.params.algorithm.strategy = Strategy::kPaper;
+    s.params.algorithm.seed = seed;
+    s.params.algorithm.restarts = restarts;
+    cases.push_back(s);
+  }
+  Scenario caged = FirstStartCaged();
+  caged.params.algorithm.max_iterations = 4;
+  caged.params.algorithm.restarts = caged_restarts;
+  caged.starts.resize(1);
+  cases.push_back(caged);
+  return cases;
+}
+
+// Each case once more, by the projection rule.
+void AddByProjection(std::vector<Scenario>* cases) {
+  for (std::size_t k = 0, paper = cases->size(); k < paper; ++k) {
+    Scenario by_projection = (*cases)[k];
+    by_projection.name += " by projection";
+    by_projection.params.algorithm.strategy = Strategy::kProjection;
+    cases->push_back(by_projection);
+  }
+}
+
 // The paper's and the projection rule end a hit path's simulation once its first hit is final
 // (Simulate's first_hit; the projection rule once the path is apart from the hit obstacle in
 // two components), and publish a failed run's last path whole. Kept iteration trajectories
@@ -392,19 +423,7 @@ namespace {
 // caged start at the iteration cap), by either strategy.
 TEST(SynthesizeTest, EndingHitPathsEarlyChangesNoRun) {
   std::vector<Scenario> cases = {testing::PaperFig(), testing::Task3()};
-  for (std::uint64_t seed = 0; seed < 8; ++seed) {
-    Scenario s = testing::Task1();
-    s.name = "task1 seed " + std::to_string(seed);
-    s.params.algorithm.strategy = Strategy::kPaper;
-    s.params.algorithm.seed = seed;
-    s.params.algorithm.restarts = 0;
-    cases.push_back(s);
-  }
-  Scenario caged = FirstStartCaged();
-  caged.params.algorithm.max_iterations = 4;
-  caged.params.algorithm.restarts = 1;
-  caged.starts.resize(1);
-  cases.push_back(caged);
+  for (Scenario& s : SeedsAndCage(8, 0, 1)) cases.push_back(std::move(s));
   // Three walls in paper-fig's arena (a random arena of the 80 compared by hand): with the
   // projection rule's path ended once apart from the hit obstacle in one component only,
   // one of its windows would look as if it ran to the end.
@@ -416,12 +435,7 @@ TEST(SynthesizeTest, EndingHitPathsEarlyChangesNoRun) {
   walls.starts = {Vec({0.339, 4.494, 0.0}), Vec({0.899, 3.451, 0.0}), Vec({0.855, 2.81, 0.0})};
   walls.params.algorithm.seed = 27;
   cases.push_back(walls);
-  for (std::size_t k = 0, paper = cases.size(); k < paper; ++k) {
-    Scenario by_projection = cases[k];
-    by_projection.name += " by projection";
-    by_projection.params.algorithm.strategy = Strategy::kProjection;
-    cases.push_back(by_projection);
-  }
+  AddByProjection(&cases);
   int failures = 0;
   for (const Scenario& s : cases) {
     SCOPED_TRACE(s.name);
@@ -451,26 +465,9 @@ TEST(SynthesizeTest, ReusingEvaluationsChangesNoRun) {
   for (auto& o : lifted.obstacles) {
     if (o.id == "wall-1") o = testing::BoxObstacle("wall-1", Vec({1.5, 0.05}), Vec({1.75, 3.05}));
   }
-  std::vector<Scenario> cases = {lifted};
-  for (std::uint64_t seed = 0; seed < 6; ++seed) {
-    Scenario s = testing::Task1();
-    s.name = "task1 seed " + std::to_string(seed);
-    s.params.algorithm.strategy = Strategy::kPaper;
-    s.params.algorithm.seed = seed;
-    s.params.algorithm.restarts = 3;
-    cases.push_back(s);
-  }
-  Scenario caged = FirstStartCaged();
-  caged.params.algorithm.max_iterations = 4;
-  caged.params.algorithm.restarts = 3;
-  caged.starts.resize(1);
-  cases.push_back(caged);
-  for (std::size_t k = 0, paper = cases.size(); k < paper; ++k) {
-    Scenario by_projection = cases[k];
-    by_projection.name += " by projection";
-    by_projection.params.algorithm.strategy = Strategy::kProjection;
-    cases.push_back(by_projection);
-  }
+  std::vector<Scenario> cases = SeedsAndCage(6, 3, 3);
+  cases.insert(cases.begin(), lifted);
+  AddByProjection(&cases);
   int restarted = 0, failures = 0;
   for (const Scenario& s : cases) {
     for (const bool keep : {false, true}) {

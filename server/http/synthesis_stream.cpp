@@ -55,8 +55,10 @@ bool ListsToken(const std::string& header, const std::string& token) {
 class LineGzip {
  public:
   LineGzip() {
-    // 15 + 16: a gzip wrapper around a 32 KiB window; level 6, zlib's default.
-    if (deflateInit2(&stream_, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
+    // 15 + 16: a gzip wrapper around a 32 KiB window. Level 1: on a paper-fig answer (162 kB
+    // of numbers) it writes 61 kB in 1.7 ms where zlib's default, 6, writes 55 kB in 7.8 ms,
+    // and the last run's line is compressed while the studio waits for it.
+    if (deflateInit2(&stream_, 1, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
       throw std::runtime_error("zlib: deflateInit2 failed");
     }
   }

@@ -41,7 +41,8 @@ class EvaluationMemo {
   void Clear() { kept_.clear(); }
 
  private:
-  static constexpr std::size_t kDoubles = std::size_t{1} << 20;  // 8 MiB a start
+  // 8 MiB of numbers a start (their vectors' own headers come on top)
+  static constexpr std::size_t kDoubles = std::size_t{1} << 20;
   static constexpr std::size_t kDepth = 8;
 
   static std::size_t Doubles(const Evaluation& e) {

@@ -16,7 +16,7 @@ namespace {
 /// test and the verifier depend on nothing else, so the same circumvents give the same
 /// evaluation, and a restart often asks for one again: its first iteration always (no
 /// circumvents), and the paper's rule redraws the sides it drew before. Shared, not copied
-/// (a copy of a path costs a fifth of its simulation); kept up to a number of doubles and a
+/// (a copy of a path costs a fifth of its simulation); kept up to a number of bytes and a
 /// number of circumvents (the early iterations, which attempts share), first come first kept,
 /// a stopped one never (SynthesisOptions::reuse_evaluations).
 class EvaluationMemo {
@@ -29,9 +29,11 @@ class EvaluationMemo {
       if (kept->circumvents == circumvents) return kept;
     }
     auto e = std::make_shared<Evaluation>(context_.Evaluate(circumvents, settle_apart_));
-    const std::size_t size = Doubles(*e);
-    if (context_.options().reuse_evaluations && e->sim.status != SimulationStatus::kStopped &&
-        e->circumvents.size() <= kDepth && size <= room_) {
+    if (!context_.options().reuse_evaluations || e->sim.status == SimulationStatus::kStopped ||
+        e->circumvents.size() > kDepth) {
+      return e;
+    }
+    if (const std::size_t size = Bytes(*e); size <= room_) {
       room_ -= size;
       kept_.push_back(e);
     }
@@ -41,24 +43,27 @@ class EvaluationMemo {
   void Clear() { kept_.clear(); }
 
  private:
-  // 8 MiB of numbers a start (their vectors' own headers come on top)
-  static constexpr std::size_t kDoubles = std::size_t{1} << 20;
+  static constexpr std::size_t kBytes = std::size_t{8} << 20;  // a start
   static constexpr std::size_t kDepth = 8;
 
-  static std::size_t Doubles(const Evaluation& e) {
+  /// What an evaluation holds, in bytes: each sample's vectors with their own headers and heap
+  /// blocks (about 32 bytes a block besides its numbers), the positions, the circumvents.
+  static std::size_t Bytes(const Evaluation& e) {
     const Trajectory& tr = e.sim.trajectory;
-    const auto row = [](const std::vector<Vector>& v) {
-      return v.empty() ? std::size_t{0} : static_cast<std::size_t>(v.front().size());
+    const auto column = [](const std::vector<Vector>& v) {
+      const std::size_t n = v.empty() ? 0 : static_cast<std::size_t>(v.front().size());
+      return v.size() * (sizeof(Vector) + 32 + n * sizeof(double));
     };
-    return 1 + tr.size() * (1 + row(tr.x) + row(tr.xdot) + row(tr.u) + row(tr.alpha) +
-                            row(tr.lower) + row(tr.upper)) +
-           static_cast<std::size_t>(e.positions.size());
+    return sizeof(Evaluation) + tr.size() * sizeof(double) + column(tr.x) + column(tr.xdot) +
+           column(tr.u) + column(tr.alpha) + column(tr.lower) + column(tr.upper) +
+           static_cast<std::size_t>(e.positions.size()) * sizeof(double) +
+           e.circumvents.size() * sizeof(Circumvent);
   }
 
   RunContext& context_;
   const int settle_apart_;
   std::vector<std::shared_ptr<Evaluation>> kept_;
-  std::size_t room_ = kDoubles;
+  std::size_t room_ = kBytes;
 };
 
 }  // namespace

@@ -169,8 +169,11 @@ test("a loaded scenario that the server rejects shows its errors, not the previo
   consoleErrors.length = 0;
 });
 
-test('a long status line wraps in its column: the page is never wider than the viewport', async () => {
+test('a long status line wraps in its column: the page is never wider than the viewport, nor the arena smaller', async () => {
   const page = await openPage();
+  // the status bar has room for two lines whatever it says: a status that wraps must not shrink
+  // the arena under the user's pointer (it did by 11.6 px, and a fitted view rescaled)
+  const arenaBox = async () => JSON.stringify(await page.locator('#arena').boundingBox());
   const fits = async (what) => {
     const m = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, w: innerWidth,
       side: document.querySelector('.side').getBoundingClientRect().right, status: document.getElementById('status').getBoundingClientRect().right }));
@@ -181,6 +184,7 @@ test('a long status line wraps in its column: the page is never wider than the v
     await page.setViewportSize({ width: w, height: h });
     await page.locator('#arena').focus();  // a focused field keeps its text through a load
     await pickExample(page, 'paper-fig');
+    const short = await statusText(page), before = await arenaBox();
     await openParamGroup(page, 'adaptation');
     await page.fill('#p-adaptation-mu', '10');
     await page.press('#p-adaptation-mu', 'Enter');
@@ -189,6 +193,7 @@ test('a long status line wraps in its column: the page is never wider than the v
     assert.ok(text.length > 150, text);
     assert.equal(await page.locator('#status').getAttribute('title'), text);
     await fits(`μ = 10 at ${w}x${h}`);
+    assert.equal(await arenaBox(), before, `the arena's box with the status "${short}", then with the long one`);
     await page.screenshot({ path: path.join(OUT, `honest-long-status-${w}.png`) });
   }
   // a deadline's warnings are long too

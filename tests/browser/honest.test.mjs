@@ -294,6 +294,64 @@ test('a failed start is marked in the arena: a red ring, its partial path dashed
   assert.deepEqual(consoleErrors, []);
 });
 
+test('a field being typed in keeps its text and its focus when an answer arrives, and nothing is entered for the user', async () => {
+  const page = await openPage();
+  await pickExample(page, 'paper-fig');
+  await page.click('[data-testid="obstacle-2"]');
+  const radius = 'input[aria-label="radius"]', id = 'input[aria-label="obstacle id"]';
+  const v0 = await probe(page, 'version');
+  // An edit whose answer is held back until the next field is typed in (not entered). Once with
+  // an answer that leaves the panel as it was, once with one that draws an error in it (a
+  // negative radius, refused by the server at its pointer).
+  const typedThrough = async (field, text, edit, value) => {
+    let release;
+    const held = new Promise((resolve) => { release = resolve; });
+    const synthesis = (url) => url.href.split('?')[0] === base + '/api/v1/synthesize';
+    const answers = [];
+    const hold = (route) => {
+      const answer = (async () => { const response = await route.fetch(); await held; await route.fulfill({ response }); })();
+      answers.push(answer);
+      return answer;
+    };
+    await page.route(synthesis, hold);
+    await page.fill(radius, edit);
+    await page.press(radius, 'Enter');
+    await page.waitForFunction(() => window.__funnelras.inFlight);
+    const version = await probe(page, 'version');
+    await page.fill(field, text);
+    await page.$eval(field, (e) => { e.dataset.mark = '1'; });
+    release();
+    await Promise.all(answers);
+    await page.unroute(synthesis, hold);
+    await page.waitForFunction((v) => !window.__funnelras.inFlight && window.__funnelras.drawnVersion >= v, version);
+    const seen = await page.$eval(field, (e) => ({ value: e.value, focused: document.activeElement === e,
+      error: (document.querySelector('#selection .field-error') || {}).textContent || '' }));
+    assert.equal(seen.value, text, 'the text typed before the answer came');
+    assert.ok(seen.focused, 'the field typed in has the focus');
+    assert.equal(await probe(page, 'version'), version, 'the answer entered the typed text');
+    assert.equal((await scenario(page)).obstacles[2].radius, value);
+    return seen;
+  };
+  const first = await typedThrough(radius, '0.32', '0.3', 0.3);
+  assert.equal(first.error, '');
+  await page.press(radius, 'Enter');
+  await settled(page);
+  assert.equal((await scenario(page)).obstacles[2].radius, 0.32);
+  const second = await typedThrough(id, 'round-1', '-1', -1);
+  assert.match(second.error, /\/obstacles\/2\/radius/);
+  await page.press(id, 'Enter');
+  await page.waitForFunction(() => window.__funnelras.getScenario().obstacles[2].id === 'round-1');
+  assert.ok(await probe(page, 'version') > v0 + 2);
+  // the page keeps the design for the next test's page: a valid one
+  await page.fill(radius, '0.3');
+  await page.press(radius, 'Enter');
+  await settled(page);
+  assert.equal(await page.locator('#selection .field-error').count(), 0);
+  await page.close();
+  assert.deepEqual(consoleErrors.filter((e) => !/422/.test(e)), []);
+  consoleErrors.length = 0;
+});
+
 test('an edit that supersedes a slow request aborts it; the newest answer comes one budget later', async () => {
   const page = await openPage();
   await importFile(page, cagedFile(1), 'caged');
@@ -311,8 +369,16 @@ test('an edit that supersedes a slow request aborts it; the newest answer comes 
   // well within the first request's quick budget, and past the 150 ms after which it is stale
   await page.waitForTimeout(300);
   const t0 = await page.evaluate(() => performance.now());
+  const out = await probe(page, 'inFlight');
   await setRadius(0.32);
-  await page.waitForFunction((a) => window.__funnelras.aborted > a, a0);
+  // said, if it fails: what the page was doing (a CI run under load once timed out here)
+  const what = async () => JSON.stringify({ inFlightAtTheEdit: out, ...await page.evaluate(() => {
+    const p = window.__funnelras;
+    return { aborted: p.aborted, requests: p.requests, refinements: p.refinements, version: p.version,
+      drawnVersion: p.drawnVersion, radius: p.getScenario().obstacles[2].radius };
+  }) });
+  await page.waitForFunction((a) => window.__funnelras.aborted > a, a0, { timeout: 15000 })
+    .catch(async () => assert.fail(`no request was aborted: ${await what()}`));
   assert.equal(await probe(page, 'inFlight'), true);
   await settled(page);
   const waited = await page.evaluate((t) => performance.now() - t, t0);

@@ -52,14 +52,45 @@ export function select(sel) {
   updateHistoryButtons();
   arena.render(); renderSelection();
 }
+// The panel is drawn again whenever a result arrives (the selection's errors are drawn in it),
+// and it may be while the user types in one of its fields. The same panel is not rebuilt: the
+// field keeps its text, its caret and its focus. A panel that changed is rebuilt without
+// committing what was typed (a field removed while focused reports a change; it is ignored), and
+// the field of the same label gets the typed text and the focus back when the panel shows the
+// same object. A field commits on Enter, on leaving it and on a change, when its text is not the
+// value it was drawn with (a text put back is no change to the browser). A field's own commit
+// ends the typing: the panel drawn after it has no focus.
+let committing = null, rebuilding = false;
+function onCommit(input, fn) {
+  const done = () => {
+    if (rebuilding || !input.isConnected || input.value === input.dataset.drawn) return;
+    committing = input;
+    try { fn(); } finally { committing = null; }
+  };
+  input.addEventListener('change', done);
+  input.addEventListener('blur', done);
+  input.addEventListener('keydown', (e) => { if (e.key === 'Enter') done(); });
+}
+function typing(box) {
+  const a = document.activeElement;
+  if (!a || a.tagName !== 'INPUT' || a === committing || !box.contains(a)) return null;
+  return { label: a.getAttribute('aria-label'), text: a.value, drawn: a.dataset.drawn, sel: box.dataset.sel };
+}
+function keepTyping(box, t, sel) {
+  if (!t || t.sel !== sel) return;
+  const i = [...box.querySelectorAll('input')].find((e) => e.getAttribute('aria-label') === t.label);
+  if (!i) return;
+  if (t.text !== t.drawn) i.value = t.text;
+  i.focus();
+}
 function numInput(value, onSet, label, attrs = {}) {
   const i = document.createElement('input');
-  i.type = 'number'; i.step = attrs.step || 'any'; i.value = String(value);
+  i.type = 'number'; i.step = attrs.step || 'any'; i.value = i.dataset.drawn = String(value);
   i.setAttribute('aria-label', label);
   if (attrs.min !== undefined) i.min = attrs.min;
-  i.addEventListener('change', () => {
+  onCommit(i, () => {
     const v = Number(i.value);
-    if (i.value.trim() === '' || !Number.isFinite(v)) { i.value = String(value); return; }
+    if (i.value.trim() === '' || !Number.isFinite(v) || v === value) { i.value = String(value); return; }
     onSet(v);
   });
   return i;
@@ -72,12 +103,24 @@ function propRow(parent, label, inputs) {
   if (inputs.length === 1) inputs[0].style.gridColumn = '2 / 4';
   parent.appendChild(row);
 }
-export function renderSelection() {
+// `force`: rebuilt even when it would read the same (a refused edit puts the drawn values back).
+export function renderSelection(force = false) {
   const box = $('selection');
-  box.innerHTML = '';
-  const sc = state.scenario, sel = state.selection;
+  const sc = state.scenario, sel = state.selection, key = JSON.stringify(sel);
+  const next = document.createElement('div');
   const obj = sc && pick(sc, sel);
-  if (!obj) { box.innerHTML = '<p class="hint">Click an obstacle, the target or a start; drag to move, drag a handle to resize.</p>'; return; }
+  if (obj) fillSelection(next, sel, obj);
+  else next.innerHTML = '<p class="hint">Click an obstacle, the target or a start; drag to move, drag a handle to resize.</p>';
+  // the fields' drawn values are in their data-drawn attributes, so the markup says it all
+  const drawn = key + next.innerHTML;
+  if (!force && box.dataset.drawn === drawn) return;
+  const typed = typing(box);
+  rebuilding = true;
+  try { box.replaceChildren(...next.childNodes); } finally { rebuilding = false; }
+  box.dataset.drawn = drawn; box.dataset.sel = key;
+  keepTyping(box, typed, key);
+}
+function fillSelection(box, sel, obj) {
   const set = (path, v) => commit((s) => { const o = pick(s, sel); path(o, v); });
   // a vertex typed in: refused, with the reason, where the polygon would not be convex
   const setVertex = (j, k, x) => {
@@ -85,15 +128,15 @@ export function renderSelection() {
     vs[j][k] = x;
     const why = polygonProblem(vs);
     setNote(why ? `vertex ${j + 1} was not changed: ${why}` : '');
-    if (why) renderSelection(); else set((o) => { o.vertices = vs; });
+    if (why) renderSelection(true); else set((o) => { o.vertices = vs; });
   };
   const errorsFor = (prefix) => state.errors.filter((e) => (e.pointer || '').startsWith(prefix));
   let prefix = '';
   if (sel.kind === 'obstacle') {
     prefix = `/obstacles/${sel.index}`;
     const h = document.createElement('p'); h.className = 'hint'; h.textContent = `obstacle ${sel.index} (${obj.shape})`; box.appendChild(h);
-    const idIn = document.createElement('input'); idIn.type = 'text'; idIn.value = obj.id || ''; idIn.setAttribute('aria-label', 'obstacle id');
-    idIn.addEventListener('change', () => set((o, v) => { o.id = v; }, idIn.value));
+    const idIn = document.createElement('input'); idIn.type = 'text'; idIn.value = idIn.dataset.drawn = obj.id || ''; idIn.setAttribute('aria-label', 'obstacle id');
+    onCommit(idIn, () => set((o, v) => { o.id = v; }, idIn.value));
     propRow(box, 'id', [idIn]);
     if (obj.shape === 'box') {
       propRow(box, 'lower', obj.lower.map((v, k) => numInput(v, (x) => set((o) => { o.lower[k] = x; }), `lower x${k + 1}`)));

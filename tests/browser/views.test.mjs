@@ -47,8 +47,10 @@ test('the address bar keeps the design and the view after edits and view changes
   // view changes: the tab, the run, the time
   await page.click('#tab-input');
   await page.selectOption('#run-picker', '2');
-  await page.$eval('#time', (r) => { r.value = '1.5'; r.dispatchEvent(new Event('input', { bubbles: true })); });
-  await addressShows(page, { design: edited, tab: 'input', run: 2, time: 1.5 });
+  // the slider's steps are a thousandth of the longest run: 1.5 s is the step nearest it
+  const picked = await page.$eval('#time', (r) => { r.value = '1.5'; r.dispatchEvent(new Event('input', { bubbles: true })); return Number(r.value); });
+  assert.ok(Math.abs(picked - 1.5) < 0.01, String(picked));
+  await addressShows(page, { design: edited, tab: 'input', run: 2, time: picked });
   // a drag of many frames and the view changes made no history entries
   assert.equal(await page.evaluate(() => history.length), entries);
   // undo: the address follows the design back; redo: forward again
@@ -61,12 +63,12 @@ test('the address bar keeps the design and the view after edits and view changes
   await page.keyboard.press('Control+Shift+z');
   await settled(page);
   assert.deepEqual(await scenario(page), edited);
-  await addressShows(page, { design: edited, tab: 'input', run: 2, time: 1.5 });
+  await addressShows(page, { design: edited, tab: 'input', run: 2, time: picked });
   // the address bar's link reopens the design and the view, without a warning
   const url = await page.evaluate(() => location.href);
   await page.close();
   const again = await openPage(url);
-  await again.waitForFunction(() => Math.abs(window.__funnelras.view().time - 1.5) < 1e-3);
+  await again.waitForFunction((t) => Math.abs(window.__funnelras.view().time - t) < 1e-3, picked);
   assert.deepEqual(await scenario(again), edited);
   const v = await again.evaluate(() => window.__funnelras.view());
   assert.deepEqual([v.tab, v.run], ['input', 2]);

@@ -218,3 +218,44 @@ test('an input that never moves is said in its plot title and drawn around its v
   await page.close();
   assert.deepEqual(consoleErrors, []);
 });
+
+test("an answer is drawn into the plots already there, each plot holding the new run's samples; another run's plots are built anew", async () => {
+  const page = await openPage();
+  await pickExample(page, 'paper-fig');
+  // the plots' data against the page's result, column by column (the page's own result, read
+  // apart from the plots: the server's answer as the page holds it)
+  const check = async (run) => page.evaluate((k) => {
+    const p = window.__funnelras, r = p.getResult().runs[k];
+    const col = (rows, i) => rows.map((row) => row[i]);
+    const f = p.funnelPlots(), u = p.inputPlots();
+    const same = (a, b) => a.length === b.length && a.every((v, i) => v === b[i]);
+    const onFunnelTimes = r.trajectory.t.length === r.funnel.t.length;
+    return {
+      marked: [...f, ...u].map((x) => Boolean(x.__mark)),
+      funnels: f.map((x, i) => same(x.data[0], r.funnel.t) && same(x.data[1], col(r.funnel.lower, i)) && same(x.data[2], col(r.funnel.upper, i))
+        && (!onFunnelTimes || same(x.data[3], col(r.trajectory.x, i)))),
+      inputs: u.map((x, j) => same(x.data[0], r.trajectory.t) && same(x.data[1], col(r.trajectory.u, j))),
+      counts: [f.length, u.length, r.funnel.lower[0].length, r.trajectory.u[0].length],
+    };
+  }, run);
+  const mark = () => page.evaluate(() => { const p = window.__funnelras; for (const x of [...p.funnelPlots(), ...p.inputPlots()]) x.__mark = true; });
+  const first = await check(0);
+  assert.equal(first.counts[0], first.counts[2]);
+  assert.equal(first.counts[1], first.counts[3]);
+  await mark();
+  const before = await page.evaluate(() => JSON.stringify(window.__funnelras.getResult().runs[0].trajectory.x));
+  const c = await centerOf(page, 'obstacle-0');
+  await drag(page, c, { x: c.x + 8, y: c.y });
+  await settled(page);
+  assert.notEqual(await page.evaluate(() => JSON.stringify(window.__funnelras.getResult().runs[0].trajectory.x)), before, 'the drag changed T1');
+  const edited = await check(0);
+  assert.ok(edited.marked.every(Boolean), `the plots were built anew: ${edited.marked}`);
+  assert.ok(edited.funnels.every(Boolean) && edited.inputs.every(Boolean), JSON.stringify(edited));
+  // another run: its colour, so plots of its own
+  await page.selectOption('#run-picker', '1');
+  const other = await check(1);
+  assert.ok(other.marked.every((m) => !m), `T2's plots: ${other.marked}`);
+  assert.ok(other.funnels.every(Boolean) && other.inputs.every(Boolean), JSON.stringify(other));
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});

@@ -7,13 +7,15 @@ import { COLORS } from './util.js';
 // Components named as the runs table, the log and the 3D axes name them.
 const name = (i) => `x${i + 1}`;
 
-function shadePlugin(windows, strong = false) {
+// The plugins read what they draw from `extra`, the plot's own, so that a plot updated in place
+// draws the new run's windows and switches.
+function shadePlugin(extra, strong = false) {
   return {
     hooks: {
       drawClear: (u) => {
         const ctx = u.ctx;
         ctx.save();
-        for (const w of windows) {
+        for (const w of extra.windows) {
           const a = u.valToPos(w[0], 'x', true), b = u.valToPos(w[1], 'x', true);
           ctx.fillStyle = w[2] === 'lower' ? `rgba(230,126,34,${strong ? 0.32 : 0.16})` : `rgba(155,89,182,${strong ? 0.32 : 0.16})`;
           ctx.fillRect(a, u.bbox.top, Math.max(1, b - a), u.bbox.height);
@@ -26,7 +28,7 @@ function shadePlugin(windows, strong = false) {
 
 // Vertical lines at the times a guided run switches from one leg to the next (each leg's t_switch
 // but the last's): the funnel jumps there, to the next leg's.
-function switchPlugin(times) {
+function switchPlugin(extra) {
   return {
     hooks: {
       draw: (u) => {
@@ -36,7 +38,7 @@ function switchPlugin(times) {
         ctx.lineWidth = Math.max(1, devicePixelRatio);
         ctx.setLineDash([4 * devicePixelRatio, 3 * devicePixelRatio]);
         ctx.beginPath();
-        for (const t of times) {
+        for (const t of extra.switches) {
           const x = Math.round(u.valToPos(t, 'x', true)) + 0.5;
           if (x < u.bbox.left || x > u.bbox.left + u.bbox.width) continue;
           ctx.moveTo(x, u.bbox.top);
@@ -77,12 +79,13 @@ export class Plots {
   constructor(funnelsEl, inputEl) {
     this.fEl = funnelsEl; this.iEl = inputEl;
     this.plots = [];
+    this.shape = '';               // what the plots drawn show but their data (draw())
     this.syncing = false;
     this.ro = new ResizeObserver(() => this.resize());
     this.ro.observe(funnelsEl); this.ro.observe(inputEl);
   }
 
-  destroy() { for (const p of this.plots) p.u.destroy(); this.plots = []; this.fEl.innerHTML = ''; this.iEl.innerHTML = ''; }
+  destroy() { for (const p of this.plots) p.u.destroy(); this.plots = []; this.shape = ''; this.fEl.innerHTML = ''; this.iEl.innerHTML = ''; }
 
   sizeFor(container, n) {
     const r = container.getBoundingClientRect();
@@ -108,7 +111,8 @@ export class Plots {
     this.syncing = false;
   }
 
-  make(container, title, opts, data, n) {
+  // A plot of `data` in `container` (one of its `n`); `extra` what its plugins draw.
+  make(container, title, opts, data, n, extra = {}) {
     const div = document.createElement('div');
     div.className = 'plot';
     const h = document.createElement('h4');
@@ -125,7 +129,7 @@ export class Plots {
       hooks: { setScale: [(uu, key) => { if (key === 'x') self.onScale(uu); }] },
       ...opts,
     }, data, div);
-    this.plots.push({ u, container });
+    this.plots.push({ u, container, extra });
     return u;
   }
 
@@ -135,14 +139,32 @@ export class Plots {
   // One run's plots. `ghost`: another run drawn dimmed behind it (the inspector's final result);
   // `focus`: one window [t0, t1, side, dim] shaded strongly instead of the run's circumvents (the
   // circumvent an iteration added). Without a ghost the samples are drawn on the run's own times.
+  // A new run whose plots have the same shape as those drawn (the same components and inputs,
+  // series, titles and ranges) is drawn into them (uPlot's setData): building a uPlot costs a
+  // layout of its own, five of them on each answer of a drag.
   draw(run, k, tmax, { ghost = null, focus = null } = {}) {
-    this.destroy();
     if (!run || !run.funnel || !run.funnel.t || run.funnel.t.length < 2) {
+      this.destroy();
       const msg = run ? `run T${k + 1}: ${run.status.replace('_', ' ')}${run.reason ? ' — ' + run.reason : ''} (no trajectory)` : 'no result yet';
       this.fEl.innerHTML = `<p class="hint"></p>`; this.fEl.firstChild.textContent = msg;
       this.iEl.innerHTML = `<p class="hint"></p>`; this.iEl.firstChild.textContent = msg;
       return;
     }
+    const specs = this.specs(run, k, tmax, ghost, focus);
+    const shape = JSON.stringify([k, ghost ? tmax : null, specs.map((p) => [p.container === this.fEl, p.title, p.yRange])]);
+    if (shape === this.shape && this.plots.length === specs.length) {
+      specs.forEach((p, j) => { Object.assign(this.plots[j].extra, p.extra); this.plots[j].u.setData(p.data); });
+      return;
+    }
+    this.destroy();
+    for (const p of specs) this.make(p.container, p.title, p.opts, p.data, p.n, p.extra);
+    this.shape = shape;
+  }
+
+  // What draw() plots for a run: each plot's container, title, options, data, count in its
+  // container, the y range it fixes (or null) and what its plugins draw.
+  specs(run, k, tmax, ghost, focus) {
+    const out = [];
     const col = COLORS[k % COLORS.length];
     const f = run.funnel, tj = run.trajectory;
     const nc = f.lower[0].length;
@@ -171,13 +193,16 @@ export class Plots {
           { label: `final ${name(i)}`, stroke: 'rgba(100,110,120,0.45)', width: 1.5, value: value(3) });
         data.push(onGrid(g.t, g.lower, i, grid), onGrid(g.t, g.upper, i, grid), onGrid(gt.t, gt.x, i, grid));
       }
-      this.make(this.fEl, `funnel on ${name(i)} (shaded: ${focus ? 'the window of the circumvent added' : 'circumvent windows'}${switches.length ? '; dashed: leg switches' : ''})`, {
-        plugins: [shadePlugin(windows, Boolean(focus)), switchPlugin(switches)],
-        series,
-        bands: [{ series: [2, 1], fill: 'rgba(31,111,235,0.12)' }],
-        scales: { x: { time: false, ...(shown && tmax > 0 ? { range: () => [0, tmax] } : {}) } },
-        axes: [{ label: 't [s]', labelSize: 18 }, { size: 50 }],
-      }, data, nc);
+      const extra = { windows, switches };
+      out.push({ container: this.fEl, n: nc, data, extra, yRange: null,
+        title: `funnel on ${name(i)} (shaded: ${focus ? 'the window of the circumvent added' : 'circumvent windows'}${switches.length ? '; dashed: leg switches' : ''})`,
+        opts: {
+          plugins: [shadePlugin(extra, Boolean(focus)), switchPlugin(extra)],
+          series,
+          bands: [{ series: [2, 1], fill: 'rgba(31,111,235,0.12)' }],
+          scales: { x: { time: false, ...(shown && tmax > 0 ? { range: () => [0, tmax] } : {}) } },
+          axes: [{ label: 't [s]', labelSize: 18 }, { size: 50 }],
+        } });
     }
     const m = tj.u[0] ? tj.u[0].length : 0;
     for (let j = 0; j < m; j++) {
@@ -187,15 +212,18 @@ export class Plots {
       // 0 to 100 for a flat line.
       const lo = Math.min(...values), hi = Math.max(...values);
       const flat = values.length > 0 && hi - lo <= 1e-12 * Math.max(1, Math.abs(hi));
-      this.make(this.iEl, `input u${j + 1}${flat ? ` (${+hi.toPrecision(4)} throughout)` : ''}`, {
-        series: [
-          { label: 't [s]', value: (u, v) => v == null ? '—' : v.toFixed(3) },
-          { label: `u${j + 1}`, stroke: col, width: 1.5, value: (u, v) => v == null ? '—' : v.toFixed(2) },
-        ],
-        scales: { x: { time: false }, ...(flat ? { y: { range: () => [hi - 1, hi + 1] } } : {}) },
-        axes: [{ label: 't [s]', labelSize: 18 }, { size: 60 }],
-      }, [tj.t, values], m);
+      out.push({ container: this.iEl, n: m, data: [tj.t, values], extra: {}, yRange: flat ? hi : null,
+        title: `input u${j + 1}${flat ? ` (${+hi.toPrecision(4)} throughout)` : ''}`,
+        opts: {
+          series: [
+            { label: 't [s]', value: (u, v) => v == null ? '—' : v.toFixed(3) },
+            { label: `u${j + 1}`, stroke: col, width: 1.5, value: (u, v) => v == null ? '—' : v.toFixed(2) },
+          ],
+          scales: { x: { time: false }, ...(flat ? { y: { range: () => [hi - 1, hi + 1] } } : {}) },
+          axes: [{ label: 't [s]', labelSize: 18 }, { size: 60 }],
+        } });
     }
+    return out;
   }
 
   setTime(t) {

@@ -134,10 +134,9 @@ export function redrawResult() {
   arena.time = state.time;
   renderRuns();
   renderIterations();
-  arena.render();
   plots.update(state.result, state.run, tm);
   updateTube(tm);
-  setTime(state.time);
+  setTime(state.time);  // draws the arena too
 }
 
 // A new scenario (a load): nothing of the previous one's result stays drawn.

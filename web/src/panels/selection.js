@@ -55,11 +55,12 @@ export function select(sel) {
 // The panel is drawn again whenever a result arrives (the selection's errors are drawn in it),
 // and it may be while the user types in one of its fields. The same panel is not rebuilt: the
 // field keeps its text, its caret and its focus. A panel that changed is rebuilt without
-// committing what was typed (a field removed while focused reports a change; it is ignored), and
-// the field of the same label gets the typed text and the focus back when the panel shows the
-// same object. A field commits on Enter, on leaving it and on a change, when its text is not the
-// value it was drawn with (a text put back is no change to the browser). A field's own commit
-// ends the typing: the panel drawn after it has no focus.
+// committing what was typed (a field removed while focused reports a change; it is ignored).
+// The field of the same label gets the focus back when the panel shows the same object, and the
+// typed text unless an edit (a drag, an undo) changed that field's value meanwhile. A field
+// commits on Enter, on leaving it and on a change, when its text is not the value it was drawn
+// with (a text put back is no change to the browser). A field's own commit ends the typing: the
+// panel drawn after it has no focus.
 let committing = null, rebuilding = false;
 function onCommit(input, fn) {
   const done = () => {
@@ -80,7 +81,7 @@ function keepTyping(box, t, sel) {
   if (!t || t.sel !== sel) return;
   const i = [...box.querySelectorAll('input')].find((e) => e.getAttribute('aria-label') === t.label);
   if (!i) return;
-  if (t.text !== t.drawn) i.value = t.text;
+  if (t.text !== t.drawn && i.dataset.drawn === t.drawn) i.value = t.text;  // not when an edit (a drag, an undo) changed it
   i.focus();
 }
 function numInput(value, onSet, label, attrs = {}) {

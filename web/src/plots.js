@@ -139,8 +139,8 @@ export class Plots {
   // One run's plots. `ghost`: another run drawn dimmed behind it (the inspector's final result);
   // `focus`: one window [t0, t1, side, dim] shaded strongly instead of the run's circumvents (the
   // circumvent an iteration added). Without a ghost the samples are drawn on the run's own times.
-  // A new run whose plots have the same shape as those drawn (the same components and inputs,
-  // series, titles and ranges) is drawn into them (uPlot's setData): building a uPlot costs a
+  // A new run whose plots have the same shape as those drawn (the same run shown, components and
+  // inputs, series, titles and fixed ranges) is drawn into them (uPlot's setData): building a uPlot costs a
   // layout of its own, five of them on each answer of a drag.
   draw(run, k, tmax, { ghost = null, focus = null } = {}) {
     if (!run || !run.funnel || !run.funnel.t || run.funnel.t.length < 2) {
@@ -151,7 +151,7 @@ export class Plots {
       return;
     }
     const specs = this.specs(run, k, tmax, ghost, focus);
-    const shape = JSON.stringify([k, ghost ? tmax : null, specs.map((p) => [p.container === this.fEl, p.title, p.yRange])]);
+    const shape = JSON.stringify([k, specs.map((p) => [p.container === this.fEl, p.title, p.opts.series.length, p.xRange, p.yRange])]);
     if (shape === this.shape && this.plots.length === specs.length) {
       specs.forEach((p, j) => { Object.assign(this.plots[j].extra, p.extra); this.plots[j].u.setData(p.data); });
       return;
@@ -162,7 +162,7 @@ export class Plots {
   }
 
   // What draw() plots for a run: each plot's container, title, options, data, count in its
-  // container, the y range it fixes (or null) and what its plugins draw.
+  // container, the x and y ranges it fixes (or null) and what its plugins draw.
   specs(run, k, tmax, ghost, focus) {
     const out = [];
     const col = COLORS[k % COLORS.length];
@@ -194,13 +194,14 @@ export class Plots {
         data.push(onGrid(g.t, g.lower, i, grid), onGrid(g.t, g.upper, i, grid), onGrid(gt.t, gt.x, i, grid));
       }
       const extra = { windows, switches };
-      out.push({ container: this.fEl, n: nc, data, extra, yRange: null,
+      const xRange = shown && tmax > 0 ? tmax : null;
+      out.push({ container: this.fEl, n: nc, data, extra, xRange, yRange: null,
         title: `funnel on ${name(i)} (shaded: ${focus ? 'the window of the circumvent added' : 'circumvent windows'}${switches.length ? '; dashed: leg switches' : ''})`,
         opts: {
           plugins: [shadePlugin(extra, Boolean(focus)), switchPlugin(extra)],
           series,
           bands: [{ series: [2, 1], fill: 'rgba(31,111,235,0.12)' }],
-          scales: { x: { time: false, ...(shown && tmax > 0 ? { range: () => [0, tmax] } : {}) } },
+          scales: { x: { time: false, ...(xRange ? { range: () => [0, xRange] } : {}) } },
           axes: [{ label: 't [s]', labelSize: 18 }, { size: 50 }],
         } });
     }
@@ -212,7 +213,7 @@ export class Plots {
       // 0 to 100 for a flat line.
       const lo = Math.min(...values), hi = Math.max(...values);
       const flat = values.length > 0 && hi - lo <= 1e-12 * Math.max(1, Math.abs(hi));
-      out.push({ container: this.iEl, n: m, data: [tj.t, values], extra: {}, yRange: flat ? hi : null,
+      out.push({ container: this.iEl, n: m, data: [tj.t, values], extra: {}, xRange: null, yRange: flat ? hi : null,
         title: `input u${j + 1}${flat ? ` (${+hi.toPrecision(4)} throughout)` : ''}`,
         opts: {
           series: [

@@ -352,6 +352,34 @@ test('a field being typed in keeps its text and its focus when an answer arrives
   consoleErrors.length = 0;
 });
 
+test('Tab from a field typed in commits it and moves the focus to the next field, which takes the typing on', async () => {
+  const page = await openPage();
+  await pickExample(page, 'paper-fig');
+  await page.click('[data-testid="obstacle-0"]');
+  const before = (await scenario(page)).obstacles[0];
+  const v0 = await probe(page, 'version');
+  await page.fill('input[aria-label="lower x1"]', String(before.lower[0] - 0.1));
+  await page.keyboard.press('Tab');
+  await page.waitForFunction((v) => window.__funnelras.version > v, v0);
+  assert.equal(await page.evaluate(() => document.activeElement.getAttribute('aria-label')), 'lower x2', 'the focus after Tab');
+  await page.keyboard.press('Control+a');
+  await page.keyboard.type(String(before.lower[1] + 0.1));
+  await page.keyboard.press('Shift+Tab');
+  await page.waitForFunction((v) => window.__funnelras.version > v + 1, v0);
+  assert.equal(await page.evaluate(() => document.activeElement.getAttribute('aria-label')), 'lower x1', 'the focus after Shift+Tab');
+  const after = (await scenario(page)).obstacles[0];
+  assert.deepEqual(after.lower, [before.lower[0] - 0.1, before.lower[1] + 0.1]);
+  // put back for the next test's page, which opens the saved design
+  await page.keyboard.press('Escape');
+  await page.locator('#arena').focus();
+  await page.keyboard.press('Control+z');
+  await page.keyboard.press('Control+z');
+  await settled(page);
+  assert.deepEqual((await scenario(page)).obstacles[0].lower, before.lower);
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});
+
 test('an edit that supersedes a slow request aborts it; the newest answer comes one budget later', async () => {
   const page = await openPage();
   await importFile(page, cagedFile(1), 'caged');

@@ -59,18 +59,27 @@ export function select(sel) {
 // The field of the same label gets the focus back when the panel shows the same object, and the
 // typed text unless an edit (a drag, an undo) changed that field's value meanwhile. A field
 // commits on Enter, on leaving it and on a change, when its text is not the value it was drawn
-// with (a text put back is no change to the browser). A field's own commit ends the typing: the
-// panel drawn after it has no focus.
+// with (a text put back is no change to the browser). A field's own commit on Enter ends the
+// typing: the panel drawn after it has no focus.
 let committing = null, rebuilding = false;
 function onCommit(input, fn) {
-  const done = () => {
-    if (rebuilding || !input.isConnected || input.value === input.dataset.drawn) return;
+  let queued = false;
+  const run = () => {
+    queued = false;
     committing = input;
     try { fn(); } finally { committing = null; }
   };
+  const done = (e) => {
+    if (queued || rebuilding || !input.isConnected || input.value === input.dataset.drawn) return;
+    // The focus is leaving the field (Tab, a click elsewhere): committed once it has moved, so
+    // that the panel drawn after the commit gives the focus to the field it moved to (a commit
+    // during the move removed that field before it could take the focus).
+    if (e.type !== 'keydown' && document.activeElement !== input) { queued = true; setTimeout(run, 0); return; }
+    run();
+  };
   input.addEventListener('change', done);
   input.addEventListener('blur', done);
-  input.addEventListener('keydown', (e) => { if (e.key === 'Enter') done(); });
+  input.addEventListener('keydown', (e) => { if (e.key === 'Enter') done(e); });
 }
 function typing(box) {
   const a = document.activeElement;

@@ -56,6 +56,25 @@ async function pageState(page, selectors) {
 }
 const opacityOf = async (page, sel) => (await pageState(page, [sel])).opacity[0];
 const b64url = (s) => Buffer.from(s, 'utf8').toString('base64').replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+// Holds back the page's synthesis answers (fetched from the server, not yet given to the page)
+// until the returned function is called; it gives them and waits until each is given.
+async function holdAnswers(page) {
+  let release;
+  const held = new Promise((resolve) => { release = resolve; });
+  const synthesis = (url) => url.href.split('?')[0] === base + '/api/v1/synthesize';
+  const answers = [];
+  const hold = (route) => {
+    const answer = (async () => { const response = await route.fetch(); await held; await route.fulfill({ response }); })();
+    answers.push(answer);
+    return answer;
+  };
+  await page.route(synthesis, hold);
+  return async () => {
+    release();
+    await Promise.all(answers);
+    await page.unroute(synthesis, hold);
+  };
+}
 
 test('a pending result is faded under "synthesizing…" and restored when the answer is drawn', async () => {
   const page = await openPage();
@@ -69,29 +88,14 @@ test('a pending result is faded under "synthesizing…" and restored when the an
   const v = await probe(page, 'version');
   // The answer is held back in the page until the pending state has been read: on a loaded
   // machine each call to the page takes a while, and a server's budget is no clock to race.
-  let release;
-  const held = new Promise((resolve) => { release = resolve; });
-  const synthesis = (url) => url.href.split('?')[0] === base + '/api/v1/synthesize';
-  const answers = [];
-  const hold = (route) => {
-    const answer = (async () => {
-      const response = await route.fetch();
-      await held;
-      await route.fulfill({ response });
-    })();
-    answers.push(answer);
-    return answer;
-  };
-  await page.route(synthesis, hold);
+  const release = await holdAnswers(page);
   await page.fill('input[aria-label="radius"]', '0.3');
   await page.press('input[aria-label="radius"]', 'Enter');
   await page.waitForFunction(() => window.__funnelras.pending);
   // the funnels view's first child: its plots, or the hint that says T1 has no trajectory (the
   // budget may stop T1 before its first simulation, as a CI run under load found)
   const seen = await pageState(page, [runLayer, '#runs table', '#view-funnels > *']);
-  release();
-  await Promise.all(answers);
-  await page.unroute(synthesis, hold);
+  await release();
   assert.equal(seen.pending, true, 'the answer came before the pending state was read');
   assert.equal(seen.drawnVersion, v);
   assert.equal(seen.status, 'synthesizing…');
@@ -304,25 +308,13 @@ test('a field being typed in keeps its text and its focus when an answer arrives
   // an answer that leaves the panel as it was, once with one that draws an error in it (a
   // negative radius, refused by the server at its pointer).
   const typedThrough = async (field, text, edit, value) => {
-    let release;
-    const held = new Promise((resolve) => { release = resolve; });
-    const synthesis = (url) => url.href.split('?')[0] === base + '/api/v1/synthesize';
-    const answers = [];
-    const hold = (route) => {
-      const answer = (async () => { const response = await route.fetch(); await held; await route.fulfill({ response }); })();
-      answers.push(answer);
-      return answer;
-    };
-    await page.route(synthesis, hold);
+    const release = await holdAnswers(page);
     await page.fill(radius, edit);
     await page.press(radius, 'Enter');
     await page.waitForFunction(() => window.__funnelras.inFlight);
     const version = await probe(page, 'version');
     await page.fill(field, text);
-    await page.$eval(field, (e) => { e.dataset.mark = '1'; });
-    release();
-    await Promise.all(answers);
-    await page.unroute(synthesis, hold);
+    await release();
     await page.waitForFunction((v) => !window.__funnelras.inFlight && window.__funnelras.drawnVersion >= v, version);
     const seen = await page.$eval(field, (e) => ({ value: e.value, focused: document.activeElement === e,
       error: (document.querySelector('#selection .field-error') || {}).textContent || '' }));

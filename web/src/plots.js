@@ -140,8 +140,8 @@ export class Plots {
   // `focus`: one window [t0, t1, side, dim] shaded strongly instead of the run's circumvents (the
   // circumvent an iteration added). Without a ghost the samples are drawn on the run's own times.
   // A new run whose plots have the same shape as those drawn (the same run shown, components and
-  // inputs, series, titles and fixed ranges) is drawn into them (uPlot's setData): building a uPlot costs a
-  // layout of its own, five of them on each answer of a drag.
+  // inputs, series, titles and fixed ranges) is drawn into them (uPlot's setData): building a
+  // uPlot costs a layout of its own, five of them on each answer of a drag.
   draw(run, k, tmax, { ghost = null, focus = null } = {}) {
     if (!run || !run.funnel || !run.funnel.t || run.funnel.t.length < 2) {
       this.destroy();
@@ -152,7 +152,7 @@ export class Plots {
     }
     const specs = this.specs(run, k, tmax, ghost, focus);
     const shape = JSON.stringify([k, specs.map((p) => [p.container === this.fEl, p.title, p.opts.series.length, p.xRange, p.yRange])]);
-    if (shape === this.shape && this.plots.length === specs.length) {
+    if (shape === this.shape) {
       specs.forEach((p, j) => { Object.assign(this.plots[j].extra, p.extra); this.plots[j].u.setData(p.data); });
       return;
     }

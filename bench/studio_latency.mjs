@@ -28,6 +28,7 @@ const arg = (name, fallback) => { const k = process.argv.indexOf(`--${name}`); r
 const BIN = path.resolve(arg('bin', path.join(root, 'build', 'server', 'funnelras')));
 const WEB = path.resolve(arg('web', path.join(root, 'web')));
 const DRAGS = Number(arg('drags', '20'));
+const ROWS = process.argv.includes('--rows');
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 const { chromium } = createRequire(path.join(root, 'web', 'package.json'))('playwright-core');
 
@@ -133,6 +134,7 @@ async function drags(page, label) {
   console.log(`  fetch round trip (last request) median ${ms(median(col((r) => r.rtt)))}  p90 ${ms(quantile(col((r) => r.rtt), 0.9))}`);
   console.log(`    of which the server's synthesis median ${ms(median(col((r) => r.server)))}  p90 ${ms(quantile(col((r) => r.server), 0.9))}`);
   console.log(`  one result drawn (redrawResult) median ${ms(median(col((r) => r.renderMs)))}  p90 ${ms(quantile(col((r) => r.renderMs), 0.9))}`);
+  if (ROWS) for (const r of rows) console.log(`    drag: sent ${ms(r.sent)}, round trip ${ms(r.rtt)} (server ${ms(r.server)}), drawn in ${ms(r.renderMs)}, DOM ${ms(r.dom)}, painted ${ms(r.frame)}`);
 }
 
 async function walk(page) {

@@ -259,3 +259,85 @@ test("an answer is drawn into the plots already there, each plot holding the new
   await page.close();
   assert.deepEqual(consoleErrors, []);
 });
+
+test('the 3D prisms follow an arena edit in place, each the shape it stands for; the frame is kept and a result is drawn once', async () => {
+  const page = await openPage();
+  await pickExample(page, 'paper-fig');
+  await page.click('#tab-tube');
+  await page.waitForFunction(() => { const t = window.__funnelras.tube; return t && t.built && t.markers.length > 0; });
+  // Each shown prism's box in the world, against the scenario's shapes read here: the target,
+  // then the obstacles in order, each from the floor to the tube's height (the arena's span).
+  const prismsMatch = () => page.evaluate(() => {
+    const p = window.__funnelras, t = p.tube, sc = p.getScenario();
+    const shown = t.prisms.children.filter((m) => m.visible);
+    const boxOf = (m) => {
+      m.updateMatrixWorld(true);
+      const a = m.geometry.getAttribute('position'), v = t.scratch, lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+      for (let i = 0; i < a.count; i++) {
+        v.fromBufferAttribute(a, i).applyMatrix4(m.matrixWorld);
+        [v.x, v.y, v.z].forEach((c, k) => { lo[k] = Math.min(lo[k], c); hi[k] = Math.max(hi[k], c); });
+      }
+      return { lo, hi };
+    };
+    const want = [sc.target, ...sc.obstacles].map((o) => (o.shape === 'ball'
+      ? { lo: [o.center[0] - o.radius, o.center[1] - o.radius], hi: [o.center[0] + o.radius, o.center[1] + o.radius] }
+      : o.shape === 'polygon'
+        ? { lo: [0, 1].map((k) => Math.min(...o.vertices.map((q) => q[k]))), hi: [0, 1].map((k) => Math.max(...o.vertices.map((q) => q[k]))) }
+        : { lo: o.lower, hi: o.upper }));
+    const off = [];
+    shown.forEach((m, i) => {
+      const b = boxOf(m), w = want[i], tol = 1e-6 * t.span;
+      const got = [...b.lo, ...b.hi], expect = w ? [...w.lo, 0, ...w.hi, t.span] : [];
+      if (!w || got.some((g, k) => Math.abs(g - expect[k]) > tol)) off.push({ i, got, expect });
+    });
+    return { shown: shown.length, want: want.length, off };
+  });
+  const first = await prismsMatch();
+  assert.equal(first.shown, first.want);
+  assert.deepEqual(first.off, []);
+  // a drag: the prisms moved in place, the frame kept, each answer drawn in one render
+  await page.evaluate(() => {
+    const p = window.__funnelras, t = p.tube;
+    t.statics.__mark = true;
+    for (const m of t.prisms.children) m.__mark = true;
+    const render = t.renderer.render.bind(t.renderer);
+    window.__renders = 0;
+    t.renderer.render = (...a) => { window.__renders++; render(...a); };
+    window.__draws = p.draws + p.partialDraws;
+  });
+  const c = await centerOf(page, 'obstacle-0');
+  await drag(page, c, { x: c.x + 8, y: c.y });
+  await settled(page);
+  const moved = await prismsMatch();
+  assert.equal(moved.shown, moved.want);
+  assert.deepEqual(moved.off, []);
+  const kept = await page.evaluate(() => {
+    const p = window.__funnelras, t = p.tube;
+    return { frame: Boolean(t.statics.__mark), prisms: t.prisms.children.every((m) => m.__mark), renders: window.__renders, draws: p.draws + p.partialDraws - window.__draws };
+  });
+  assert.ok(kept.frame, 'the frame was built anew for an obstacle drag');
+  assert.ok(kept.prisms, 'prisms were made anew for an obstacle drag');
+  assert.ok(kept.draws >= 1 && kept.renders <= kept.draws, `${kept.renders} renders for ${kept.draws} answers drawn`);
+  // a design with a polygon and one more obstacle: a prism more, the polygon's its own extrusion
+  const sc = await scenario(page);
+  sc.name = 'paper-fig-polygon';
+  sc.obstacles.push({ id: 'tri', shape: 'polygon', vertices: [[0.3, 4.2], [0.9, 4.2], [0.5, 4.7]] });
+  const f = path.join(OUT, 'views-polygon.json');
+  fs.mkdirSync(OUT, { recursive: true });
+  fs.writeFileSync(f, JSON.stringify(sc));
+  await page.setInputFiles('#import-file', f);
+  await page.waitForFunction((n) => window.__funnelras.getScenario().name === n, sc.name);
+  await settled(page, 60000);
+  const more = await prismsMatch();
+  assert.equal(more.shown, 5);
+  assert.equal(more.shown, more.want);
+  assert.deepEqual(more.off, []);
+  // back to the paper's arena: the polygon's prism hidden
+  await pickExample(page, 'paper-fig');
+  const fewer = await prismsMatch();
+  assert.equal(fewer.shown, 4);
+  assert.deepEqual(fewer.off, []);
+  await page.click('#tab-funnels');
+  await page.close();
+  assert.deepEqual(consoleErrors, []);
+});

@@ -154,11 +154,14 @@ export class Tube {
     });
   }
 
-  // The scene in two parts. What the scenario fixes (floor, box, target and obstacle prisms) is
-  // rebuilt only when the scenario's arena or the time scale changes; what a result draws (the
-  // funnel tube, a line and a marker a run) lives in buffers updated in place, a draw range
-  // marking what is used, and grows only when a result needs more room.
-  clearStatic() {
+  // The scene in three parts. The frame (floor, box, axes, time plane) is rebuilt only when the
+  // state space or the time scale changes. The prisms (target and obstacles) follow every arena
+  // edit: a box or a ball is a shared unit shape scaled into place, so a drag moves meshes and
+  // uploads nothing (rebuilding the frame and new materials with it made the next render about
+  // 8 times slower). What a result draws (the funnel tube, a line and a marker a run) lives in
+  // buffers updated in place, a draw range marking what is used, and grows only when a result
+  // needs more room.
+  clearFrame() {
     if (!this.statics) return;
     this.group.remove(this.statics);
     // (sprites share one geometry, and their textures are kept by text)
@@ -166,8 +169,8 @@ export class Tube {
     this.statics = null;
   }
 
-  buildStatic(sc, H) {
-    this.clearStatic();
+  buildFrame(sc, H) {
+    this.clearFrame();
     const g = this.statics = new THREE.Group();
     this.group.add(g);
     const lo = sc.state_space.lower, hi = sc.state_space.upper;
@@ -181,29 +184,47 @@ export class Tube {
     g.add(edges);
     this.buildGroundAxes(g, lo, hi);
     this.buildTimePlane(g, lo, hi);
-    const prism = (geom, x, y, color, opacity) => {
-      const m = new THREE.Mesh(geom, new THREE.MeshLambertMaterial({ color, transparent: true, opacity, depthWrite: opacity > 0.9 }));
-      m.position.set(x, y, H / 2);
-      g.add(m);
-      return m;
+  }
+
+  // The target's and the obstacles' prisms, `H` tall: meshes kept from the last arena and moved,
+  // more made when there are more shapes, the rest hidden; a polygon's extrusion is its own.
+  updatePrisms(sc, H) {
+    if (!this.prisms) {
+      this.prisms = new THREE.Group();
+      this.group.add(this.prisms);
+      this.unitBox = new THREE.BoxGeometry(1, 1, 1);
+      this.unitCylinder = new THREE.CylinderGeometry(1, 1, 1, 48).rotateX(Math.PI / 2);
+      const lambert = (color, opacity) => new THREE.MeshLambertMaterial({ color, transparent: true, opacity, depthWrite: opacity > 0.9 });
+      this.targetMaterial = lambert(0x22c55e, 0.25);
+      this.obstacleMaterial = lambert(0x6b7280, 0.55);
+    }
+    const meshes = this.prisms.children;
+    let used = 0;
+    const place = (geometry, material, x, y, sx, sy) => {
+      let m = meshes[used];
+      if (!m) { m = new THREE.Mesh(geometry, material); this.prisms.add(m); }
+      if (m.geometry !== geometry) {
+        if (m.geometry !== this.unitBox && m.geometry !== this.unitCylinder) m.geometry.dispose();
+        m.geometry = geometry;
+      }
+      m.material = material;
+      m.position.set(x, y, geometry === this.unitBox || geometry === this.unitCylinder ? H / 2 : 0);
+      m.scale.set(sx, sy, geometry === this.unitBox || geometry === this.unitCylinder ? H : 1);
+      m.visible = true;
+      used++;
     };
-    const t = sc.target;
-    prism(new THREE.BoxGeometry(t.upper[0] - t.lower[0], t.upper[1] - t.lower[1], H), (t.lower[0] + t.upper[0]) / 2,
-      (t.lower[1] + t.upper[1]) / 2, 0x22c55e, 0.25);
+    const box = (o, material) => place(this.unitBox, material, (o.lower[0] + o.upper[0]) / 2, (o.lower[1] + o.upper[1]) / 2,
+      o.upper[0] - o.lower[0], o.upper[1] - o.lower[1]);
+    box(sc.target, this.targetMaterial);
     for (const o of sc.obstacles || []) {
-      if (o.shape === 'box') {
-        prism(new THREE.BoxGeometry(o.upper[0] - o.lower[0], o.upper[1] - o.lower[1], H), (o.lower[0] + o.upper[0]) / 2,
-          (o.lower[1] + o.upper[1]) / 2, 0x6b7280, 0.55);
-      } else if (o.shape === 'ball') {
-        const m = prism(new THREE.CylinderGeometry(o.radius, o.radius, H, 48), o.center[0], o.center[1], 0x6b7280, 0.55);
-        m.rotation.x = Math.PI / 2;
-      } else if (o.shape === 'polygon') {
+      if (o.shape === 'box') box(o, this.obstacleMaterial);
+      else if (o.shape === 'ball') place(this.unitCylinder, this.obstacleMaterial, o.center[0], o.center[1], o.radius, o.radius);
+      else if (o.shape === 'polygon') {
         const s = new THREE.Shape(o.vertices.map((v) => new THREE.Vector2(v[0], v[1])));
-        const m = new THREE.Mesh(new THREE.ExtrudeGeometry(s, { depth: H, bevelEnabled: false }),
-          new THREE.MeshLambertMaterial({ color: 0x6b7280, transparent: true, opacity: 0.55, depthWrite: false }));
-        g.add(m);
+        place(new THREE.ExtrudeGeometry(s, { depth: H, bevelEnabled: false }), this.obstacleMaterial, 0, 0, 1, 1);
       }
     }
+    for (let i = used; i < meshes.length; i++) meshes[i].visible = false;
   }
 
   // The floor's grid at the x1 and x2 ticks; the x1 axis along the front edge (x2 = lower) and
@@ -522,8 +543,10 @@ export class Tube {
     this.tScale = span / T;
     const Z = (t) => t * this.tScale;
     const H = span;
-    const key = JSON.stringify([sc.state_space, sc.target, sc.obstacles || []]);
-    if (key !== this.staticKey) { this.buildStatic(sc, H); this.staticKey = key; }
+    const frameKey = JSON.stringify([sc.state_space, H]);
+    if (frameKey !== this.frameKey) { this.buildFrame(sc, H); this.frameKey = frameKey; }
+    const prismKey = JSON.stringify([H, sc.target, sc.obstacles || []]);
+    if (prismKey !== this.prismKey) { this.updatePrisms(sc, H); this.prismKey = prismKey; }
     const runs = result ? result.runs : [];
     this.updateFunnel(runs[k], Z);
     this.legRun = runs[k];
@@ -532,10 +555,16 @@ export class Tube {
     this.updateTimeAxis(lo, T, Z);
     this.frame = { c: new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, H / 2), d: span * 3.9 };
     if (first) this.preset('iso');
-    this.setTime(this.time || 0);
+    this.placeAtTime(this.time || 0);  // drawn by the caller's setTime (views.js), once
   }
 
   setTime(t) {
+    this.placeAtTime(t);
+    this.draw();
+  }
+
+  // The time plane and the runs' markers at time `t`.
+  placeAtTime(t) {
     this.time = t;
     if (!this.ok) return;
     if (this.timePlane) this.timePlane.position.z = t * (this.tScale || 1);
@@ -545,7 +574,6 @@ export class Tube {
       const tt = Math.min(t, tj.t[tj.t.length - 1]);
       m.position.set(p[0], p[1], tt * (this.tScale || 1));
     }
-    this.draw();
   }
 
   preset(name) {

@@ -1,6 +1,6 @@
 // POST /api/v1/synthesize as a stream (Accept: application/x-ndjson): the lines put together are
 // the plain answer, each run arrives while the later ones are still being computed (plain and
-// gzipped), refusals before the first line are ordinary problems, a client that goes away
+// gzipped; gzip for a client on this machine only when asked), refusals before the first line are ordinary problems, a client that goes away
 // mid-stream stops its synthesis, and the sampling and budget a request asks for in its query. No test
 // here measures speed: each waits for an event (a line, the server's load), with bounds far
 // beyond it.
@@ -18,6 +18,7 @@
 
 #include "funnelras/codec.h"
 #include "funnelras/http_server.h"
+#include "httplib_workarounds.h"
 #include "server_util.h"
 
 // After the engine's headers: httplib.h pulls in <resolv.h>, whose `_res` macro would
@@ -107,8 +108,15 @@ Json Rebuilt(const std::vector<std::string>& lines) {
   return result;
 }
 
+// The server's options with gzip for this machine's clients, which these tests are.
+ServerOptions GzipOptions() {
+  ServerOptions options = ExamplesOptions();
+  options.gzip_loopback = true;
+  return options;
+}
+
 TEST(Stream, TheLinesMakeThePlainAnswerForEveryExample) {
-  RunningServer running(ExamplesOptions());
+  RunningServer running(GzipOptions());
   int streamed = 0;
   for (const auto& entry : fs::directory_iterator(FUNNELRAS_EXAMPLES_DIR)) {
     if (entry.path().extension() != ".json") continue;
@@ -161,7 +169,7 @@ std::string FastThenSlow() {
 }
 
 TEST(Stream, TheFirstRunArrivesWhileTheLastIsStillBeingComputed) {
-  ServerOptions options = ExamplesOptions();
+  ServerOptions options = GzipOptions();
   options.limits.budget = milliseconds(3000);
   RunningServer running(options);
   for (const bool gzip : {false, true}) {
@@ -191,6 +199,37 @@ TEST(Stream, TheFirstRunArrivesWhileTheLastIsStillBeingComputed) {
       warned = warned || warning.get<std::string>().find("--budget-ms") != std::string::npos;
     }
     EXPECT_TRUE(warned) << result["warnings"];
+  }
+}
+
+// Over loopback gzip costs more than it saves: a client on this machine that accepts it gets
+// the answer as it is, streamed or plain, unless the server is told otherwise (--gzip-loopback).
+TEST(Stream, AClientOnThisMachineGetsGzipOnlyWhenTheServerIsAskedTo) {
+  for (const bool asked : {false, true}) {
+    SCOPED_TRACE(asked ? "--gzip-loopback" : "default");
+    RunningServer running(asked ? GzipOptions() : ExamplesOptions());
+    const std::string scenario = PaperFig().dump();
+    const Streamed stream = PostStream(running, "/api/v1/synthesize", scenario, /*gzip=*/true);
+    ASSERT_EQ(stream.status, 200) << stream.body.substr(0, 300);
+    EXPECT_EQ(stream.content_encoding, asked ? "gzip" : "");
+    EXPECT_EQ(Rebuilt(stream.lines)["runs"].size(), 3u);
+    // A plain answer cpp-httplib would compress itself (the OpenAPI document, 40 kB or more).
+    auto client = running.Client();
+    const auto plain = client.Get("/api/v1/openapi.json", {{"Accept-Encoding", "gzip, deflate"}});
+    ASSERT_TRUE(plain);
+    ASSERT_EQ(plain->status, 200);
+    EXPECT_GT(plain->body.size(), 40000u);
+    EXPECT_EQ(plain->get_header_value("Content-Encoding"), asked ? "gzip" : "");
+  }
+}
+
+TEST(Stream, LoopbackAddressesAreThoseOfThisMachine) {
+  for (const char* address : {"127.0.0.1", "127.8.9.10", "::1", "::ffff:127.0.0.1", "0:0:0:0:0:0:0:1"}) {
+    EXPECT_TRUE(http::IsLoopback(address)) << address;
+  }
+  for (const char* address : {"10.0.0.1", "128.0.0.1", "::ffff:10.0.0.1", "::", "::2", "fe80::1",
+                              "", "localhost", "127.0.0.1 ", "127.0.0"}) {
+    EXPECT_FALSE(http::IsLoopback(address)) << address;
   }
 }
 

@@ -140,6 +140,9 @@ CLI::App& AddServeCommand(CLI::App& app, ServeArgs* args) {
                   "a client silent this long mid-request is disconnected");
   AddMilliseconds(command, "--write-timeout-ms", &o.write_timeout,
                   "a client that reads nothing this long is disconnected");
+  command.add_flag("--gzip-loopback", o.gzip_loopback,
+                   "gzip answers for clients on this machine too (a proxy here that does not "
+                   "compress); by default only clients elsewhere that accept gzip get it");
   command.add_flag("--quiet", args->quiet, "no request log");
   command.footer(
       "API v1 is described by GET /api/v1/openapi.json. Stops cleanly on SIGINT or SIGTERM.\n"

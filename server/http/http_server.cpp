@@ -201,7 +201,8 @@ void HttpServer::Install() {
 
   Impl& impl = *impl_;
   impl.files.Mount(http);
-  http.set_pre_routing_handler([&impl](const httplib::Request& req, httplib::Response& res) {
+  http.set_pre_routing_handler([&impl, gzip_loopback = options_.gzip_loopback](
+                                   const httplib::Request& req, httplib::Response& res) {
     http::RequestLog::MarkStart();
     if (auto problem = impl.guard.Refused(req)) {
       http::SendProblem(res, *problem);
@@ -217,7 +218,8 @@ void HttpServer::Install() {
     }
     // The Request object is the server's own non-const local, so writing it is defined.
     auto& request = const_cast<httplib::Request&>(req);
-    http::RefuseBrotli(request);
+    http::RefuseEncoding(request, "br");
+    if (!gzip_loopback && http::IsLoopback(req.remote_addr)) http::RefuseEncoding(request, "gzip");
     http::LimitRanges(request);
     // With no body to read, the request is in hand: its deadline now bounds the answer.
     if (req.get_header_value<std::uint64_t>("Content-Length") == 0) http::ConnectionPool::Answering();

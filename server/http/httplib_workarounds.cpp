@@ -6,6 +6,9 @@
 #include <string>
 #include <utility>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+
 #include <httplib.h>
 
 #include "connection_pool.h"
@@ -34,15 +37,23 @@ void EndConnectionAfter(httplib::Response& res) {
       });
 }
 
-void RefuseBrotli(httplib::Request& req) {
+void RefuseEncoding(httplib::Request& req, const std::string& coding) {
   const auto range = req.headers.equal_range("Accept-Encoding");
   for (auto it = range.first; it != range.second; ++it) {
     std::string& value = it->second;
-    for (auto pos = value.find("br"); pos != std::string::npos; pos = value.find("br", pos)) {
-      value[pos] = 'x';
-      value[pos + 1] = 'x';
+    for (auto pos = value.find(coding); pos != std::string::npos; pos = value.find(coding, pos)) {
+      value.replace(pos, coding.size(), coding.size(), 'x');
     }
   }
+}
+
+bool IsLoopback(const std::string& address) {
+  in_addr v4{};
+  if (inet_pton(AF_INET, address.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  in6_addr v6{};
+  if (inet_pton(AF_INET6, address.c_str(), &v6) != 1) return false;
+  if (IN6_IS_ADDR_LOOPBACK(&v6)) return true;
+  return IN6_IS_ADDR_V4MAPPED(&v6) && v6.s6_addr[12] == 127;
 }
 
 void LimitRanges(httplib::Request& req) {

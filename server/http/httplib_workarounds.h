@@ -2,6 +2,8 @@
 // Where Debian's cpp-httplib (0.11.4) does not do what the server needs, and what it does
 // instead.
 
+#include <string>
+
 #include "httplib_fwd.h"
 
 namespace funnelras::http {
@@ -14,11 +16,16 @@ namespace funnelras::http {
 /// body reads the answer instead of a reset.
 void EndConnectionAfter(httplib::Response& res);
 
-/// Hides "br" in every Accept-Encoding of `req`, so such clients get gzip. Debian's
-/// libcpp-httplib compresses with Brotli at quality 11 whenever a client accepts "br":
-/// ~0.75 s for one paper-fig result (510 kB) and ~2.8 s for three.js, on every request a
-/// browser makes; gzip takes ~30 ms for the same result.
-void RefuseBrotli(httplib::Request& req);
+/// Hides `coding` ("br", "gzip") in every Accept-Encoding of `req`, so the server answers as
+/// if the client had not offered it (cpp-httplib's own compression and the stream's alike).
+/// Brotli always: Debian's libcpp-httplib compresses with Brotli at quality 11 whenever a
+/// client accepts "br", ~0.75 s for one paper-fig result (510 kB) and ~2.8 s for three.js, on
+/// every request a browser makes; gzip takes ~30 ms for the same result. Gzip for a client on
+/// this machine (ServerOptions::gzip_loopback).
+void RefuseEncoding(httplib::Request& req, const std::string& coding);
+/// Whether `address` (a Request's remote_addr: "127.0.0.1", "::1", "::ffff:127.0.0.1") is a
+/// loopback address, so the peer is on this machine.
+bool IsLoopback(const std::string& address);
 /// Drops the ranges of `req` where the server answers whole: on the API (a range of a
 /// computed answer means nothing, and cpp-httplib wrote 400 ranges of a 286 kB result as a
 /// 114 MB multipart answer) and on files asked for more than one range (1500 ranges of

@@ -77,6 +77,13 @@ struct ServerOptions {
   /// A client that takes nothing of a response for this long loses its connection
   /// (--write-timeout-ms).
   std::chrono::milliseconds write_timeout{5000};
+  /// Whether a client on this machine (a loopback address) that accepts gzip gets it
+  /// (--gzip-loopback). Off: over loopback, compressing costs both ends more than it saves.
+  /// The studio's answer to a paper-fig drag (162 kB) takes the server about 1.7 ms to gzip,
+  /// and the browser inflates it line by line; without either, the drag painted about 8 ms
+  /// sooner (README, "Figures"). On for a proxy on this machine that passes answers on as
+  /// they are to clients elsewhere.
+  bool gzip_loopback = false;
 };
 
 /// One registered route, as the OpenAPI document names it ("/api/v1/examples/{name}").

@@ -140,7 +140,8 @@ async function drags(page, label) {
 async function walk(page) {
   console.log('new-user walk on paper-fig (from the last input event to the painted answer):');
   const report = (what, r, extra = '') => console.log(`  ${what.padEnd(38)} DOM ${ms(r.dom).padStart(8)}  painted ${ms(r.frame).padStart(8)}` +
-    (r.refined ? `  (cut short by the quick budget; the whole budget's answer painted at ${ms(r.finalFrame)})` : '') + extra);
+    (r.refined ? `  (cut short by the quick budget; the whole budget's answer painted at ${ms(r.finalFrame)})` : '') + extra +
+    (ROWS ? `  [sent ${ms(r.sent)}, round trip ${ms(r.rtt)}, server ${ms(r.server)}]` : ''));
   let c = await centerOf(page, '[data-testid="obstacle-0"]');
   report('drag wall-1', await timed(page, () => drag(page, c, 8, 0), true));
   await page.mouse.click(c.x + 8, c.y);  // selects wall-1: its handles

@@ -242,6 +242,30 @@ TEST(VerdictTest, ASqueezedFunnelIsNamedAsTheCause) {
   EXPECT_NE(steep.reason.find("/params/circumvent/smoothness"), std::string::npos) << steep.reason;
 }
 
+TEST(VerdictTest, ASqueezeEndsItsSimulationOnceTheStepsCollapse) {
+  // paper-fig with wall-1 dragged and resized in the studio: T3's first attempt draws the upper
+  // side of x1, then the lower one, and the two overlap. As the funnel closes on the state the
+  // steps shrink towards the underflow; they used to crawl there over 6,877 steps (7,109
+  // samples), and on the next attempt's squeeze 77,580 samples within 1.2 ms of time, 0.47 s
+  // of the 0.52 s synthesis. Now 64 collapsed steps in a row end it, where it was heading.
+  Scenario s = testing::PaperFig();
+  s.obstacles[0] = testing::BoxObstacle("wall-1", Vec({1.601106, 0.0}), Vec({1.926935, 3.075829}));
+  s.params.algorithm.seed = 1;  // as examples/paper-fig.json
+  s.params.algorithm.restarts = 0;
+  SynthesisOptions options;
+  options.keep_iteration_trajectories = true;
+  const RunResult run = Synthesize(s, options).runs[2];
+  ASSERT_EQ(run.status, RunStatus::kFailed);
+  EXPECT_NE(run.reason.find("squeezed shut on x1"), std::string::npos) << run.reason;
+  EXPECT_NE(run.reason.find("the steps collapsed"), std::string::npos) << run.reason;
+  ASSERT_FALSE(run.log.empty());
+  const auto& last = run.log.back();
+  ASSERT_TRUE(last.trajectory.has_value());
+  EXPECT_LT(last.trajectory->size(), 1000u);
+  // where the underflow ended it before (t = 0.440769 s)
+  EXPECT_NEAR(last.trajectory->t_end(), 0.440769, 2e-6);
+}
+
 TEST(VerdictTest, AStartWithinTheClearanceIsRejectedNamingIt) {
   Scenario s = testing::Task1();
   s.starts[0] = Vec({0.003, 2.0, 0.0});  // inside X, 0.003 from its face

@@ -495,6 +495,11 @@ class DormandPrince {
 
 namespace {
 
+// A step shorter than this fraction of the step plan's cap has collapsed (see Run): a millionth.
+// The legitimate steps on a circumvent's edge are a few hundredth of its cap.
+constexpr double kCollapse = 1e-6;
+constexpr int kCollapsedSteps = 64;
+
 /// When the first hit is final (SimulationProblem::first_hit). Until a hit is found, the hit
 /// test is asked again each time the samples have doubled since it was last asked (so all its
 /// asks cost at most twice one of the whole path), and once more when the box is clear of every
@@ -583,6 +588,7 @@ SimulationResult Run(const SimulationProblem& closed_loop, const SimulationOptio
   // a steep circumvent edge one step can take many.
   bool stopped = false;
   long halvings = 0;
+  int collapsed = 0;  // accepted steps in a row that collapsed (see below)
   Settle settle(closed_loop);
   // Records samples from the last one up to `goal`, halving each gap until the Hermite
   // midpoint agrees with the stepper's dense output. `end` holds the sample at `goal` when
@@ -645,7 +651,9 @@ SimulationResult Run(const SimulationProblem& closed_loop, const SimulationOptio
                                std::to_string(options.max_steps) + " steps",
                            t));
     }
-    const double limit = std::min(plan.CapAt(t, options.max_step), plan.NextBreakpoint(t) - t);
+    const double cap = plan.CapAt(t, options.max_step);
+    const double to_breakpoint = plan.NextBreakpoint(t) - t;
+    const double limit = std::min(cap, to_breakpoint);
     if (stepper.Step(loop, limit) != internal::DormandPrince::Outcome::kAccepted) {
       const std::string what = loop.last_problem().empty()
                                    ? std::string("the integrator could not meet its tolerance")
@@ -653,7 +661,27 @@ SimulationResult Run(const SimulationProblem& closed_loop, const SimulationOptio
       return fail(explain(what + ", the step size adjustment failed", t));
     }
     const double t0 = stepper.previous_time();
-    if (stepper.time() - t0 < 1e-13 * std::max(1.0, stepper.time())) {
+    // A funnel squeezed shut ahead (circumvents on both sides of one component, active
+    // together) closes on the state: the steps collapse far below the step plan's cap and
+    // crawl on to the underflow below, tens of thousands of them (77,580 samples within
+    // 1.2 ms on one restart of a resized paper-fig, 0.2 s of its synthesis). kCollapsedSteps
+    // in a row under kCollapse times the cap, none cut short by a breakpoint, end the run
+    // there when a squeeze is active; elsewhere they go on as before.
+    const double h = stepper.time() - t0;
+    if (h < kCollapse * cap && h < 0.999 * to_breakpoint) {
+      if (++collapsed >= kCollapsedSteps) {
+        if (std::string squeeze = internal::Squeeze(funnel, t0); !squeeze.empty()) {
+          std::ostringstream why;
+          why << squeeze << " (the steps collapsed: " << collapsed
+              << " in a row shorter than " << kCollapse << " of the step plan's cap, the last "
+              << h << " s)";
+          return fail(describe(why.str(), t0));
+        }
+      }
+    } else {
+      collapsed = 0;
+    }
+    if (h < 1e-13 * std::max(1.0, stepper.time())) {
       std::string what = "the step size underflowed";
       if (std::string squeeze = internal::Squeeze(funnel, t0); !squeeze.empty()) {
         what = squeeze + " (" + what + ")";

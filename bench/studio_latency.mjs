@@ -3,7 +3,8 @@
 // paper-fig drag painted within 50 ms median and 100 ms p90, within 100 ms with the 3D tab open;
 // every edit of the new-user walk painted within 1 s).
 //
-//   node bench/studio_latency.mjs [--bin build/server/funnelras] [--web web] [--drags 20]
+//   node bench/studio_latency.mjs [--bin build/server/funnelras] [--web web] [--drags 20] [--rows]
+//   (--rows: each drag's and each walk edit's own timings too)
 //
 // 1. `--drags` real mouse drags of wall-1 on paper-fig at 1440x900 (mouse down, 5 moves of a few
 //    pixels, up), measured from the last pointermove to the newest edit's answer drawn in the DOM

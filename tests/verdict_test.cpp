@@ -246,8 +246,8 @@ TEST(VerdictTest, ASqueezeEndsItsSimulationOnceTheStepsCollapse) {
   // paper-fig with wall-1 dragged and resized in the studio: T3's first attempt draws the upper
   // side of x1, then the lower one, and the two overlap. As the funnel closes on the state the
   // steps shrink towards the underflow; they used to crawl there over 6,877 steps (7,109
-  // samples), and on the next attempt's squeeze 77,580 samples within 1.2 ms of time, 0.47 s
-  // of the 0.52 s synthesis. Now 64 collapsed steps in a row end it, where it was heading.
+  // samples), and on the next attempt's squeeze 77,580 samples within 1.2 ms of time, about
+  // 0.49 s of the 0.52 s synthesis. Now 64 collapsed steps in a row end it, where it was heading.
   Scenario s = testing::PaperFig();
   s.obstacles[0] = testing::BoxObstacle("wall-1", Vec({1.601106, 0.0}), Vec({1.926935, 3.075829}));
   s.params.algorithm.seed = 1;  // as examples/paper-fig.json

@@ -104,6 +104,21 @@ export async function pickExample(page, name) {
   await settled(page);
 }
 
+// Imports scenario file `file` through the import button and waits until its design, named
+// `name`, is drawn.
+export async function importFile(page, file, name, timeout = 30000) {
+  await page.setInputFiles('#import-file', file);
+  await page.waitForFunction((n) => window.__funnelras.getScenario().name === n, name);
+  await settled(page, timeout);
+}
+// Imports scenario `sc`, written to `file` under OUT first.
+export async function importScenario(page, sc, file, timeout = 60000) {
+  fs.mkdirSync(OUT, { recursive: true });
+  const f = path.join(OUT, file);
+  fs.writeFileSync(f, JSON.stringify(sc));
+  await importFile(page, f, sc.name, timeout);
+}
+
 // Opens a group of the parameters panel (most are closed at first) so its fields can be typed in.
 export async function openParamGroup(page, group) {
   await page.$eval(`#params details[data-group="${group}"]`, (d) => { d.open = true; });

@@ -7,7 +7,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { OUT, abortedRequests, base, boxOf, centerOf, consoleErrors, drag, openPage, openParamGroup, pickExample, root, scenario, settled, useServerAndBrowser } from './harness.mjs';
+import { OUT, abortedRequests, base, boxOf, centerOf, consoleErrors, drag, importFile, openPage, openParamGroup, pickExample, root, scenario, settled, useServerAndBrowser } from './harness.mjs';
 
 const BUDGET_MS = 2500;
 useServerAndBrowser(['--budget-ms', String(BUDGET_MS)]);
@@ -27,11 +27,6 @@ function cagedFile(starts = 3) {
   const file = path.join(OUT, `caged-${starts}.json`);
   fs.writeFileSync(file, JSON.stringify(sc));
   return file;
-}
-async function importFile(page, file, name) {
-  await page.setInputFiles('#import-file', file);
-  await page.waitForFunction((n) => window.__funnelras.getScenario().name === n, name);
-  await settled(page);
 }
 const probe = (page, key) => page.evaluate((k) => window.__funnelras[k], key);
 const statusText = (page) => page.locator('#status').textContent();

@@ -6,7 +6,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { OUT, base, consoleErrors, openPage, scenario, settled, useServerAndBrowser, root } from './harness.mjs';
+import { OUT, base, consoleErrors, importScenario, openPage, scenario, settled, useServerAndBrowser, root } from './harness.mjs';
 
 useServerAndBrowser();
 const SHOTS = '/work/notes/shots';
@@ -16,13 +16,6 @@ const synthesize = async (sc) => {
   assert.equal(res.status, 200);
   return res.json();
 };
-async function importScenario(page, sc, file) {
-  const f = path.join(OUT, file);
-  fs.writeFileSync(f, JSON.stringify(sc));
-  await page.setInputFiles('#import-file', f);
-  await page.waitForFunction((n) => window.__funnelras.getScenario().name === n, sc.name);
-  await settled(page, 60000);
-}
 // The state at time t along (ts, xs), linearly between samples.
 function stateAt(ts, xs, t) {
   let j = 0;

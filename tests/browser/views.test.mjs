@@ -4,7 +4,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { OUT, base, centerOf, context, consoleErrors, drag, openPage, pickExample, root, scenario, settled, useServerAndBrowser } from './harness.mjs';
+import { OUT, base, centerOf, context, consoleErrors, drag, importScenario, openPage, pickExample, root, scenario, settled, useServerAndBrowser } from './harness.mjs';
 
 useServerAndBrowser();
 
@@ -322,12 +322,7 @@ test('the 3D prisms follow an arena edit in place, each the shape it stands for;
   const sc = await scenario(page);
   sc.name = 'paper-fig-polygon';
   sc.obstacles.push({ id: 'tri', shape: 'polygon', vertices: [[0.3, 4.2], [0.9, 4.2], [0.5, 4.7]] });
-  const f = path.join(OUT, 'views-polygon.json');
-  fs.mkdirSync(OUT, { recursive: true });
-  fs.writeFileSync(f, JSON.stringify(sc));
-  await page.setInputFiles('#import-file', f);
-  await page.waitForFunction((n) => window.__funnelras.getScenario().name === n, sc.name);
-  await settled(page, 60000);
+  await importScenario(page, sc, 'views-polygon.json');
   const more = await prismsMatch();
   assert.equal(more.shown, 5);
   assert.equal(more.shown, more.want);

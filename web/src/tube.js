@@ -200,18 +200,20 @@ export class Tube {
     }
     const meshes = this.prisms.children;
     let used = 0;
+    const shared = (geometry) => geometry === this.unitBox || geometry === this.unitCylinder;
+    // A unit shape is centred and 1 tall: raised and stretched to [0, H]; an extrusion is H tall.
     const place = (geometry, material, x, y, sx, sy) => {
-      let m = meshes[used];
+      let m = meshes[used++];
       if (!m) { m = new THREE.Mesh(geometry, material); this.prisms.add(m); }
       if (m.geometry !== geometry) {
-        if (m.geometry !== this.unitBox && m.geometry !== this.unitCylinder) m.geometry.dispose();
+        if (!shared(m.geometry)) m.geometry.dispose();
         m.geometry = geometry;
       }
+      const unit = shared(geometry);
       m.material = material;
-      m.position.set(x, y, geometry === this.unitBox || geometry === this.unitCylinder ? H / 2 : 0);
-      m.scale.set(sx, sy, geometry === this.unitBox || geometry === this.unitCylinder ? H : 1);
+      m.position.set(x, y, unit ? H / 2 : 0);
+      m.scale.set(sx, sy, unit ? H : 1);
       m.visible = true;
-      used++;
     };
     const box = (o, material) => place(this.unitBox, material, (o.lower[0] + o.upper[0]) / 2, (o.lower[1] + o.upper[1]) / 2,
       o.upper[0] - o.lower[0], o.upper[1] - o.lower[1]);
